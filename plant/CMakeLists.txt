@@ -1,0 +1,5 @@
+file(GLOB SERVOPNEU_PLANT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(servopneu_plant STATIC ${SERVOPNEU_PLANT_SOURCES})
+target_include_directories(servopneu_plant PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(servopneu_plant PRIVATE servopneu_warnings)
+add_library(servopneu::plant ALIAS servopneu_plant)

@@ -1,0 +1,71 @@
+#pragma once
+// The physics twin of one servopneumatic axis: cylinder + chambers + valve + friction,
+// integrated over a period with the actuator command held (zero-order hold).
+// Host code: may allocate at construction, never in advance().
+#include <cstdint>
+
+#include "plant/axis_params.hpp"
+
+namespace servopneu::plant {
+
+struct ActuatorCommand {
+  double valve_volts = 5.0;      // proportional valve, 0..10 V, 5 V = closed centre
+  std::uint8_t onoff_mask = 0;   // on/off valves: bit0 P->A, bit1 A->R, bit2 P->B, bit3 B->R
+};
+
+struct AxisState {
+  double time_s = 0;
+  double x_m = 0;             // piston position, 0 at the cap end
+  double v_m_s = 0;
+  double pa_pa = 0;           // chamber A (cap side), absolute
+  double pb_pa = 0;           // chamber B (rod side), absolute
+  double spool = 0;           // normalized spool position, -1..1
+  double spool_rate_per_s = 0;
+  double bristle_z_m = 0;     // LuGre internal state
+  double mass_a_kg = 0;       // air mass in each chamber (for conservation checks)
+  double mass_b_kg = 0;
+  double air_from_supply_kg = 0;  // cumulative, for consumption
+  double onoff_opening[4] = {0, 0, 0, 0};  // 0..1 effective opening of each on/off valve
+};
+
+// Quantities derived from the state (not integrated), for logging and tests.
+struct AxisOutputs {
+  double acceleration_m_s2 = 0;
+  double friction_force_n = 0;
+  double end_stop_force_n = 0;
+  double mdot_a_kg_s = 0;     // net mass flow into chamber A
+  double mdot_b_kg_s = 0;
+  double mdot_supply_kg_s = 0;
+};
+
+class AxisModel {
+ public:
+  explicit AxisModel(const AxisParams& params);
+
+  // Piston at rest at x_m, valve centred, chamber pressures in static balance with the
+  // load (gravity, spring) at that position.
+  void reset_at_rest(double x_m);
+  // Set an arbitrary state (tests); masses are derived from pressures and volumes.
+  void set_state(const AxisState& state);
+
+  // Integrate dt_s with the command held. Never produces NaN, negative pressure or a
+  // piston beyond the end stops, for any input.
+  void advance(double dt_s, const ActuatorCommand& command);
+
+  const AxisState& state() const { return state_; }
+  AxisOutputs outputs() const;
+  const AxisParams& params() const { return params_; }
+
+  // Geometry helpers.
+  double area_a_m2() const;
+  double area_b_m2() const;
+  double volume_a_m3(double x_m) const;
+  double volume_b_m3(double x_m) const;
+
+ private:
+  AxisParams params_;
+  AxisState state_;
+  ActuatorCommand command_;
+};
+
+}  // namespace servopneu::plant

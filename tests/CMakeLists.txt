@@ -1,0 +1,21 @@
+# One test executable per layer; each folder globs its own *_test.cpp files so that
+# adding a test never touches a shared file.
+function(servopneu_add_test_dir dir target)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_test.cpp)
+  if(sources)
+    add_executable(${target} ${sources})
+    target_link_libraries(${target} PRIVATE ${ARGN} GTest::gtest_main servopneu_warnings)
+    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${dir})
+  endif()
+endfunction()
+
+servopneu_add_test_dir(firmware firmware_tests servopneu::firmware)
+servopneu_add_test_dir(plant plant_tests servopneu::plant)
+servopneu_add_test_dir(sim sim_tests servopneu::sim)
+if(TARGET servopneu::modbus)
+  servopneu_add_test_dir(io io_tests servopneu::modbus servopneu::sim)
+endif()
+# End-to-end tests (CLI, Modbus clients, browser) register themselves here.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/CMakeLists.txt)
+  add_subdirectory(e2e)
+endif()
