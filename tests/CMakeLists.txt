@@ -2,7 +2,7 @@
 # adding a test never touches a shared file.
 function(servopneu_add_test_dir dir target)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_test.cpp)
-  if(sources)
+  if(sources AND TARGET ${ARGV2})
     add_executable(${target} ${sources})
     target_link_libraries(${target} PRIVATE ${ARGN} GTest::gtest_main servopneu_warnings)
     gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${dir})

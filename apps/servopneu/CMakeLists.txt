@@ -1,5 +1,8 @@
 find_package(CLI11 REQUIRED)
 file(GLOB SERVOPNEU_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(NOT SERVOPNEU_APP_SOURCES OR NOT TARGET servopneu::sim)
+  return()
+endif()
 add_executable(servopneu ${SERVOPNEU_APP_SOURCES})
 target_link_libraries(servopneu PRIVATE servopneu::sim CLI11::CLI11 servopneu_warnings)
 foreach(optional servopneu::modbus servopneu::web)
