@@ -21,6 +21,11 @@ option(SERVOPNEU_BUILD_BENCH "Build the benchmarks" ON)
 add_library(servopneu_warnings INTERFACE)
 target_compile_options(servopneu_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
                                                     $<$<BOOL:${SERVOPNEU_WERROR}>:-Werror>)
+# GCC 12 reports false -Wrestrict positives inside std::string's operator+ at -O2
+# (GCC bug 105329); the code is not at fault, so that one diagnostic is off for GCC 12.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(servopneu_warnings INTERFACE -Wno-restrict)
+endif()
 
 add_subdirectory(firmware)
 add_subdirectory(plant)

@@ -1,0 +1,54 @@
+// `servopneu run SCENARIO.toml --out DIR [--set key=value ...]`: one run on the twin,
+// writing DIR/trace.csv and DIR/summary.json. Bad input writes nothing.
+#include <iostream>
+
+#include "apps/servopneu/commands.hpp"
+#include "sim/open_loop.hpp"
+#include "sim/output_files.hpp"
+#include "sim/scenario.hpp"
+#include "sim/scenario_error.hpp"
+
+namespace servopneu::app {
+
+namespace {
+
+struct RunOptions {
+  std::string scenario;
+  std::string out_dir;
+  std::vector<std::string> overrides;
+};
+
+}  // namespace
+
+void add_run_command(CLI::App& app, int& exit_code) {
+  static RunOptions options;
+  auto* cmd = app.add_subcommand("run", "run one scenario on the twin");
+  cmd->add_option("scenario", options.scenario, "scenario file (TOML)")->required();
+  cmd->add_option("--out", options.out_dir, "output folder for trace.csv and summary.json")
+      ->required();
+  cmd->add_option("--set", options.overrides, "override a key: section.key=value (repeatable)");
+  cmd->callback([&exit_code] {
+    sim::Scenario scenario;
+    try {
+      scenario = sim::load_scenario(options.scenario, options.overrides);
+    } catch (const sim::ScenarioError& e) {
+      std::cerr << "servopneu: error: " << e.what() << "\n";
+      exit_code = kExitBadInput;
+      return;
+    }
+    try {
+      const sim::RunResult result = sim::run_open_loop(scenario);
+      sim::ensure_output_dir(options.out_dir);
+      sim::write_file_atomically(options.out_dir + "/trace.csv", result.trace.to_csv());
+      sim::write_file_atomically(options.out_dir + "/summary.json", result.summary.dump(2) + "\n");
+      std::cout << "servopneu: " << result.trace.rows() << " samples written to " << options.out_dir
+                << "\n";
+      exit_code = 0;
+    } catch (const std::exception& e) {
+      std::cerr << "servopneu: run failed: " << e.what() << "\n";
+      exit_code = kExitRunFailed;
+    }
+  });
+}
+
+}  // namespace servopneu::app

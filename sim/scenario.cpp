@@ -1,0 +1,240 @@
+#include "sim/scenario.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <sstream>
+
+#include <toml++/toml.h>
+
+#include "sim/scenario_error.hpp"
+#include "sim/scenario_keys.hpp"
+
+namespace servopneu::sim {
+
+namespace {
+
+// A key's value and where it was written, applied after the whole input is read so that
+// keys take effect in table order (the preset before what it presets), not file order.
+struct Pending {
+  KeyValue value;
+  std::string where;
+};
+
+std::string describe(const toml::node& node) {
+  std::ostringstream out;
+  if (const auto* s = node.as_string()) {
+    out << '"' << s->get() << '"';
+  } else {
+    node.visit([&out](const auto& concrete) { out << concrete; });
+  }
+  std::string text = out.str();
+  return text.size() > 60 ? text.substr(0, 57) + "..." : text;
+}
+
+std::string where_in_file(const std::string& file, const toml::node& node) {
+  const auto& src = node.source();
+  return file + ":" + std::to_string(src.begin.line);
+}
+
+[[noreturn]] void fail(const std::string& where, const KeySpec& key, const std::string& shown,
+                       const std::string& problem) {
+  throw ScenarioError(where + ": " + key.path + " = " + shown + ": " + problem +
+                      "; allowed: " + key.allowed());
+}
+
+void check_range(const std::string& where, const KeySpec& key, const std::string& shown, double x) {
+  if (!std::isfinite(x)) fail(where, key, shown, "not a finite number");
+  const bool below = key.min_exclusive ? x <= key.min : x < key.min;
+  if (below || x > key.max) fail(where, key, shown, "out of range");
+}
+
+std::optional<double> as_number(const toml::node& node) {
+  if (const auto* i = node.as_integer()) return static_cast<double>(i->get());
+  if (const auto* f = node.as_floating_point()) return f->get();
+  return std::nullopt;
+}
+
+KeyValue convert(const KeySpec& key, const toml::node& node, const std::string& where) {
+  const std::string shown = describe(node);
+  KeyValue v;
+  switch (key.type) {
+    case KeyType::number: {
+      const auto x = as_number(node);
+      if (!x) fail(where, key, shown, "wrong type");
+      check_range(where, key, shown, *x);
+      v.number = *x;
+      break;
+    }
+    case KeyType::integer: {
+      const auto* i = node.as_integer();
+      if (!i) fail(where, key, shown, "wrong type");
+      check_range(where, key, shown, static_cast<double>(i->get()));
+      v.integer = i->get();
+      break;
+    }
+    case KeyType::boolean: {
+      const auto* b = node.as_boolean();
+      if (!b) fail(where, key, shown, "wrong type");
+      v.boolean = b->get();
+      break;
+    }
+    case KeyType::choice: {
+      const auto* s = node.as_string();
+      if (!s) fail(where, key, shown, "wrong type");
+      v.text = s->get();
+      if (std::find(key.choices.begin(), key.choices.end(), v.text) == key.choices.end())
+        fail(where, key, shown, "unknown choice");
+      break;
+    }
+    case KeyType::points: {
+      const auto* array = node.as_array();
+      if (!array) fail(where, key, shown, "wrong type");
+      double previous_t = 0;
+      for (const auto& element : *array) {
+        const auto* pair = element.as_array();
+        if (!pair || pair->size() != 2) fail(where, key, shown, "each point must be [t_s, value]");
+        const auto t = as_number(*pair->get(0));
+        const auto y = as_number(*pair->get(1));
+        if (!t || !y) fail(where, key, shown, "each point must be two numbers");
+        if (!std::isfinite(*t) || *t < previous_t)
+          fail(where, key, shown, "times must be finite, >= 0 and not decreasing");
+        check_range(where, key, shown, *y);
+        previous_t = *t;
+        v.points.emplace_back(*t, *y);
+      }
+      break;
+    }
+    case KeyType::number_list: {
+      const auto* array = node.as_array();
+      if (!array) fail(where, key, shown, "wrong type");
+      for (const auto& element : *array) {
+        const auto x = as_number(element);
+        if (!x) fail(where, key, shown, "every element must be a number");
+        check_range(where, key, shown, *x);
+        v.numbers.push_back(*x);
+      }
+      if (v.numbers.empty()) fail(where, key, shown, "the list is empty");
+      break;
+    }
+  }
+  return v;
+}
+
+[[noreturn]] void unknown_key(const std::string& where, const std::string& path) {
+  std::string message = where + ": unknown key '" + path + "'";
+  const auto hints = closest_scenario_keys(path);
+  if (!hints.empty()) {
+    message += "; did you mean";
+    for (std::size_t i = 0; i < hints.size(); ++i) message += (i ? ", " : " ") + hints[i];
+  }
+  throw ScenarioError(message + " (servopneu keys lists them all)");
+}
+
+void collect(const std::string& file, const toml::table& root,
+             std::map<std::string, Pending>& out) {
+  for (const auto& [section, node] : root) {
+    const auto* table = node.as_table();
+    if (!table) {
+      throw ScenarioError(where_in_file(file, node) + ": '" + std::string(section.str()) +
+                          "' must be a section such as [axis], not a plain key");
+    }
+    for (const auto& [name, value] : *table) {
+      const std::string path = std::string(section.str()) + "." + std::string(name.str());
+      const std::string where = where_in_file(file, value);
+      const KeySpec* key = find_scenario_key(path);
+      if (!key) unknown_key(where, path);
+      out[path] = Pending{convert(*key, value, where), where};
+    }
+  }
+}
+
+void collect_override(const std::string& text, std::map<std::string, Pending>& out) {
+  const std::string where = "--set " + text;
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw ScenarioError(where + ": expected section.key=value");
+  const std::string path = text.substr(0, eq);
+  std::string value_text = text.substr(eq + 1);
+  const KeySpec* key = find_scenario_key(path);
+  if (!key) unknown_key(where, path);
+  // Choices may be given bare (--set sensor.kind=absolute_ssi); everything else is TOML.
+  if (key->type == KeyType::choice && value_text.find('"') == std::string::npos)
+    value_text = "\"" + value_text + "\"";
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + value_text);
+  } catch (const toml::parse_error&) {
+    throw ScenarioError(where + ": '" + text.substr(eq + 1) +
+                        "' is not a value; allowed: " + key->allowed());
+  }
+  out[path] = Pending{convert(*key, *parsed.get("v"), where), where};
+}
+
+void check_consistency(const Scenario& s, const std::map<std::string, Pending>& given) {
+  auto where = [&](const std::string& path) {
+    const auto it = given.find(path);
+    return it != given.end() ? it->second.where : s.source + " (preset " + s.axis.preset + ")";
+  };
+  const auto& c = s.axis.cylinder;
+  if (c.kind == plant::CylinderKind::single_rod && c.rod_m >= c.bore_m)
+    throw ScenarioError(where("cylinder.rod_m") +
+                        ": cylinder.rod_m must be smaller than "
+                        "cylinder.bore_m for a single-rod cylinder");
+  if (s.input.start_position_m > c.stroke_m)
+    throw ScenarioError(where("input.start_position_mm") +
+                        ": input.start_position_mm must lie within the stroke (0 to " +
+                        std::to_string(c.stroke_m * 1e3) + " mm)");
+  if (s.axis.friction.coulomb_n > s.axis.friction.static_n)
+    throw ScenarioError(where("friction.coulomb_n") +
+                        ": friction.coulomb_n must not exceed friction.static_n");
+  const auto& v = s.axis.valve.proportional;
+  if (v.critical_ratio >= v.laminar_ratio)
+    throw ScenarioError(where("valve.critical_ratio") +
+                        ": valve.critical_ratio must be below valve.laminar_ratio");
+  if (s.run.period_s > s.run.duration_s)
+    throw ScenarioError(where("run.period_s") + ": run.period_s must not exceed the duration");
+  if (s.axis.integrator.fast_step_s > s.run.period_s)
+    throw ScenarioError(where("integrator.fast_step_s") +
+                        ": integrator.fast_step_s must not exceed run.period_s");
+}
+
+}  // namespace
+
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw ScenarioError(path + ": cannot read the scenario file (no such file)");
+  toml::table root;
+  try {
+    root = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    throw ScenarioError(path + ":" + std::to_string(e.source().begin.line) + ":" +
+                        std::to_string(e.source().begin.column) +
+                        ": TOML syntax error: " + std::string(e.description()));
+  }
+  std::map<std::string, Pending> given;
+  collect(path, root, given);
+  for (const auto& text : overrides) collect_override(text, given);
+
+  Scenario scenario;
+  scenario.source = path;
+  for (const auto& key : scenario_keys()) {
+    const auto it = given.find(key.path);
+    if (it != given.end()) key.apply(scenario, it->second.value);
+  }
+  check_consistency(scenario, given);
+  scenario.axis.sensor.seed = scenario.run.seed;
+  return scenario;
+}
+
+double valve_volts_at(const OpenLoopInput& input, double t_s) {
+  double volts = 5.0;
+  for (const auto& [t, v] : input.valve_volts) {
+    if (t > t_s) break;
+    volts = v;
+  }
+  return volts;
+}
+
+}  // namespace servopneu::sim

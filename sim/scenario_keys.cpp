@@ -1,0 +1,141 @@
+#include "sim/scenario_keys.hpp"
+
+#include <algorithm>
+#include <map>
+#include <sstream>
+
+namespace servopneu::sim {
+
+namespace {
+
+std::string format_number(double x) {
+  std::ostringstream out;
+  out << x;
+  return out.str();
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1])});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+}  // namespace
+
+std::string KeySpec::allowed() const {
+  const std::string unit_suffix = unit.empty() ? "" : " " + unit;
+  auto range = [&] {
+    const bool has_min = min > -std::numeric_limits<double>::infinity();
+    const bool has_max = max < std::numeric_limits<double>::infinity();
+    if (has_min && has_max)
+      return std::string(min_exclusive ? " in (" : " in [") + format_number(min) + ", " +
+             format_number(max) + "]" + unit_suffix;
+    if (has_min) return (min_exclusive ? " > " : " >= ") + format_number(min) + unit_suffix;
+    if (has_max) return " <= " + format_number(max) + unit_suffix;
+    return unit_suffix.empty() ? std::string() : " (" + unit + ")";
+  };
+  switch (type) {
+    case KeyType::number:
+      return "a number" + range();
+    case KeyType::integer:
+      return "an integer" + range();
+    case KeyType::boolean:
+      return "true or false";
+    case KeyType::choice: {
+      std::string list;
+      for (const auto& c : choices) list += (list.empty() ? "" : ", ") + c;
+      return "one of " + list;
+    }
+    case KeyType::points:
+      return "an array of [t_s, value] pairs with t_s >= 0 and rising, values" + range();
+    case KeyType::number_list:
+      return "an array of numbers" + range();
+  }
+  return {};
+}
+
+KeySpec number_key(std::string path, std::string unit, std::string help, double min, double max,
+                   NumberRef ref, bool min_exclusive) {
+  KeySpec k;
+  k.path = std::move(path);
+  k.type = KeyType::number;
+  k.unit = std::move(unit);
+  k.help = std::move(help);
+  k.min = min;
+  k.max = max;
+  k.min_exclusive = min_exclusive;
+  k.apply = [ref](Scenario& s, const KeyValue& v) { ref(s) = v.number; };
+  k.read = [ref](const Scenario& s) -> nlohmann::json { return ref(const_cast<Scenario&>(s)); };
+  return k;
+}
+
+KeySpec integer_key(std::string path, std::string help, double min, double max,
+                    std::function<void(Scenario&, long long)> set,
+                    std::function<long long(const Scenario&)> get) {
+  KeySpec k;
+  k.path = std::move(path);
+  k.type = KeyType::integer;
+  k.help = std::move(help);
+  k.min = min;
+  k.max = max;
+  k.apply = [set](Scenario& s, const KeyValue& v) { set(s, v.integer); };
+  k.read = [get](const Scenario& s) -> nlohmann::json { return get(s); };
+  return k;
+}
+
+KeySpec bool_key(std::string path, std::string help, std::function<bool&(Scenario&)> ref) {
+  KeySpec k;
+  k.path = std::move(path);
+  k.type = KeyType::boolean;
+  k.help = std::move(help);
+  k.apply = [ref](Scenario& s, const KeyValue& v) { ref(s) = v.boolean; };
+  k.read = [ref](const Scenario& s) -> nlohmann::json { return ref(const_cast<Scenario&>(s)); };
+  return k;
+}
+
+const std::vector<KeySpec>& scenario_keys() {
+  static const std::vector<KeySpec> keys = [] {
+    std::vector<KeySpec> all;
+    add_plant_keys(all);
+    add_run_keys(all);
+    return all;
+  }();
+  return keys;
+}
+
+const KeySpec* find_scenario_key(const std::string& path) {
+  for (const auto& k : scenario_keys())
+    if (k.path == path) return &k;
+  return nullptr;
+}
+
+std::vector<std::string> closest_scenario_keys(const std::string& path, std::size_t count) {
+  std::vector<std::pair<std::size_t, std::string>> ranked;
+  for (const auto& k : scenario_keys()) ranked.emplace_back(edit_distance(path, k.path), k.path);
+  std::sort(ranked.begin(), ranked.end());
+  std::vector<std::string> best;
+  for (std::size_t i = 0; i < ranked.size() && best.size() < count; ++i)
+    if (ranked[i].first <= std::max<std::size_t>(3, path.size() / 3))
+      best.push_back(ranked[i].second);
+  return best;
+}
+
+nlohmann::json scenario_to_json(const Scenario& scenario) {
+  nlohmann::json out = nlohmann::json::object();
+  for (const auto& k : scenario_keys()) {
+    const auto dot = k.path.find('.');
+    out[k.path.substr(0, dot)][k.path.substr(dot + 1)] = k.read(scenario);
+  }
+  return out;
+}
+
+}  // namespace servopneu::sim

@@ -1,0 +1,87 @@
+#pragma once
+// The table of every scenario key: its path, type, unit, range and how it reads and
+// writes a Scenario. One table serves the TOML loader, --set, the effective-parameter
+// echo in summary.json and the printed key reference.
+#include <functional>
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "sim/scenario.hpp"
+
+namespace servopneu::sim {
+
+enum class KeyType { number, integer, boolean, choice, points, number_list };
+
+// A value as read from TOML or --set, already checked against the key's type.
+struct KeyValue {
+  double number = 0;
+  long long integer = 0;
+  bool boolean = false;
+  std::string text;
+  std::vector<std::pair<double, double>> points;
+  std::vector<double> numbers;
+};
+
+struct KeySpec {
+  std::string path;  // "section.key"
+  KeyType type = KeyType::number;
+  std::string unit;
+  std::string help;
+  double min = -std::numeric_limits<double>::infinity();
+  double max = std::numeric_limits<double>::infinity();
+  bool min_exclusive = false;
+  std::vector<std::string> choices;  // for KeyType::choice
+  std::function<void(Scenario&, const KeyValue&)> apply;
+  std::function<nlohmann::json(const Scenario&)> read;
+
+  std::string allowed() const;  // "a number in [0, 50] kg", "one of lugre, karnopp, none"
+};
+
+const std::vector<KeySpec>& scenario_keys();
+const KeySpec* find_scenario_key(const std::string& path);
+// The known keys closest to a misspelt one, for "did you mean" hints.
+std::vector<std::string> closest_scenario_keys(const std::string& path, std::size_t count = 3);
+
+// Effective values of every key, grouped by section.
+nlohmann::json scenario_to_json(const Scenario& scenario);
+
+// Registration helpers, used by each layer's key file.
+using NumberRef = std::function<double&(Scenario&)>;
+KeySpec number_key(std::string path, std::string unit, std::string help, double min, double max,
+                   NumberRef ref, bool min_exclusive = false);
+KeySpec integer_key(std::string path, std::string help, double min, double max,
+                    std::function<void(Scenario&, long long)> set,
+                    std::function<long long(const Scenario&)> get);
+KeySpec bool_key(std::string path, std::string help, std::function<bool&(Scenario&)> ref);
+
+template <typename Enum>
+KeySpec choice_key(std::string path, std::string help,
+                   std::vector<std::pair<std::string, Enum>> names,
+                   std::function<Enum&(Scenario&)> ref) {
+  KeySpec k;
+  k.path = std::move(path);
+  k.type = KeyType::choice;
+  k.help = std::move(help);
+  for (const auto& [name, value] : names) k.choices.push_back(name);
+  k.apply = [names, ref](Scenario& s, const KeyValue& v) {
+    for (const auto& [name, value] : names)
+      if (name == v.text) ref(s) = value;
+  };
+  k.read = [names, ref](const Scenario& s) -> nlohmann::json {
+    const Enum current = ref(const_cast<Scenario&>(s));
+    for (const auto& [name, value] : names)
+      if (value == current) return name;
+    return nullptr;
+  };
+  return k;
+}
+
+// Each layer contributes its keys.
+void add_plant_keys(std::vector<KeySpec>& keys);
+void add_run_keys(std::vector<KeySpec>& keys);
+
+}  // namespace servopneu::sim
