@@ -1,0 +1,75 @@
+#pragma once
+// Everything the PLC or the host may configure while the unit is not enabled, and the
+// table that maps it to holding registers 110 + 2k (docs/plc.md). The order of the table
+// is the register layout: append, never reorder, and bump kParameterLayoutVersion when a
+// row changes meaning (the persistence blob carries it).
+#include <cstdint>
+
+#include "firmware/estimation/estimator.hpp"
+#include "firmware/unit/parameter_table.hpp"
+#include "firmware/unit/unit_config.hpp"
+
+namespace servopneu::fw::unit {
+
+inline constexpr std::uint16_t kParameterLayoutVersion = 1;
+
+template <typename Real = float>
+struct UnitParameters {
+  UnitConfig<Real> unit{};
+  estimation::EstimatorConfig<Real> estimator{};
+};
+
+template <typename Real>
+inline constexpr ParamDescriptor<UnitParameters<Real>> kParameterTable[] = {
+#define P(NAME, UNIT_TEXT, TYPE, LO, HI, FIELD) \
+  SERVOPNEU_PARAM(UnitParameters<Real>, NAME, UNIT_TEXT, TYPE, LO, HI, FIELD)
+    // 0-15: the unit
+    P("sensor_kind", "0 incr, 1 ssi, 2 fine", i32, 0, 2, unit.sensor),
+    P("position_offset", "nm", i32, -2e9, 2e9, unit.position_offset_nm),
+    P("soft_limit_min", "nm", i32, -2e9, 2e9, unit.soft_limit_min_nm),
+    P("soft_limit_max", "nm", i32, -2e9, 2e9, unit.soft_limit_max_nm),
+    P("max_velocity", "um/s", i32, 1, 5e6, unit.max_velocity_um_s),
+    P("max_acceleration", "um/s^2", i32, 1, 1e9, unit.max_acceleration_um_s2),
+    P("quick_stop_deceleration", "um/s^2", i32, 1, 1e9, unit.quick_stop_deceleration_um_s2),
+    P("valve_limit", "1 = full spool", f32, 0.01, 1, unit.valve_limit),
+    P("safe_valve_command", "-1..1, 0 = closed centre", f32, -1, 1, unit.safe_valve_command),
+    P("quick_stop_option", "2 or 6 (0x605A)", i32, 2, 6, unit.quick_stop_option),
+    P("illegal_transitions_max", "count", i32, 0, 1e6, unit.illegal_transitions_max),
+    P("ssi_bad_frames_max", "consecutive frames", i32, 0, 1000, unit.ssi_bad_frames_max),
+    P("frozen_time", "ms, 0 = off", i32, 0, 60000, unit.frozen_time_ms),
+    P("frozen_valve_threshold", "|u|", f32, 0.05, 1, unit.frozen_valve_threshold),
+    P("supply_min_pressure", "Pa absolute", i32, 0, 1e6, unit.supply_min_pa),
+    P("supply_low_time", "ms, 0 = off", i32, 0, 60000, unit.supply_low_time_ms),
+    P("cycle_time", "us", i32, 100, 100000, unit.cycle_us),
+    P("deadline_tolerance", "us", i32, 0, 100000, unit.deadline_tolerance_us),
+    // 18-27: the estimator (firmware/estimation/)
+    P("estimator_kind", "0 bd, 1 levant, 2 abg, 3 kalman", i32, 0, 3, estimator.kind),
+    P("levant_lipschitz", "m/s^3", f32, 1e-3, 1e7, estimator.levant.lipschitz_m_s3),
+    P("levant_lambda0", "-", f32, 0.01, 100, estimator.levant.lambda0),
+    P("levant_lambda1", "-", f32, 0.01, 100, estimator.levant.lambda1),
+    P("levant_lambda2", "-", f32, 0.01, 100, estimator.levant.lambda2),
+    P("abg_theta", "0..0.999", f32, 0, 0.999, estimator.alpha_beta_gamma.theta),
+    P("kalman_jerk_psd", "m^2/s^5", f32, 1e-6, 1e9, estimator.kalman.jerk_psd_m2_s5),
+    P("kalman_quantum", "m", f32, 1e-10, 1e-2, estimator.kalman.quantum_m),
+    P("kalman_initial_v_std", "m/s", f32, 1e-6, 100, estimator.kalman.initial_v_std_m_s),
+    P("kalman_initial_a_std", "m/s^2", f32, 1e-6, 1e4, estimator.kalman.initial_a_std_m_s2),
+#undef P
+};
+
+template <typename Real>
+inline constexpr std::size_t kParameterCount = sizeof(kParameterTable<Real>) /
+                                               sizeof(kParameterTable<Real>[0]);
+
+// Range of every row plus the rules that span rows.
+template <typename Real>
+bool parameters_valid(const UnitParameters<Real>& p) {
+  if (!all_in_range(kParameterTable<Real>, p)) return false;
+  const auto qs = p.unit.quick_stop_option;
+  if (qs != QuickStopOption::ramp_then_switch_on_disabled &&
+      qs != QuickStopOption::ramp_then_stay) {
+    return false;
+  }
+  return p.unit.soft_limit_min_nm < p.unit.soft_limit_max_nm;
+}
+
+}  // namespace servopneu::fw::unit
