@@ -205,10 +205,12 @@ TEST(Estimator, DispatchesToTheSelectedMethod) {
           want = m;
           break;
       }
-      // Within 4 ulp: the compiler may fold cbrt(L) for one object and not the other.
-      ASSERT_FLOAT_EQ(got.y_m, want.y_m) << est::name(kind);
-      ASSERT_FLOAT_EQ(got.v_m_s, want.v_m_s) << est::name(kind);
-      ASSERT_FLOAT_EQ(got.a_m_s2, want.a_m_s2) << est::name(kind);
+      // Near, not equal: the compiler may fold cbrt(L) (correctly rounded) for one object
+      // and call cbrtf for the other; the methods differ from each other by far more.
+      auto tol = [](float x) { return 1e-7f + 1e-4f * std::fabs(x); };
+      ASSERT_NEAR(got.y_m, want.y_m, tol(want.y_m)) << est::name(kind);
+      ASSERT_NEAR(got.v_m_s, want.v_m_s, tol(want.v_m_s)) << est::name(kind);
+      ASSERT_NEAR(got.a_m_s2, want.a_m_s2, tol(want.a_m_s2)) << est::name(kind);
     }
   }
 }
