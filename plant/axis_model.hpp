@@ -3,28 +3,33 @@
 // integrated over a period with the actuator command held (zero-order hold).
 // Host code: may allocate at construction, never in advance().
 #include <cstdint>
+#include <span>
+#include <vector>
 
+#include "plant/axis_dynamics.hpp"
 #include "plant/axis_params.hpp"
+#include "plant/dormand_prince.hpp"
+#include "plant/position_sample.hpp"
 
 namespace servopneu::plant {
 
 struct ActuatorCommand {
-  double valve_volts = 5.0;      // proportional valve, 0..10 V, 5 V = closed centre
-  std::uint8_t onoff_mask = 0;   // on/off valves: bit0 P->A, bit1 A->R, bit2 P->B, bit3 B->R
+  double valve_volts = 5.0;     // proportional valve, 0..10 V, 5 V = closed centre
+  std::uint8_t onoff_mask = 0;  // on/off valves: bit0 P->A, bit1 A->R, bit2 P->B, bit3 B->R
 };
 
 struct AxisState {
   double time_s = 0;
-  double x_m = 0;             // piston position, 0 at the cap end
+  double x_m = 0;  // piston position, 0 at the cap end
   double v_m_s = 0;
-  double pa_pa = 0;           // chamber A (cap side), absolute
-  double pb_pa = 0;           // chamber B (rod side), absolute
-  double spool = 0;           // normalized spool position, -1..1
+  double pa_pa = 0;  // chamber A (cap side), absolute
+  double pb_pa = 0;  // chamber B (rod side), absolute
+  double spool = 0;  // normalized spool position, -1..1
   double spool_rate_per_s = 0;
-  double bristle_z_m = 0;     // LuGre internal state
-  double mass_a_kg = 0;       // air mass in each chamber (for conservation checks)
+  double bristle_z_m = 0;  // LuGre internal state
+  double mass_a_kg = 0;    // air mass in each chamber (for conservation checks)
   double mass_b_kg = 0;
-  double air_from_supply_kg = 0;  // cumulative, for consumption
+  double air_from_supply_kg = 0;           // cumulative, for consumption
   double onoff_opening[4] = {0, 0, 0, 0};  // 0..1 effective opening of each on/off valve
 };
 
@@ -33,7 +38,7 @@ struct AxisOutputs {
   double acceleration_m_s2 = 0;
   double friction_force_n = 0;
   double end_stop_force_n = 0;
-  double mdot_a_kg_s = 0;     // net mass flow into chamber A
+  double mdot_a_kg_s = 0;  // net mass flow into chamber A
   double mdot_b_kg_s = 0;
   double mdot_supply_kg_s = 0;
 };
@@ -62,10 +67,33 @@ class AxisModel {
   double volume_a_m3(double x_m) const;
   double volume_b_m3(double x_m) const;
 
+  // Added for the sensors and the tests (not part of the original contract):
+  // The piston trajectory inside the last advance(), one sample per accepted integration
+  // substep, in time order, ending at state().x_m. At most kMaxSubstepSamples; beyond that
+  // the last sample is overwritten (it still ends at the final position).
+  std::span<const PositionSample> substep_positions() const { return substeps_; }
+  static constexpr std::size_t kMaxSubstepSamples = 8192;
+  // Integration substeps taken so far (fast: fixed steps; reference: accepted + rejected).
+  long integration_steps() const;
+  // The force the chambers put on the piston, p_a*A_a - p_b*A_b - p_atm*(A_a - A_b).
+  double pneumatic_force_n() const;
+  // The ODE itself, for tests that need its parts (friction, flows, geometry).
+  const AxisDynamics& dynamics() const { return dynamics_; }
+
  private:
+  void load_state_vector();
+  void store_state_vector();
+  void substep_sample(double t_s, double x_m);
+  void advance_segment(double t1_s);
+
   AxisParams params_;
   AxisState state_;
   ActuatorCommand command_;
+  AxisDynamics dynamics_;
+  StateVector s_{};
+  DormandPrinceStepper<kStateSize> reference_;
+  long fast_steps_ = 0;
+  std::vector<PositionSample> substeps_;
 };
 
 }  // namespace servopneu::plant

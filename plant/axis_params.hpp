@@ -21,11 +21,11 @@ enum class CylinderKind { single_rod, rodless };
 struct CylinderParams {
   CylinderKind kind = CylinderKind::single_rod;
   double bore_m = 0.025;
-  double rod_m = 0.010;                // ignored for rodless
+  double rod_m = 0.010;  // ignored for rodless
   double stroke_m = 0.200;
-  double dead_volume_a_m3 = 10e-6;     // cap side, includes tubing
-  double dead_volume_b_m3 = 10e-6;     // rod side, includes tubing
-  double moving_mass_kg = 0.2;         // piston + rod (+ carriage), without payload
+  double dead_volume_a_m3 = 10e-6;  // cap side, includes tubing
+  double dead_volume_b_m3 = 10e-6;  // rod side, includes tubing
+  double moving_mass_kg = 0.2;      // piston + rod (+ carriage), without payload
   // End stops: stiff, damped contact (elastomer cushion class, est.).
   double end_stop_stiffness_n_per_m = 1e7;
   double end_stop_damping_n_s_per_m = 2e3;
@@ -33,11 +33,11 @@ struct CylinderParams {
 
 struct LoadParams {
   double payload_kg = 0.0;
-  double inclination_deg = 0.0;        // 0 horizontal, 90 vertical with the rod up
+  double inclination_deg = 0.0;  // 0 horizontal, 90 vertical with the rod up
   double spring_n_per_m = 0.0;
-  double spring_preload_n = 0.0;       // spring force at x = spring_rest_position_m
+  double spring_preload_n = 0.0;  // spring force at x = spring_rest_position_m
   double spring_rest_position_m = 0.0;
-  double viscous_load_n_s_per_m = 0.0; // the thesis's d (external damping), beyond seals
+  double viscous_load_n_s_per_m = 0.0;  // the thesis's d (external damping), beyond seals
   // External force profile F_ext(t), piecewise linear between [t_s, force_n] points.
   std::vector<std::pair<double, double>> external_force_n;
 };
@@ -53,6 +53,10 @@ struct GasParams {
   double supply_pressure_pa = 6e5 + kAtmosphericPressurePa;  // 6 bar gauge default
   double atmospheric_pressure_pa = kAtmosphericPressurePa;
   double temperature_k = kAirTemperatureK;
+  // Mean of the two chamber pressures that reset_at_rest() sets (the load is carried by
+  // their difference); 0 = mid-pressure (p_supply + p_atm)/2, about 4 bar abs at 6 bar gauge,
+  // the operating point of plant-reference.md's stiffness sanity figure.
+  double rest_mean_pressure_pa = 0.0;
 };
 
 enum class FlowModel { iso6358, nozzle };
@@ -69,15 +73,16 @@ struct ProportionalValveParams {
   double overlap = 0.015;                              // fraction of travel, est. 1-2 %
   double leakage_conductance_m3_per_s_pa = 1e-11;      // at centre, est.
   // Nozzle (St Venant-Wantzel) alternative, the thesis's eqs. 3.11-3.12.
-  double nozzle_discharge_coefficient = 0.8;           // mu, est.
+  double nozzle_discharge_coefficient = 0.8;  // mu, est.
   double nozzle_critical_ratio = 0.528;
 };
 
 struct OnOffValveParams {
   double sonic_conductance_m3_per_s_pa = 7e-9;  // per 2/2 valve, est.
   double critical_ratio = 0.3;
-  double switching_delay_s = 0.003;             // est. 2-5 ms
-  double rise_time_s = 0.002;                   // est.
+  double switching_delay_s = 0.003;  // est. 2-5 ms
+  double rise_time_s = 0.002;        // est.; 10-90 % (first order) or full (ramp)
+  bool ramp_rise = false;            // false: first-order rise, true: linear ramp
 };
 
 struct ValveParams {
@@ -99,29 +104,33 @@ struct FrictionParams {
   double bristle_stiffness_n_per_m = 1e6;  // LuGre sigma_0
   double bristle_damping_n_s_per_m = 0.0;  // LuGre sigma_1; 0 = 2*sqrt(sigma_0*M)
   double karnopp_stick_band_m_per_s = 1e-4;
+  // Inside the Karnopp stick band the friction also cancels the residual velocity with this
+  // time constant, so a stuck piston does not creep at up to the band speed (est.).
+  double karnopp_stick_time_constant_s = 1e-3;
 };
 
 enum class IntegratorMode { fast, reference };
 
 struct IntegratorParams {
   IntegratorMode mode = IntegratorMode::fast;
-  double fast_step_s = 50e-6;       // fixed step of the fast mode
-  double reference_tolerance = 1e-9; // relative tolerance of the adaptive reference mode
+  double fast_step_s = 50e-6;          // fixed step of the fast mode
+  double reference_tolerance = 1e-9;   // relative tolerance of the adaptive reference mode
+  double reference_max_step_s = 1e-3;  // upper bound of the adaptive step
 };
 
 enum class PositionSensorKind { incremental, absolute_ssi, fine_incremental };
 
 struct SensorParams {
   PositionSensorKind kind = PositionSensorKind::incremental;
-  double incremental_resolution_m = 10e-6;       // LINIMIK MSA 320: 0.01 mm per count
-  double absolute_resolution_m = 1e-6;           // Balluff BTL-S101 class: 0.001 mm
-  double absolute_latency_s = 0.5e-3;            // SSI read latency, est. 0.5 ms
-  int ssi_bits = 24;                             // Gray-coded position bits per frame
-  double fine_resolution_m = 4e-6 / 1024.0;      // 4 um period, 1024-fold interpolation
-  double position_noise_m = 0.0;                 // RMS, before quantization; 0 = none
-  bool has_pressure_sensors = false;             // 0-10 bar abs, 12 bit
-  double pressure_noise_pa = 0.0;                // RMS
-  unsigned seed = 1;                             // noise generator seed
+  double incremental_resolution_m = 10e-6;   // LINIMIK MSA 320: 0.01 mm per count
+  double absolute_resolution_m = 1e-6;       // Balluff BTL-S101 class: 0.001 mm
+  double absolute_latency_s = 0.5e-3;        // SSI read latency, est. 0.5 ms
+  int ssi_bits = 24;                         // Gray-coded position bits per frame
+  double fine_resolution_m = 4e-6 / 1024.0;  // 4 um period, 1024-fold interpolation
+  double position_noise_m = 0.0;             // RMS, before quantization; 0 = none
+  bool has_pressure_sensors = false;         // 0-10 bar abs, 12 bit
+  double pressure_noise_pa = 0.0;            // RMS
+  unsigned seed = 1;                         // noise generator seed
 };
 
 struct AxisParams {

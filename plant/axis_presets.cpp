@@ -55,6 +55,8 @@ bool axis_preset(const std::string& name, AxisParams& out) {
   return true;
 }
 
-std::vector<std::string> axis_preset_names() { return {"dsnu25", "dnc32", "dgpl25"}; }
+std::vector<std::string> axis_preset_names() {
+  return {"dsnu25", "dnc32", "dgpl25"};
+}
 
 }  // namespace servopneu::plant

@@ -1,0 +1,147 @@
+#include "plant/axis_dynamics.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace servopneu::plant {
+
+namespace {
+OrificeFlowParams orifice_params(const AxisParams& p) {
+  OrificeFlowParams o;
+  o.model = p.valve.flow_model;
+  o.critical_ratio = p.valve.kind == ActuatorKind::onoff ? p.valve.onoff.critical_ratio
+                                                         : p.valve.proportional.critical_ratio;
+  o.laminar_ratio = p.valve.proportional.laminar_ratio;
+  o.temperature_k = p.gas.temperature_k;
+  return o;
+}
+}  // namespace
+
+AxisDynamics::AxisDynamics(const AxisParams& params)
+    : actuator_(params.valve.kind),
+      cylinder_(params.cylinder),
+      load_(params.load, params.moving_mass_total_kg()),
+      chamber_(params.gas),
+      orifice_(orifice_params(params)),
+      friction_(params.friction, params.moving_mass_total_kg()),
+      proportional_(params.valve.proportional),
+      onoff_(params.valve.onoff),
+      mass_kg_(params.moving_mass_total_kg()),
+      supply_pa_(params.gas.supply_pressure_pa),
+      atm_pa_(params.gas.atmospheric_pressure_pa) {}
+
+double AxisDynamics::pneumatic_force_n(double pa_pa, double pb_pa) const {
+  const double aa = cylinder_.area_a_m2();
+  const double ab = cylinder_.area_b_m2();
+  return pa_pa * aa - pb_pa * ab - atm_pa_ * (aa - ab);
+}
+
+ValvePathConductances AxisDynamics::conductances(double t_s, double spool) const {
+  return actuator_ == ActuatorKind::onoff ? onoff_.conductances(t_s)
+                                          : proportional_.conductances(spool);
+}
+
+AxisDynamics::ChamberFlow AxisDynamics::chamber_flow(double c_from_supply, double c_to_exhaust,
+                                                     double p_pa) const {
+  const double from_supply = orifice_.mass_flow_kg_s(c_from_supply, supply_pa_, p_pa);
+  const double to_exhaust = orifice_.mass_flow_kg_s(c_to_exhaust, p_pa, atm_pa_);
+  ChamberFlow f;
+  f.in_kg_s = std::max(from_supply, 0.0) + std::max(-to_exhaust, 0.0);
+  f.out_kg_s = std::max(-from_supply, 0.0) + std::max(to_exhaust, 0.0);
+  f.from_supply_kg_s = from_supply;
+  return f;
+}
+
+void AxisDynamics::derivative(double t_s, const StateVector& s, StateVector& ds,
+                              DynamicsDiagnostics* diagnostics) const {
+  const double x = s[kX];
+  const double v = s[kV];
+  const double pa = std::max(s[kPa], kPressureFloorPa);
+  const double pb = std::max(s[kPb], kPressureFloorPa);
+
+  const ValvePathConductances c = conductances(t_s, s[kSpool]);
+  const ChamberFlow flow_a =
+      chamber_flow(c.supply_to_a_m3_per_s_pa, c.a_to_exhaust_m3_per_s_pa, pa);
+  const ChamberFlow flow_b =
+      chamber_flow(c.supply_to_b_m3_per_s_pa, c.b_to_exhaust_m3_per_s_pa, pb);
+
+  const double va = cylinder_.volume_a_m3(x);
+  const double vb = cylinder_.volume_b_m3(x);
+  ds[kPa] = chamber_.pressure_rate_pa_s(pa, va, cylinder_.area_a_m2() * v, flow_a.in_kg_s,
+                                        flow_a.out_kg_s);
+  ds[kPb] = chamber_.pressure_rate_pa_s(pb, vb, -cylinder_.area_b_m2() * v, flow_b.in_kg_s,
+                                        flow_b.out_kg_s);
+  ds[kMassA] = flow_a.in_kg_s - flow_a.out_kg_s;
+  ds[kMassB] = flow_b.in_kg_s - flow_b.out_kg_s;
+  ds[kSupplyMass] = flow_a.from_supply_kg_s + flow_b.from_supply_kg_s;
+
+  const double stop_n = cylinder_.end_stop_force_n(x, v);
+  const double applied_n = pneumatic_force_n(pa, pb) + load_.total_n(t_s, x, v) + stop_n;
+  const FrictionForce friction = friction_.evaluate(v, s[kBristle], applied_n);
+  const double accel = (applied_n - friction.force_n) / mass_kg_;
+  ds[kX] = v;
+  ds[kV] = accel;
+  ds[kBristle] = friction.bristle_rate_m_s;
+
+  if (actuator_ == ActuatorKind::proportional) {
+    ds[kSpool] = s[kSpoolRate];
+    ds[kSpoolRate] = proportional_.spool_acceleration_per_s2(s[kSpool], s[kSpoolRate], u_n_);
+  } else {
+    ds[kSpool] = 0.0;
+    ds[kSpoolRate] = 0.0;
+  }
+
+  if (diagnostics != nullptr) {
+    diagnostics->acceleration_m_s2 = accel;
+    diagnostics->friction_force_n = friction.force_n;
+    diagnostics->end_stop_force_n = stop_n;
+    diagnostics->mdot_a_kg_s = ds[kMassA];
+    diagnostics->mdot_b_kg_s = ds[kMassB];
+    diagnostics->mdot_supply_kg_s = ds[kSupplyMass];
+  }
+}
+
+void AxisDynamics::stiff_rates(double t_s, const StateVector& s, StateVector& rates) const {
+  rates.fill(0.0);
+  rates[kBristle] = friction_.bristle_relaxation_per_s(s[kV]);
+
+  // The chambers are stiff where the flow is nearly balanced (laminar branch) and the volume
+  // small; a one-sided difference of each chamber's own pressure rate gives the rate.
+  const double x = s[kX];
+  const double v = s[kV];
+  const ValvePathConductances c = conductances(t_s, s[kSpool]);
+  const auto chamber_rate = [&](double c_in, double c_out, double p, double volume,
+                                double volume_rate) {
+    const ChamberFlow f = chamber_flow(c_in, c_out, p);
+    return chamber_.pressure_rate_pa_s(p, volume, volume_rate, f.in_kg_s, f.out_kg_s);
+  };
+  const auto rate_of = [&](double c_in, double c_out, double p_state, double volume,
+                           double volume_rate) {
+    const double p = std::max(p_state, kPressureFloorPa);
+    const double dp = 1e-6 * p + 1.0;
+    const double slope = (chamber_rate(c_in, c_out, p + dp, volume, volume_rate) -
+                          chamber_rate(c_in, c_out, p, volume, volume_rate)) /
+                         dp;
+    return std::max(-slope, 0.0);
+  };
+  rates[kPa] = rate_of(c.supply_to_a_m3_per_s_pa, c.a_to_exhaust_m3_per_s_pa, s[kPa],
+                       cylinder_.volume_a_m3(x), cylinder_.area_a_m2() * v);
+  rates[kPb] = rate_of(c.supply_to_b_m3_per_s_pa, c.b_to_exhaust_m3_per_s_pa, s[kPb],
+                       cylinder_.volume_b_m3(x), -cylinder_.area_b_m2() * v);
+}
+
+void AxisDynamics::project(StateVector& s) const {
+  if (s[kSpool] > 1.0) {
+    s[kSpool] = 1.0;
+    s[kSpoolRate] = std::min(s[kSpoolRate], 0.0);
+  } else if (s[kSpool] < -1.0) {
+    s[kSpool] = -1.0;
+    s[kSpoolRate] = std::max(s[kSpoolRate], 0.0);
+  }
+  s[kPa] = std::max(s[kPa], kPressureFloorPa);
+  s[kPb] = std::max(s[kPb], kPressureFloorPa);
+  s[kMassA] = std::max(s[kMassA], 0.0);
+  s[kMassB] = std::max(s[kMassB], 0.0);
+}
+
+}  // namespace servopneu::plant

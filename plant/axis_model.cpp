@@ -1,0 +1,227 @@
+#include "plant/axis_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "plant/etd_rk4.hpp"
+
+namespace servopneu::plant {
+
+namespace {
+
+bool finite(const StateVector& s) {
+  return std::all_of(s.begin(), s.end(), [](double value) { return std::isfinite(value); });
+}
+
+DormandPrinceStepper<kStateSize> reference_stepper(const AxisParams& p) {
+  DormandPrinceStepper<kStateSize> d;
+  d.rtol = p.integrator.reference_tolerance;
+  d.max_step_s = p.integrator.reference_max_step_s;
+  // Typical magnitudes: they turn the relative tolerance into an absolute one near zero.
+  d.scale[kX] = p.cylinder.stroke_m;
+  d.scale[kV] = 1.0;
+  d.scale[kPa] = 1e5;
+  d.scale[kPb] = 1e5;
+  d.scale[kSpool] = 1.0;
+  d.scale[kSpoolRate] = 100.0;
+  d.scale[kBristle] = std::max(p.friction.static_n, 1.0) / p.friction.bristle_stiffness_n_per_m;
+  d.scale[kMassA] = 1e-4;
+  d.scale[kMassB] = 1e-4;
+  d.scale[kSupplyMass] = 1e-4;
+  return d;
+}
+
+}  // namespace
+
+AxisModel::AxisModel(const AxisParams& params)
+    : params_(params), dynamics_(params), reference_(reference_stepper(params)) {
+  substeps_.reserve(kMaxSubstepSamples);
+  reset_at_rest(0.5 * params.cylinder.stroke_m);
+}
+
+double AxisModel::area_a_m2() const {
+  return dynamics_.cylinder().area_a_m2();
+}
+double AxisModel::area_b_m2() const {
+  return dynamics_.cylinder().area_b_m2();
+}
+double AxisModel::volume_a_m3(double x_m) const {
+  return dynamics_.cylinder().volume_a_m3(x_m);
+}
+double AxisModel::volume_b_m3(double x_m) const {
+  return dynamics_.cylinder().volume_b_m3(x_m);
+}
+
+long AxisModel::integration_steps() const {
+  return fast_steps_ + reference_.accepted + reference_.rejected;
+}
+
+double AxisModel::pneumatic_force_n() const {
+  return dynamics_.pneumatic_force_n(state_.pa_pa, state_.pb_pa);
+}
+
+void AxisModel::reset_at_rest(double x_m) {
+  const double stroke = params_.cylinder.stroke_m;
+  const double x = std::clamp(x_m, 0.0, stroke);
+  const double aa = area_a_m2();
+  const double ab = area_b_m2();
+  const double atm = params_.gas.atmospheric_pressure_pa;
+  const double supply = params_.gas.supply_pressure_pa;
+  const double mean = params_.gas.rest_mean_pressure_pa > 0.0 ? params_.gas.rest_mean_pressure_pa
+                                                              : 0.5 * (supply + atm);
+  // The chambers carry the load at rest with friction unloaded (z = 0):
+  // p_a*A_a - p_b*A_b - p_atm*(A_a - A_b) = -(gravity + spring + F_ext), (p_a + p_b)/2 = mean.
+  const double needed_n = -dynamics_.load().total_n(state_.time_s, x, 0.0);
+  double pb = (2.0 * mean * aa - needed_n - atm * (aa - ab)) / (aa + ab);
+  double pa = 2.0 * mean - pb;
+  // A load the mean level cannot hold: keep the weaker chamber at its limit and move the other
+  // (a load beyond the supply is not balanced; the piston then settles on a stop).
+  if (pb < atm) {
+    pb = atm;
+    pa = (needed_n + pb * ab + atm * (aa - ab)) / aa;
+  } else if (pa < atm) {
+    pa = atm;
+    pb = (pa * aa - atm * (aa - ab) - needed_n) / ab;
+  }
+  pa = std::clamp(pa, atm, supply);
+  pb = std::clamp(pb, atm, supply);
+
+  AxisState rest;
+  rest.time_s = state_.time_s;
+  rest.x_m = x;
+  rest.pa_pa = pa;
+  rest.pb_pa = pb;
+  set_state(rest);
+  command_ = ActuatorCommand{};
+}
+
+void AxisModel::set_state(const AxisState& state) {
+  state_ = state;
+  state_.mass_a_kg = dynamics_.chamber().mass_kg(state.pa_pa, volume_a_m3(state.x_m));
+  state_.mass_b_kg = dynamics_.chamber().mass_kg(state.pb_pa, volume_b_m3(state.x_m));
+  std::uint8_t mask = 0;
+  for (int i = 0; i < OnOffValves::kValves; ++i) {
+    if (state.onoff_opening[i] >= 0.5) mask |= static_cast<std::uint8_t>(1U << i);
+  }
+  dynamics_.onoff_valves().reset(mask, state.time_s);
+  for (int i = 0; i < OnOffValves::kValves; ++i) {
+    state_.onoff_opening[i] = dynamics_.onoff_valves().opening(i, state.time_s);
+  }
+  command_.onoff_mask = mask;
+  load_state_vector();
+  dynamics_.project(s_);
+  store_state_vector();
+  substeps_.clear();
+  substeps_.push_back(PositionSample{state_.time_s, state_.x_m});
+}
+
+void AxisModel::load_state_vector() {
+  s_[kX] = state_.x_m;
+  s_[kV] = state_.v_m_s;
+  s_[kPa] = state_.pa_pa;
+  s_[kPb] = state_.pb_pa;
+  s_[kSpool] = state_.spool;
+  s_[kSpoolRate] = state_.spool_rate_per_s;
+  s_[kBristle] = state_.bristle_z_m;
+  s_[kMassA] = state_.mass_a_kg;
+  s_[kMassB] = state_.mass_b_kg;
+  s_[kSupplyMass] = state_.air_from_supply_kg;
+}
+
+void AxisModel::store_state_vector() {
+  state_.x_m = s_[kX];
+  state_.v_m_s = s_[kV];
+  state_.pa_pa = s_[kPa];
+  state_.pb_pa = s_[kPb];
+  state_.spool = s_[kSpool];
+  state_.spool_rate_per_s = s_[kSpoolRate];
+  state_.bristle_z_m = s_[kBristle];
+  state_.mass_a_kg = s_[kMassA];
+  state_.mass_b_kg = s_[kMassB];
+  state_.air_from_supply_kg = s_[kSupplyMass];
+}
+
+void AxisModel::substep_sample(double t_s, double x_m) {
+  const PositionSample sample{t_s, x_m};
+  if (substeps_.size() < kMaxSubstepSamples) {
+    substeps_.push_back(sample);
+  } else {
+    substeps_.back() = sample;
+  }
+}
+
+void AxisModel::advance_segment(double t1_s) {
+  const double t0_s = state_.time_s;
+  const double span_s = t1_s - t0_s;
+  if (span_s <= 0.0) return;
+  if (params_.integrator.mode == IntegratorMode::reference) {
+    // The reference records its trajectory at the ends of its own steps.
+    const auto project_and_record = [this](double t_s, StateVector& s) {
+      dynamics_.project(s);
+      state_.time_s = t_s;
+      substep_sample(t_s, s[kX]);
+    };
+    dormand_prince_integrate(dynamics_, t0_s, t1_s, s_, reference_, project_and_record);
+    return;
+  }
+  const double h_nominal = std::max(params_.integrator.fast_step_s, 1e-7);
+  const long steps = std::max(1L, static_cast<long>(std::ceil(span_s / h_nominal - 1e-9)));
+  const double h = span_s / static_cast<double>(steps);
+  for (long k = 0; k < steps; ++k) {
+    const double t = t0_s + static_cast<double>(k) * h;
+    const StateVector before = s_;
+    etd_rk4_step(dynamics_, t, h, s_);
+    if (!finite(s_)) {
+      // Never expected; a finer split of this one step instead of a NaN in the state.
+      s_ = before;
+      for (int j = 0; j < 16; ++j) {
+        etd_rk4_step(dynamics_, t + j * h / 16.0, h / 16.0, s_);
+        dynamics_.project(s_);
+      }
+      if (!finite(s_)) s_ = before;
+    }
+    dynamics_.project(s_);
+    ++fast_steps_;
+    state_.time_s = (k + 1 == steps) ? t1_s : t0_s + static_cast<double>(k + 1) * h;
+    substep_sample(state_.time_s, s_[kX]);
+  }
+}
+
+void AxisModel::advance(double dt_s, const ActuatorCommand& command) {
+  substeps_.clear();
+  substeps_.push_back(PositionSample{state_.time_s, state_.x_m});
+  if (!(dt_s > 0.0) || !std::isfinite(dt_s)) return;
+  command_ = command;
+  dynamics_.set_proportional_command(ProportionalValve::normalized_command(command.valve_volts));
+  OnOffValves& onoff = dynamics_.onoff_valves();
+  onoff.command(command.onoff_mask, state_.time_s);
+
+  const double t_end_s = state_.time_s + dt_s;
+  while (state_.time_s < t_end_s) {
+    // The on/off valves switch at known instants: integrate up to each, never across.
+    const double t1_s = std::min(t_end_s, onoff.next_switch_after(state_.time_s));
+    advance_segment(t1_s);
+    state_.time_s = t1_s;
+  }
+  onoff.forget_before(t_end_s);
+  store_state_vector();
+  for (int i = 0; i < OnOffValves::kValves; ++i) {
+    state_.onoff_opening[i] = onoff.opening(i, t_end_s);
+  }
+}
+
+AxisOutputs AxisModel::outputs() const {
+  StateVector ds{};
+  DynamicsDiagnostics d;
+  dynamics_.derivative(state_.time_s, s_, ds, &d);
+  AxisOutputs out;
+  out.acceleration_m_s2 = d.acceleration_m_s2;
+  out.friction_force_n = d.friction_force_n;
+  out.end_stop_force_n = d.end_stop_force_n;
+  out.mdot_a_kg_s = d.mdot_a_kg_s;
+  out.mdot_b_kg_s = d.mdot_b_kg_s;
+  out.mdot_supply_kg_s = d.mdot_supply_kg_s;
+  return out;
+}
+
+}  // namespace servopneu::plant

@@ -1,0 +1,94 @@
+#pragma once
+// Fixed-step fourth-order exponential time differencing (Cox & Matthews 2002, J. Comput.
+// Phys. 176, "ETDRK4") with a diagonal linear part: for each component i the system gives a
+// rate lambda_i >= 0 (ds_i/dt = -lambda_i*s_i + N_i); the stiff linear part is integrated
+// exactly, the remainder N by the fourth-order stages. With every lambda = 0 the scheme is an
+// explicit fourth-order Runge-Kutta method. No allocation.
+#include <array>
+#include <cmath>
+#include <cstddef>
+
+namespace servopneu::plant {
+
+// phi_1..phi_3 of z = -lambda*h <= 0 (phi_k(z) = sum_j z^j/(j+k)!), by series where the
+// closed forms would cancel.
+struct EtdPhi {
+  double e = 1.0;  // exp(z)
+  double phi1 = 1.0;
+  double phi2 = 0.5;
+  double phi3 = 1.0 / 6.0;
+};
+
+inline EtdPhi etd_phi(double z) {
+  EtdPhi p;
+  p.e = std::exp(z);
+  if (std::abs(z) < 1.0) {
+    // 16 terms reach double precision for |z| < 1.
+    double term1 = 1.0, term2 = 0.5, term3 = 1.0 / 6.0;
+    double s1 = 0.0, s2 = 0.0, s3 = 0.0;
+    for (int j = 0; j < 16; ++j) {
+      s1 += term1;
+      s2 += term2;
+      s3 += term3;
+      term1 *= z / (j + 2);
+      term2 *= z / (j + 3);
+      term3 *= z / (j + 4);
+    }
+    p.phi1 = s1;
+    p.phi2 = s2;
+    p.phi3 = s3;
+  } else {
+    p.phi1 = (p.e - 1.0) / z;
+    p.phi2 = (p.e - 1.0 - z) / (z * z);
+    p.phi3 = (p.e - 1.0 - z - 0.5 * z * z) / (z * z * z);
+  }
+  return p;
+}
+
+// System: void derivative(double t, const std::array<double,N>& s, std::array<double,N>& ds)
+//         void stiff_rates(double t, const std::array<double,N>& s, std::array<double,N>& l)
+template <class System, std::size_t N>
+void etd_rk4_step(const System& system, double t_s, double h_s, std::array<double, N>& s) {
+  using Vec = std::array<double, N>;
+  Vec lambda, nu, na, nb, nc, a, b, c, e_half, h_half_phi;
+  system.stiff_rates(t_s, s, lambda);
+
+  std::array<EtdPhi, N> full;
+  for (std::size_t i = 0; i < N; ++i) {
+    if (lambda[i] == 0.0) {  // the non-stiff components: plain Runge-Kutta weights
+      full[i] = EtdPhi{};
+      e_half[i] = 1.0;
+      h_half_phi[i] = 0.5 * h_s;
+      continue;
+    }
+    const double z = -lambda[i] * h_s;
+    full[i] = etd_phi(z);
+    const EtdPhi half = etd_phi(0.5 * z);
+    e_half[i] = half.e;
+    h_half_phi[i] = 0.5 * h_s * half.phi1;
+  }
+
+  const auto remainder = [&](double t, const Vec& u, Vec& n) {
+    system.derivative(t, u, n);
+    for (std::size_t i = 0; i < N; ++i) n[i] += lambda[i] * u[i];
+  };
+  const double t_half = t_s + 0.5 * h_s;
+  remainder(t_s, s, nu);
+  for (std::size_t i = 0; i < N; ++i) a[i] = e_half[i] * s[i] + h_half_phi[i] * nu[i];
+  remainder(t_half, a, na);
+  for (std::size_t i = 0; i < N; ++i) b[i] = e_half[i] * s[i] + h_half_phi[i] * na[i];
+  remainder(t_half, b, nb);
+  for (std::size_t i = 0; i < N; ++i) {
+    c[i] = e_half[i] * a[i] + h_half_phi[i] * (2.0 * nb[i] - nu[i]);
+  }
+  remainder(t_s + h_s, c, nc);
+  for (std::size_t i = 0; i < N; ++i) {
+    const EtdPhi& p = full[i];
+    const double w1 = p.phi1 - 3.0 * p.phi2 + 4.0 * p.phi3;
+    const double w23 = 2.0 * p.phi2 - 4.0 * p.phi3;
+    const double w4 = 4.0 * p.phi3 - p.phi2;
+    s[i] = p.e * s[i] + h_s * (w1 * nu[i] + w23 * (na[i] + nb[i]) + w4 * nc[i]);
+  }
+}
+
+}  // namespace servopneu::plant

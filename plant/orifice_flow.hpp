@@ -1,0 +1,43 @@
+#pragma once
+// Mass flow of compressed air through one restriction, either by ISO 6358 (sonic
+// conductance C, critical ratio b) or by the thesis's nozzle form (St Venant-Wantzel with the
+// flow function Psi, critical ratio 0.528, eqs. 3.11-3.12). Both directions: the flow runs
+// from the higher to the lower pressure, the sign tells which way.
+#include "plant/axis_params.hpp"
+
+namespace servopneu::plant {
+
+struct OrificeFlowParams {
+  FlowModel model = FlowModel::iso6358;
+  double critical_ratio = 0.25;             // ISO 6358 b (the nozzle form uses its own 0.528)
+  double laminar_ratio = 0.999;             // above this pressure ratio the flow is linear in dp
+  double temperature_k = kAirTemperatureK;  // upstream temperature
+};
+
+class OrificeFlow {
+ public:
+  explicit OrificeFlow(const OrificeFlowParams& params);
+
+  // Flow function normalized to 1 when choked, for a pressure ratio r = p_down/p_up in 0..1.
+  double normalized_flow(double r) const;
+  // Mass flow from port 1 to port 2 in kg/s (negative: from 2 to 1) through a restriction of
+  // sonic conductance c_m3_per_s_pa. The nozzle form takes the same C as its choked capacity,
+  // mu*A = C*rho_0*sqrt(R*T_0/2)/Psi_max, so both models agree when choked.
+  double mass_flow_kg_s(double c_m3_per_s_pa, double p1_pa, double p2_pa) const;
+
+ private:
+  double subsonic_flow(double r) const;
+
+  FlowModel model_;
+  double critical_ratio_;
+  double laminar_ratio_;
+  double flow_at_laminar_ratio_;
+  double density_factor_;  // rho_0 * sqrt(T_0 / T_up)
+};
+
+// Psi_max of the nozzle form: (2/(k+1))^(1/(k-1)) * sqrt(k/(k+1)), 0.4842 for air.
+double nozzle_choked_flow_function();
+inline constexpr double kNozzleCriticalRatio = 0.528;  // (2/(k+1))^(k/(k-1)), k = 1.4
+inline constexpr double kAirIsentropicExponent = 1.4;
+
+}  // namespace servopneu::plant
