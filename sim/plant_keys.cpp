@@ -1,6 +1,7 @@
 // Scenario keys of the physics twin: every parameter of the presets can be overridden.
 // Ranges are physical plausibility limits of the model (not tuning limits).
 #include "plant/axis_params.hpp"
+#include "plant/valve_sizes.hpp"
 #include "sim/scenario_keys.hpp"
 
 namespace servopneu::sim {
@@ -9,31 +10,16 @@ namespace {
 
 using plant::AxisParams;
 
-// Standard nominal flow and derived sonic conductance of the MPYE sizes
-// (plant-reference.md, "Proportional 5/3 closed-centre valve"), b = 0.25.
-struct ValveSize {
-  const char* name;
-  double sonic_conductance_m3_per_s_pa;
-};
-constexpr ValveSize kMpyeSizes[] = {
-    {"MPYE-5-M5", 4.0e-9},  {"MPYE-5-1/8-LF", 1.4e-8}, {"MPYE-5-1/8-HF", 2.83e-8},
-    {"MPYE-5-1/4", 5.7e-8}, {"MPYE-5-3/8", 8.1e-8},
-};
-
 KeySpec valve_size_key() {
   KeySpec k;
   k.path = "valve.size";
   k.type = KeyType::choice;
-  k.help = "proportional valve size; sets valve.sonic_conductance_m3_per_s_pa from its table";
-  for (const auto& size : kMpyeSizes) k.choices.push_back(size.name);
+  k.help =
+      "proportional valve size; sets valve.sonic_conductance_m3_per_s_pa and valve.critical_ratio "
+      "from its table";
+  for (const auto& size : plant::proportional_valve_sizes()) k.choices.push_back(size.name);
   k.apply = [](Scenario& s, const KeyValue& v) {
-    for (const auto& size : kMpyeSizes) {
-      if (v.text == size.name) {
-        s.axis.valve.proportional.size = size.name;
-        s.axis.valve.proportional.sonic_conductance_max_m3_per_s_pa =
-            size.sonic_conductance_m3_per_s_pa;
-      }
-    }
+    plant::select_proportional_valve_size(v.text, s.axis.valve.proportional);
   };
   k.read = [](const Scenario& s) -> nlohmann::json { return s.axis.valve.proportional.size; };
   return k;

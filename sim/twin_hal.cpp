@@ -1,0 +1,95 @@
+#include "sim/twin_hal.hpp"
+
+#include <cmath>
+
+namespace servopneu::sim {
+
+namespace {
+
+// The AD420's 16-bit span onto the valve's 0-10 V input.
+constexpr double kDacFullScaleV = 10.0;
+constexpr double kDacMaxCode = 65535.0;
+
+}  // namespace
+
+TwinHal::TwinHal(const plant::AxisParams& params)
+    : sensor_params_(params.sensor),
+      incremental_(params.sensor),
+      fine_(params.sensor),
+      ssi_(params.sensor),
+      // Each pressure sensor draws its own noise (seeds differ), reproducibly.
+      pressure_a_(params.sensor.pressure_noise_pa, params.sensor.seed * 2654435761u + 1u),
+      pressure_b_(params.sensor.pressure_noise_pa, params.sensor.seed * 2654435761u + 2u) {}
+
+void TwinHal::power_up(const plant::AxisModel& axis) {
+  const auto& s = axis.state();
+  incremental_.reset(s.x_m);
+  fine_.reset(s.x_m);
+  ssi_.reset(s.time_s, s.x_m);
+  decoder_.reset(incremental_.line_state(), static_cast<std::int32_t>(incremental_.count()));
+  time_s_ = s.time_s;
+  pa_pa_ = s.pa_pa;
+  pb_pa_ = s.pb_pa;
+}
+
+void TwinHal::observe(const plant::AxisModel& axis) {
+  const auto& s = axis.state();
+  time_s_ = s.time_s;
+  pa_pa_ = s.pa_pa;
+  pb_pa_ = s.pb_pa;
+  if (frozen_) return;
+  const auto samples = axis.substep_positions();
+  switch (sensor_params_.kind) {
+    case plant::PositionSensorKind::incremental:
+      incremental_.update(samples);
+      for (const std::uint8_t ab : incremental_.transitions()) decoder_.on_ab(ab);
+      break;
+    case plant::PositionSensorKind::fine_incremental:
+      fine_.update(samples);
+      break;
+    case plant::PositionSensorKind::absolute_ssi:
+      ssi_.update(samples);
+      break;
+  }
+}
+
+plant::ActuatorCommand TwinHal::actuator_command() const {
+  plant::ActuatorCommand command;
+  command.valve_volts = valve_volts();
+  command.onoff_mask = onoff_mask_;
+  return command;
+}
+
+double TwinHal::valve_volts() const {
+  return dac_code_ / kDacMaxCode * kDacFullScaleV;
+}
+
+std::uint32_t TwinHal::micros() const {
+  return static_cast<std::uint32_t>(static_cast<std::uint64_t>(std::llround(time_s_ * 1e6)));
+}
+
+std::int32_t TwinHal::quadrature_count() const {
+  if (sensor_params_.kind == plant::PositionSensorKind::fine_incremental)
+    return static_cast<std::int32_t>(fine_.count());
+  return decoder_.count();
+}
+
+std::uint32_t TwinHal::quadrature_illegal_transitions() const {
+  return decoder_.illegal_transitions();
+}
+
+bool TwinHal::ssi_read_frame(std::uint32_t& raw_frame) {
+  const auto frame = ssi_.read_frame(time_s_);
+  if (!frame) return false;
+  raw_frame = *frame;
+  return true;
+}
+
+bool TwinHal::read_pressure_adc(std::uint16_t& code_a, std::uint16_t& code_b) {
+  if (!sensor_params_.has_pressure_sensors) return false;
+  code_a = pressure_a_.code(pa_pa_);
+  code_b = pressure_b_.code(pb_pa_);
+  return true;
+}
+
+}  // namespace servopneu::sim

@@ -1,0 +1,122 @@
+#!/usr/bin/python3
+"""The `servopneu run` command end to end, as a user meets it.
+
+usage: cli_run_test.py SERVOPNEU_BINARY SOURCE_DIR
+"""
+import csv
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+BINARY = sys.argv[1]
+SOURCE = sys.argv[2]
+PULSE = os.path.join(SOURCE, "scenarios", "open_loop", "valve_pulse.toml")
+
+
+def run(*args):
+    return subprocess.run([BINARY, *args], capture_output=True, text=True, timeout=120)
+
+
+class RunCommand(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        self.out = os.path.join(self.tmp.name, "out")
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def scenario(self, text):
+        path = os.path.join(self.tmp.name, "scenario.toml")
+        with open(path, "w") as f:
+            f.write(text)
+        return path
+
+    def test_writes_trace_and_summary(self):
+        r = run("run", PULSE, "--out", self.out)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(os.path.join(self.out, "trace.csv")) as f:
+            rows = list(csv.DictReader(f))
+        for column in ("t_s", "valve_cmd_v", "spool", "x_m", "v_m_s", "pa_pa", "pb_pa", "x_meas_m"):
+            self.assertIn(column, rows[0])
+        self.assertEqual(len(rows), 501)  # 1 s of 2 ms periods and the initial sample
+        for row in rows:
+            for value in row.values():
+                self.assertTrue(math.isfinite(float(value)))
+        # The pulse moves the piston; the encoder reports it within one count.
+        x = [float(r["x_m"]) for r in rows]
+        x_meas = [float(r["x_meas_m"]) for r in rows]
+        self.assertGreater(max(x) - x[0], 1e-3)
+        self.assertLessEqual(max(abs(a - b) for a, b in zip(x, x_meas)), 10e-6 + 1e-12)
+        with open(os.path.join(self.out, "summary.json")) as f:
+            summary = json.load(f)
+        self.assertEqual(summary["kind"], "open_loop")
+        self.assertEqual(summary["parameters"]["axis"]["preset"], "dsnu25")
+        self.assertAlmostEqual(summary["plant"]["final_position_mm"], x[-1] * 1e3, places=6)
+
+    def test_set_overrides_any_key(self):
+        r = run("run", PULSE, "--out", self.out, "--set", "axis.payload_kg=5",
+                "--set", "sensor.kind=absolute_ssi")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(os.path.join(self.out, "summary.json")) as f:
+            params = json.load(f)["parameters"]
+        self.assertEqual(params["axis"]["payload_kg"], 5)
+        self.assertEqual(params["sensor"]["kind"], "absolute_ssi")
+
+    def test_same_scenario_gives_the_same_trace_bit_for_bit(self):
+        self.assertEqual(run("run", PULSE, "--out", self.out).returncode, 0)
+        other = os.path.join(self.tmp.name, "again")
+        self.assertEqual(run("run", PULSE, "--out", other).returncode, 0)
+        with open(os.path.join(self.out, "trace.csv")) as a, open(os.path.join(other, "trace.csv")) as b:
+            self.assertEqual(a.read(), b.read())
+
+    def assert_refused(self, result, *fragments):
+        self.assertEqual(result.returncode, 2, result.stdout + result.stderr)
+        for fragment in fragments:
+            self.assertIn(fragment, result.stderr)
+        self.assertFalse(os.path.exists(self.out), "bad input must write nothing")
+
+    def test_unknown_key_names_file_line_and_key(self):
+        path = self.scenario("[axis]\npreset = \"dsnu25\"\npayload = 2\n")
+        self.assert_refused(run("run", path, "--out", self.out), path + ":3", "axis.payload",
+                            "did you mean")
+
+    def test_wrong_type_and_out_of_range_values(self):
+        path = self.scenario("[axis]\npayload_kg = \"two\"\n")
+        self.assert_refused(run("run", path, "--out", self.out), "wrong type", "a number in [0, 50] kg")
+        path = self.scenario("[cylinder]\nstroke_m = -0.1\n")
+        self.assert_refused(run("run", path, "--out", self.out), "cylinder.stroke_m", "out of range")
+        path = self.scenario("[supply]\npressure_bar_gauge = -1\n")
+        self.assert_refused(run("run", path, "--out", self.out), "supply.pressure_bar_gauge")
+
+    def test_bad_override_is_refused(self):
+        self.assert_refused(run("run", PULSE, "--out", self.out, "--set", "axis.payload_kg=-3"),
+                            "--set axis.payload_kg=-3", "out of range")
+
+    def test_bad_input_keeps_earlier_results_intact(self):
+        self.assertEqual(run("run", PULSE, "--out", self.out).returncode, 0)
+        with open(os.path.join(self.out, "trace.csv")) as f:
+            before = f.read()
+        r = run("run", PULSE, "--out", self.out, "--set", "friction.model=dahl")
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("one of lugre, karnopp, none", r.stderr)
+        with open(os.path.join(self.out, "trace.csv")) as f:
+            self.assertEqual(f.read(), before)
+        self.assertEqual(sorted(os.listdir(self.out)), ["summary.json", "trace.csv"])
+
+    def test_missing_file(self):
+        self.assert_refused(run("run", "/nonexistent.toml", "--out", self.out), "cannot read")
+
+    def test_keys_lists_every_key(self):
+        r = run("keys")
+        self.assertEqual(r.returncode, 0)
+        for key in ("axis.preset", "axis.payload_kg", "supply.pressure_bar_gauge", "sensor.kind",
+                    "friction.model", "friction.static_n", "input.valve_volts", "input.duration_s"):
+            self.assertIn(key, r.stdout)
+
+
+if __name__ == "__main__":
+    unittest.main(argv=[sys.argv[0], "-v"])
