@@ -41,36 +41,49 @@ ValvePathConductances AxisDynamics::conductances(double t_s, double spool) const
                                           : proportional_.conductances(spool);
 }
 
+template <bool kSlopes>
 AxisDynamics::ChamberFlow AxisDynamics::chamber_flow(double c_from_supply, double c_to_exhaust,
                                                      double p_pa) const {
-  const double from_supply = orifice_.mass_flow_kg_s(c_from_supply, supply_pa_, p_pa);
-  const double to_exhaust = orifice_.mass_flow_kg_s(c_to_exhaust, p_pa, atm_pa_);
   ChamberFlow f;
+  double from_supply = 0.0;
+  double to_exhaust = 0.0;
+  if constexpr (kSlopes) {
+    const auto in = orifice_.mass_flow_with_slopes(c_from_supply, supply_pa_, p_pa);
+    const auto out = orifice_.mass_flow_with_slopes(c_to_exhaust, p_pa, atm_pa_);
+    from_supply = in.mdot_kg_s;
+    to_exhaust = out.mdot_kg_s;
+    f.d_net_in_dp_kg_s_pa = in.d_dp2_kg_s_pa - out.d_dp1_kg_s_pa;
+  } else {
+    from_supply = orifice_.mass_flow_kg_s(c_from_supply, supply_pa_, p_pa);
+    to_exhaust = orifice_.mass_flow_kg_s(c_to_exhaust, p_pa, atm_pa_);
+  }
   f.in_kg_s = std::max(from_supply, 0.0) + std::max(-to_exhaust, 0.0);
   f.out_kg_s = std::max(-from_supply, 0.0) + std::max(to_exhaust, 0.0);
   f.from_supply_kg_s = from_supply;
   return f;
 }
 
-void AxisDynamics::derivative(double t_s, const StateVector& s, StateVector& ds,
-                              DynamicsDiagnostics* diagnostics) const {
+void AxisDynamics::evaluate(double t_s, const StateVector& s, StateVector& ds,
+                            DynamicsDiagnostics* diagnostics, StateVector* rates) const {
   const double x = s[kX];
   const double v = s[kV];
   const double pa = std::max(s[kPa], kPressureFloorPa);
   const double pb = std::max(s[kPb], kPressureFloorPa);
 
   const ValvePathConductances c = conductances(t_s, s[kSpool]);
-  const ChamberFlow flow_a =
-      chamber_flow(c.supply_to_a_m3_per_s_pa, c.a_to_exhaust_m3_per_s_pa, pa);
-  const ChamberFlow flow_b =
-      chamber_flow(c.supply_to_b_m3_per_s_pa, c.b_to_exhaust_m3_per_s_pa, pb);
+  const auto flows = [&](double c_in, double c_out, double p) {
+    return rates != nullptr ? chamber_flow<true>(c_in, c_out, p)
+                            : chamber_flow<false>(c_in, c_out, p);
+  };
+  const ChamberFlow flow_a = flows(c.supply_to_a_m3_per_s_pa, c.a_to_exhaust_m3_per_s_pa, pa);
+  const ChamberFlow flow_b = flows(c.supply_to_b_m3_per_s_pa, c.b_to_exhaust_m3_per_s_pa, pb);
 
   const double va = cylinder_.volume_a_m3(x);
   const double vb = cylinder_.volume_b_m3(x);
-  ds[kPa] = chamber_.pressure_rate_pa_s(pa, va, cylinder_.area_a_m2() * v, flow_a.in_kg_s,
-                                        flow_a.out_kg_s);
-  ds[kPb] = chamber_.pressure_rate_pa_s(pb, vb, -cylinder_.area_b_m2() * v, flow_b.in_kg_s,
-                                        flow_b.out_kg_s);
+  const double dva = cylinder_.area_a_m2() * v;
+  const double dvb = -cylinder_.area_b_m2() * v;
+  ds[kPa] = chamber_.pressure_rate_pa_s(pa, va, dva, flow_a.in_kg_s, flow_a.out_kg_s);
+  ds[kPb] = chamber_.pressure_rate_pa_s(pb, vb, dvb, flow_b.in_kg_s, flow_b.out_kg_s);
   ds[kMassA] = flow_a.in_kg_s - flow_a.out_kg_s;
   ds[kMassB] = flow_b.in_kg_s - flow_b.out_kg_s;
   ds[kSupplyMass] = flow_a.from_supply_kg_s + flow_b.from_supply_kg_s;
@@ -91,6 +104,12 @@ void AxisDynamics::derivative(double t_s, const StateVector& s, StateVector& ds,
     ds[kSpoolRate] = 0.0;
   }
 
+  if (rates != nullptr) {
+    rates->fill(0.0);
+    (*rates)[kBristle] = friction_.bristle_relaxation_per_s(v);
+    (*rates)[kPa] = chamber_.pressure_relaxation_per_s(va, dva, flow_a.d_net_in_dp_kg_s_pa);
+    (*rates)[kPb] = chamber_.pressure_relaxation_per_s(vb, dvb, flow_b.d_net_in_dp_kg_s_pa);
+  }
   if (diagnostics != nullptr) {
     diagnostics->acceleration_m_s2 = accel;
     diagnostics->friction_force_n = friction.force_n;
@@ -99,35 +118,6 @@ void AxisDynamics::derivative(double t_s, const StateVector& s, StateVector& ds,
     diagnostics->mdot_b_kg_s = ds[kMassB];
     diagnostics->mdot_supply_kg_s = ds[kSupplyMass];
   }
-}
-
-void AxisDynamics::stiff_rates(double t_s, const StateVector& s, StateVector& rates) const {
-  rates.fill(0.0);
-  rates[kBristle] = friction_.bristle_relaxation_per_s(s[kV]);
-
-  // The chambers are stiff where the flow is nearly balanced (laminar branch) and the volume
-  // small; a one-sided difference of each chamber's own pressure rate gives the rate.
-  const double x = s[kX];
-  const double v = s[kV];
-  const ValvePathConductances c = conductances(t_s, s[kSpool]);
-  const auto chamber_rate = [&](double c_in, double c_out, double p, double volume,
-                                double volume_rate) {
-    const ChamberFlow f = chamber_flow(c_in, c_out, p);
-    return chamber_.pressure_rate_pa_s(p, volume, volume_rate, f.in_kg_s, f.out_kg_s);
-  };
-  const auto rate_of = [&](double c_in, double c_out, double p_state, double volume,
-                           double volume_rate) {
-    const double p = std::max(p_state, kPressureFloorPa);
-    const double dp = 1e-6 * p + 1.0;
-    const double slope = (chamber_rate(c_in, c_out, p + dp, volume, volume_rate) -
-                          chamber_rate(c_in, c_out, p, volume, volume_rate)) /
-                         dp;
-    return std::max(-slope, 0.0);
-  };
-  rates[kPa] = rate_of(c.supply_to_a_m3_per_s_pa, c.a_to_exhaust_m3_per_s_pa, s[kPa],
-                       cylinder_.volume_a_m3(x), cylinder_.area_a_m2() * v);
-  rates[kPb] = rate_of(c.supply_to_b_m3_per_s_pa, c.b_to_exhaust_m3_per_s_pa, s[kPb],
-                       cylinder_.volume_b_m3(x), -cylinder_.area_b_m2() * v);
 }
 
 void AxisDynamics::project(StateVector& s) const {

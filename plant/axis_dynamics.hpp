@@ -48,10 +48,16 @@ class AxisDynamics {
   const OnOffValves& onoff_valves() const { return onoff_; }
 
   void derivative(double t_s, const StateVector& s, StateVector& ds,
-                  DynamicsDiagnostics* diagnostics = nullptr) const;
-  // -d(ds_i/dt)/d(s_i) >= 0 for the stiff components (LuGre bristle, chamber pressures),
-  // 0 for the others: the linear part an exponential integrator treats exactly.
-  void stiff_rates(double t_s, const StateVector& s, StateVector& rates) const;
+                  DynamicsDiagnostics* diagnostics = nullptr) const {
+    evaluate(t_s, s, ds, diagnostics, nullptr);
+  }
+  // The derivative and, in the same pass, -d(ds_i/dt)/d(s_i) >= 0 for the stiff components
+  // (LuGre bristle, chamber pressures), 0 for the others: the linear part an exponential
+  // integrator treats exactly.
+  void derivative_and_stiff_rates(double t_s, const StateVector& s, StateVector& ds,
+                                  StateVector& rates) const {
+    evaluate(t_s, s, ds, nullptr, &rates);
+  }
   // Keeps a state physical after a step: spool within its travel, pressures above the floor,
   // masses non-negative.
   void project(StateVector& s) const;
@@ -73,8 +79,12 @@ class AxisDynamics {
     double in_kg_s = 0.0;
     double out_kg_s = 0.0;
     double from_supply_kg_s = 0.0;
+    double d_net_in_dp_kg_s_pa = 0.0;  // only when asked for
   };
+  template <bool kSlopes>
   ChamberFlow chamber_flow(double c_from_supply, double c_to_exhaust, double p_pa) const;
+  void evaluate(double t_s, const StateVector& s, StateVector& ds, DynamicsDiagnostics* diagnostics,
+                StateVector* rates) const;
   ValvePathConductances conductances(double t_s, double spool) const;
 
   ActuatorKind actuator_;

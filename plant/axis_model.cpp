@@ -9,8 +9,13 @@ namespace servopneu::plant {
 
 namespace {
 
-bool finite(const StateVector& s) {
-  return std::all_of(s.begin(), s.end(), [](double value) { return std::isfinite(value); });
+// A step result that is finite and physically possible (a diverged explicit step is not).
+bool plausible(const StateVector& s, double supply_pa, double stroke_m) {
+  if (!std::all_of(s.begin(), s.end(), [](double value) { return std::isfinite(value); })) {
+    return false;
+  }
+  return std::abs(s[kV]) < 1e3 && std::abs(s[kX]) < 10.0 * stroke_m + 1.0 &&
+         s[kPa] < 1e3 * supply_pa && s[kPb] < 1e3 * supply_pa;
 }
 
 DormandPrinceStepper<kStateSize> reference_stepper(const AxisParams& p) {
@@ -33,8 +38,33 @@ DormandPrinceStepper<kStateSize> reference_stepper(const AxisParams& p) {
 
 }  // namespace
 
+// The fast mode's explicit stages see the mechanical modes the exponential part does not
+// take: end-stop contact and the stuck bristle, a mass on stiffness K = k_stop + sigma_0 and
+// damping C = c_stop + sigma_1 + sigma_2 + d. Their largest eigenvalue |lambda| bounds the
+// step: 2.5/|lambda| stays inside the classical fourth-order stability region (2.78 on the
+// real axis, about 2.6 along the 135 degree ray).
+double fast_step_limit_s(const AxisDynamics& d, const AxisParams& p) {
+  const double m = d.moving_mass_kg();
+  const bool lugre = p.friction.model == FrictionModel::lugre;
+  const double k =
+      p.cylinder.end_stop_stiffness_n_per_m + (lugre ? p.friction.bristle_stiffness_n_per_m : 0.0);
+  const double c = p.cylinder.end_stop_damping_n_s_per_m +
+                   (lugre ? d.friction().bristle_damping_n_s_per_m() : 0.0) +
+                   p.friction.viscous_n_s_per_m + p.load.viscous_load_n_s_per_m;
+  const double disc = c * c - 4.0 * k * m;
+  const double lambda = disc < 0.0 ? std::sqrt(k / m) : (c + std::sqrt(disc)) / (2.0 * m);
+  const double karnopp = p.friction.model == FrictionModel::karnopp
+                             ? 1.0 / std::max(p.friction.karnopp_stick_time_constant_s, 1e-6)
+                             : 0.0;
+  return 2.5 / std::max({lambda, karnopp, 1e-9});
+}
+
 AxisModel::AxisModel(const AxisParams& params)
-    : params_(params), dynamics_(params), reference_(reference_stepper(params)) {
+    : params_(params),
+      dynamics_(params),
+      reference_(reference_stepper(params)),
+      fast_step_s_(std::min(std::max(params.integrator.fast_step_s, 1e-7),
+                            fast_step_limit_s(dynamics_, params))) {
   substeps_.reserve(kMaxSubstepSamples);
   reset_at_rest(0.5 * params.cylinder.stroke_m);
 }
@@ -164,21 +194,23 @@ void AxisModel::advance_segment(double t1_s) {
     dormand_prince_integrate(dynamics_, t0_s, t1_s, s_, reference_, project_and_record);
     return;
   }
-  const double h_nominal = std::max(params_.integrator.fast_step_s, 1e-7);
-  const long steps = std::max(1L, static_cast<long>(std::ceil(span_s / h_nominal - 1e-9)));
+  const long steps = std::max(1L, static_cast<long>(std::ceil(span_s / fast_step_s_ - 1e-9)));
   const double h = span_s / static_cast<double>(steps);
   for (long k = 0; k < steps; ++k) {
     const double t = t0_s + static_cast<double>(k) * h;
     const StateVector before = s_;
     etd_rk4_step(dynamics_, t, h, s_);
-    if (!finite(s_)) {
-      // Never expected; a finer split of this one step instead of a NaN in the state.
+    const double supply = params_.gas.supply_pressure_pa;
+    const double stroke = params_.cylinder.stroke_m;
+    if (!plausible(s_, supply, stroke)) {
+      // Not expected within the step limit; a finer split of this one step rather than a
+      // diverged state.
       s_ = before;
       for (int j = 0; j < 16; ++j) {
         etd_rk4_step(dynamics_, t + j * h / 16.0, h / 16.0, s_);
         dynamics_.project(s_);
       }
-      if (!finite(s_)) s_ = before;
+      if (!plausible(s_, supply, stroke)) s_ = before;
     }
     dynamics_.project(s_);
     ++fast_steps_;

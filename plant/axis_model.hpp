@@ -75,6 +75,9 @@ class AxisModel {
   static constexpr std::size_t kMaxSubstepSamples = 8192;
   // Integration substeps taken so far (fast: fixed steps; reference: accepted + rejected).
   long integration_steps() const;
+  // The step the fast mode uses: IntegratorParams::fast_step_s, reduced if needed to the
+  // explicit stages' stability limit of this axis (end-stop contact, stuck bristle).
+  double fast_step_s() const { return fast_step_s_; }
   // The force the chambers put on the piston, p_a*A_a - p_b*A_b - p_atm*(A_a - A_b).
   double pneumatic_force_n() const;
   // The ODE itself, for tests that need its parts (friction, flows, geometry).
@@ -92,6 +95,7 @@ class AxisModel {
   AxisDynamics dynamics_;
   StateVector s_{};
   DormandPrinceStepper<kStateSize> reference_;
+  double fast_step_s_;  // the fast mode's step: fast_step_s within the stability limit
   long fast_steps_ = 0;
   std::vector<PositionSample> substeps_;
 };

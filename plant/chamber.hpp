@@ -22,6 +22,16 @@ class Chamber {
             alpha_ * p_pa * volume_rate_m3_s) /
            volume_m3;
   }
+  // -d(dp/dt)/dp of a chamber whose net inflow changes by d_net_in_dp with its own pressure,
+  // clamped at 0: the stiffness the fast integrator treats exactly. The larger alpha bounds
+  // the flow term from above whatever the flow direction.
+  double pressure_relaxation_per_s(double volume_m3, double volume_rate_m3_s,
+                                   double d_net_in_dp_kg_s_pa) const {
+    const double alpha_flow = alpha_in_ > alpha_out_ ? alpha_in_ : alpha_out_;
+    const double rate =
+        (-rt_ * alpha_flow * d_net_in_dp_kg_s_pa + alpha_ * volume_rate_m3_s) / volume_m3;
+    return rate > 0.0 ? rate : 0.0;
+  }
   // Air mass of a chamber at p and V (ideal gas at the model temperature).
   double mass_kg(double p_pa, double volume_m3) const { return p_pa * volume_m3 / rt_; }
   // Exponent of p*V^n = const for a closed chamber.

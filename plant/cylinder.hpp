@@ -1,5 +1,7 @@
 #pragma once
 // Cylinder geometry (single-rod or rodless) and its stiff, damped end stops.
+#include <algorithm>
+
 #include "plant/axis_params.hpp"
 
 namespace servopneu::plant {
@@ -15,11 +17,25 @@ class Cylinder {
   double area_a_m2() const { return area_a_m2_; }
   double area_b_m2() const { return area_b_m2_; }
   double stroke_m() const { return stroke_m_; }
-  double volume_a_m3(double x_m) const;
-  double volume_b_m3(double x_m) const;
+  double volume_a_m3(double x_m) const {
+    return std::max(dead_a_m3_ + area_a_m2_ * x_m, kMinChamberVolumeM3);
+  }
+  double volume_b_m3(double x_m) const {
+    return std::max(dead_b_m3_ + area_b_m2_ * (stroke_m_ - x_m), kMinChamberVolumeM3);
+  }
   // Contact force of the end stops: a spring-damper that only pushes, active below x = 0
   // and above x = stroke.
-  double end_stop_force_n(double x_m, double v_m_s) const;
+  double end_stop_force_n(double x_m, double v_m_s) const {
+    // A contact can push the piston back but never pull it (no sticking to the stop).
+    if (x_m < 0.0) {
+      return std::max(-stop_stiffness_n_per_m_ * x_m - stop_damping_n_s_per_m_ * v_m_s, 0.0);
+    }
+    if (x_m > stroke_m_) {
+      return std::min(
+          -stop_stiffness_n_per_m_ * (x_m - stroke_m_) - stop_damping_n_s_per_m_ * v_m_s, 0.0);
+    }
+    return 0.0;
+  }
   // Stiffness and damping seen while in contact (for step-size reasoning and tests).
   double end_stop_stiffness_n_per_m() const { return stop_stiffness_n_per_m_; }
   double end_stop_damping_n_s_per_m() const { return stop_damping_n_s_per_m_; }

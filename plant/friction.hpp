@@ -2,6 +2,9 @@
 // Seal friction: LuGre (Canudas de Wit, Olsson, Astrom, Lischinsky 1995, IEEE TAC 40(3)),
 // Karnopp's stick band (Karnopp 1985, ASME JDSMC 107) or none. The force returned opposes
 // motion: it enters the piston equation as -F_f.
+#include <algorithm>
+#include <cmath>
+
 #include "plant/axis_params.hpp"
 
 namespace servopneu::plant {
@@ -16,12 +19,41 @@ class Friction {
   Friction(const FrictionParams& params, double moving_mass_kg);
 
   // Stribeck curve g(v) = F_c + (F_s - F_c)*exp(-(v/v_s)^2).
-  double stribeck_n(double v_m_s) const;
+  double stribeck_n(double v_m_s) const {
+    const double s = v_m_s * inv_stribeck_m_per_s_;
+    // Beyond 6 v_s the exponential is below 2e-16 of F_s - F_c.
+    return std::abs(s) > 6.0 ? coulomb_n_
+                             : coulomb_n_ + (static_n_ - coulomb_n_) * std::exp(-s * s);
+  }
   // applied_n: every other force on the piston, which the Karnopp stick phase balances.
-  FrictionForce evaluate(double v_m_s, double bristle_z_m, double applied_n) const;
+  FrictionForce evaluate(double v_m_s, double bristle_z_m, double applied_n) const {
+    FrictionForce out;
+    switch (model_) {
+      case FrictionModel::none:
+        break;
+      case FrictionModel::lugre:
+        out.bristle_rate_m_s = v_m_s - bristle_relaxation_per_s(v_m_s) * bristle_z_m;
+        out.force_n =
+            sigma0_ * bristle_z_m + sigma1_ * out.bristle_rate_m_s + viscous_n_s_per_m_ * v_m_s;
+        break;
+      case FrictionModel::karnopp:
+        if (std::abs(v_m_s) < stick_band_m_per_s_) {
+          // Stuck: friction holds the applied force up to F_s and damps the creep.
+          out.force_n =
+              std::clamp(applied_n + stick_damping_n_s_per_m_ * v_m_s, -static_n_, static_n_);
+        } else {
+          out.force_n = std::copysign(stribeck_n(v_m_s), v_m_s) + viscous_n_s_per_m_ * v_m_s;
+        }
+        break;
+    }
+    return out;
+  }
   // sigma_0*|v|/g(v): the rate at which the LuGre bristle relaxes to its steady state,
   // the stiff part of the model (1/s).
-  double bristle_relaxation_per_s(double v_m_s) const;
+  double bristle_relaxation_per_s(double v_m_s) const {
+    if (model_ != FrictionModel::lugre) return 0.0;
+    return sigma0_ * std::abs(v_m_s) / stribeck_n(v_m_s);
+  }
 
   FrictionModel model() const { return model_; }
   double bristle_damping_n_s_per_m() const { return sigma1_; }

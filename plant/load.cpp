@@ -18,12 +18,7 @@ Load::Load(const LoadParams& params, double moving_mass_kg)
                    [](const auto& a, const auto& b) { return a.first < b.first; });
 }
 
-double Load::spring_n(double x_m) const {
-  return -(preload_n_ + spring_n_per_m_ * (x_m - rest_position_m_));
-}
-
-double Load::external_n(double t_s) const {
-  if (profile_.empty()) return 0.0;
+double Load::interpolate(double t_s) const {
   if (t_s <= profile_.front().first) return profile_.front().second;
   if (t_s >= profile_.back().first) return profile_.back().second;
   const auto next = std::upper_bound(profile_.begin(), profile_.end(), t_s,

@@ -3,6 +3,9 @@
 // conductance C, critical ratio b) or by the thesis's nozzle form (St Venant-Wantzel with the
 // flow function Psi, critical ratio 0.528, eqs. 3.11-3.12). Both directions: the flow runs
 // from the higher to the lower pressure, the sign tells which way.
+#include <algorithm>
+#include <cmath>
+
 #include "plant/axis_params.hpp"
 
 namespace servopneu::plant {
@@ -19,14 +22,43 @@ class OrificeFlow {
   explicit OrificeFlow(const OrificeFlowParams& params);
 
   // Flow function normalized to 1 when choked, for a pressure ratio r = p_down/p_up in 0..1.
-  double normalized_flow(double r) const;
+  double normalized_flow(double r) const {
+    // Near r = 1 both forms have an infinite slope; a straight line to zero keeps dmdot/dp
+    // finite (laminar flow through a nearly balanced restriction).
+    if (r > laminar_ratio_) return flow_at_laminar_ratio_ * (1.0 - r) / (1.0 - laminar_ratio_);
+    return subsonic_flow(r);
+  }
   // Mass flow from port 1 to port 2 in kg/s (negative: from 2 to 1) through a restriction of
   // sonic conductance c_m3_per_s_pa. The nozzle form takes the same C as its choked capacity,
   // mu*A = C*rho_0*sqrt(R*T_0/2)/Psi_max, so both models agree when choked.
-  double mass_flow_kg_s(double c_m3_per_s_pa, double p1_pa, double p2_pa) const;
+  double mass_flow_kg_s(double c_m3_per_s_pa, double p1_pa, double p2_pa) const {
+    if (c_m3_per_s_pa <= 0.0) return 0.0;
+    const bool forward = p1_pa >= p2_pa;
+    const double p_up = forward ? p1_pa : p2_pa;
+    const double p_down = forward ? p2_pa : p1_pa;
+    if (p_up <= 0.0) return 0.0;
+    const double flow = c_m3_per_s_pa * density_factor_ * p_up * normalized_flow(p_down / p_up);
+    return forward ? flow : -flow;
+  }
+
+  struct FlowWithSlopes {
+    double mdot_kg_s = 0.0;
+    double d_dp1_kg_s_pa = 0.0;  // d(mdot)/d(p1)
+    double d_dp2_kg_s_pa = 0.0;  // d(mdot)/d(p2)
+  };
+  // The flow and its partial derivatives (for the integrator's stiffness estimate).
+  FlowWithSlopes mass_flow_with_slopes(double c_m3_per_s_pa, double p1_pa, double p2_pa) const;
+  // d(normalized_flow)/dr.
+  double normalized_flow_slope(double r) const;
 
  private:
-  double subsonic_flow(double r) const;
+  double subsonic_flow(double r) const {
+    if (r <= critical_ratio_) return 1.0;
+    if (model_ == FlowModel::nozzle) return nozzle_subsonic_flow(r);
+    const double s = (r - critical_ratio_) / (1.0 - critical_ratio_);
+    return std::sqrt(std::max(1.0 - s * s, 0.0));
+  }
+  static double nozzle_subsonic_flow(double r);  // Psi(r)/Psi_max
 
   FlowModel model_;
   double critical_ratio_;

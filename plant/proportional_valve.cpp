@@ -19,22 +19,4 @@ double ProportionalValve::normalized_command(double volts) {
   return (std::clamp(volts, 0.0, 10.0) - 5.0) / 5.0;
 }
 
-double ProportionalValve::opening_fraction(double spool) const {
-  const double travel = std::min(std::abs(spool), 1.0);
-  return std::max(travel - overlap_, 0.0) / (1.0 - overlap_);
-}
-
-ValvePathConductances ProportionalValve::conductances(double spool) const {
-  const double open = leakage_ + c_max_ * opening_fraction(spool);
-  ValvePathConductances c{leakage_, leakage_, leakage_, leakage_};
-  if (spool > 0.0) {
-    c.supply_to_a_m3_per_s_pa = open;
-    c.b_to_exhaust_m3_per_s_pa = open;
-  } else if (spool < 0.0) {
-    c.supply_to_b_m3_per_s_pa = open;
-    c.a_to_exhaust_m3_per_s_pa = open;
-  }
-  return c;
-}
-
 }  // namespace servopneu::plant

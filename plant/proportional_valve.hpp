@@ -1,6 +1,9 @@
 #pragma once
 // Proportional 5/3 closed-centre valve (Festo MPYE class): command in volts, a second-order
 // spool with limited travel, and the path conductances as a function of the spool.
+#include <algorithm>
+#include <cmath>
+
 #include "plant/axis_params.hpp"
 #include "plant/valve_paths.hpp"
 
@@ -19,8 +22,23 @@ class ProportionalValve {
   // y > 0: supply -> A and B -> exhaust open; y < 0: supply -> B and A -> exhaust.
   // Each open path C(y) = C_max * f(|y|), f linear beyond the overlap; every path also
   // carries the centre leakage.
-  ValvePathConductances conductances(double spool) const;
-  double opening_fraction(double spool) const;  // f(|y|), 0..1
+  ValvePathConductances conductances(double spool) const {
+    const double open = leakage_ + c_max_ * opening_fraction(spool);
+    ValvePathConductances c{leakage_, leakage_, leakage_, leakage_};
+    if (spool > 0.0) {
+      c.supply_to_a_m3_per_s_pa = open;
+      c.b_to_exhaust_m3_per_s_pa = open;
+    } else if (spool < 0.0) {
+      c.supply_to_b_m3_per_s_pa = open;
+      c.a_to_exhaust_m3_per_s_pa = open;
+    }
+    return c;
+  }
+  // f(|y|), 0..1
+  double opening_fraction(double spool) const {
+    const double travel = std::min(std::abs(spool), 1.0);
+    return std::max(travel - overlap_, 0.0) / (1.0 - overlap_);
+  }
 
  private:
   double c_max_;
