@@ -23,9 +23,10 @@ struct UnitConfig {
   // (plant-reference.md, DSNU-25-200) minus 5 mm at each end stop.
   std::int32_t soft_limit_min_nm = 5'000'000;
   std::int32_t soft_limit_max_nm = 195'000'000;
-  // What a profile value of 0 means, and the quick-stop ramp (0x6085).
-  std::uint32_t max_velocity_um_s = 500'000;
-  std::uint32_t max_acceleration_um_s2 = 5'000'000;
+  // What a profile value of 0 means, and the quick-stop ramp (0x6085). The maxima are
+  // motion::MotionLimits' defaults (0.3 m/s, 3 m/s^2, within what a DSNU-25 reaches).
+  std::uint32_t max_velocity_um_s = 300'000;
+  std::uint32_t max_acceleration_um_s2 = 3'000'000;
   std::uint32_t quick_stop_deceleration_um_s2 = 10'000'000;
   // Valve: command limit and the safe command of the fault reaction (0 = closed centre).
   Real valve_limit = Real(1);

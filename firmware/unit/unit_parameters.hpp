@@ -5,7 +5,10 @@
 // row changes meaning (the persistence blob carries it).
 #include <cstdint>
 
+#include "firmware/drivers/ssi_reader.hpp"
+#include "firmware/drivers/valve_dac.hpp"
 #include "firmware/estimation/estimator.hpp"
+#include "firmware/motion/demand_generator.hpp"
 #include "firmware/unit/parameter_table.hpp"
 #include "firmware/unit/unit_config.hpp"
 
@@ -17,13 +20,18 @@ template <typename Real = float>
 struct UnitParameters {
   UnitConfig<Real> unit{};
   estimation::EstimatorConfig<Real> estimator{};
+  // Kind, jerk bound and sine of the demand; v and a come per move from the PLC profile
+  // objects (0 = unit.max_velocity / max_acceleration).
+  motion::DemandConfig<Real> motion{};
+  drivers::ValveDacConfig<Real> valve{};
+  drivers::SsiConfig ssi{};
 };
 
 template <typename Real>
 inline constexpr ParamDescriptor<UnitParameters<Real>> kParameterTable[] = {
 #define P(NAME, UNIT_TEXT, TYPE, LO, HI, FIELD) \
   SERVOPNEU_PARAM(UnitParameters<Real>, NAME, UNIT_TEXT, TYPE, LO, HI, FIELD)
-    // 0-15: the unit
+    // the unit
     P("sensor_kind", "0 incr, 1 ssi, 2 fine", i32, 0, 2, unit.sensor),
     P("position_offset", "nm", i32, -2e9, 2e9, unit.position_offset_nm),
     P("soft_limit_min", "nm", i32, -2e9, 2e9, unit.soft_limit_min_nm),
@@ -42,7 +50,7 @@ inline constexpr ParamDescriptor<UnitParameters<Real>> kParameterTable[] = {
     P("supply_low_time", "ms, 0 = off", i32, 0, 60000, unit.supply_low_time_ms),
     P("cycle_time", "us", i32, 100, 100000, unit.cycle_us),
     P("deadline_tolerance", "us", i32, 0, 100000, unit.deadline_tolerance_us),
-    // 18-27: the estimator (firmware/estimation/)
+    // the estimator (firmware/estimation/)
     P("estimator_kind", "0 bd, 1 levant, 2 abg, 3 kalman", i32, 0, 3, estimator.kind),
     P("levant_lipschitz", "m/s^3", f32, 1e-3, 1e7, estimator.levant.lipschitz_m_s3),
     P("levant_lambda0", "-", f32, 0.01, 100, estimator.levant.lambda0),
@@ -53,6 +61,17 @@ inline constexpr ParamDescriptor<UnitParameters<Real>> kParameterTable[] = {
     P("kalman_quantum", "m", f32, 1e-10, 1e-2, estimator.kalman.quantum_m),
     P("kalman_initial_v_std", "m/s", f32, 1e-6, 100, estimator.kalman.initial_v_std_m_s),
     P("kalman_initial_a_std", "m/s^2", f32, 1e-6, 1e4, estimator.kalman.initial_a_std_m_s2),
+    // the demand generator (firmware/motion/)
+    P("demand_kind", "0 step, 1 trapezoid, 2 scurve, 3 sine", i32, 0, 3, motion.kind),
+    P("demand_jerk_max", "m/s^3", f32, 1e-3, 1e6, motion.limits.j_max_m_s3),
+    P("sine_amplitude", "m", f32, 0, 1, motion.sine.amplitude_m),
+    P("sine_frequency", "Hz", f32, 1e-3, 100, motion.sine.frequency_hz),
+    // valve DAC calibration and SSI plausibility (firmware/drivers/)
+    P("valve_null", "V", f32, 0, 10, valve.null_v),
+    P("valve_gain", "-", f32, 0.1, 2, valve.gain),
+    P("ssi_min_count", "count", i32, 0, 16777215, ssi.min_count),
+    P("ssi_max_count", "count", i32, 0, 16777215, ssi.max_count),
+    P("ssi_max_jump", "count/tick", i32, 1, 16777215, ssi.max_jump_counts_per_tick),
 #undef P
 };
 
@@ -69,7 +88,7 @@ bool parameters_valid(const UnitParameters<Real>& p) {
       qs != QuickStopOption::ramp_then_stay) {
     return false;
   }
-  return p.unit.soft_limit_min_nm < p.unit.soft_limit_max_nm;
+  return p.unit.soft_limit_min_nm < p.unit.soft_limit_max_nm && p.ssi.min_count < p.ssi.max_count;
 }
 
 }  // namespace servopneu::fw::unit

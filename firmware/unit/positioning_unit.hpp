@@ -1,0 +1,407 @@
+#pragma once
+// The positioning unit: one object that runs the whole 2 ms tick in a fixed order
+//   1 read sensors (drivers)      2 estimate          3 monitors + CiA 402 state machine
+//   4 demand (Profile Position)   5 control law       6 limits, NaN guard, safe state
+//   7 write the DAC               8 snapshot (every signal of the tick, for the trace)
+// and holds the PLC objects and parameters that the register map reads and writes.
+// Fixed-size state, no heap, no exceptions: the same object runs offline, in the
+// real-time twin and on a board.
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+
+#include "firmware/control/control_input.hpp"
+#include "firmware/hal.hpp"
+#include "firmware/unit/axis_io.hpp"
+#include "firmware/unit/cia402.hpp"
+#include "firmware/unit/demand_channel.hpp"
+#include "firmware/unit/error_code.hpp"
+#include "firmware/unit/law_channel.hpp"
+#include "firmware/unit/monitors.hpp"
+#include "firmware/unit/parameter_blob.hpp"
+#include "firmware/unit/parameter_store.hpp"
+#include "firmware/unit/plc_objects.hpp"
+#include "firmware/unit/profile_position.hpp"
+#include "firmware/unit/register_map.hpp"
+#include "firmware/unit/tick_timing.hpp"
+#include "firmware/unit/unit_parameters.hpp"
+#include "firmware/unit/unit_snapshot.hpp"
+
+namespace servopneu::fw::unit {
+
+template <typename Real = float>
+class PositioningUnit {
+ public:
+  using real_type = Real;
+
+  PositioningUnit() { apply_parameters(UnitParameters<Real>{}); }
+
+  // ---- the tick ---------------------------------------------------------------------------
+  void tick(Hal& hal) {
+    const std::uint32_t elapsed_us =
+        timer_.start(hal.micros(), params_.unit.cycle_us, params_.unit.deadline_tolerance_us);
+    const Real dt_s = static_cast<Real>(params_.unit.cycle_us) * Real(1e-6);
+    s_.cycle += 1;
+    s_.time_us = hal.micros();
+
+    // 1 sensors
+    const AxisReading<Real> reading = io_.read(hal, params_.unit);
+    s_.has_pressures = reading.has_pressures;
+    s_.pa_pa = reading.pa_pa;
+    s_.pb_pa = reading.pb_pa;
+    if (reading.position_valid) s_.y_meas_m = reading.position_m;
+
+    // 2 estimate (in every state, so that it is settled when the loop closes)
+    if (!estimator_primed_ && reading.position_valid) {
+      estimator_.reset(s_.y_meas_m);
+      sensor_monitor_.rebase(reading.monitor);
+      estimator_primed_ = true;
+    }
+    const auto est = estimator_.update(s_.y_meas_m, dt_s);
+    s_.y_m = est.y_m;
+    s_.v_m_s = est.v_m_s;
+    s_.a_m_s2 = est.a_m_s2;
+
+    // 3 monitors, then the state machine
+    const DriveState before = sm_.state();
+    const bool running = controller_active(before) || braking_fault_reaction();
+    const MonitorResult sensor = sensor_monitor_.update(
+        reading.monitor, running && std::fabs(s_.u) >= params_.unit.frozen_valve_threshold,
+        elapsed_us,
+        {params_.unit.illegal_transitions_max, params_.unit.ssi_bad_frames_max,
+         ms_to_us(params_.unit.frozen_time_ms)});
+    const MonitorResult pressure = pressure_monitor_.update(
+        running, reading.has_pressures, reading.pa_pa, reading.pb_pa, params_.unit.supply_min_pa,
+        ms_to_us(params_.unit.supply_low_time_ms), elapsed_us);
+    const MonitorResult watchdog = watchdog_.update(before == DriveState::operation_enabled,
+                                                    ms_to_us(plc_.watchdog_ms), elapsed_us);
+    if (sensor.trip) raise(ErrorCode::position_sensor);
+    if (pressure.trip) raise(ErrorCode::supply_pressure_low);
+    if (watchdog.trip) raise(ErrorCode::communication_watchdog);
+    if (!finite(est.y_m) || !finite(est.v_m_s) || !finite(est.a_m_s2)) {
+      raise(ErrorCode::internal_software);
+    }
+    typename Cia402StateMachine::Inputs in;
+    in.controlword = plc_.controlword;
+    in.initialised = estimator_primed_ && !parameter_error_;
+    in.fault_detected = new_fault_;
+    in.fault_cause_present = sensor.cause_present || parameter_error_;
+    in.fault_reaction_done = !braking_fault_reaction() || demand_.stopped();
+    in.quick_stop_done = demand_.stopped();
+    in.quick_stop_stays = params_.unit.quick_stop_option == QuickStopOption::ramp_then_stay;
+    if (parameter_error_ && before == DriveState::not_ready_to_switch_on) {
+      raise(ErrorCode::parameter_error);
+      in.fault_detected = true;
+    }
+    const DriveState state = sm_.step(in);
+    new_fault_ = false;
+    on_transition(before, state);
+
+    // 4 demand
+    const bool halted = (plc_.controlword & cw::halt) != 0;
+    bool move_done = false;
+    if (state == DriveState::operation_enabled) {
+      const bool changed = pp_.step(plc_.controlword, move_request(), limits(), demand_.arrived());
+      if (halted && !was_halted_) {
+        demand_.brake(max_deceleration());
+      } else if (changed || (!halted && was_halted_)) {
+        start_move(pp_.active());
+      }
+      move_done = !halted && demand_.arrived() && !pp_.has_buffered();
+    }
+    was_halted_ = halted && state == DriveState::operation_enabled;
+    if (controller_active(state) || braking_fault_reaction()) {
+      demand_.update(dt_s);
+    } else {
+      demand_.hold(s_.y_m);
+    }
+    const auto d = demand_.demand();
+    s_.y_d_m = d.y_m;
+    s_.y_d_dot_m_s = d.v_m_s;
+    s_.y_d_ddot_m_s2 = d.a_m_s2;
+    s_.e_m = d.y_m - s_.y_m;
+    s_.e_dot_m_s = d.v_m_s - s_.v_m_s;
+    s_.e_ddot_m_s2 = d.a_m_s2 - s_.a_m_s2;
+
+    // following error and exact stop, against this tick's demand
+    const MonitorResult following =
+        following_monitor_.update(controller_active(state), s_.e_m, plc_.following_error_window_nm,
+                                  ms_to_us(plc_.following_error_timeout_ms), elapsed_us);
+    if (following.trip) {
+      following_error_latched_ = true;
+      raise(ErrorCode::following_error);
+    }
+    const Real target_m = nm_to_m(pp_.active().target_nm);
+    const bool in_window =
+        std::fabs(target_m - s_.y_m) * Real(1e9) <= static_cast<Real>(plc_.position_window_nm);
+    const bool reached = window_timer_.update(move_done && in_window, elapsed_us,
+                                              ms_to_us(plc_.position_window_time_ms));
+    target_reached_ =
+        state == DriveState::operation_enabled && (halted ? demand_.stopped() : reached);
+
+    // 5 control law
+    Real u = params_.unit.safe_valve_command;
+    s_.u_law = 0;
+    if (new_fault_) sm_.enter_fault_reaction();
+    if (controller_active(sm_.state()) || braking_fault_reaction()) {
+      const control::ControlInput<Real> ci = control_input(dt_s, reading);
+      s_.u_law = law_.update(ci);
+      // 6 limits and NaN guard
+      if (!finite(s_.u_law) || !finite(s_.e_m) || !finite(s_.e_dot_m_s) ||
+          !finite(s_.e_ddot_m_s2)) {
+        raise(ErrorCode::internal_software);
+        sm_.enter_fault_reaction();
+      } else {
+        const Real lim = params_.unit.valve_limit;
+        u = s_.u_law > lim ? lim : (s_.u_law < -lim ? -lim : s_.u_law);
+      }
+    }
+    // 6 safe state: any state that does not run the controller gets the safe command,
+    // including a fault raised in this very tick.
+    if (!(controller_active(sm_.state()) || braking_fault_reaction())) {
+      u = params_.unit.safe_valve_command;
+    }
+    new_fault_ = false;
+
+    // 7 output
+    s_.u = u;
+    s_.dac_code = io_.write_valve(hal, u);
+    s_.valve_mv = io_.valve_millivolts(s_.dac_code);
+
+    // 8 snapshot
+    s_.state = sm_.state();
+    s_.error_code = error_code_;
+    s_.statusword = statusword(sensor.warning || pressure.warning || following.warning);
+    s_.position_nm = m_to_nm(s_.y_m);
+    s_.velocity_um_s = m_to_nm(s_.v_m_s / Real(1000));
+    s_.following_error_nm = m_to_nm(s_.e_m);
+    s_.target_nm = pp_.active().target_nm;
+    timer_.finish(hal.micros());
+    s_.timing = timer_.timing();
+  }
+
+  const UnitSnapshot<Real>& snapshot() const { return s_; }
+  DriveState state() const { return sm_.state(); }
+
+  // ---- what the register map uses ---------------------------------------------------------
+  const PlcObjects& plc() const { return plc_; }
+  void set_plc(const PlcObjects& plc) { plc_ = plc; }
+  const UnitParameters<Real>& parameters() const { return params_; }
+  // Writes that change controller parameters are refused while the loop runs.
+  bool parameters_writable() const {
+    const DriveState st = sm_.state();
+    return !controller_active(st) && st != DriveState::fault_reaction_active;
+  }
+  bool set_parameters(const UnitParameters<Real>& p) {
+    if (!parameters_writable() || !parameters_valid(p)) return false;
+    apply_parameters(p);
+    parameter_error_ = false;
+    return true;
+  }
+  void note_valid_request() { watchdog_.note_request(); }
+
+  // ---- persistence ------------------------------------------------------------------------
+  // Holding 100 requests a store operation; the host (or board main loop) performs it
+  // outside the tick and reports back, so the tick never waits on flash or a file.
+  void request_parameter_command(ParameterCommand command) {
+    if (command == ParameterCommand::factory_defaults) {
+      const bool ok = set_parameters(UnitParameters<Real>{});
+      command_status_ =
+          ok ? param_status::idle_ok : static_cast<std::uint16_t>(param_status::failed | 3u);
+      return;
+    }
+    pending_command_ = command;
+    command_status_ =
+        static_cast<std::uint16_t>(param_status::pending | static_cast<std::uint16_t>(command));
+  }
+  std::uint16_t parameter_command_status() const { return command_status_; }
+  ParameterCommand take_parameter_command() {
+    const ParameterCommand c = pending_command_;
+    pending_command_ = ParameterCommand::none;
+    return c;
+  }
+  void finish_parameter_command(ParameterCommand command, bool ok) {
+    command_status_ =
+        ok ? param_status::idle_ok
+           : static_cast<std::uint16_t>(param_status::failed | static_cast<std::uint16_t>(command));
+  }
+
+  std::size_t save_parameter_blob(std::uint8_t* out, std::size_t capacity) const {
+    return serialize_parameters(params_, out, capacity);
+  }
+  // A blob that is damaged, of another layout or out of range leaves the parameters as
+  // they are and raises the parameter error (0x6320) until a valid set is applied.
+  bool load_parameter_blob(const std::uint8_t* data, std::size_t size) {
+    if (!parameters_writable()) return false;
+    UnitParameters<Real> next = params_;
+    if (deserialize_parameters(data, size, next) != BlobStatus::ok) {
+      parameter_error_ = true;
+      raise(ErrorCode::parameter_error);
+      return false;
+    }
+    return set_parameters(next);
+  }
+  // Boot: nothing stored keeps the defaults without an error.
+  bool load_parameters(ParameterStore& store) {
+    std::uint8_t blob[kParameterBlobSize<Real>];
+    std::size_t size = 0;
+    if (!store.load(blob, sizeof blob, size)) return false;
+    return load_parameter_blob(blob, size);
+  }
+  bool save_parameters(ParameterStore& store) const {
+    std::uint8_t blob[kParameterBlobSize<Real>];
+    const std::size_t size = save_parameter_blob(blob, sizeof blob);
+    return size != 0 && store.save(blob, size);
+  }
+
+  static constexpr std::size_t kBlobSize = kParameterBlobSize<Real>;
+
+ private:
+  static bool finite(Real x) { return std::isfinite(x); }
+  static Real nm_to_m(std::int32_t nm) { return static_cast<Real>(nm) * Real(1e-9); }
+  static std::int32_t m_to_nm(Real m) {
+    const Real nm = std::round(m * Real(1e9));
+    if (!(nm == nm)) return 0;
+    if (nm >= Real(2147483520)) return 2147483647;  // largest float below 2^31
+    if (nm <= Real(-2147483520)) return -2147483647 - 1;
+    return static_cast<std::int32_t>(nm);
+  }
+  static Real um_to_m(std::uint32_t um) { return static_cast<Real>(um) * Real(1e-6); }
+
+  void apply_parameters(const UnitParameters<Real>& p) {
+    params_ = p;
+    estimator_.configure(p.estimator);
+    estimator_primed_ = false;
+    law_.configure(p.law);
+    demand_.configure(p.motion);
+  }
+
+  // Latches the first error code; later ones while the fault stands do not overwrite it.
+  void raise(ErrorCode code) {
+    const DriveState st = sm_.state();
+    if (st == DriveState::fault || st == DriveState::fault_reaction_active) return;
+    if (new_fault_) return;
+    error_code_ = code;
+    reaction_ = reaction_for(code);
+    new_fault_ = true;
+  }
+
+  bool braking_fault_reaction() const {
+    return sm_.state() == DriveState::fault_reaction_active &&
+           reaction_ == FaultReaction::quick_stop_then_safe_state && braking_started_;
+  }
+
+  void on_transition(DriveState from, DriveState to) {
+    if (from == to) return;
+    if (to == DriveState::operation_enabled) {
+      // Hold the present position; a fresh law sees no stale integrator.
+      const std::int32_t here = m_to_nm(s_.y_m);
+      pp_.hold(here);
+      demand_.hold(s_.y_m);
+      law_.reset();
+      following_monitor_.reset();
+      window_timer_.reset();
+      watchdog_.reset();
+      pressure_monitor_.reset();
+      following_error_latched_ = false;
+    }
+    if (to == DriveState::quick_stop_active) demand_.brake(quick_stop_deceleration());
+    if (to == DriveState::fault_reaction_active) {
+      braking_started_ =
+          reaction_ == FaultReaction::quick_stop_then_safe_state && controller_active(from);
+      if (braking_started_) demand_.brake(quick_stop_deceleration());
+    }
+    if (to == DriveState::fault) braking_started_ = false;
+    if (from == DriveState::fault && to == DriveState::switch_on_disabled) {
+      error_code_ = ErrorCode::none;
+      following_error_latched_ = false;
+      estimator_primed_ = false;  // re-prime: the sensor may have been replaced or re-read
+    }
+    if (!controller_active(to)) law_.reset();
+  }
+
+  MoveRequest move_request() const {
+    return {plc_.target_position_nm, plc_.profile_velocity_um_s, plc_.profile_acceleration_um_s2,
+            plc_.profile_deceleration_um_s2};
+  }
+  PositionLimits limits() const {
+    return {params_.unit.soft_limit_min_nm, params_.unit.soft_limit_max_nm};
+  }
+  // A profile value of 0, or one above the unit's maximum, means the unit's maximum.
+  static Real profile_or_max(std::uint32_t requested, std::uint32_t maximum) {
+    return um_to_m(requested == 0 || requested > maximum ? maximum : requested);
+  }
+  Real max_deceleration() const {
+    return profile_or_max(pp_.active().deceleration_um_s2, params_.unit.max_acceleration_um_s2);
+  }
+  Real quick_stop_deceleration() const {
+    return um_to_m(params_.unit.quick_stop_deceleration_um_s2);
+  }
+
+  void start_move(const SetPoint& sp) {
+    MoveProfile<Real> profile;
+    profile.v_max_m_s = profile_or_max(sp.velocity_um_s, params_.unit.max_velocity_um_s);
+    profile.a_max_m_s2 = profile_or_max(sp.acceleration_um_s2, params_.unit.max_acceleration_um_s2);
+    profile.d_max_m_s2 = profile_or_max(sp.deceleration_um_s2, params_.unit.max_acceleration_um_s2);
+    demand_.move_to(nm_to_m(sp.target_nm), profile);
+  }
+
+  control::ControlInput<Real> control_input(Real dt_s, const AxisReading<Real>& r) const {
+    control::ControlInput<Real> ci;
+    ci.dt_s = dt_s;
+    ci.y_d_m = s_.y_d_m;
+    ci.y_d_dot_m_s = s_.y_d_dot_m_s;
+    ci.y_d_ddot_m_s2 = s_.y_d_ddot_m_s2;
+    ci.y_m = s_.y_m;
+    ci.v_m_s = s_.v_m_s;
+    ci.a_m_s2 = s_.a_m_s2;
+    ci.e_m = s_.e_m;
+    ci.e_dot_m_s = s_.e_dot_m_s;
+    ci.e_ddot_m_s2 = s_.e_ddot_m_s2;
+    ci.has_pressures = r.has_pressures;
+    ci.pa_pa = r.pa_pa;
+    ci.pb_pa = r.pb_pa;
+    return ci;
+  }
+
+  std::uint16_t statusword(bool warning) const {
+    std::uint16_t word = state_bits(sm_.state()) | sw::remote;
+    if (warning) word |= sw::warning;
+    if (sm_.state() == DriveState::operation_enabled) {
+      if (target_reached_) word |= sw::target_reached;
+      if (pp_.limit_active()) word |= sw::internal_limit_active;
+      if (pp_.acknowledged()) word |= sw::set_point_acknowledge;
+    }
+    if (following_error_latched_) word |= sw::following_error;
+    return word;
+  }
+
+  UnitParameters<Real> params_{};
+  PlcObjects plc_{};
+  UnitSnapshot<Real> s_{};
+  Cia402StateMachine sm_{};
+  ProfilePosition pp_{};
+  AxisIo<Real> io_{};
+  estimation::Estimator<Real> estimator_{};
+  DemandChannel<Real> demand_{};
+  LawChannel<Real> law_{};
+  TickTimer timer_{};
+  PositionSensorMonitor sensor_monitor_{};
+  FollowingErrorMonitor<Real> following_monitor_{};
+  SupplyPressureMonitor<Real> pressure_monitor_{};
+  CommunicationWatchdog watchdog_{};
+  DwellTimer window_timer_{};
+  ErrorCode error_code_ = ErrorCode::none;
+  FaultReaction reaction_ = FaultReaction::immediate_safe_state;
+  ParameterCommand pending_command_ = ParameterCommand::none;
+  std::uint16_t command_status_ = param_status::idle_ok;
+  bool new_fault_ = false;
+  bool parameter_error_ = false;
+  bool estimator_primed_ = false;
+  bool braking_started_ = false;
+  bool was_halted_ = false;
+  bool target_reached_ = false;
+  bool following_error_latched_ = false;
+};
+
+}  // namespace servopneu::fw::unit
