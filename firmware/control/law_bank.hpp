@@ -1,0 +1,253 @@
+#pragma once
+// Every control law in fixed memory, one of them selected, dispatched with a switch.
+// This is what the positioning unit uses: select a law, edit its parameters through
+// params(), call update() once per tick. No heap, no virtuals.
+// - select() always resets the newly selected law (no bumpless transfer: the unit
+//   switches laws only at rest).
+// - update() refuses to run a law whose parameters fail valid(): it returns 0 (the
+//   closed centre) and params_ok() turns false, so that a bad edit cannot reach the
+//   valve; non-finite inputs also give 0 without touching any state.
+// - The sliding mode configurations share one controller instance; each has its own
+//   parameter set in LawParams::smc, initialized from smc_presets.hpp.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+#include "firmware/control/adaptive_str.hpp"
+#include "firmware/control/control_input.hpp"
+#include "firmware/control/control_math.hpp"
+#include "firmware/control/fuzzy_pd.hpp"
+#include "firmware/control/nonlinear_pid.hpp"
+#include "firmware/control/pid.hpp"
+#include "firmware/control/pva.hpp"
+#include "firmware/control/rbf_compensator.hpp"
+#include "firmware/control/sliding_mode.hpp"
+#include "firmware/control/smc_presets.hpp"
+
+namespace servopneu::fw::control {
+
+// The first kSmcConfigCount values mirror SmcConfig, in the same order.
+enum class LawKind : std::uint8_t {
+  smc_classical,
+  smc_fig6_7,
+  smc_fig9_10,
+  smc_fig11,
+  smc_fig12,
+  smc_fig13,
+  smc_fig14_15,
+  smc_fig17_18,
+  pid,
+  nonlinear_pid,
+  pva,
+  adaptive_str,
+  fuzzy_pd,
+  neural_rbf,
+};
+inline constexpr std::size_t kLawKindCount = 14;
+
+constexpr bool is_sliding_mode(LawKind k) {
+  return static_cast<std::size_t>(k) < kSmcConfigCount;
+}
+
+constexpr SmcConfig smc_config(LawKind k) {
+  return is_sliding_mode(k) ? static_cast<SmcConfig>(k) : SmcConfig::classical;
+}
+
+constexpr const char* law_name(LawKind k) {
+  switch (k) {
+    case LawKind::pid:
+      return "pid";
+    case LawKind::nonlinear_pid:
+      return "nonlinear_pid";
+    case LawKind::pva:
+      return "pva";
+    case LawKind::adaptive_str:
+      return "adaptive_str";
+    case LawKind::fuzzy_pd:
+      return "fuzzy_pd";
+    case LawKind::neural_rbf:
+      return "neural_rbf";
+    default:
+      return is_sliding_mode(k) ? smc_config_name(smc_config(k)) : "?";
+  }
+}
+
+// Parses a law_name(); false for an unknown name (for host-side configuration).
+constexpr bool law_from_name(const char* name, LawKind& out) {
+  for (std::size_t i = 0; i < kLawKindCount; ++i) {
+    const char* a = law_name(static_cast<LawKind>(i));
+    const char* b = name;
+    while (*a != '\0' && *a == *b) {
+      ++a;
+      ++b;
+    }
+    if (*a == '\0' && *b == '\0') {
+      out = static_cast<LawKind>(i);
+      return true;
+    }
+  }
+  return false;
+}
+
+template <typename Real = float>
+constexpr std::array<SlidingModeParams<Real>, kSmcConfigCount> all_smc_presets() {
+  std::array<SlidingModeParams<Real>, kSmcConfigCount> a{};
+  for (std::size_t i = 0; i < kSmcConfigCount; ++i)
+    a[i] = smc_preset<Real>(static_cast<SmcConfig>(i));
+  return a;
+}
+
+template <typename Real = float>
+struct LawParams {
+  std::array<SlidingModeParams<Real>, kSmcConfigCount> smc = all_smc_presets<Real>();
+  PidParams<Real> pid{};
+  NonlinearPidParams<Real> nonlinear_pid{};
+  PvaParams<Real> pva{};
+  AdaptiveStrParams<Real> adaptive_str{};
+  FuzzyPdParams<Real> fuzzy_pd{};
+  RbfParams<Real> neural_rbf{};
+};
+
+template <typename Real>
+constexpr bool valid(const LawParams<Real>& p, LawKind k) {
+  switch (k) {
+    case LawKind::pid:
+      return valid(p.pid);
+    case LawKind::nonlinear_pid:
+      return valid(p.nonlinear_pid);
+    case LawKind::pva:
+      return valid(p.pva);
+    case LawKind::adaptive_str:
+      return valid(p.adaptive_str);
+    case LawKind::fuzzy_pd:
+      return valid(p.fuzzy_pd);
+    case LawKind::neural_rbf:
+      return valid(p.neural_rbf);
+    default:
+      return is_sliding_mode(k) && valid(p.smc[static_cast<std::size_t>(k)]);
+  }
+}
+
+template <typename Real>
+constexpr bool valid(const LawParams<Real>& p) {
+  for (std::size_t i = 0; i < kLawKindCount; ++i)
+    if (!valid(p, static_cast<LawKind>(i))) return false;
+  return true;
+}
+
+template <typename Real = float>
+class LawBank {
+ public:
+  LawBank() = default;
+  explicit LawBank(const LawParams<Real>& p) : params_(p) {}
+
+  void select(LawKind k) {
+    kind_ = is_known(k) ? k : kind_;
+    reset();
+  }
+  LawKind selected() const { return kind_; }
+
+  // Resets the selected law only (the others are reset when they are selected).
+  void reset() {
+    switch (kind_) {
+      case LawKind::pid:
+        pid_.reset();
+        break;
+      case LawKind::nonlinear_pid:
+        npid_.reset();
+        break;
+      case LawKind::pva:
+        pva_.reset();
+        break;
+      case LawKind::adaptive_str:
+        str_.reset();
+        break;
+      case LawKind::fuzzy_pd:
+        fuzzy_.reset();
+        break;
+      case LawKind::neural_rbf:
+        rbf_.reset();
+        break;
+      default:
+        smc_.reset();
+        break;
+    }
+    params_ok_ = true;
+  }
+
+  Real update(const ControlInput<Real>& in) {
+    params_ok_ = valid(params_, kind_);
+    if (!params_ok_ || !finite_input(in)) return Real(0);
+    Real u = 0;
+    switch (kind_) {
+      case LawKind::pid:
+        u = run(pid_, params_.pid, in);
+        break;
+      case LawKind::nonlinear_pid:
+        u = run(npid_, params_.nonlinear_pid, in);
+        break;
+      case LawKind::pva:
+        u = run(pva_, params_.pva, in);
+        break;
+      case LawKind::adaptive_str:
+        u = run(str_, params_.adaptive_str, in);
+        break;
+      case LawKind::fuzzy_pd:
+        u = run(fuzzy_, params_.fuzzy_pd, in);
+        break;
+      case LawKind::neural_rbf:
+        u = run(rbf_, params_.neural_rbf, in);
+        break;
+      default:
+        u = run(smc_, params_.smc[static_cast<std::size_t>(kind_)], in);
+        break;
+    }
+    return valve_command(u);
+  }
+
+  LawParams<Real>& params() { return params_; }
+  const LawParams<Real>& params() const { return params_; }
+  bool params_ok() const { return params_ok_; }  // false: the last update was refused
+
+  // The law instances, for their diagnostics (signals(), terms(), model(), weights()).
+  const SlidingModeController<Real>& sliding_mode() const { return smc_; }
+  const Pid<Real>& pid() const { return pid_; }
+  const NonlinearPid<Real>& nonlinear_pid() const { return npid_; }
+  const Pva<Real>& pva() const { return pva_; }
+  const AdaptiveStr<Real>& adaptive_str() const { return str_; }
+  const FuzzyPd<Real>& fuzzy_pd() const { return fuzzy_; }
+  const RbfCompensator<Real>& neural_rbf() const { return rbf_; }
+
+ private:
+  static constexpr bool is_known(LawKind k) { return static_cast<std::size_t>(k) < kLawKindCount; }
+
+  // The bank's parameters are the source of truth: copied into the law every tick, so
+  // that an edit through params() takes effect at the next tick.
+  template <typename Law, typename P>
+  static Real run(Law& law, const P& p, const ControlInput<Real>& in) {
+    law.params() = p;
+    return law.update(in);
+  }
+
+  LawParams<Real> params_{};
+  LawKind kind_ = LawKind::smc_fig17_18;
+  bool params_ok_ = true;
+  SlidingModeController<Real> smc_{};
+  Pid<Real> pid_{};
+  NonlinearPid<Real> npid_{};
+  Pva<Real> pva_{};
+  AdaptiveStr<Real> str_{};
+  FuzzyPd<Real> fuzzy_{};
+  RbfCompensator<Real> rbf_{};
+};
+
+static_assert(ControlLaw<LawBank<float>, float>);
+static_assert(ControlLaw<SlidingModeController<float>, float>);
+static_assert(ControlLaw<Pid<float>, float>);
+static_assert(ControlLaw<NonlinearPid<float>, float>);
+static_assert(ControlLaw<Pva<float>, float>);
+static_assert(ControlLaw<AdaptiveStr<float>, float>);
+static_assert(ControlLaw<FuzzyPd<float>, float>);
+static_assert(ControlLaw<RbfCompensator<float>, float>);
+
+}  // namespace servopneu::fw::control

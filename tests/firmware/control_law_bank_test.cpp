@@ -1,0 +1,177 @@
+// LawBank: dispatch equals the standalone laws, parameter edits take effect, bad
+// parameters are refused at the valve, names round-trip, every law stays in [-1, 1].
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include "firmware/control/law_bank.hpp"
+#include "tests/firmware/control_test_plant.hpp"
+
+namespace c = servopneu::fw::control;
+using servopneu::fw::ControlInput;
+using servopneu::test::TestPlant;
+using servopneu::test::TestRandom;
+
+namespace {
+
+c::LawKind kind(std::size_t i) {
+  return static_cast<c::LawKind>(i);
+}
+
+// Drive a bank and a standalone law through the same closed loop; they must agree.
+template <typename Law>
+void expect_same_as_standalone(c::LawKind k, Law law) {
+  c::LawBank<double> bank;
+  bank.select(k);
+  TestPlant plant_bank;
+  TestPlant plant_law;
+  for (int t = 0; t < 1500; ++t) {
+    const double yd = t < 750 ? 0.05 : 0.02;
+    const double u_bank = bank.update(plant_bank.input<double>(yd));
+    const double u_law = law.update(plant_law.input<double>(yd));
+    ASSERT_EQ(u_bank, u_law) << c::law_name(k) << " tick " << t;
+    plant_bank.step(u_bank);
+    plant_law.step(u_law);
+  }
+}
+
+TEST(ControlLawBank, DispatchEqualsStandaloneLaws) {
+  const c::LawParams<double> p;
+  for (std::size_t i = 0; i < c::kSmcConfigCount; ++i)
+    expect_same_as_standalone(kind(i), c::SlidingModeController<double>(p.smc[i]));
+  expect_same_as_standalone(c::LawKind::pid, c::Pid<double>(p.pid));
+  expect_same_as_standalone(c::LawKind::nonlinear_pid, c::NonlinearPid<double>(p.nonlinear_pid));
+  expect_same_as_standalone(c::LawKind::pva, c::Pva<double>(p.pva));
+  expect_same_as_standalone(c::LawKind::adaptive_str, c::AdaptiveStr<double>(p.adaptive_str));
+  expect_same_as_standalone(c::LawKind::fuzzy_pd, c::FuzzyPd<double>(p.fuzzy_pd));
+  expect_same_as_standalone(c::LawKind::neural_rbf, c::RbfCompensator<double>(p.neural_rbf));
+}
+
+TEST(ControlLawBank, SmcKindsCarryTheirFigurePresets) {
+  const c::LawParams<float> p;
+  for (std::size_t i = 0; i < c::kSmcConfigCount; ++i) {
+    const auto preset = c::smc_preset<float>(static_cast<c::SmcConfig>(i));
+    EXPECT_EQ(p.smc[i].reaching.kind, preset.reaching.kind);
+    EXPECT_EQ(p.smc[i].surface.kind, preset.surface.kind);
+    EXPECT_EQ(p.smc[i].accel.enabled, preset.accel.enabled);
+    EXPECT_EQ(p.smc[i].pulse.enabled, preset.pulse.enabled);
+    EXPECT_TRUE(c::is_sliding_mode(kind(i)));
+  }
+  EXPECT_FALSE(c::is_sliding_mode(c::LawKind::pid));
+  EXPECT_EQ(c::smc_config(c::LawKind::smc_fig13), c::SmcConfig::fig13);
+}
+
+TEST(ControlLawBank, SelectAndNames) {
+  c::LawBank<float> bank;
+  EXPECT_EQ(bank.selected(), c::LawKind::smc_fig17_18);
+  for (std::size_t i = 0; i < c::kLawKindCount; ++i) {
+    bank.select(kind(i));
+    EXPECT_EQ(bank.selected(), kind(i));
+    c::LawKind parsed{};
+    ASSERT_TRUE(c::law_from_name(c::law_name(kind(i)), parsed)) << c::law_name(kind(i));
+    EXPECT_EQ(parsed, kind(i));
+    for (std::size_t j = 0; j < i; ++j) EXPECT_STRNE(c::law_name(kind(i)), c::law_name(kind(j)));
+  }
+  c::LawKind out = c::LawKind::pid;
+  EXPECT_FALSE(c::law_from_name("smc_fig", out));
+  EXPECT_FALSE(c::law_from_name("pidx", out));
+  EXPECT_EQ(out, c::LawKind::pid);
+  bank.select(static_cast<c::LawKind>(200));  // unknown: ignored
+  EXPECT_EQ(bank.selected(), kind(c::kLawKindCount - 1));
+}
+
+TEST(ControlLawBank, ParameterEditTakesEffectNextTick) {
+  c::LawBank<double> bank;
+  bank.select(c::LawKind::smc_classical);
+  ControlInput<double> in;
+  in.e_m = 0.01;
+  EXPECT_EQ(bank.update(in), 1.0);
+  bank.params().smc[0].reaching.u_max = 0.4;
+  EXPECT_EQ(bank.update(in), 0.4);
+  // The other configurations keep their own parameters.
+  bank.select(c::LawKind::smc_fig6_7);
+  EXPECT_EQ(bank.update(in), 1.0);
+}
+
+TEST(ControlLawBank, InvalidParametersAreRefusedAtTheValve) {
+  c::LawBank<double> bank;
+  bank.select(c::LawKind::pid);
+  ControlInput<double> in;
+  in.e_m = 0.01;
+  EXPECT_NE(bank.update(in), 0.0);
+  EXPECT_TRUE(bank.params_ok());
+  bank.params().pid.shared.u_min = 0.9;
+  bank.params().pid.shared.u_max = 0.1;
+  EXPECT_EQ(bank.update(in), 0.0);
+  EXPECT_FALSE(bank.params_ok());
+  EXPECT_FALSE(c::valid(bank.params(), c::LawKind::pid));
+  EXPECT_FALSE(c::valid(bank.params()));
+  EXPECT_TRUE(c::valid(bank.params(), c::LawKind::pva));  // only the pid set is bad
+  bank.params().pid = {};
+  EXPECT_NE(bank.update(in), 0.0);
+  EXPECT_TRUE(bank.params_ok());
+}
+
+TEST(ControlLawBank, DefaultsAreAllValid) {
+  const c::LawParams<float> pf;
+  const c::LawParams<double> pd;
+  EXPECT_TRUE(c::valid(pf));
+  EXPECT_TRUE(c::valid(pd));
+}
+
+TEST(ControlLawBank, SelectResetsTheLaw) {
+  c::LawBank<double> bank;
+  bank.select(c::LawKind::pid);
+  ControlInput<double> in;
+  in.e_m = 0.001;
+  for (int k = 0; k < 100; ++k) bank.update(in);
+  EXPECT_GT(bank.pid().integral(), 0.0);
+  bank.select(c::LawKind::pid);
+  EXPECT_EQ(bank.pid().integral(), 0.0);
+}
+
+TEST(ControlLawBank, NonFiniteInputGivesClosedCentre) {
+  c::LawBank<float> bank;
+  for (std::size_t i = 0; i < c::kLawKindCount; ++i) {
+    bank.select(kind(i));
+    ControlInput<float> in;
+    in.e_m = 0.01f;
+    in.v_m_s = std::numeric_limits<float>::infinity();
+    EXPECT_EQ(bank.update(in), 0.0f) << c::law_name(kind(i));
+    in.v_m_s = 0.0f;
+    in.has_pressures = true;
+    in.pa_pa = std::numeric_limits<float>::quiet_NaN();
+    EXPECT_EQ(bank.update(in), 0.0f) << c::law_name(kind(i));
+  }
+}
+
+TEST(ControlLawBank, EveryLawFiniteAndBoundedForRandomInputs) {
+  for (std::size_t i = 0; i < c::kLawKindCount; ++i) {
+    c::LawBank<float> bank;
+    bank.select(kind(i));
+    TestRandom rnd;
+    rnd.state += i;
+    for (int k = 0; k < 20000; ++k) {
+      const float u = bank.update(rnd.input<float>());
+      ASSERT_TRUE(std::isfinite(u)) << c::law_name(kind(i));
+      ASSERT_LE(std::fabs(u), 1.0f) << c::law_name(kind(i));
+    }
+  }
+}
+
+TEST(ControlLawBank, EveryLawSettlesOnTheTestPlant) {
+  // Not the physics twin: a sanity check that every default law closes a stable loop on
+  // a velocity-lag-plus-integrator plant and ends near a 40 mm step's target.
+  for (std::size_t i = 0; i < c::kLawKindCount; ++i) {
+    c::LawBank<double> bank;
+    bank.select(kind(i));
+    TestPlant plant;
+    plant.y_m = 0.06;
+    for (int k = 0; k < 3000; ++k) plant.step(bank.update(plant.input<double>(0.1)));
+    EXPECT_NEAR(plant.y_m, 0.1, 0.001) << c::law_name(kind(i));
+  }
+}
+
+}  // namespace
