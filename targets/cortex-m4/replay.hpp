@@ -1,0 +1,119 @@
+#pragma once
+// The firmware tick the Cortex-M4 image runs, replayed on a recorded SSI frame sequence:
+//   SSI reader -> estimator -> demand generator -> sliding mode law -> valve DAC code.
+// The image (main_cortex_m4.cpp, semihosting) and the host build (host_replay.cpp,
+// stdout) include this same file and print the same text, one line per tick, floats as
+// their IEEE bit patterns, so that compare_replay.py can diff them within a tolerance.
+// Law: the sliding mode stack of the thesis's Figs. 17-18 (two lines, double modified
+// boundary layer, acceleration correction), the heaviest of the thesis's combinations.
+#include <bit>
+#include <cstdint>
+
+#include "firmware/control/control_input.hpp"
+#include "firmware/control/sliding_mode.hpp"
+#include "firmware/control/smc_presets.hpp"
+#include "firmware/drivers/ssi_reader.hpp"
+#include "firmware/drivers/valve_dac.hpp"
+#include "firmware/estimation/estimator.hpp"
+#include "firmware/motion/demand_generator.hpp"
+#include "targets/cortex-m4/replay_input.hpp"
+
+namespace servopneu::replay {
+
+namespace fw = servopneu::fw;
+
+struct Row {
+  std::uint32_t tick;
+  fw::drivers::SsiStatus status;
+  std::int32_t count;
+  fw::estimation::Estimate<float> x;
+  fw::motion::Demand<float> d;
+  float u;
+  std::uint16_t dac;
+};
+
+class ReplayUnit {
+ public:
+  static constexpr float kDt = static_cast<float>(kReplayDt_s);
+  static constexpr float kUmToM = 1e-6f;
+
+  ReplayUnit() {
+    fw::estimation::EstimatorConfig<float> ec;
+    ec.kind = fw::estimation::EstimatorKind::kalman;
+    ec.kalman.quantum_m = kUmToM;
+    estimator_.configure(ec);
+    demand_.configure({fw::motion::DemandKind::scurve, {0.3f, 3.0f, 100.0f}, {}});
+    law_.params() = fw::control::smc_preset<float>(fw::control::SmcConfig::fig17_18);
+  }
+
+  Row step(std::uint32_t k, const SsiSample& sample) {
+    const auto reading = ssi_.decode(sample.got, sample.raw);
+    const float y_meas = static_cast<float>(reading.count) * kUmToM;
+    if (k == 0) {
+      estimator_.reset(y_meas);
+      demand_.hold(y_meas);
+    }
+    // The PLC's set-points: a move, then a new target during it (change set immediately).
+    if (k == 5) demand_.move_to(0.070f);
+    if (k == 400) demand_.move_to(0.060f);
+    const auto x = estimator_.update(y_meas, kDt);
+    const auto d = demand_.update(kDt);
+    fw::ControlInput<float> in;
+    in.dt_s = kDt;
+    in.y_d_m = d.y_m;
+    in.y_d_dot_m_s = d.v_m_s;
+    in.y_d_ddot_m_s2 = d.a_m_s2;
+    in.y_m = x.y_m;
+    in.v_m_s = x.v_m_s;
+    in.a_m_s2 = x.a_m_s2;
+    in.e_m = d.y_m - x.y_m;
+    in.e_dot_m_s = d.v_m_s - x.v_m_s;
+    in.e_ddot_m_s2 = d.a_m_s2 - x.a_m_s2;
+    const float u = law_.update(in);
+    return {k, reading.status, reading.count, x, d, u, dac_.to_code(u)};
+  }
+
+ private:
+  fw::drivers::SsiReader ssi_{};
+  fw::estimation::Estimator<float> estimator_{};
+  fw::motion::DemandGenerator<float> demand_{};
+  fw::control::SlidingModeController<float> law_{};
+  fw::drivers::ValveDac<float> dac_{};
+};
+
+// "tick status count y v a y_d v_d a_d u dac", numbers in hex (floats as bit patterns).
+inline constexpr int kLineChars = 11 * 9 + 2;
+
+inline char* put_hex(char* p, std::uint32_t v) {
+  for (int shift = 28; shift >= 0; shift -= 4) *p++ = "0123456789ABCDEF"[(v >> shift) & 0xFu];
+  *p++ = ' ';
+  return p;
+}
+
+inline void format(const Row& r, char (&line)[kLineChars]) {
+  char* p = line;
+  p = put_hex(p, r.tick);
+  p = put_hex(p, static_cast<std::uint32_t>(r.status));
+  p = put_hex(p, static_cast<std::uint32_t>(r.count));
+  for (float f : {r.x.y_m, r.x.v_m_s, r.x.a_m_s2, r.d.y_m, r.d.v_m_s, r.d.a_m_s2, r.u})
+    p = put_hex(p, std::bit_cast<std::uint32_t>(f));
+  p = put_hex(p, r.dac);
+  p[-1] = '\n';
+  *p = '\0';
+}
+
+// Runs the whole sequence, handing each formatted line to `sink(const char*)`.
+template <typename Sink>
+void run(Sink&& sink, std::uint32_t repeat = 1) {
+  for (std::uint32_t rep = 0; rep < repeat; ++rep) {
+    ReplayUnit unit;
+    char line[kLineChars];
+    std::uint32_t k = 0;
+    for (const SsiSample& s : kReplayInput) {
+      format(unit.step(k++, s), line);
+      sink(line);
+    }
+  }
+}
+
+}  // namespace servopneu::replay
