@@ -1,0 +1,191 @@
+#include "sim/genetic_tuner.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <random>
+#include <stdexcept>
+#include <thread>
+
+namespace servopneu::sim {
+
+namespace {
+
+// std::mt19937_64 is specified bit for bit by the standard; the standard distributions
+// are not, so the variates are drawn here from the raw bits.
+class Rng {
+ public:
+  explicit Rng(std::uint64_t seed) : engine_(seed) {}
+  double uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }  // [0, 1)
+  std::size_t index(std::size_t n) { return static_cast<std::size_t>(uniform() * n); }
+  double normal() {                     // Box-Muller, one variate per call
+    const double u1 = 1.0 - uniform();  // (0, 1]
+    const double u2 = uniform();
+    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * 3.14159265358979323846 * u2);
+  }
+
+ private:
+  std::mt19937_64 engine_;
+};
+
+struct Individual {
+  std::vector<double> genes;
+  double cost = std::numeric_limits<double>::infinity();
+  bool evaluated = false;
+};
+
+double sanitize(double c) {
+  return std::isnan(c) ? std::numeric_limits<double>::infinity() : c;
+}
+
+void evaluate(std::vector<Individual>& pop, const CostFunction& cost, unsigned threads,
+              std::size_t& evaluations) {
+  std::vector<std::size_t> todo;
+  for (std::size_t i = 0; i < pop.size(); ++i)
+    if (!pop[i].evaluated) todo.push_back(i);
+  evaluations += todo.size();
+  if (threads <= 1 || todo.size() <= 1) {
+    for (std::size_t i : todo) pop[i].cost = sanitize(cost(pop[i].genes));
+  } else {
+    std::atomic<std::size_t> next{0};
+    const auto worker = [&] {
+      for (std::size_t k = next++; k < todo.size(); k = next++)
+        pop[todo[k]].cost = sanitize(cost(pop[todo[k]].genes));
+    };
+    std::vector<std::thread> pool;
+    const unsigned n = std::min<unsigned>(threads, static_cast<unsigned>(todo.size()));
+    for (unsigned t = 0; t < n; ++t) pool.emplace_back(worker);
+    for (auto& t : pool) t.join();
+  }
+  for (std::size_t i : todo) pop[i].evaluated = true;
+}
+
+// Indices sorted by cost, ties by index: a total order, so elitism is reproducible.
+std::vector<std::size_t> ranking(const std::vector<Individual>& pop) {
+  std::vector<std::size_t> idx(pop.size());
+  std::iota(idx.begin(), idx.end(), std::size_t{0});
+  std::stable_sort(idx.begin(), idx.end(),
+                   [&](std::size_t a, std::size_t b) { return pop[a].cost < pop[b].cost; });
+  return idx;
+}
+
+const Individual& tournament(const std::vector<Individual>& pop, std::size_t size, Rng& rng) {
+  std::size_t best = rng.index(pop.size());
+  for (std::size_t k = 1; k < size; ++k) {
+    const std::size_t c = rng.index(pop.size());
+    if (pop[c].cost < pop[best].cost || (pop[c].cost == pop[best].cost && c < best)) best = c;
+  }
+  return pop[best];
+}
+
+void crossover(std::vector<double>& a, std::vector<double>& b, const GeneticOptions& o, Rng& rng) {
+  for (std::size_t g = 0; g < a.size(); ++g) {
+    const double x1 = a[g];
+    const double x2 = b[g];
+    if (o.crossover == GeneticCrossover::sbx) {
+      // Simulated binary crossover (Deb & Agrawal 1995).
+      const double u = rng.uniform();
+      const double e = 1.0 / (o.sbx_eta + 1.0);
+      const double beta = u <= 0.5 ? std::pow(2.0 * u, e) : std::pow(1.0 / (2.0 * (1.0 - u)), e);
+      a[g] = 0.5 * ((1.0 + beta) * x1 + (1.0 - beta) * x2);
+      b[g] = 0.5 * ((1.0 - beta) * x1 + (1.0 + beta) * x2);
+    } else {
+      // BLX-alpha (Eshelman & Schaffer 1993): uniform on the parents' span widened by alpha.
+      const double lo = std::min(x1, x2);
+      const double hi = std::max(x1, x2);
+      const double d = o.blend_alpha * (hi - lo);
+      a[g] = lo - d + rng.uniform() * (hi - lo + 2.0 * d);
+      b[g] = lo - d + rng.uniform() * (hi - lo + 2.0 * d);
+    }
+  }
+}
+
+void mutate(std::vector<double>& x, const std::vector<ParameterBound>& bounds, double pm,
+            const GeneticOptions& o, Rng& rng) {
+  for (std::size_t g = 0; g < x.size(); ++g) {
+    if (rng.uniform() < pm)
+      x[g] += o.mutation_sigma * (bounds[g].max - bounds[g].min) * rng.normal();
+    x[g] = std::clamp(x[g], bounds[g].min, bounds[g].max);
+  }
+}
+
+void record(const std::vector<Individual>& pop, std::size_t best, GeneticResult& r) {
+  r.best_cost_history.push_back(pop[best].cost);
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (const auto& ind : pop)
+    if (std::isfinite(ind.cost)) {
+      sum += ind.cost;
+      ++n;
+    }
+  r.mean_cost_history.push_back(n ? sum / static_cast<double>(n)
+                                  : std::numeric_limits<double>::infinity());
+}
+
+}  // namespace
+
+std::string genetic_check(const std::vector<ParameterBound>& bounds, const GeneticOptions& o) {
+  if (bounds.empty()) return "no parameters to tune";
+  for (std::size_t i = 0; i < bounds.size(); ++i)
+    if (!(std::isfinite(bounds[i].min) && std::isfinite(bounds[i].max) &&
+          bounds[i].min <= bounds[i].max))
+      return "parameter " + std::to_string(i) + ": bounds must be finite with min <= max";
+  if (o.population < 2) return "population must be at least 2";
+  if (o.tournament_size < 1) return "tournament_size must be at least 1";
+  if (o.elite >= o.population) return "elite must be smaller than the population";
+  if (!(o.crossover_probability >= 0.0 && o.crossover_probability <= 1.0))
+    return "crossover_probability must be in [0, 1]";
+  if (!(o.mutation_probability <= 1.0)) return "mutation_probability must be <= 1";
+  if (!(o.mutation_sigma >= 0.0)) return "mutation_sigma must be >= 0";
+  if (!(o.sbx_eta >= 0.0)) return "sbx_eta must be >= 0";
+  if (!(o.blend_alpha >= 0.0)) return "blend_alpha must be >= 0";
+  return {};
+}
+
+GeneticResult genetic_minimize(const std::vector<ParameterBound>& bounds, const CostFunction& cost,
+                               const GeneticOptions& o) {
+  if (const std::string why = genetic_check(bounds, o); !why.empty())
+    throw std::invalid_argument("genetic_minimize: " + why);
+  const unsigned threads =
+      o.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : o.threads;
+  const double pm = o.mutation_probability < 0.0 ? 1.0 / static_cast<double>(bounds.size())
+                                                 : o.mutation_probability;
+  Rng rng(o.seed);
+  GeneticResult r;
+
+  std::vector<Individual> pop(o.population);
+  for (auto& ind : pop) {
+    ind.genes.resize(bounds.size());
+    for (std::size_t g = 0; g < bounds.size(); ++g)
+      ind.genes[g] = bounds[g].min + rng.uniform() * (bounds[g].max - bounds[g].min);
+  }
+  evaluate(pop, cost, threads, r.evaluations);
+  std::vector<std::size_t> order = ranking(pop);
+  record(pop, order[0], r);
+
+  for (std::size_t gen = 0; gen < o.generations && pop[order[0]].cost > o.target_cost; ++gen) {
+    std::vector<Individual> next;
+    next.reserve(o.population);
+    for (std::size_t e = 0; e < o.elite; ++e) next.push_back(pop[order[e]]);  // keeps its cost
+    while (next.size() < o.population) {
+      Individual a{tournament(pop, o.tournament_size, rng).genes};
+      Individual b{tournament(pop, o.tournament_size, rng).genes};
+      if (rng.uniform() < o.crossover_probability) crossover(a.genes, b.genes, o, rng);
+      mutate(a.genes, bounds, pm, o, rng);
+      mutate(b.genes, bounds, pm, o, rng);
+      next.push_back(std::move(a));
+      if (next.size() < o.population) next.push_back(std::move(b));
+    }
+    pop = std::move(next);
+    evaluate(pop, cost, threads, r.evaluations);
+    order = ranking(pop);
+    record(pop, order[0], r);
+  }
+  r.best = pop[order[0]].genes;
+  r.best_cost = pop[order[0]].cost;
+  return r;
+}
+
+}  // namespace servopneu::sim
