@@ -16,7 +16,6 @@
 #include "firmware/unit/cia402.hpp"
 #include "firmware/unit/demand_channel.hpp"
 #include "firmware/unit/error_code.hpp"
-#include "firmware/unit/law_channel.hpp"
 #include "firmware/unit/monitors.hpp"
 #include "firmware/unit/parameter_blob.hpp"
 #include "firmware/unit/parameter_store.hpp"
@@ -29,7 +28,8 @@
 
 namespace servopneu::fw::unit {
 
-template <typename Real = float>
+// Law: any control::ControlLaw (the lead's builds use control::LawBank).
+template <typename Real, ControlLaw<Real> Law>
 class PositioningUnit {
  public:
   using real_type = Real;
@@ -58,9 +58,12 @@ class PositioningUnit {
       estimator_primed_ = true;
     }
     const auto est = estimator_.update(s_.y_meas_m, dt_s);
-    s_.y_m = est.y_m;
-    s_.v_m_s = est.v_m_s;
-    s_.a_m_s2 = est.a_m_s2;
+    const bool estimate_finite = finite(est.y_m) && finite(est.v_m_s) && finite(est.a_m_s2);
+    s_.y_m = estimate_finite ? est.y_m : s_.y_meas_m;
+    s_.v_m_s = estimate_finite ? est.v_m_s : Real(0);
+    s_.a_m_s2 = estimate_finite ? est.a_m_s2 : Real(0);
+    // A NaN must not survive in the estimator's state either.
+    if (!estimate_finite) estimator_.reset(s_.y_meas_m);
 
     // 3 monitors, then the state machine
     const DriveState before = sm_.state();
@@ -78,9 +81,7 @@ class PositioningUnit {
     if (sensor.trip) raise(ErrorCode::position_sensor);
     if (pressure.trip) raise(ErrorCode::supply_pressure_low);
     if (watchdog.trip) raise(ErrorCode::communication_watchdog);
-    if (!finite(est.y_m) || !finite(est.v_m_s) || !finite(est.a_m_s2)) {
-      raise(ErrorCode::internal_software);
-    }
+    if (!estimate_finite) raise(ErrorCode::internal_software);
     typename Cia402StateMachine::Inputs in;
     in.controlword = plc_.controlword;
     in.initialised = estimator_primed_ && !parameter_error_;
@@ -89,10 +90,6 @@ class PositioningUnit {
     in.fault_reaction_done = !braking_fault_reaction() || demand_.stopped();
     in.quick_stop_done = demand_.stopped();
     in.quick_stop_stays = params_.unit.quick_stop_option == QuickStopOption::ramp_then_stay;
-    if (parameter_error_ && before == DriveState::not_ready_to_switch_on) {
-      raise(ErrorCode::parameter_error);
-      in.fault_detected = true;
-    }
     const DriveState state = sm_.step(in);
     new_fault_ = false;
     on_transition(before, state);
@@ -102,9 +99,9 @@ class PositioningUnit {
     bool move_done = false;
     if (state == DriveState::operation_enabled) {
       const bool changed = pp_.step(plc_.controlword, move_request(), limits(), demand_.arrived());
-      if (halted && !was_halted_) {
-        demand_.brake(max_deceleration());
-      } else if (changed || (!halted && was_halted_)) {
+      if (halted) {
+        if (!was_halted_) demand_.brake(max_deceleration());
+      } else if (changed || was_halted_) {
         start_move(pp_.active());
       }
       move_done = !halted && demand_.arrived() && !pp_.has_buffered();
@@ -144,7 +141,7 @@ class PositioningUnit {
     s_.u_law = 0;
     if (new_fault_) sm_.enter_fault_reaction();
     if (controller_active(sm_.state()) || braking_fault_reaction()) {
-      const control::ControlInput<Real> ci = control_input(dt_s, reading);
+      const ControlInput<Real> ci = control_input(dt_s, reading);
       s_.u_law = law_.update(ci);
       // 6 limits and NaN guard
       if (!finite(s_.u_law) || !finite(s_.e_m) || !finite(s_.e_dot_m_s) ||
@@ -182,6 +179,9 @@ class PositioningUnit {
 
   const UnitSnapshot<Real>& snapshot() const { return s_; }
   DriveState state() const { return sm_.state(); }
+  // The law object, for its own signals (terms, surface) in a trace, and for tests.
+  Law& law() { return law_; }
+  const Law& law() const { return law_; }
 
   // ---- what the register map uses ---------------------------------------------------------
   const PlcObjects& plc() const { return plc_; }
@@ -272,13 +272,15 @@ class PositioningUnit {
     params_ = p;
     estimator_.configure(p.estimator);
     estimator_primed_ = false;
-    law_.configure(p.law);
+    io_.configure(p.valve, p.ssi);
     demand_.configure(p.motion);
   }
 
   // Latches the first error code; later ones while the fault stands do not overwrite it.
+  // A fault that needs the immediate safe state ends a braking reaction in progress.
   void raise(ErrorCode code) {
     const DriveState st = sm_.state();
+    if (reaction_for(code) == FaultReaction::immediate_safe_state) braking_started_ = false;
     if (st == DriveState::fault || st == DriveState::fault_reaction_active) return;
     if (new_fault_) return;
     error_code_ = code;
@@ -317,7 +319,7 @@ class PositioningUnit {
       following_error_latched_ = false;
       estimator_primed_ = false;  // re-prime: the sensor may have been replaced or re-read
     }
-    if (!controller_active(to)) law_.reset();
+    if (!controller_active(to) && !braking_started_) law_.reset();
   }
 
   MoveRequest move_request() const {
@@ -346,8 +348,8 @@ class PositioningUnit {
     demand_.move_to(nm_to_m(sp.target_nm), profile);
   }
 
-  control::ControlInput<Real> control_input(Real dt_s, const AxisReading<Real>& r) const {
-    control::ControlInput<Real> ci;
+  ControlInput<Real> control_input(Real dt_s, const AxisReading<Real>& r) const {
+    ControlInput<Real> ci;
     ci.dt_s = dt_s;
     ci.y_d_m = s_.y_d_m;
     ci.y_d_dot_m_s = s_.y_d_dot_m_s;
@@ -384,7 +386,7 @@ class PositioningUnit {
   AxisIo<Real> io_{};
   estimation::Estimator<Real> estimator_{};
   DemandChannel<Real> demand_{};
-  LawChannel<Real> law_{};
+  Law law_{};
   TickTimer timer_{};
   PositionSensorMonitor sensor_monitor_{};
   FollowingErrorMonitor<Real> following_monitor_{};
