@@ -8,9 +8,30 @@
 #define REPLAY_SILENT_PASSES -1
 #endif
 
+namespace servopneu::target {
+std::uint32_t stack_high_water_bytes();  // startup.cpp
+}
+
 namespace {
 volatile std::uint32_t g_sink;  // keeps silent passes from being optimized away
+
+// "# stack high-water N bytes": a comment line, ignored by compare_replay.py.
+void report_stack() {
+  char line[48] = "# stack high-water ";
+  char* p = line + 19;
+  std::uint32_t n = servopneu::target::stack_high_water_bytes();
+  char digits[10];
+  int k = 0;
+  do {
+    digits[k++] = static_cast<char>('0' + n % 10);
+    n /= 10;
+  } while (n != 0);
+  while (k > 0) *p++ = digits[--k];
+  for (const char* s = " bytes\n"; *s != '\0'; ++s) *p++ = *s;
+  *p = '\0';
+  servopneu::target::semihost_write0(line);
 }
+}  // namespace
 
 int firmware_main() {
   if constexpr (REPLAY_SILENT_PASSES >= 0) {
@@ -18,6 +39,7 @@ int firmware_main() {
                            REPLAY_SILENT_PASSES);
   } else {
     servopneu::replay::run([](const char* line) { servopneu::target::semihost_write0(line); });
+    report_stack();
   }
   return 0;
 }

@@ -1,17 +1,16 @@
 #pragma once
 // The firmware tick the Cortex-M4 image runs, replayed on a recorded SSI frame sequence:
-//   SSI reader -> estimator -> demand generator -> sliding mode law -> valve DAC code.
+//   SSI reader -> estimator -> demand generator -> control law (LawBank) -> valve DAC code,
+// once for every law of the bank.
 // The image (main_cortex_m4.cpp, semihosting) and the host build (host_replay.cpp,
 // stdout) include this same file and print the same text, one line per tick, floats as
 // their IEEE bit patterns, so that compare_replay.py can diff them within a tolerance.
-// Law: the sliding mode stack of the thesis's Figs. 17-18 (two lines, double modified
-// boundary layer, acceleration correction), the heaviest of the thesis's combinations.
 #include <bit>
+#include <cstddef>
 #include <cstdint>
 
 #include "firmware/control/control_input.hpp"
-#include "firmware/control/sliding_mode.hpp"
-#include "firmware/control/smc_presets.hpp"
+#include "firmware/control/law_bank.hpp"
 #include "firmware/drivers/ssi_reader.hpp"
 #include "firmware/drivers/valve_dac.hpp"
 #include "firmware/estimation/estimator.hpp"
@@ -37,13 +36,13 @@ class ReplayUnit {
   static constexpr float kDt = static_cast<float>(kReplayDt_s);
   static constexpr float kUmToM = 1e-6f;
 
-  ReplayUnit() {
+  explicit ReplayUnit(fw::control::LawKind law) {
     fw::estimation::EstimatorConfig<float> ec;
     ec.kind = fw::estimation::EstimatorKind::kalman;
     ec.kalman.quantum_m = kUmToM;
     estimator_.configure(ec);
     demand_.configure({fw::motion::DemandKind::scurve, {0.3f, 3.0f, 100.0f}, {}});
-    law_.params() = fw::control::smc_preset<float>(fw::control::SmcConfig::fig17_18);
+    laws_.select(law);
   }
 
   Row step(std::uint32_t k, const SsiSample& sample) {
@@ -69,7 +68,7 @@ class ReplayUnit {
     in.e_m = d.y_m - x.y_m;
     in.e_dot_m_s = d.v_m_s - x.v_m_s;
     in.e_ddot_m_s2 = d.a_m_s2 - x.a_m_s2;
-    const float u = law_.update(in);
+    const float u = laws_.update(in);
     return {k, reading.status, reading.count, x, d, u, dac_.to_code(u)};
   }
 
@@ -77,11 +76,11 @@ class ReplayUnit {
   fw::drivers::SsiReader ssi_{};
   fw::estimation::Estimator<float> estimator_{};
   fw::motion::DemandGenerator<float> demand_{};
-  fw::control::SlidingModeController<float> law_{};
+  fw::control::LawBank<float> laws_{};
   fw::drivers::ValveDac<float> dac_{};
 };
 
-// "tick status count y v a y_d v_d a_d u dac", numbers in hex (floats as bit patterns).
+// "law<<16|tick status count y v a y_d v_d a_d u dac", in hex (floats as bit patterns).
 inline constexpr int kLineChars = 11 * 9 + 2;
 
 inline char* put_hex(char* p, std::uint32_t v) {
@@ -102,16 +101,20 @@ inline void format(const Row& r, char (&line)[kLineChars]) {
   *p = '\0';
 }
 
-// Runs the whole sequence, handing each formatted line to `sink(const char*)`.
+// Runs the whole sequence once per law, handing each formatted line to `sink(const char*)`.
 template <typename Sink>
 void run(Sink&& sink, std::uint32_t repeat = 1) {
   for (std::uint32_t rep = 0; rep < repeat; ++rep) {
-    ReplayUnit unit;
-    char line[kLineChars];
-    std::uint32_t k = 0;
-    for (const SsiSample& s : kReplayInput) {
-      format(unit.step(k++, s), line);
-      sink(line);
+    for (std::size_t law = 0; law < fw::control::kLawKindCount; ++law) {
+      ReplayUnit unit(static_cast<fw::control::LawKind>(law));
+      char line[kLineChars];
+      std::uint32_t k = 0;
+      for (const SsiSample& s : kReplayInput) {
+        Row row = unit.step(k++, s);
+        row.tick |= static_cast<std::uint32_t>(law) << 16;
+        format(row, line);
+        sink(line);
+      }
     }
   }
 }

@@ -59,10 +59,27 @@ extern "C" __attribute__((naked, noreturn)) void Reset_Handler() {
       "b start_c\n");
 }
 
+namespace servopneu::target {
+inline constexpr std::uint32_t kStackPaint = 0x57A0C0DEu;
+
+// Bytes of stack ever used since start_c painted it (high-water mark).
+std::uint32_t stack_high_water_bytes() {
+  const std::uint32_t* p = &_ebss;
+  while (p < &_estack && *p == kStackPaint) ++p;
+  return static_cast<std::uint32_t>(reinterpret_cast<std::uintptr_t>(&_estack) -
+                                    reinterpret_cast<std::uintptr_t>(p));
+}
+}  // namespace servopneu::target
+
 extern "C" [[noreturn]] void start_c() {
   const std::uint32_t* src = &_sidata;
   for (std::uint32_t* dst = &_sdata; dst < &_edata;) *dst++ = *src++;
   for (std::uint32_t* dst = &_sbss; dst < &_ebss;) *dst++ = 0;
+  // Paint the free stack up to a little below the present frame, to measure its use.
+  std::uintptr_t sp;
+  asm volatile("mov %0, sp" : "=r"(sp));
+  auto* const limit = reinterpret_cast<std::uint32_t*>(sp - 64);
+  for (std::uint32_t* p = &_ebss; p < limit; ++p) *p = servopneu::target::kStackPaint;
   for (auto* f = __init_array_start; f < __init_array_end; ++f) (*f)();
   const int rc = firmware_main();
   servopneu::target::semihost_exit(rc == 0);
