@@ -153,7 +153,11 @@ ModbusException read_holding(Unit& unit, std::uint16_t addr, std::uint16_t count
     return ModbusException::illegal_data_address;
   std::uint16_t image[detail::kHoldingImageSize<Real>];
   detail::encode_holding(unit, image);
-  for (std::uint32_t i = 0; i < count; ++i) out[i] = image[detail::holding_index<Real>(addr + i)];
+  for (std::uint32_t i = 0; i < count; ++i) {
+    const int index = detail::holding_index<Real>(addr + i);
+    if (index < 0) return ModbusException::illegal_data_address;  // checked above already
+    out[i] = image[index];
+  }
   unit.note_valid_request();
   return ModbusException::none;
 }
@@ -172,6 +176,7 @@ ModbusException write_holding(Unit& unit, std::uint16_t addr, std::uint16_t coun
   bool command_touched = false;
   for (std::uint32_t i = 0; i < count; ++i) {
     const int index = detail::holding_index<Real>(addr + i);
+    if (index < 0) return ModbusException::illegal_data_address;  // checked above already
     image[index] = values[i];
     plc_touched |= index < regs::kHoldingPlcCount;
     command_touched |= index == regs::kHoldingPlcCount;
