@@ -196,27 +196,64 @@ void AxisModel::advance_segment(double t1_s) {
   }
   const long steps = std::max(1L, static_cast<long>(std::ceil(span_s / fast_step_s_ - 1e-9)));
   const double h = span_s / static_cast<double>(steps);
+  // The derivative and the stiff rates at the start; afterwards every step's end values serve
+  // as the next step's start (the command and the valve timing are fixed inside a segment).
+  dynamics_.derivative_and_stiff_rates(t0_s, s_, f_start_, rates_start_);
   for (long k = 0; k < steps; ++k) {
     const double t = t0_s + static_cast<double>(k) * h;
-    const StateVector before = s_;
-    etd_rk4_step(dynamics_, t, h, s_);
-    const double supply = params_.gas.supply_pressure_pa;
-    const double stroke = params_.cylinder.stroke_m;
-    if (!plausible(s_, supply, stroke)) {
-      // Not expected within the step limit; a finer split of this one step rather than a
-      // diverged state.
-      s_ = before;
-      for (int j = 0; j < 16; ++j) {
-        etd_rk4_step(dynamics_, t + j * h / 16.0, h / 16.0, s_);
-        dynamics_.project(s_);
-      }
-      if (!plausible(s_, supply, stroke)) s_ = before;
-    }
-    dynamics_.project(s_);
-    ++fast_steps_;
+    fast_step(t, h);
     state_.time_s = (k + 1 == steps) ? t1_s : t0_s + static_cast<double>(k + 1) * h;
     substep_sample(state_.time_s, s_[kX]);
   }
+}
+
+void AxisModel::fast_step(double t_s, double h_s) {
+  // The exponential part is exact for rates that stay constant over the step. Where they
+  // change a lot within it (a velocity reversal turns the LuGre bristle rate from 1e5/s to 0,
+  // a chamber runs into its laminar branch) the explicit remainder carries the change, stable
+  // only while |delta lambda|*h stays small: such a step is redone in substeps.
+  constexpr double kMaxRateChange = 1.0;
+  constexpr long kMaxSplit = 256;
+  const double supply = params_.gas.supply_pressure_pa;
+  const double stroke = params_.cylinder.stroke_m;
+  const auto rate_change = [&](const StateVector& before, const StateVector& after) {
+    double change = 0.0;
+    for (std::size_t i = 0; i < kStateSize; ++i) {
+      change = std::max(change, std::abs(after[i] - before[i]) * h_s);
+    }
+    return change;
+  };
+
+  StateVector trial = s_;
+  StateVector f_end, rates_end;
+  etd_rk4_step(dynamics_, t_s, h_s, trial, f_start_, rates_start_);
+  dynamics_.project(trial);
+  dynamics_.derivative_and_stiff_rates(t_s + h_s, trial, f_end, rates_end);
+  ++fast_steps_;
+  const double change = rate_change(rates_start_, rates_end);
+  if (change > kMaxRateChange || !plausible(trial, supply, stroke)) {
+    long split =
+        std::clamp(static_cast<long>(std::ceil(2.0 * change / kMaxRateChange)), 4L, kMaxSplit);
+    for (int attempt = 0; attempt < 2; ++attempt) {
+      trial = s_;
+      f_end = f_start_;
+      rates_end = rates_start_;
+      const double hs = h_s / static_cast<double>(split);
+      for (long j = 0; j < split; ++j) {
+        const double tj = t_s + static_cast<double>(j) * hs;
+        etd_rk4_step(dynamics_, tj, hs, trial, f_end, rates_end);
+        dynamics_.project(trial);
+        dynamics_.derivative_and_stiff_rates(tj + hs, trial, f_end, rates_end);
+        ++fast_steps_;
+      }
+      if (plausible(trial, supply, stroke)) break;
+      split = kMaxSplit;
+    }
+    if (!plausible(trial, supply, stroke)) return;  // keep the last good state, never a NaN
+  }
+  s_ = trial;
+  f_start_ = f_end;
+  rates_start_ = rates_end;
 }
 
 void AxisModel::advance(double dt_s, const ActuatorCommand& command) {

@@ -88,6 +88,7 @@ class AxisModel {
   void store_state_vector();
   void substep_sample(double t_s, double x_m);
   void advance_segment(double t1_s);
+  void fast_step(double t_s, double h_s);
 
   AxisParams params_;
   AxisState state_;
@@ -97,6 +98,8 @@ class AxisModel {
   DormandPrinceStepper<kStateSize> reference_;
   double fast_step_s_;  // the fast mode's step: fast_step_s within the stability limit
   long fast_steps_ = 0;
+  StateVector f_start_{};  // fast mode: derivative and stiff rates at s_
+  StateVector rates_start_{};
   std::vector<PositionSample> substeps_;
 };
 

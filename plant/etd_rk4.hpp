@@ -49,14 +49,15 @@ inline EtdPhi etd_phi(double z) {
   return etd_phi_with_exp(z, std::exp(z));
 }
 
+// One step from s at t_s, given the derivative f_start = f(t_s, s) and the rates lambda
+// (>= 0; the caller evaluates them, typically as the previous step's end values).
 // System: void derivative(double t, const std::array<double,N>& s, std::array<double,N>& ds)
-//         void derivative_and_stiff_rates(double t, const std::array<double,N>& s,
-//                                         std::array<double,N>& ds, std::array<double,N>& l)
 template <class System, std::size_t N>
-void etd_rk4_step(const System& system, double t_s, double h_s, std::array<double, N>& s) {
+void etd_rk4_step(const System& system, double t_s, double h_s, std::array<double, N>& s,
+                  const std::array<double, N>& f_start, const std::array<double, N>& lambda) {
   using Vec = std::array<double, N>;
-  Vec lambda, nu, na, nb, nc, a, b, c, e_half, h_half_phi;
-  system.derivative_and_stiff_rates(t_s, s, nu, lambda);
+  Vec nu = f_start;
+  Vec na, nb, nc, a, b, c, e_half, h_half_phi;
 
   std::array<EtdPhi, N> full;
   for (std::size_t i = 0; i < N; ++i) {

@@ -13,7 +13,7 @@ namespace {
 struct Drift {
   double max_invariant_error_a = 0.0;  // relative deviation of p_a*V_a^n
   double max_invariant_error_b = 0.0;
-  double max_mass_error = 0.0;         // relative
+  double max_mass_error = 0.0;             // relative
   double max_isothermal_mass_error = 0.0;  // m vs p*V/(R*T), isothermal only
   double travel_m = 0.0;
 };

@@ -17,8 +17,8 @@ TEST(Friction, StribeckCurve) {
   const FrictionParams p;
   const Friction f(p, 1.0);
   EXPECT_DOUBLE_EQ(f.stribeck_n(0.0), p.static_n);
-  EXPECT_NEAR(f.stribeck_n(p.stribeck_m_per_s), p.coulomb_n + (p.static_n - p.coulomb_n) / std::numbers::e,
-              1e-12);
+  EXPECT_NEAR(f.stribeck_n(p.stribeck_m_per_s),
+              p.coulomb_n + (p.static_n - p.coulomb_n) / std::numbers::e, 1e-12);
   EXPECT_NEAR(f.stribeck_n(-1.0), p.coulomb_n, 1e-12);
 }
 
@@ -37,14 +37,15 @@ TEST(Friction, LugreSteadyStateIsStribeckPlusViscous) {
 TEST(Friction, LugreDefaultDampingIsCritical) {
   const FrictionParams p;
   const Friction f(p, 1.2);
-  EXPECT_NEAR(f.bristle_damping_n_s_per_m(), 2 * std::sqrt(p.bristle_stiffness_n_per_m * 1.2), 1e-9);
+  EXPECT_NEAR(f.bristle_damping_n_s_per_m(), 2 * std::sqrt(p.bristle_stiffness_n_per_m * 1.2),
+              1e-9);
 }
 
 TEST(Friction, KarnoppHoldsUpToStaticThenSlides) {
   FrictionParams p;
   p.model = FrictionModel::karnopp;
   const Friction f(p, 1.0);
-  EXPECT_DOUBLE_EQ(f.evaluate(0.0, 0.0, 10.0).force_n, 10.0);   // held: no acceleration
+  EXPECT_DOUBLE_EQ(f.evaluate(0.0, 0.0, 10.0).force_n, 10.0);        // held: no acceleration
   EXPECT_DOUBLE_EQ(f.evaluate(0.0, 0.0, 40.0).force_n, p.static_n);  // breaks away
   EXPECT_NEAR(f.evaluate(0.1, 0.0, 0.0).force_n, p.coulomb_n + p.viscous_n_s_per_m * 0.1, 1e-9);
 }
