@@ -2,7 +2,6 @@
 // Small numeric helpers shared by every law: the conventions (sign(0) = 0, a NaN-safe
 // clamp to the valve range) live here once so that all laws agree on them.
 #include <cmath>
-#include <type_traits>
 
 #include "firmware/control/control_input.hpp"
 

@@ -85,6 +85,11 @@ FuzzyActivation<Real> fuzzify(const std::array<Real, kFuzzySets>& c, Real x) {
   return {k, (c[k + 1] - x) / (c[k + 1] - c[k])};
 }
 
+// An unchecked rule table (valid() not called) must not index out of bounds.
+constexpr std::size_t rule_label(std::uint8_t r) {
+  return r < kFuzzySets ? r : kFuzzySets - 1;
+}
+
 // The fuzzy part alone, u_f in [-1, 1] (before u_scale), for the normalized inputs.
 template <typename Real>
 Real fuzzy_pd_surface(const FuzzyPdParams<Real>& p, Real en, Real den) {
@@ -95,7 +100,7 @@ Real fuzzy_pd_surface(const FuzzyPdParams<Real>& p, Real en, Real den) {
   Real u = 0;
   for (std::size_t i = 0; i < 2; ++i)
     for (std::size_t j = 0; j < 2; ++j)
-      u += mu_e[i] * mu_de[j] * p.outputs[p.rules[a.lower + i][b.lower + j]];
+      u += mu_e[i] * mu_de[j] * p.outputs[rule_label(p.rules[a.lower + i][b.lower + j])];
   return u;
 }
 

@@ -52,17 +52,29 @@ constexpr bool valid(const PulseNumberParams<Real>& p) {
 // rounded to the nearest integer (halves round up).
 template <typename Real>
 std::uint16_t pulse_number(const PulseNumberParams<Real>& p, Real abs_e_m) {
-  const std::size_t last = p.points - 1u;
+  // An unchecked table (valid() not called) must not index out of bounds, divide by zero
+  // or convert a NaN.
+  const std::size_t used =
+      p.points < 1 ? 1u : (p.points > kPulseTableMaxPoints ? kPulseTableMaxPoints : p.points);
+  const std::size_t last = used - 1u;
   if (!(abs_e_m > p.abs_e_m[0])) return p.n[0];  // also catches NaN
   if (abs_e_m >= p.abs_e_m[last]) return p.n[last];
   std::size_t i = 1;
-  while (abs_e_m > p.abs_e_m[i]) ++i;
+  while (i < last && abs_e_m > p.abs_e_m[i]) ++i;
   const Real e0 = p.abs_e_m[i - 1];
   const Real e1 = p.abs_e_m[i];
   const Real n0 = Real(p.n[i - 1]);
   const Real n1 = Real(p.n[i]);
+  if (!(e1 > e0)) return p.n[i];
   const Real n = n0 + (n1 - n0) * (abs_e_m - e0) / (e1 - e0);
   return static_cast<std::uint16_t>(std::floor(n + Real(0.5)));
+}
+
+// The period actually used: never shorter than 2 samples, whatever the table holds.
+template <typename Real>
+std::uint16_t pulse_period(const PulseNumberParams<Real>& p, Real abs_e_m) {
+  const std::uint16_t n = pulse_number(p, abs_e_m);
+  return n < 2 ? std::uint16_t{2} : n;
 }
 
 template <typename Real = float>
@@ -81,7 +93,7 @@ class PulseNumberModulator {
       phase_ = 0;
       return u_b;
     }
-    if (phase_ == 0) period_ = pulse_number(p, abs_e_m);
+    if (phase_ == 0) period_ = pulse_period(p, abs_e_m);
     pulse_ = phase_ == 0;
     phase_ = static_cast<std::uint16_t>(phase_ + 1u >= period_ ? 0u : phase_ + 1u);
     if (!pulse_) return u_b;

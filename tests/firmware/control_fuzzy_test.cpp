@@ -154,3 +154,14 @@ TEST(ControlFuzzy, OutputFiniteAndBoundedForRandomInputs) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(ControlFuzzy, UncheckedRuleLabelIsClamped) {
+  c::FuzzyPdParams<double> p;
+  p.rules[3][3] = 200;  // would index out of bounds; valid() refuses it
+  EXPECT_FALSE(c::valid(p));
+  EXPECT_DOUBLE_EQ(c::fuzzy_pd_surface(p, 0.0, 0.0), p.outputs[6]);
+}
+
+}  // namespace

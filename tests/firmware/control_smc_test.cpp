@@ -424,3 +424,24 @@ TEST(ControlSmcController, DoublePrecisionInstantiates) {
 }
 
 }  // namespace
+
+namespace {
+
+// Standalone use without valid(): a broken table must not crash or stop the pulses.
+TEST(ControlSmcPulse, UncheckedTableIsSafe) {
+  c::PulseNumberParams<float> p;
+  p.enabled = true;
+  p.points = 0;
+  p.n = {1, 0, 0};
+  EXPECT_EQ(c::pulse_period(p, 0.01f), 2);
+  p.points = 200;
+  p.abs_e_m.fill(0.01f);  // not increasing
+  EXPECT_GE(c::pulse_period(p, 0.005f), 2);
+  EXPECT_GE(c::pulse_period(p, 0.02f), 2);
+  c::PulseNumberModulator<float> m;
+  int reversed = 0;
+  for (int k = 0; k < 10; ++k) reversed += m.apply(p, 1.0f, 0.02f, true) < 0.0f ? 1 : 0;
+  EXPECT_EQ(reversed, 5);  // period clamped to 2
+}
+
+}  // namespace
