@@ -1,0 +1,62 @@
+// The fast fixed-step integrator against the adaptive reference on the standard open-loop
+// scenario (dsnu25, valve pulses both ways for 2 s, LuGre friction with stick phases).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "plant_test_support.hpp"
+
+namespace servopneu::plant {
+namespace {
+
+std::vector<double> trajectory(IntegratorMode mode, double fast_step_s, double tolerance) {
+  AxisParams p = test::preset("dsnu25");
+  p.integrator.mode = mode;
+  p.integrator.fast_step_s = fast_step_s;
+  p.integrator.reference_tolerance = tolerance;
+  AxisModel model(p);
+  model.reset_at_rest(0.1);
+  std::vector<double> x;
+  test::run_open_loop(model, 2.0, test::standard_pulse_volts,
+                      [&](const AxisModel& m) { x.push_back(m.state().x_m); });
+  return x;
+}
+
+double max_error_m(const std::vector<double>& a, const std::vector<double>& b) {
+  double e = 0.0;
+  for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i)
+    e = std::max(e, std::abs(a[i] - b[i]));
+  return e;
+}
+
+TEST(IntegratorConvergence, FastModeConvergesToTheReference) {
+  const std::vector<double> truth = trajectory(IntegratorMode::reference, 0.0, 1e-11);
+  // The scenario really moves (several cm) and the reference agrees with itself.
+  EXPECT_GT(
+      *std::max_element(truth.begin(), truth.end()) - *std::min_element(truth.begin(), truth.end()),
+      0.05);
+  const double self = max_error_m(trajectory(IntegratorMode::reference, 0.0, 1e-9), truth);
+  EXPECT_LT(self, 1e-7);
+
+  const double steps_s[] = {200e-6, 100e-6, 50e-6, 25e-6};
+  double errors[4];
+  for (int i = 0; i < 4; ++i) {
+    errors[i] = max_error_m(trajectory(IntegratorMode::fast, steps_s[i], 0.0), truth);
+    RecordProperty("max_error_nm_at_" + std::to_string(static_cast<int>(steps_s[i] * 1e6)) + "us",
+                   static_cast<int>(errors[i] * 1e9));
+  }
+  // Below 1 um at the default step, and shrinking with the step (at least first order
+  // across each halving pair; LuGre's |v| and the stop contact are not smooth).
+  const double default_step = AxisParams{}.integrator.fast_step_s;
+  EXPECT_LT(max_error_m(trajectory(IntegratorMode::fast, default_step, 0.0), truth), 1e-6);
+  EXPECT_LT(errors[0], 1e-6);
+  EXPECT_LT(errors[1], 0.5 * errors[0]);
+  EXPECT_LT(errors[2], 0.5 * errors[1]);
+  EXPECT_LT(errors[3], 0.5 * errors[2]);
+}
+
+}  // namespace
+}  // namespace servopneu::plant
