@@ -90,7 +90,7 @@ void AxisDynamics::evaluate(double t_s, const StateVector& s, StateVector& ds,
 
   const double stop_n = cylinder_.end_stop_force_n(x, v);
   const double applied_n = pneumatic_force_n(pa, pb) + load_.total_n(t_s, x, v) + stop_n;
-  const FrictionForce friction = friction_.evaluate(v, s[kBristle], applied_n);
+  const FrictionForce friction = friction_.evaluate(v, s[kBristle], applied_n, karnopp_phase_);
   const double accel = (applied_n - friction.force_n) / mass_kg_;
   ds[kX] = v;
   ds[kV] = accel;

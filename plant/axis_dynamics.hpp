@@ -44,6 +44,9 @@ class AxisDynamics {
   explicit AxisDynamics(const AxisParams& params);
 
   void set_proportional_command(double u_n) { u_n_ = u_n; }
+  // Karnopp only: the phase every evaluation uses until the next call (by_velocity: each
+  // evaluation decides from its own velocity, as the adaptive reference needs).
+  void hold_karnopp_phase(KarnoppPhase phase) { karnopp_phase_ = phase; }
   OnOffValves& onoff_valves() { return onoff_; }
   const OnOffValves& onoff_valves() const { return onoff_; }
 
@@ -99,6 +102,7 @@ class AxisDynamics {
   double supply_pa_;
   double atm_pa_;
   double u_n_ = 0.0;
+  KarnoppPhase karnopp_phase_ = KarnoppPhase::by_velocity;
 };
 
 }  // namespace servopneu::plant

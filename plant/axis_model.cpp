@@ -185,6 +185,7 @@ void AxisModel::advance_segment(double t1_s) {
   const double span_s = t1_s - t0_s;
   if (span_s <= 0.0) return;
   if (params_.integrator.mode == IntegratorMode::reference) {
+    dynamics_.hold_karnopp_phase(KarnoppPhase::by_velocity);
     // The reference records its trajectory at the ends of its own steps.
     const auto project_and_record = [this](double t_s, StateVector& s) {
       dynamics_.project(s);
@@ -198,6 +199,9 @@ void AxisModel::advance_segment(double t1_s) {
   const double h = span_s / static_cast<double>(steps);
   // The derivative and the stiff rates at the start; afterwards every step's end values serve
   // as the next step's start (the command and the valve timing are fixed inside a segment).
+  if (params_.friction.model == FrictionModel::karnopp) {
+    dynamics_.hold_karnopp_phase(dynamics_.friction().karnopp_phase(s_[kV]));
+  }
   dynamics_.derivative_and_stiff_rates(t0_s, s_, f_start_, rates_start_);
   for (long k = 0; k < steps; ++k) {
     const double t = t0_s + static_cast<double>(k) * h;
@@ -224,13 +228,29 @@ void AxisModel::fast_step(double t_s, double h_s) {
     return change;
   };
 
+  const Friction& friction = dynamics_.friction();
+  const bool karnopp = friction.model() == FrictionModel::karnopp;
+  // Karnopp: every stage of a step uses the phase of the step's start.
+  const auto hold_phase = [&](const StateVector& s) {
+    if (karnopp) dynamics_.hold_karnopp_phase(friction.karnopp_phase(s[kV]));
+  };
   StateVector trial = s_;
   StateVector f_end, rates_end;
+  hold_phase(s_);
   etd_rk4_step(dynamics_, t_s, h_s, trial, f_start_, rates_start_);
   dynamics_.project(trial);
+  hold_phase(trial);
   dynamics_.derivative_and_stiff_rates(t_s + h_s, trial, f_end, rates_end);
   ++fast_steps_;
-  const double change = rate_change(rates_start_, rates_end);
+  double change = rate_change(rates_start_, rates_end);
+  if (karnopp) {
+    // A step that leaves its Karnopp phase (enters, leaves or jumps over the stick band) is
+    // redone in substeps whose velocity change fits into the band.
+    if (friction.karnopp_phase(trial[kV]) != friction.karnopp_phase(s_[kV])) {
+      const double band = friction.karnopp_stick_band_m_per_s();
+      change = std::max(change, kMaxRateChange * std::abs(trial[kV] - s_[kV]) / band);
+    }
+  }
   if (change > kMaxRateChange || !plausible(trial, supply, stroke)) {
     long split =
         std::clamp(static_cast<long>(std::ceil(2.0 * change / kMaxRateChange)), 4L, kMaxSplit);
@@ -241,8 +261,10 @@ void AxisModel::fast_step(double t_s, double h_s) {
       const double hs = h_s / static_cast<double>(split);
       for (long j = 0; j < split; ++j) {
         const double tj = t_s + static_cast<double>(j) * hs;
+        hold_phase(trial);
         etd_rk4_step(dynamics_, tj, hs, trial, f_end, rates_end);
         dynamics_.project(trial);
+        hold_phase(trial);
         dynamics_.derivative_and_stiff_rates(tj + hs, trial, f_end, rates_end);
         ++fast_steps_;
       }

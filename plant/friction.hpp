@@ -9,6 +9,10 @@
 
 namespace servopneu::plant {
 
+// The Karnopp phase a fixed-step integrator holds for all stages of one step (the friction
+// jumps between the phases; stages on both sides of a jump would average it away).
+enum class KarnoppPhase { by_velocity, stick, slip_positive, slip_negative };
+
 struct FrictionForce {
   double force_n = 0.0;           // F_f
   double bristle_rate_m_s = 0.0;  // dz/dt (LuGre), 0 otherwise
@@ -26,7 +30,8 @@ class Friction {
                              : coulomb_n_ + (static_n_ - coulomb_n_) * std::exp(-s * s);
   }
   // applied_n: every other force on the piston, which the Karnopp stick phase balances.
-  FrictionForce evaluate(double v_m_s, double bristle_z_m, double applied_n) const {
+  FrictionForce evaluate(double v_m_s, double bristle_z_m, double applied_n,
+                         KarnoppPhase phase = KarnoppPhase::by_velocity) const {
     FrictionForce out;
     switch (model_) {
       case FrictionModel::none:
@@ -37,17 +42,24 @@ class Friction {
             sigma0_ * bristle_z_m + sigma1_ * out.bristle_rate_m_s + viscous_n_s_per_m_ * v_m_s;
         break;
       case FrictionModel::karnopp:
-        if (std::abs(v_m_s) < stick_band_m_per_s_) {
+        if (phase == KarnoppPhase::by_velocity) phase = karnopp_phase(v_m_s);
+        if (phase == KarnoppPhase::stick) {
           // Stuck: friction holds the applied force up to F_s and damps the creep.
           out.force_n =
               std::clamp(applied_n + stick_damping_n_s_per_m_ * v_m_s, -static_n_, static_n_);
         } else {
-          out.force_n = std::copysign(stribeck_n(v_m_s), v_m_s) + viscous_n_s_per_m_ * v_m_s;
+          const double direction = phase == KarnoppPhase::slip_positive ? 1.0 : -1.0;
+          out.force_n = direction * stribeck_n(v_m_s) + viscous_n_s_per_m_ * v_m_s;
         }
         break;
     }
     return out;
   }
+  KarnoppPhase karnopp_phase(double v_m_s) const {
+    if (std::abs(v_m_s) < stick_band_m_per_s_) return KarnoppPhase::stick;
+    return v_m_s > 0.0 ? KarnoppPhase::slip_positive : KarnoppPhase::slip_negative;
+  }
+  double karnopp_stick_band_m_per_s() const { return stick_band_m_per_s_; }
   // sigma_0*|v|/g(v): the rate at which the LuGre bristle relaxes to its steady state,
   // the stiff part of the model (1/s).
   double bristle_relaxation_per_s(double v_m_s) const {
