@@ -11,6 +11,7 @@
 #include <cstdint>
 
 #include "firmware/control/control_input.hpp"
+#include "firmware/control/law_bank.hpp"
 #include "firmware/hal.hpp"
 #include "firmware/unit/axis_io.hpp"
 #include "firmware/unit/cia402.hpp"
@@ -28,8 +29,9 @@
 
 namespace servopneu::fw::unit {
 
-// Law: any control::ControlLaw (the lead's builds use control::LawBank).
-template <typename Real, ControlLaw<Real> Law>
+// Law: control::LawBank (configured from UnitParameters::law_kind and ::law), or any other
+// ControlLaw, which then keeps its own parameters (tests use a plain PID).
+template <typename Real = float, ControlLaw<Real> Law = control::LawBank<Real>>
 class PositioningUnit {
  public:
   using real_type = Real;
@@ -274,6 +276,13 @@ class PositioningUnit {
     estimator_primed_ = false;
     io_.configure(p.valve, p.ssi);
     demand_.configure(p.motion);
+    if constexpr (requires(Law & law) {
+                    law.params() = p.law;
+                    law.select(p.law_kind);
+                  }) {
+      law_.params() = p.law;
+      law_.select(p.law_kind);
+    }
   }
 
   // Latches the first error code; later ones while the fault stands do not overwrite it.

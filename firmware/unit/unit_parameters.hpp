@@ -5,10 +5,12 @@
 // row changes meaning (the persistence blob carries it).
 #include <cstdint>
 
+#include "firmware/control/law_bank.hpp"
 #include "firmware/drivers/ssi_reader.hpp"
 #include "firmware/drivers/valve_dac.hpp"
 #include "firmware/estimation/estimator.hpp"
 #include "firmware/motion/demand_generator.hpp"
+#include "firmware/unit/law_parameter_rows.hpp"
 #include "firmware/unit/parameter_table.hpp"
 #include "firmware/unit/unit_config.hpp"
 
@@ -25,6 +27,9 @@ struct UnitParameters {
   motion::DemandConfig<Real> motion{};
   drivers::ValveDacConfig<Real> valve{};
   drivers::SsiConfig ssi{};
+  // The control law: which one runs, and every law's parameters (LawBank).
+  control::LawKind law_kind = control::LawKind::smc_fig17_18;
+  control::LawParams<Real> law{};
 };
 
 template <typename Real>
@@ -72,6 +77,8 @@ inline constexpr ParamDescriptor<UnitParameters<Real>> kParameterTable[] = {
     P("ssi_min_count", "count", i32, 0, 16777215, ssi.min_count),
     P("ssi_max_count", "count", i32, 0, 16777215, ssi.max_count),
     P("ssi_max_jump", "count/tick", i32, 1, 16777215, ssi.max_jump_counts_per_tick),
+    // the control laws (firmware/control/)
+    SERVOPNEU_LAW_ROWS(P),
 #undef P
 };
 
@@ -88,7 +95,9 @@ bool parameters_valid(const UnitParameters<Real>& p) {
       qs != QuickStopOption::ramp_then_stay) {
     return false;
   }
-  return p.unit.soft_limit_min_nm < p.unit.soft_limit_max_nm && p.ssi.min_count < p.ssi.max_count;
+  // The laws' own rules (firmware/control/), for every law, selected or not.
+  return p.unit.soft_limit_min_nm < p.unit.soft_limit_max_nm && p.ssi.min_count < p.ssi.max_count &&
+         control::valid(p.law);
 }
 
 }  // namespace servopneu::fw::unit

@@ -207,3 +207,65 @@ TEST(ParameterBlob, Crc32MatchesTheStandardCheckValue) {
 }
 
 }  // namespace
+
+namespace {
+
+// The default unit runs the LawBank; choosing the law and its gains through the map is
+// what a PLC or the operating window does.
+TEST(RegisterMap, LawChoiceAndGainsThroughTheMapDriveTheLawBank) {
+  servopneu::test::FakeAxis axis;
+  PositioningUnit<float> unit;
+  auto write_i32 = [&](const char* name, std::int32_t v) {
+    std::uint16_t r[2];
+    put_i32(r, v);
+    return write_holding(unit, param_addr(name), 2, r);
+  };
+  auto write_f32 = [&](const char* name, float v) {
+    std::uint16_t r[2];
+    put_f32(r, v);
+    return write_holding(unit, param_addr(name), 2, r);
+  };
+  ASSERT_EQ(write_i32("law_kind", static_cast<int>(servopneu::fw::control::LawKind::pid)),
+            ModbusException::none);
+  ASSERT_EQ(write_f32("pid.ki", 0.0f), ModbusException::none);
+  EXPECT_EQ(unit.law().selected(), servopneu::fw::control::LawKind::pid);
+  EXPECT_EQ(unit.law().params().pid.gains.ki_per_m_s, 0.0f);
+  // The law's own range rules hold: u_min above u_max is refused.
+  EXPECT_EQ(write_f32("pid.u_min", 1.0f), ModbusException::illegal_data_value);
+  EXPECT_EQ(write_i32("law_kind", 14), ModbusException::illegal_data_value);
+
+  auto tick = [&] {
+    unit.tick(axis);
+    axis.advance();
+  };
+  auto cw = [&](std::uint16_t v) {
+    write_holding(unit, 0, 1, &v);
+    tick();
+  };
+  for (int i = 0; i < 5; ++i) tick();
+  cw(0x06);
+  cw(0x07);
+  cw(0x0F);
+  ASSERT_EQ(unit.snapshot().statusword & 0x6F, 0x27);
+  std::uint16_t target[2];
+  put_i32(target, 140'000'000);
+  write_holding(unit, 2, 2, target);
+  cw(0x1F);
+  cw(0x0F);
+  for (int i = 0; i < 1500 && !(unit.snapshot().statusword & sw::target_reached); ++i) tick();
+  EXPECT_TRUE(unit.snapshot().statusword & sw::target_reached);
+  EXPECT_NEAR(axis.x_m, 0.140, 30e-6);
+}
+
+TEST(RegisterMap, TableCoversEveryLawAndFitsTheAddressSpace) {
+  EXPECT_GT(kParameterCount<float>, 400u);
+  EXPECT_LT(kHoldingParamEnd<float>, 2000u);
+  // Names are unique: the documentation and tools address rows by name.
+  for (std::size_t i = 0; i < kParameterCount<float>; ++i) {
+    for (std::size_t j = i + 1; j < kParameterCount<float>; ++j) {
+      EXPECT_STRNE(kParameterTable<float>[i].name, kParameterTable<float>[j].name);
+    }
+  }
+}
+
+}  // namespace
