@@ -19,34 +19,47 @@ struct EtdPhi {
   double phi3 = 1.0 / 6.0;
 };
 
+namespace detail {
+// sum_{j<8} z^j/(j+k)! by Horner's rule; below 1e-12 relative for |z| < 0.2.
+template <int K>
+double phi_series(double z) {
+  constexpr auto factorial = [](int n) {
+    double f = 1.0;
+    for (int i = 2; i <= n; ++i) f *= i;
+    return f;
+  };
+  constexpr double c[8] = {1.0 / factorial(K),     1.0 / factorial(K + 1), 1.0 / factorial(K + 2),
+                           1.0 / factorial(K + 3), 1.0 / factorial(K + 4), 1.0 / factorial(K + 5),
+                           1.0 / factorial(K + 6), 1.0 / factorial(K + 7)};
+  double sum = c[7];
+  for (int j = 6; j >= 0; --j) sum = sum * z + c[j];
+  return sum;
+}
+constexpr double kSeriesBelow = 0.2;  // where the closed forms would cancel
+}  // namespace detail
+
 inline EtdPhi etd_phi_with_exp(double z, double e) {
   EtdPhi p;
   p.e = e;
-  if (std::abs(z) < 0.2) {
-    // Eight terms: below 1e-12 relative for |z| < 0.2, where the closed forms would cancel.
-    double term1 = 1.0, term2 = 0.5, term3 = 1.0 / 6.0;
-    double s1 = 0.0, s2 = 0.0, s3 = 0.0;
-    for (int j = 0; j < 8; ++j) {
-      s1 += term1;
-      s2 += term2;
-      s3 += term3;
-      term1 *= z / (j + 2);
-      term2 *= z / (j + 3);
-      term3 *= z / (j + 4);
-    }
-    p.phi1 = s1;
-    p.phi2 = s2;
-    p.phi3 = s3;
+  if (std::abs(z) < detail::kSeriesBelow) {
+    p.phi1 = detail::phi_series<1>(z);
+    p.phi2 = detail::phi_series<2>(z);
+    p.phi3 = detail::phi_series<3>(z);
   } else {
-    p.phi1 = (e - 1.0) / z;
-    p.phi2 = (e - 1.0 - z) / (z * z);
-    p.phi3 = (e - 1.0 - z - 0.5 * z * z) / (z * z * z);
+    const double inv_z = 1.0 / z;
+    p.phi1 = (e - 1.0) * inv_z;
+    p.phi2 = (p.phi1 - 1.0) * inv_z;
+    p.phi3 = (p.phi2 - 0.5) * inv_z;
   }
   return p;
 }
 
 inline EtdPhi etd_phi(double z) {
   return etd_phi_with_exp(z, std::exp(z));
+}
+
+inline double etd_phi1_with_exp(double z, double e) {
+  return std::abs(z) < detail::kSeriesBelow ? detail::phi_series<1>(z) : (e - 1.0) / z;
 }
 
 // One step from s at t_s, given the derivative f_start = f(t_s, s) and the rates lambda
@@ -70,9 +83,8 @@ void etd_rk4_step(const System& system, double t_s, double h_s, std::array<doubl
     const double z = -lambda[i] * h_s;
     const double e_half_i = std::exp(0.5 * z);
     full[i] = etd_phi_with_exp(z, e_half_i * e_half_i);
-    const EtdPhi half = etd_phi_with_exp(0.5 * z, e_half_i);
     e_half[i] = e_half_i;
-    h_half_phi[i] = 0.5 * h_s * half.phi1;
+    h_half_phi[i] = 0.5 * h_s * etd_phi1_with_exp(0.5 * z, e_half_i);
   }
 
   const auto remainder = [&](double t, const Vec& u, Vec& n) {
