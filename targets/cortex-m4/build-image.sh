@@ -10,6 +10,7 @@ source "$root/targets/cortex-m4/flags.sh"
 out=${1:?usage: build-image.sh OUT_DIR [extra compiler flags]}
 shift
 name=${IMAGE_NAME:-servopneu-m4}
+main_source=${IMAGE_MAIN:-main_cortex_m4.cpp}  # measure_cortex_m4.cpp: instruction counts
 if ! command -v "$ARM_CXX" >/dev/null 2>&1; then
   echo "build-image: $ARM_CXX not found; skipped"
   exit 77
@@ -21,7 +22,7 @@ here=$root/targets/cortex-m4
 "$ARM_CXX" "${ARM_CXX_FLAGS[@]}" -O2 -fno-math-errno -ffp-contract=off -I"$root" \
   -nostartfiles --specs=nano.specs -Wl,--gc-sections -Wl,-T,"$here/stm32f405.ld" \
   -Wl,-Map,"$out/$name.map" "$@" \
-  "$here/startup.cpp" "$here/main_cortex_m4.cpp" -lm -o "$out/$name.elf"
+  "$here/startup.cpp" "$here/$main_source" -lm -o "$out/$name.elf"
 # No heap, no exceptions: none of these may be linked in, not even unused.
 forbidden='^(malloc|free|calloc|realloc|_sbrk|_sbrk_r|_malloc_r|_free_r|__cxa_allocate_exception|__cxa_throw|__gxx_personality_v0|_Znwj|_Znaj|_ZdlPv|_ZdaPv)$'
 if "$ARM_NM" "$out/$name.elf" | awk '{print $NF}' | grep -E "$forbidden"; then

@@ -31,18 +31,26 @@ struct Row {
   std::uint16_t dac;
 };
 
+// What one tick runs; the replay uses the defaults, the benchmarks vary them.
+struct TickConfig {
+  fw::control::LawKind law = fw::control::LawKind::smc_fig17_18;
+  bool with_law = true;  // false: u = 0, to measure the tick around the law
+  fw::estimation::EstimatorKind estimator = fw::estimation::EstimatorKind::kalman;
+  fw::motion::DemandKind demand = fw::motion::DemandKind::scurve;
+};
+
 class ReplayUnit {
  public:
   static constexpr float kDt = static_cast<float>(kReplayDt_s);
   static constexpr float kUmToM = 1e-6f;
 
-  explicit ReplayUnit(fw::control::LawKind law) {
+  explicit ReplayUnit(const TickConfig& cfg) : with_law_(cfg.with_law) {
     fw::estimation::EstimatorConfig<float> ec;
-    ec.kind = fw::estimation::EstimatorKind::kalman;
+    ec.kind = cfg.estimator;
     ec.kalman.quantum_m = kUmToM;
     estimator_.configure(ec);
-    demand_.configure({fw::motion::DemandKind::scurve, {0.3f, 3.0f, 100.0f}, {}});
-    laws_.select(law);
+    demand_.configure({cfg.demand, {0.3f, 3.0f, 100.0f}, {0.005f, 2.0f}});
+    laws_.select(cfg.law);
   }
 
   Row step(std::uint32_t k, const SsiSample& sample) {
@@ -68,7 +76,7 @@ class ReplayUnit {
     in.e_m = d.y_m - x.y_m;
     in.e_dot_m_s = d.v_m_s - x.v_m_s;
     in.e_ddot_m_s2 = d.a_m_s2 - x.a_m_s2;
-    const float u = laws_.update(in);
+    const float u = with_law_ ? laws_.update(in) : 0.0f;
     return {k, reading.status, reading.count, x, d, u, dac_.to_code(u)};
   }
 
@@ -78,6 +86,7 @@ class ReplayUnit {
   fw::motion::DemandGenerator<float> demand_{};
   fw::control::LawBank<float> laws_{};
   fw::drivers::ValveDac<float> dac_{};
+  bool with_law_;
 };
 
 // "law<<16|tick status count y v a y_d v_d a_d u dac", in hex (floats as bit patterns).
@@ -106,7 +115,9 @@ template <typename Sink>
 void run(Sink&& sink, std::uint32_t repeat = 1) {
   for (std::uint32_t rep = 0; rep < repeat; ++rep) {
     for (std::size_t law = 0; law < fw::control::kLawKindCount; ++law) {
-      ReplayUnit unit(static_cast<fw::control::LawKind>(law));
+      TickConfig cfg;
+      cfg.law = static_cast<fw::control::LawKind>(law);
+      ReplayUnit unit(cfg);
       char line[kLineChars];
       std::uint32_t k = 0;
       for (const SsiSample& s : kReplayInput) {
