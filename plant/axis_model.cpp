@@ -64,7 +64,9 @@ AxisModel::AxisModel(const AxisParams& params)
       dynamics_(params),
       reference_(reference_stepper(params)),
       fast_step_s_(std::min(std::max(params.integrator.fast_step_s, 1e-7),
-                            fast_step_limit_s(dynamics_, params))) {
+                            fast_step_limit_s(dynamics_, params))),
+      contact_omega_(
+          std::sqrt(params.cylinder.end_stop_stiffness_n_per_m / dynamics_.moving_mass_kg())) {
   substeps_.reserve(kMaxSubstepSamples);
   reset_at_rest(0.5 * params.cylinder.stroke_m);
 }
@@ -217,6 +219,7 @@ void AxisModel::fast_step(double t_s, double h_s) {
   // a chamber runs into its laminar branch) the explicit remainder carries the change, stable
   // only while |delta lambda|*h stays small: such a step is redone in substeps.
   constexpr double kMaxRateChange = 1.0;
+  constexpr double kRestingSpeedMPerS = 1e-3;
   constexpr long kMaxSplit = 256;
   const double supply = params_.gas.supply_pressure_pa;
   const double stroke = params_.cylinder.stroke_m;
@@ -251,9 +254,18 @@ void AxisModel::fast_step(double t_s, double h_s) {
       change = std::max(change, kMaxRateChange * std::abs(trial[kV] - s_[kV]) / band);
     }
   }
-  if (change > kMaxRateChange || !plausible(trial, supply, stroke)) {
-    long split =
-        std::clamp(static_cast<long>(std::ceil(2.0 * change / kMaxRateChange)), 4L, kMaxSplit);
+  // An end-stop impact lasts about pi/omega_stop (0.4 ms for the bare dsnu25): a step that
+  // touches a stop with the piston moving is resolved with omega_stop*h <= 0.2. Resting on a
+  // stop (v ~ 0) needs no substeps.
+  const auto in_contact = [stroke](const StateVector& s) { return s[kX] < 0.0 || s[kX] > stroke; };
+  const bool impact = (in_contact(s_) || in_contact(trial)) &&
+                      (in_contact(s_) != in_contact(trial) ||
+                       std::max(std::abs(s_[kV]), std::abs(trial[kV])) > kRestingSpeedMPerS);
+  const long contact_split = impact ? static_cast<long>(std::ceil(h_s * contact_omega_ / 0.2)) : 1;
+  if (change > kMaxRateChange || contact_split > 1 || !plausible(trial, supply, stroke)) {
+    long split = std::clamp(
+        std::max(static_cast<long>(std::ceil(2.0 * change / kMaxRateChange)), contact_split), 4L,
+        kMaxSplit);
     for (int attempt = 0; attempt < 2; ++attempt) {
       trial = s_;
       f_end = f_start_;

@@ -96,7 +96,8 @@ class AxisModel {
   AxisDynamics dynamics_;
   StateVector s_{};
   DormandPrinceStepper<kStateSize> reference_;
-  double fast_step_s_;  // the fast mode's step: fast_step_s within the stability limit
+  double fast_step_s_;    // the fast mode's step: fast_step_s within the stability limit
+  double contact_omega_;  // sqrt(k_stop / M), rad/s
   long fast_steps_ = 0;
   StateVector f_start_{};  // fast mode: derivative and stiff rates at s_
   StateVector rates_start_{};

@@ -29,6 +29,10 @@ struct CylinderParams {
   // End stops: stiff, damped contact (elastomer cushion class, est.).
   double end_stop_stiffness_n_per_m = 1e7;
   double end_stop_damping_n_s_per_m = 2e3;
+  // The damping builds up over the first part of the compression, so that the contact force
+  // starts from zero instead of jumping to -c*v at first touch (Hunt & Crossley 1975, ASME J.
+  // Appl. Mech. 42(2), make it proportional to the penetration); 0.1 mm, est.
+  double end_stop_damping_depth_m = 0.1e-3;
 };
 
 struct LoadParams {

@@ -15,6 +15,7 @@ Cylinder::Cylinder(const CylinderParams& params)
       dead_a_m3_(params.dead_volume_a_m3),
       dead_b_m3_(params.dead_volume_b_m3),
       stop_stiffness_n_per_m_(params.end_stop_stiffness_n_per_m),
-      stop_damping_n_s_per_m_(params.end_stop_damping_n_s_per_m) {}
+      stop_damping_n_s_per_m_(params.end_stop_damping_n_s_per_m),
+      inv_damping_depth_m_(1.0 / std::max(params.end_stop_damping_depth_m, 1e-9)) {}
 
 }  // namespace servopneu::plant

@@ -26,15 +26,13 @@ class Cylinder {
   // Contact force of the end stops: a spring-damper that only pushes, active below x = 0
   // and above x = stroke.
   double end_stop_force_n(double x_m, double v_m_s) const {
-    // A contact can push the piston back but never pull it (no sticking to the stop).
-    if (x_m < 0.0) {
-      return std::max(-stop_stiffness_n_per_m_ * x_m - stop_damping_n_s_per_m_ * v_m_s, 0.0);
-    }
-    if (x_m > stroke_m_) {
-      return std::min(
-          -stop_stiffness_n_per_m_ * (x_m - stroke_m_) - stop_damping_n_s_per_m_ * v_m_s, 0.0);
-    }
-    return 0.0;
+    const double depth_m = x_m < 0.0 ? -x_m : x_m - stroke_m_;
+    if (depth_m <= 0.0) return 0.0;
+    const double damping = stop_damping_n_s_per_m_ * std::min(depth_m * inv_damping_depth_m_, 1.0);
+    // Positive pushes towards the rod end. A contact can push the piston back but never
+    // pull it (no sticking to the stop).
+    if (x_m < 0.0) return std::max(stop_stiffness_n_per_m_ * depth_m - damping * v_m_s, 0.0);
+    return std::min(-stop_stiffness_n_per_m_ * depth_m - damping * v_m_s, 0.0);
   }
   // Stiffness and damping seen while in contact (for step-size reasoning and tests).
   double end_stop_stiffness_n_per_m() const { return stop_stiffness_n_per_m_; }
@@ -48,6 +46,7 @@ class Cylinder {
   double dead_b_m3_;
   double stop_stiffness_n_per_m_;
   double stop_damping_n_s_per_m_;
+  double inv_damping_depth_m_;
 };
 
 }  // namespace servopneu::plant

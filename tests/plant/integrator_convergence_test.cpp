@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -12,7 +13,12 @@
 namespace servopneu::plant {
 namespace {
 
-std::vector<double> trajectory(IntegratorMode mode, double fast_step_s, double tolerance) {
+double sine_volts(double t_s) {
+  return 5.0 + 0.6 * std::sin(2.0 * std::numbers::pi * 2.0 * t_s);
+}
+
+std::vector<double> trajectory(IntegratorMode mode, double fast_step_s, double tolerance,
+                               double (*volts)(double) = test::standard_pulse_volts) {
   AxisParams p = test::preset("dsnu25");
   p.integrator.mode = mode;
   p.integrator.fast_step_s = fast_step_s;
@@ -20,8 +26,7 @@ std::vector<double> trajectory(IntegratorMode mode, double fast_step_s, double t
   AxisModel model(p);
   model.reset_at_rest(0.1);
   std::vector<double> x;
-  test::run_open_loop(model, 2.0, test::standard_pulse_volts,
-                      [&](const AxisModel& m) { x.push_back(m.state().x_m); });
+  test::run_open_loop(model, 2.0, volts, [&](const AxisModel& m) { x.push_back(m.state().x_m); });
   return x;
 }
 
@@ -56,6 +61,18 @@ TEST(IntegratorConvergence, FastModeConvergesToTheReference) {
   EXPECT_LT(errors[1], 0.5 * errors[0]);
   EXPECT_LT(errors[2], 0.5 * errors[1]);
   EXPECT_LT(errors[3], 0.5 * errors[2]);
+}
+
+TEST(IntegratorConvergence, RepeatedStopImpactsStayBelowOneMicron) {
+  // A 2 Hz valve sine drives the piston into the rod-end stop twice a second: the impacts
+  // (0.4 ms contact) are where a fixed step loses accuracy unless it resolves them.
+  const std::vector<double> truth = trajectory(IntegratorMode::reference, 0.0, 1e-11, sine_volts);
+  EXPECT_GT(*std::max_element(truth.begin(), truth.end()), AxisParams{}.cylinder.stroke_m);
+  const double error = max_error_m(
+      trajectory(IntegratorMode::fast, AxisParams{}.integrator.fast_step_s, 0.0, sine_volts),
+      truth);
+  RecordProperty("max_error_nm_impacts", static_cast<int>(error * 1e9));
+  EXPECT_LT(error, 1e-6);
 }
 
 }  // namespace
