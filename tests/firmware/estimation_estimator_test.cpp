@@ -230,7 +230,7 @@ TEST(KalmanCA, CovarianceStaysSymmetricPositive) {
   est::KalmanCA<float> kal;
   kal.reset(0.f);
   for (int k = 0; k < 5000; ++k) kal.update(1e-5f * float(k / 3), 0.002f);
-  const auto& p = kal.covariance();
+  const auto p = kal.covariance();
   for (int i = 0; i < 3; ++i) {
     EXPECT_GT(p[i][i], 0.f);
     for (int j = 0; j < 3; ++j) EXPECT_EQ(p[i][j], p[j][i]);
