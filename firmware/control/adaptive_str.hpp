@@ -50,8 +50,11 @@ struct AdaptiveStrParams {
   Real forgetting = Real(0.995);        // lambda in (0.9, 1]
   Real initial_covariance = Real(100);  // P0 = p0 * I
   Real covariance_trace_max = Real(1e4);
-  Real adaptation_dead_zone_m_s = Real(0.0005);  // |prediction error| below: no update
-  bool adapt = true;                             // false: fixed prior (a plain pole placement)
+  Real adaptation_dead_zone_m_s = Real(0.0005);
+  // No update while the piston is (nearly) stuck: static friction and the valve overlap
+  // make v = 0 for u != 0, which RLS would read as "b is small" and answer with huge gains.
+  Real adaptation_min_speed_m_s = Real(0.01);  // |prediction error| below: no update
+  bool adapt = true;                           // false: fixed prior (a plain pole placement)
   Real u_limit = Real(1);
 };
 
@@ -70,6 +73,7 @@ constexpr bool valid(const AdaptiveStrParams<Real>& p) {
          in(p.initial_covariance, Real(1e-6), Real(1e6)) &&
          in(p.covariance_trace_max, Real(3) * p.initial_covariance, Real(1e9)) &&
          in(p.adaptation_dead_zone_m_s, Real(0), Real(1)) &&
+         in(p.adaptation_min_speed_m_s, Real(0), Real(10)) &&
          (p.integral_time_s == Real(0) || in(p.integral_time_s, Real(1e-3), Real(1e3))) &&
          in(p.integral_limit_m_s, Real(0), Real(10)) && in(p.integral_band_m, Real(0), Real(10)) &&
          p.u_limit > Real(0) && p.u_limit <= Real(1);
@@ -191,6 +195,9 @@ class AdaptiveStr {
     for (std::size_t i = 0; i < kN; ++i) prediction += theta_[i] * phi[i];
     const Real err = v - prediction;
     if (std::fabs(err) <= p.adaptation_dead_zone_m_s) return;
+    if (std::fabs(v) < p.adaptation_min_speed_m_s &&
+        std::fabs(v_prev_) < p.adaptation_min_speed_m_s)
+      return;
 
     std::array<Real, kN> Pphi{};
     for (std::size_t i = 0; i < kN; ++i)

@@ -36,8 +36,9 @@ constexpr FuzzyRuleTable macvicar_whelan_rules() {
 
 template <typename Real = float>
 struct FuzzyPdParams {
-  Real e_scale_m = Real(0.01);    // |e| mapped to the outermost set (PB/NB)
-  Real de_scale_m_s = Real(0.3);  // |e'| mapped to the outermost set
+  // dsnu25 starting points found on the physics twin (docs/control.md).
+  Real e_scale_m = Real(0.042);    // |e| mapped to the outermost set (PB/NB)
+  Real de_scale_m_s = Real(1.05);  // |e'| mapped to the outermost set
   // Set centres on the normalized universe [-1, 1], strictly increasing, used for both
   // inputs; the ends act as shoulders (full membership beyond them).
   std::array<Real, kFuzzySets> centers{Real(-1),    Real(-2) / 3, Real(-1) / 3, Real(0),
@@ -46,8 +47,8 @@ struct FuzzyPdParams {
   std::array<Real, kFuzzySets> outputs{Real(-1),   Real(-0.55), Real(-0.25), Real(0),
                                        Real(0.25), Real(0.55),  Real(1)};
   FuzzyRuleTable rules = macvicar_whelan_rules();  // rules[e set][e' set] = output label
-  Real u_scale = Real(1);                          // output gain
-  Real ki_per_m_s = Real(40);       // integral on e outside the fuzzy part; 0 = pure PD
+  Real u_scale = Real(0.29);                       // output gain
+  Real ki_per_m_s = Real(2.7);      // integral on e outside the fuzzy part; 0 = pure PD
   Real integral_limit = Real(0.2);  // |integral term| bound, in u
 };
 

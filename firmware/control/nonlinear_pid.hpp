@@ -14,10 +14,11 @@ namespace servopneu::fw::control {
 
 template <typename Real = float>
 struct NonlinearPidParams {
-  PidGains<Real> near{Real(40), Real(40), Real(0.4)};  // gains at e = 0
-  PidGains<Real> far{Real(15), Real(0), Real(0.5)};    // gains for |e| >> e_scale
-  Real e_scale_m = Real(0.005);                        // where the schedule is 63 % through
-  Real dead_zone = Real(0.015);      // valve overlap, fraction of travel (MPYE 1-2 %)
+  // dsnu25 starting points found on the physics twin (docs/control.md).
+  PidGains<Real> near{Real(4.5), Real(1.5), Real(0.32)};  // gains at e = 0
+  PidGains<Real> far{Real(3.0), Real(0), Real(0.23)};     // gains for |e| >> e_scale
+  Real e_scale_m = Real(0.017);                           // where the schedule is 63 % through
+  Real dead_zone = Real(0.04);       // valve overlap + breakaway, fraction of the command
   Real dead_zone_band = Real(0.01);  // |u| over which the compensation fades in
   PidShared<Real> shared{};
 };

@@ -9,9 +9,9 @@ namespace servopneu::fw::control {
 
 template <typename Real = float>
 struct PidParams {
-  // dsnu25 starting point (docs/control.md): crossover near 15 rad/s on an axis
-  // that runs at about 0.75 m/s for u = 1, well below the ~55 rad/s air spring.
-  PidGains<Real> gains{Real(20), Real(20), Real(0.4)};
+  // dsnu25 starting point found on the physics twin (docs/control.md): the axis moves at
+  // about 6 m/s per unit command near the centre; kp = 6.5 /m, crossover ~40 rad/s.
+  PidGains<Real> gains{Real(6.5), Real(1.5), Real(0.16)};
   PidShared<Real> shared{};
 };
 

@@ -39,7 +39,7 @@ struct PidShared {
   Real integral_limit = Real(0.5);              // |integral term| bound, in u
   Real u_min = Real(-1);                        // output limits, within [-1, 1]
   Real u_max = Real(1);
-  Real kff_v_s_per_m = Real(1.3);   // u per m/s of y_d' (about 1 / no-load speed at u=1)
+  Real kff_v_s_per_m = Real(0.15);  // u per m/s of y_d' (1 / small-signal speed gain)
   Real kff_a_s2_per_m = Real(0.0);  // u per m/s^2 of y_d''
 };
 

@@ -14,12 +14,13 @@ namespace servopneu::fw::control {
 
 template <typename Real = float>
 struct PvaParams {
-  Real kp_per_m = Real(25);           // u per metre of error
-  Real kv_s_per_m = Real(0.4);        // u per m/s of velocity
-  Real ka_s2_per_m = Real(0.003);     // u per m/s^2 of acceleration
-  Real kff_v_s_per_m = Real(1.7);     // kv + 1/(0.75 m/s): the axis's no-load speed at u=1
-  Real kff_a_s2_per_m = Real(0.003);  // = ka
-  Real dead_zone = Real(0.015);       // valve overlap, fraction of travel (MPYE 1-2 %)
+  // dsnu25 starting points found on the physics twin (docs/control.md).
+  Real kp_per_m = Real(5.6);           // u per metre of error
+  Real kv_s_per_m = Real(0.21);        // u per m/s of velocity
+  Real ka_s2_per_m = Real(0.0024);     // u per m/s^2 of acceleration
+  Real kff_v_s_per_m = Real(0.36);     // kv + 1/(6 m/s): the axis's small-signal speed gain
+  Real kff_a_s2_per_m = Real(0.0024);  // = ka
+  Real dead_zone = Real(0.032);        // valve overlap + breakaway, fraction of the command
   Real dead_zone_band = Real(0.01);
   Real u_limit = Real(1);
 };

@@ -27,13 +27,14 @@ inline constexpr std::size_t kRbfN = kRbfV * kRbfY;
 
 template <typename Real = float>
 struct RbfParams {
-  Real lambda_per_s = Real(30);    // s = e' + lambda*e: position-error bandwidth
-  Real k_s_s_per_m = Real(0.5);    // u per m/s of s  (kp = k_s*lambda = 15 /m)
-  Real kff_v_s_per_m = Real(1.3);  // u per m/s of y_d' (1 / no-load speed at u=1)
-  Real v_max_m_s = Real(0.6);      // velocity span of the grid
-  Real y_min_m = Real(0);          // position span of the grid (the stroke)
+  // dsnu25 starting points found on the physics twin (docs/control.md).
+  Real lambda_per_s = Real(14);     // s = e' + lambda*e: position-error bandwidth
+  Real k_s_s_per_m = Real(0.092);   // u per m/s of s  (kp = k_s*lambda = 1.3 /m)
+  Real kff_v_s_per_m = Real(0.15);  // u per m/s of y_d' (1 / small-signal speed gain)
+  Real v_max_m_s = Real(0.6);       // velocity span of the grid
+  Real y_min_m = Real(0);           // position span of the grid (the stroke)
   Real y_max_m = Real(0.2);
-  Real learning_rate = Real(20);               // eta, u per (m/s) per s per unit activation
+  Real learning_rate = Real(0.6);              // eta, u per (m/s) per s per unit activation
   Real e_modification = Real(0.01);            // sigma (dimensionless leak of the weights)
   Real learning_dead_zone_m_s = Real(0.0005);  // |s| below: no learning
   Real weight_max = Real(0.5);                 // |W_i| bound, in u

@@ -16,7 +16,7 @@ namespace servopneu::fw::control {
 template <typename Real = float>
 struct AccelCorrectionParams {
   bool enabled = false;
-  Real s_a_m = Real(0.0005);  // half-width of the acceleration-correction layer
+  Real s_a_m = Real(0.0001);  // half-width of the acceleration-correction layer
 };
 
 template <typename Real>

@@ -24,12 +24,14 @@ enum class ReachingKind : std::uint8_t {
 template <typename Real = float>
 struct ReachingParams {
   ReachingKind kind = ReachingKind::double_modified_boundary_layer;
-  Real u_max = Real(1);       // normalized valve command at full drive, (0, 1]
-  Real s_k_m = Real(0.01);    // boundary layer half-width (plain and modified)
-  Real u0 = Real(0.1);        // threshold command that still moves the piston, [0, u_max)
-  Real s_k1_m = Real(0.002);  // double modified: inner layer
-  Real s_k2_m = Real(0.01);   // double modified: outer layer, s_k1 < s_k2
-  Real delta = Real(0.5);     // double modified: inner-layer scaling, (0, 1]
+  // Defaults: dsnu25 starting points found on the physics twin (docs/control.md); the
+  // layers are wide because the MPYE-5-1/8-HF valve is large for a 25 mm bore.
+  Real u_max = Real(0.55);   // normalized valve command at full drive, (0, 1]
+  Real s_k_m = Real(0.17);   // boundary layer half-width (plain and modified)
+  Real u0 = Real(0.045);     // threshold command that still moves the piston, [0, u_max)
+  Real s_k1_m = Real(0.02);  // double modified: inner layer
+  Real s_k2_m = Real(0.17);  // double modified: outer layer, s_k1 < s_k2
+  Real delta = Real(0.66);   // double modified: inner-layer scaling, (0, 1]
 };
 
 template <typename Real>

@@ -15,10 +15,11 @@ enum class SurfaceKind : std::uint8_t { one_line, two_lines };
 template <typename Real = float>
 struct SurfaceParams {
   SurfaceKind kind = SurfaceKind::two_lines;
-  Real lambda_s = Real(0.03);        // one line: time constant of e along the line
-  Real lambda1_near_s = Real(0.05);  // two lines, |e| <= e_k (shallow, precise)
-  Real lambda2_far_s = Real(0.02);   // two lines, |e| >  e_k (steep, fast)
-  Real e_k_m = Real(0.002);          // switch-over error between the two lines
+  // Defaults: dsnu25 starting points found on the physics twin (docs/control.md).
+  Real lambda_s = Real(0.06);        // one line: time constant of e along the line
+  Real lambda1_near_s = Real(0.16);  // two lines, |e| <= e_k (shallow, precise)
+  Real lambda2_far_s = Real(0.05);   // two lines, |e| >  e_k (steep, fast)
+  Real e_k_m = Real(0.0005);         // switch-over error between the two lines
 };
 
 template <typename Real>

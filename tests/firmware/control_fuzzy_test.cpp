@@ -83,6 +83,7 @@ TEST(ControlFuzzy, ControllerScalesInputsAndOutput) {
 TEST(ControlFuzzy, EditedRuleIsUsed) {
   c::FuzzyPdParams<double> p;
   p.ki_per_m_s = 0.0;
+  p.u_scale = 1.0;
   p.rules[4][3] = 6;  // PS on e, ZE on e' -> PB
   c::FuzzyPd<double> f(p);
   ControlInput<double> in;
@@ -94,6 +95,7 @@ TEST(ControlFuzzy, IntegralWithClampingAntiWindup) {
   c::FuzzyPdParams<double> p;
   p.ki_per_m_s = 100.0;
   p.integral_limit = 0.3;
+  p.u_scale = 1.0;
   c::FuzzyPd<double> f(p);
   ControlInput<double> in;
   in.e_m = 0.001;
@@ -132,10 +134,10 @@ TEST(ControlFuzzy, Validation) {
 
 TEST(ControlFuzzy, ReachesTargetAgainstALoad) {
   c::FuzzyPd<double> f;  // defaults
-  TestPlant plant;
+  TestPlant plant = TestPlant::dsnu25_like();
   plant.disturbance_u = -0.05;
   double peak = 0.0;
-  for (int k = 0; k < 5000; ++k) {
+  for (int k = 0; k < 10000; ++k) {
     plant.step(f.update(plant.input<double>(0.05)));
     peak = std::max(peak, plant.y_m);
   }

@@ -2,6 +2,7 @@
 // parameters are refused at the valve, names round-trip, every law stays in [-1, 1].
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -87,12 +88,13 @@ TEST(ControlLawBank, ParameterEditTakesEffectNextTick) {
   bank.select(c::LawKind::smc_classical);
   ControlInput<double> in;
   in.e_m = 0.01;
-  EXPECT_EQ(bank.update(in), 1.0);
+  const double um = c::ReachingParams<double>{}.u_max;
+  EXPECT_EQ(bank.update(in), um);
   bank.params().smc[0].reaching.u_max = 0.4;
   EXPECT_EQ(bank.update(in), 0.4);
   // The other configurations keep their own parameters.
   bank.select(c::LawKind::smc_fig6_7);
-  EXPECT_EQ(bank.update(in), 1.0);
+  EXPECT_EQ(bank.update(in), um);
 }
 
 TEST(ControlLawBank, InvalidParametersAreRefusedAtTheValve) {
@@ -163,14 +165,31 @@ TEST(ControlLawBank, EveryLawFiniteAndBoundedForRandomInputs) {
 
 TEST(ControlLawBank, EveryLawSettlesOnTheTestPlant) {
   // Not the physics twin: a sanity check that every default law closes a stable loop on
-  // a velocity-lag-plus-integrator plant and ends near a 40 mm step's target.
+  // a velocity-lag-plus-integrator plant and ends near a 40 mm step's target. The
+  // switching laws chatter by design: they must stay near the target, reversing the valve.
   for (std::size_t i = 0; i < c::kLawKindCount; ++i) {
     c::LawBank<double> bank;
     bank.select(kind(i));
-    TestPlant plant;
+    const bool switching = c::is_sliding_mode(kind(i)) &&
+                           bank.params().smc[i].reaching.kind == c::ReachingKind::switching;
+    TestPlant plant = TestPlant::dsnu25_like();
     plant.y_m = 0.06;
-    for (int k = 0; k < 3000; ++k) plant.step(bank.update(plant.input<double>(0.1)));
-    EXPECT_NEAR(plant.y_m, 0.1, 0.001) << c::law_name(kind(i));
+    double worst_late_error = 0.0;
+    int reversals = 0;
+    double u_prev = 0.0;
+    for (int k = 0; k < 3000; ++k) {
+      const double u = bank.update(plant.input<double>(0.1));
+      plant.step(u);
+      if (k >= 2500) worst_late_error = std::max(worst_late_error, std::fabs(plant.y_m - 0.1));
+      if (k >= 2500 && u * u_prev < 0.0) ++reversals;
+      u_prev = u;
+    }
+    if (switching) {
+      EXPECT_LT(worst_late_error, 0.01) << c::law_name(kind(i));
+      EXPECT_GT(reversals, 50) << c::law_name(kind(i));
+    } else {
+      EXPECT_LT(worst_late_error, 0.001) << c::law_name(kind(i));
+    }
   }
 }
 

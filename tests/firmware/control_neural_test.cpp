@@ -23,7 +23,7 @@ constexpr int kTicksPerPeriod = 1000;
 // RMS tracking error of each period of a 0.5 Hz sine, 40 mm amplitude, around 100 mm.
 template <typename Real>
 std::vector<double> track(c::RbfCompensator<Real>& law, int periods) {
-  TestPlant plant;
+  TestPlant plant = TestPlant::dsnu25_like();
   plant.y_m = 0.1;
   plant.dead_band = 0.04;       // valve overlap + static friction
   plant.disturbance_u = -0.06;  // a constant load

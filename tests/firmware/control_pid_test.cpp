@@ -158,14 +158,15 @@ TEST(ControlPid, AntiWindupShortensRecoveryAfterSaturation) {
 TEST(ControlPid, IntegralRemovesSteadyErrorAgainstLoad) {
   c::PidParams<double> p;  // the documented defaults
   c::Pid<double> pid(p);
-  TestPlant plant;
+  TestPlant plant = TestPlant::dsnu25_like();
   plant.disturbance_u = -0.1;  // e.g. a vertical axis's weight
-  for (int k = 0; k < 5000; ++k) plant.step(pid.update(plant.input<double>(0.05)));
+  // ki/kp = 0.23 1/s with the defaults: a slow integral, 40 s to remove a 15 mm error.
+  for (int k = 0; k < 20000; ++k) plant.step(pid.update(plant.input<double>(0.05)));
   EXPECT_NEAR(plant.y_m, 0.05, 1e-5);
   // Without the integral the P term must hold the load: e = 0.1 / kp.
   p.gains.ki_per_m_s = 0.0;
   c::Pid<double> pd(p);
-  TestPlant plant2;
+  TestPlant plant2 = TestPlant::dsnu25_like();
   plant2.disturbance_u = -0.1;
   for (int k = 0; k < 5000; ++k) plant2.step(pd.update(plant2.input<double>(0.05)));
   EXPECT_NEAR(0.05 - plant2.y_m, 0.1 / p.gains.kp_per_m, 1e-4);
@@ -255,7 +256,7 @@ TEST(ControlNonlinearPid, IntegralSeparationFarFromTarget) {
 
 TEST(ControlNonlinearPid, ReachesTargetThroughDeadBand) {
   c::NonlinearPid<double> npid;  // defaults
-  TestPlant plant;
+  TestPlant plant = TestPlant::dsnu25_like();
   plant.dead_band = 0.015;
   for (int k = 0; k < 5000; ++k) plant.step(npid.update(plant.input<double>(0.05)));
   EXPECT_NEAR(plant.y_m, 0.05, 2e-5);
@@ -318,7 +319,7 @@ TEST(ControlPva, DeadZoneAndLimit) {
 
 TEST(ControlPva, TracksARampWithFeedForward) {
   c::Pva<double> pva;  // defaults
-  TestPlant plant;
+  TestPlant plant = TestPlant::dsnu25_like();
   double max_err = 0.0;
   for (int k = 0; k < 1500; ++k) {
     const double t = k * plant.dt_s;

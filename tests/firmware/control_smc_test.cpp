@@ -322,12 +322,13 @@ ControlInput<float> input(float e, float ed, float edd = 0.0f) {
 
 TEST(ControlSmcController, ClassicalPresetChattersWithFullCommand) {
   c::SlidingModeController<float> smc(c::smc_preset<float>(c::SmcConfig::classical));
-  EXPECT_EQ(smc.update(input(0.001f, 0.0f)), 1.0f);
-  EXPECT_EQ(smc.update(input(-0.001f, 0.0f)), -1.0f);
+  const float um = smc.params().reaching.u_max;
+  EXPECT_EQ(smc.update(input(0.001f, 0.0f)), um);
+  EXPECT_EQ(smc.update(input(-0.001f, 0.0f)), -um);
   EXPECT_EQ(smc.update(input(0.0f, 0.0f)), 0.0f);
   // s = e + lambda*e' < 0 although e > 0: braking on the line.
   const float lambda = smc.params().surface.lambda_s;
-  EXPECT_EQ(smc.update(input(0.001f, -2.0f * 0.001f / lambda)), -1.0f);
+  EXPECT_EQ(smc.update(input(0.001f, -2.0f * 0.001f / lambda)), -um);
 }
 
 TEST(ControlSmcController, PresetsMatchTheFigureTable) {
@@ -364,6 +365,7 @@ TEST(ControlSmcController, Fig910ComposesAllParts) {
   auto p = c::smc_preset<float>(c::SmcConfig::fig9_10);
   p.surface.e_k_m = 0.002f;
   p.surface.lambda2_far_s = 0.02f;
+  p.reaching.u_max = 1.0f;
   p.reaching.s_k_m = 0.01f;
   p.reaching.u0 = 0.1f;
   p.accel.s_a_m = 0.001f;
@@ -392,6 +394,7 @@ TEST(ControlSmcController, ResetRestartsPulsePeriod) {
   p.pulse.points = 1;
   p.pulse.abs_e_m = {0.0f};
   p.pulse.n = {5};
+  p.reaching.s_k_m = 0.01f;  // e = 50 mm is outside the layer
   c::SlidingModeController<float> smc(p);
   EXPECT_LT(smc.update(input(0.05f, 0.0f)), 0.0f);
   EXPECT_GT(smc.update(input(0.05f, 0.0f)), 0.0f);
@@ -419,8 +422,8 @@ TEST(ControlSmcController, OutputBoundedAndFiniteForRandomInputs) {
 TEST(ControlSmcController, DoublePrecisionInstantiates) {
   c::SlidingModeController<double> smc(c::smc_preset<double>(c::SmcConfig::fig17_18));
   ControlInput<double> in;
-  in.e_m = 0.1;
-  EXPECT_EQ(smc.update(in), 1.0);
+  in.e_m = 1.0;  // far outside every layer
+  EXPECT_EQ(smc.update(in), smc.params().reaching.u_max);
 }
 
 }  // namespace

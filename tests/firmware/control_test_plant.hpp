@@ -34,6 +34,15 @@ struct TestPlant {
     v_m_s = v_next;
   }
 
+  // The dsnu25 twin's small-signal behaviour near the closed centre (docs/control.md:
+  // about 6 m/s per unit command with the MPYE-5-1/8-HF valve), which the laws' default
+  // gains are for. The default-constructed plant is a slower axis (0.75 m/s at u = 1).
+  static TestPlant dsnu25_like() {
+    TestPlant p;
+    p.gain_m_s = 6.0;
+    return p;
+  }
+
   template <typename Real>
   fw::ControlInput<Real> input(double y_d, double y_d_dot = 0.0, double y_d_ddot = 0.0) const {
     fw::ControlInput<Real> in;
@@ -63,6 +72,15 @@ struct TestRandom {
   double symmetric(double scale) { return scale * (2.0 * uniform() - 1.0); }
 
   // A finite input of wildly varying magnitude (1e-6 .. 1e6), as a fuzzer would.
+  // The dsnu25 twin's small-signal behaviour near the closed centre (docs/control.md:
+  // about 6 m/s per unit command with the MPYE-5-1/8-HF valve), which the laws' default
+  // gains are for. The default-constructed plant is a slower axis (0.75 m/s at u = 1).
+  static TestPlant dsnu25_like() {
+    TestPlant p;
+    p.gain_m_s = 6.0;
+    return p;
+  }
+
   template <typename Real>
   fw::ControlInput<Real> input() {
     const auto r = [this] {
