@@ -118,9 +118,10 @@ enum class IntegratorMode { fast, reference };
 struct IntegratorParams {
   IntegratorMode mode = IntegratorMode::fast;
   // Fixed step of the fast mode (the model lowers it to the stability limit of the axis if
-  // needed). 200 us: 10 steps per 2 ms tick, below 1 um from the reference on the standard
-  // open-loop scenario (tests/plant/integrator_convergence_test.cpp, docs/twin.md).
-  double fast_step_s = 200e-6;
+  // needed). 250 us: 8 steps per 2 ms tick, below 1 um from the reference on the standard
+  // open-loop scenario and on repeated stop impacts (tests/plant/
+  // integrator_convergence_test.cpp, docs/twin.md).
+  double fast_step_s = 250e-6;
   double reference_tolerance = 1e-9;   // relative tolerance of the adaptive reference mode
   double reference_max_step_s = 1e-3;  // upper bound of the adaptive step
 };

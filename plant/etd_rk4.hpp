@@ -70,21 +70,27 @@ void etd_rk4_step(const System& system, double t_s, double h_s, std::array<doubl
                   const std::array<double, N>& f_start, const std::array<double, N>& lambda) {
   using Vec = std::array<double, N>;
   Vec nu = f_start;
-  Vec na, nb, nc, a, b, c, e_half, h_half_phi;
-
-  std::array<EtdPhi, N> full;
+  Vec na, nb, nc, a, b, c;
+  // Per component: exp(-lambda h/2), h/2*phi1(-lambda h/2), exp(-lambda h) and the final
+  // weights; the non-stiff components (lambda = 0) keep the Runge-Kutta values.
+  Vec e_half, h_half_phi, e_full, w1, w23, w4;
+  e_half.fill(1.0);
+  h_half_phi.fill(0.5 * h_s);
+  e_full.fill(1.0);
+  w1.fill(h_s / 6.0);
+  w23.fill(h_s / 3.0);
+  w4.fill(h_s / 6.0);
   for (std::size_t i = 0; i < N; ++i) {
-    if (lambda[i] == 0.0) {  // the non-stiff components: plain Runge-Kutta weights
-      full[i] = EtdPhi{};
-      e_half[i] = 1.0;
-      h_half_phi[i] = 0.5 * h_s;
-      continue;
-    }
+    if (lambda[i] == 0.0) continue;
     const double z = -lambda[i] * h_s;
     const double e_half_i = std::exp(0.5 * z);
-    full[i] = etd_phi_with_exp(z, e_half_i * e_half_i);
+    const EtdPhi p = etd_phi_with_exp(z, e_half_i * e_half_i);
     e_half[i] = e_half_i;
     h_half_phi[i] = 0.5 * h_s * etd_phi1_with_exp(0.5 * z, e_half_i);
+    e_full[i] = p.e;
+    w1[i] = h_s * (p.phi1 - 3.0 * p.phi2 + 4.0 * p.phi3);
+    w23[i] = h_s * (2.0 * p.phi2 - 4.0 * p.phi3);
+    w4[i] = h_s * (4.0 * p.phi3 - p.phi2);
   }
 
   const auto remainder = [&](double t, const Vec& u, Vec& n) {
@@ -102,11 +108,7 @@ void etd_rk4_step(const System& system, double t_s, double h_s, std::array<doubl
   }
   remainder(t_s + h_s, c, nc);
   for (std::size_t i = 0; i < N; ++i) {
-    const EtdPhi& p = full[i];
-    const double w1 = p.phi1 - 3.0 * p.phi2 + 4.0 * p.phi3;
-    const double w23 = 2.0 * p.phi2 - 4.0 * p.phi3;
-    const double w4 = 4.0 * p.phi3 - p.phi2;
-    s[i] = p.e * s[i] + h_s * (w1 * nu[i] + w23 * (na[i] + nb[i]) + w4 * nc[i]);
+    s[i] = e_full[i] * s[i] + w1[i] * nu[i] + w23[i] * (na[i] + nb[i]) + w4[i] * nc[i];
   }
 }
 

@@ -28,9 +28,12 @@ OrificeFlow::OrificeFlow(const OrificeFlowParams& params)
                                                         : params.critical_ratio),
       laminar_ratio_(std::clamp(params.laminar_ratio, 0.9, 1.0 - 1e-9)),
       flow_at_laminar_ratio_(0.0),
+      laminar_slope_(0.0),
+      inv_subsonic_span_(1.0 / (1.0 - critical_ratio_)),
       density_factor_(kIso6358ReferenceDensityKgPerM3 *
                       std::sqrt(kIso6358ReferenceTemperatureK / params.temperature_k)) {
   flow_at_laminar_ratio_ = subsonic_flow(laminar_ratio_);
+  laminar_slope_ = flow_at_laminar_ratio_ / (1.0 - laminar_ratio_);
 }
 
 double OrificeFlow::nozzle_subsonic_flow(double r) {

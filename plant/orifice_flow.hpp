@@ -25,7 +25,7 @@ class OrificeFlow {
   double normalized_flow(double r) const {
     // Near r = 1 both forms have an infinite slope; a straight line to zero keeps dmdot/dp
     // finite (laminar flow through a nearly balanced restriction).
-    if (r > laminar_ratio_) return flow_at_laminar_ratio_ * (1.0 - r) / (1.0 - laminar_ratio_);
+    if (r > laminar_ratio_) return laminar_slope_ * (1.0 - r);
     return subsonic_flow(r);
   }
   // Mass flow from port 1 to port 2 in kg/s (negative: from 2 to 1) through a restriction of
@@ -55,7 +55,7 @@ class OrificeFlow {
   double subsonic_flow(double r) const {
     if (r <= critical_ratio_) return 1.0;
     if (model_ == FlowModel::nozzle) return nozzle_subsonic_flow(r);
-    const double s = (r - critical_ratio_) / (1.0 - critical_ratio_);
+    const double s = (r - critical_ratio_) * inv_subsonic_span_;
     return std::sqrt(std::max(1.0 - s * s, 0.0));
   }
   static double nozzle_subsonic_flow(double r);  // Psi(r)/Psi_max
@@ -64,7 +64,9 @@ class OrificeFlow {
   double critical_ratio_;
   double laminar_ratio_;
   double flow_at_laminar_ratio_;
-  double density_factor_;  // rho_0 * sqrt(T_0 / T_up)
+  double laminar_slope_;      // phi(r_l)/(1 - r_l)
+  double inv_subsonic_span_;  // 1/(1 - b)
+  double density_factor_;     // rho_0 * sqrt(T_0 / T_up)
 };
 
 // Psi_max of the nozzle form: (2/(k+1))^(1/(k-1)) * sqrt(k/(k+1)), 0.4842 for air.
