@@ -128,6 +128,7 @@ void sine_table(double q_m, double amp_m, double f_hz) {
 void step_table(double q_m, double step_m) {
   std::printf("\n## quantized position step of %.3f mm at rest, quantum %.3f mm\n\n", step_m * 1e3,
               q_m * 1e3);
+  std::printf("(\"never\": still above the threshold 0.9 s after the step)\n\n");
   std::printf(
       "| estimator | v peak [mm/s] | v settles below 1 mm/s after [ms] | a peak [m/s^2] | a "
       "settles below 0.1 m/s^2 after [ms] |\n|---|---|---|---|---|\n");
@@ -144,8 +145,13 @@ void step_table(double q_m, double step_m) {
       if (std::fabs(r.v[k]) >= 1e-3) v_settle = t - t_step + kDt;
       if (std::fabs(r.a[k]) >= 0.1) a_settle = t - t_step + kDt;
     }
-    std::printf("| %s | %.1f | %.0f | %.1f | %.0f |\n", s.label.c_str(), v_peak * 1e3,
-                v_settle * 1e3, a_peak, a_settle * 1e3);
+    // Still above the threshold at the end of the window: it never settles (limit cycle).
+    const double window_ms = (ticks * kDt - t_step) * 1e3;
+    auto settle = [&](double t_s) {
+      return t_s * 1e3 >= window_ms ? std::string("never") : std::to_string(int(t_s * 1e3 + 0.5));
+    };
+    std::printf("| %s | %.1f | %s | %.1f | %s |\n", s.label.c_str(), v_peak * 1e3,
+                settle(v_settle).c_str(), a_peak, settle(a_settle).c_str());
   }
 }
 
