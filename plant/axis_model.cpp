@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
+#include "plant/axis_params_check.hpp"
 #include "plant/etd_rk4.hpp"
 
 namespace servopneu::plant {
@@ -36,8 +38,6 @@ DormandPrinceStepper<kStateSize> reference_stepper(const AxisParams& p) {
   return d;
 }
 
-}  // namespace
-
 // The fast mode's explicit stages see the mechanical modes the exponential part does not
 // take: end-stop contact and the stuck bristle, a mass on stiffness K = k_stop + sigma_0 and
 // damping C = c_stop + sigma_1 + sigma_2 + d. Their largest eigenvalue |lambda| bounds the
@@ -59,8 +59,16 @@ double fast_step_limit_s(const AxisDynamics& d, const AxisParams& p) {
   return 2.5 / std::max({lambda, karnopp, 1e-9});
 }
 
+const AxisParams& validated(const AxisParams& params) {
+  const std::string error = axis_params_error(params);
+  if (!error.empty()) throw std::invalid_argument("axis parameters: " + error);
+  return params;
+}
+
+}  // namespace
+
 AxisModel::AxisModel(const AxisParams& params)
-    : params_(params),
+    : params_(validated(params)),
       dynamics_(params),
       reference_(reference_stepper(params)),
       fast_step_s_(std::min(std::max(params.integrator.fast_step_s, 1e-7),

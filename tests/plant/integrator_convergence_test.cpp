@@ -21,7 +21,7 @@ std::vector<double> trajectory(IntegratorMode mode, double fast_step_s, double t
                                double (*volts)(double) = test::standard_pulse_volts) {
   AxisParams p = test::preset("dsnu25");
   p.integrator.mode = mode;
-  p.integrator.fast_step_s = fast_step_s;
+  if (fast_step_s > 0.0) p.integrator.fast_step_s = fast_step_s;
   p.integrator.reference_tolerance = tolerance;
   AxisModel model(p);
   model.reset_at_rest(0.1);
