@@ -22,7 +22,7 @@ std::vector<double> trajectory(IntegratorMode mode, double fast_step_s, double t
   AxisParams p = test::preset("dsnu25");
   p.integrator.mode = mode;
   if (fast_step_s > 0.0) p.integrator.fast_step_s = fast_step_s;
-  p.integrator.reference_tolerance = tolerance;
+  if (tolerance > 0.0) p.integrator.reference_tolerance = tolerance;
   AxisModel model(p);
   model.reset_at_rest(0.1);
   std::vector<double> x;
