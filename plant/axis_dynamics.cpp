@@ -27,6 +27,7 @@ AxisDynamics::AxisDynamics(const AxisParams& params)
       proportional_(params.valve.proportional),
       onoff_(params.valve.onoff),
       mass_kg_(params.moving_mass_total_kg()),
+      inv_mass_per_kg_(1.0 / params.moving_mass_total_kg()),
       supply_pa_(params.gas.supply_pressure_pa),
       atm_pa_(params.gas.atmospheric_pressure_pa) {}
 
@@ -91,7 +92,7 @@ void AxisDynamics::evaluate(double t_s, const StateVector& s, StateVector& ds,
   const double stop_n = cylinder_.end_stop_force_n(x, v);
   const double applied_n = pneumatic_force_n(pa, pb) + load_.total_n(t_s, x, v) + stop_n;
   const FrictionForce friction = friction_.evaluate(v, s[kBristle], applied_n, karnopp_phase_);
-  const double accel = (applied_n - friction.force_n) / mass_kg_;
+  const double accel = (applied_n - friction.force_n) * inv_mass_per_kg_;
   ds[kX] = v;
   ds[kV] = accel;
   ds[kBristle] = friction.bristle_rate_m_s;

@@ -99,6 +99,7 @@ class AxisDynamics {
   ProportionalValve proportional_;
   OnOffValves onoff_;
   double mass_kg_;
+  double inv_mass_per_kg_;
   double supply_pa_;
   double atm_pa_;
   double u_n_ = 0.0;

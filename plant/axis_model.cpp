@@ -13,9 +13,10 @@ namespace {
 
 // A step result that is finite and physically possible (a diverged explicit step is not).
 bool plausible(const StateVector& s, double supply_pa, double stroke_m) {
-  if (!std::all_of(s.begin(), s.end(), [](double value) { return std::isfinite(value); })) {
-    return false;
-  }
+  // A NaN or an infinity anywhere makes the sum non-finite.
+  double sum = 0.0;
+  for (const double value : s) sum += value;
+  if (!std::isfinite(sum)) return false;
   return std::abs(s[kV]) < 1e3 && std::abs(s[kX]) < 10.0 * stroke_m + 1.0 &&
          s[kPa] < 1e3 * supply_pa && s[kPb] < 1e3 * supply_pa;
 }

@@ -83,7 +83,9 @@ void etd_rk4_step(const System& system, double t_s, double h_s, std::array<doubl
   for (std::size_t i = 0; i < N; ++i) {
     if (lambda[i] == 0.0) continue;
     const double z = -lambda[i] * h_s;
-    const double e_half_i = std::exp(0.5 * z);
+    // exp by the same series where it is short (the usual case: a slow chamber).
+    const double e_half_i =
+        std::abs(z) < detail::kSeriesBelow ? detail::phi_series<0>(0.5 * z) : std::exp(0.5 * z);
     const EtdPhi p = etd_phi_with_exp(z, e_half_i * e_half_i);
     e_half[i] = e_half_i;
     h_half_phi[i] = 0.5 * h_s * etd_phi1_with_exp(0.5 * z, e_half_i);

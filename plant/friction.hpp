@@ -25,9 +25,11 @@ class Friction {
   // Stribeck curve g(v) = F_c + (F_s - F_c)*exp(-(v/v_s)^2).
   double stribeck_n(double v_m_s) const {
     const double s = v_m_s * inv_stribeck_m_per_s_;
-    // Beyond 6 v_s the exponential is below 2e-16 of F_s - F_c.
-    return std::abs(s) > 6.0 ? coulomb_n_
-                             : coulomb_n_ + (static_n_ - coulomb_n_) * std::exp(-s * s);
+    const double s2 = s * s;
+    // A stuck piston (|v| < 1e-3 v_s): exp(-s^2) = 1 - s^2 within 5e-13. Beyond 6 v_s the
+    // exponential is below 2e-16 of F_s - F_c.
+    if (s2 < 1e-6) return static_n_ - (static_n_ - coulomb_n_) * s2;
+    return s2 > 36.0 ? coulomb_n_ : coulomb_n_ + (static_n_ - coulomb_n_) * std::exp(-s2);
   }
   // applied_n: every other force on the piston, which the Karnopp stick phase balances.
   FrictionForce evaluate(double v_m_s, double bristle_z_m, double applied_n,
