@@ -41,6 +41,9 @@ struct DynamicsDiagnostics {
 
 class AxisDynamics {
  public:
+  // The components stiff_rates may give a non-zero rate (the LuGre bristle, the chambers).
+  static constexpr std::array<std::size_t, 3> kStiffComponents = {kPa, kPb, kBristle};
+
   explicit AxisDynamics(const AxisParams& params);
 
   void set_proportional_command(double u_n) { u_n_ = u_n; }

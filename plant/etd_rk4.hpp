@@ -63,54 +63,71 @@ inline double etd_phi1_with_exp(double z, double e) {
 }
 
 // One step from s at t_s, given the derivative f_start = f(t_s, s) and the rates lambda
-// (>= 0; the caller evaluates them, typically as the previous step's end values).
+// (>= 0; the caller evaluates them, typically as the previous step's end values). Only the
+// components listed in System::kStiffComponents may have lambda != 0; the others take the
+// plain Runge-Kutta weights without the exponential bookkeeping.
 // System: void derivative(double t, const std::array<double,N>& s, std::array<double,N>& ds)
+//         static constexpr std::array<std::size_t, K> kStiffComponents
 template <class System, std::size_t N>
 void etd_rk4_step(const System& system, double t_s, double h_s, std::array<double, N>& s,
                   const std::array<double, N>& f_start, const std::array<double, N>& lambda) {
   using Vec = std::array<double, N>;
-  Vec nu = f_start;
-  Vec na, nb, nc, a, b, c;
-  // Per component: exp(-lambda h/2), h/2*phi1(-lambda h/2), exp(-lambda h) and the final
-  // weights; the non-stiff components (lambda = 0) keep the Runge-Kutta values.
-  Vec e_half, h_half_phi, e_full, w1, w23, w4;
-  e_half.fill(1.0);
-  h_half_phi.fill(0.5 * h_s);
-  e_full.fill(1.0);
-  w1.fill(h_s / 6.0);
-  w23.fill(h_s / 3.0);
-  w4.fill(h_s / 6.0);
-  for (std::size_t i = 0; i < N; ++i) {
-    if (lambda[i] == 0.0) continue;
+  constexpr auto stiff = System::kStiffComponents;
+  constexpr std::size_t kStiff = stiff.size();
+  struct Coefficients {
+    double lambda, e_half, h_half_phi, e_full, w1, w23, w4, nu, s0;
+  };
+  std::array<Coefficients, kStiff> k{};
+  for (std::size_t j = 0; j < kStiff; ++j) {
+    const std::size_t i = stiff[j];
     const double z = -lambda[i] * h_s;
     // exp by the same series where it is short (the usual case: a slow chamber).
-    const double e_half_i =
+    const double e_half =
         std::abs(z) < detail::kSeriesBelow ? detail::phi_series<0>(0.5 * z) : std::exp(0.5 * z);
-    const EtdPhi p = etd_phi_with_exp(z, e_half_i * e_half_i);
-    e_half[i] = e_half_i;
-    h_half_phi[i] = 0.5 * h_s * etd_phi1_with_exp(0.5 * z, e_half_i);
-    e_full[i] = p.e;
-    w1[i] = h_s * (p.phi1 - 3.0 * p.phi2 + 4.0 * p.phi3);
-    w23[i] = h_s * (2.0 * p.phi2 - 4.0 * p.phi3);
-    w4[i] = h_s * (4.0 * p.phi3 - p.phi2);
+    const EtdPhi p = etd_phi_with_exp(z, e_half * e_half);
+    k[j] = Coefficients{lambda[i],
+                        e_half,
+                        0.5 * h_s * etd_phi1_with_exp(0.5 * z, e_half),
+                        p.e,
+                        h_s * (p.phi1 - 3.0 * p.phi2 + 4.0 * p.phi3),
+                        h_s * (2.0 * p.phi2 - 4.0 * p.phi3),
+                        h_s * (4.0 * p.phi3 - p.phi2),
+                        f_start[i] + lambda[i] * s[i],
+                        s[i]};
   }
 
-  const auto remainder = [&](double t, const Vec& u, Vec& n) {
-    system.derivative(t, u, n);
-    for (std::size_t i = 0; i < N; ++i) n[i] += lambda[i] * u[i];
-  };
-  const double t_half = t_s + 0.5 * h_s;
-  for (std::size_t i = 0; i < N; ++i) nu[i] += lambda[i] * s[i];
-  for (std::size_t i = 0; i < N; ++i) a[i] = e_half[i] * s[i] + h_half_phi[i] * nu[i];
-  remainder(t_half, a, na);
-  for (std::size_t i = 0; i < N; ++i) b[i] = e_half[i] * s[i] + h_half_phi[i] * na[i];
-  remainder(t_half, b, nb);
-  for (std::size_t i = 0; i < N; ++i) {
-    c[i] = e_half[i] * a[i] + h_half_phi[i] * (2.0 * nb[i] - nu[i]);
+  const double hh = 0.5 * h_s;
+  const double t_half = t_s + hh;
+  Vec na, nb, nc, a, b, c;
+  for (std::size_t i = 0; i < N; ++i) a[i] = s[i] + hh * f_start[i];
+  for (std::size_t j = 0; j < kStiff; ++j) {
+    a[stiff[j]] = k[j].e_half * k[j].s0 + k[j].h_half_phi * k[j].nu;
   }
-  remainder(t_s + h_s, c, nc);
+  system.derivative(t_half, a, na);
+  for (std::size_t j = 0; j < kStiff; ++j) na[stiff[j]] += k[j].lambda * a[stiff[j]];
+
+  for (std::size_t i = 0; i < N; ++i) b[i] = s[i] + hh * na[i];
+  for (std::size_t j = 0; j < kStiff; ++j) {
+    b[stiff[j]] = k[j].e_half * k[j].s0 + k[j].h_half_phi * na[stiff[j]];
+  }
+  system.derivative(t_half, b, nb);
+  for (std::size_t j = 0; j < kStiff; ++j) nb[stiff[j]] += k[j].lambda * b[stiff[j]];
+
+  for (std::size_t i = 0; i < N; ++i) c[i] = a[i] + hh * (2.0 * nb[i] - f_start[i]);
+  for (std::size_t j = 0; j < kStiff; ++j) {
+    const std::size_t i = stiff[j];
+    c[i] = k[j].e_half * a[i] + k[j].h_half_phi * (2.0 * nb[i] - k[j].nu);
+  }
+  system.derivative(t_s + h_s, c, nc);
+  for (std::size_t j = 0; j < kStiff; ++j) nc[stiff[j]] += k[j].lambda * c[stiff[j]];
+
+  const double h6 = h_s / 6.0;
   for (std::size_t i = 0; i < N; ++i) {
-    s[i] = e_full[i] * s[i] + w1[i] * nu[i] + w23[i] * (na[i] + nb[i]) + w4[i] * nc[i];
+    s[i] += h6 * (f_start[i] + 2.0 * (na[i] + nb[i]) + nc[i]);
+  }
+  for (std::size_t j = 0; j < kStiff; ++j) {
+    const std::size_t i = stiff[j];
+    s[i] = k[j].e_full * k[j].s0 + k[j].w1 * k[j].nu + k[j].w23 * (na[i] + nb[i]) + k[j].w4 * nc[i];
   }
 }
 

@@ -15,6 +15,7 @@ using Vec2 = std::array<double, 2>;
 
 // s0' = -k*(s0 - c) (stiff for large k, declared so), s1' = s0 (non-stiff, integrates it).
 struct Relaxation {
+  static constexpr std::array<std::size_t, 1> kStiffComponents = {0};
   double k = 1e6;
   double c = 2.0;
   bool declare_stiffness = true;
@@ -30,6 +31,7 @@ struct Relaxation {
 
 // s0' = s1, s1' = -w^2 s0.
 struct Oscillator {
+  static constexpr std::array<std::size_t, 0> kStiffComponents = {};
   double w = 2.0;
   void derivative(double, const Vec2& s, Vec2& ds) const {
     ds[0] = s[1];
