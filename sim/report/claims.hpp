@@ -1,0 +1,57 @@
+#pragma once
+// The thesis's claims and how each is judged from measured metrics: claims.toml in a
+// scenario folder names, per claim, the scenarios that play the subject and the baseline,
+// the metric and the rule (docs/experiments.md). Scenario files stay pure scenarios.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace servopneu::sim::report {
+
+struct ClaimCheck {
+  std::vector<std::string> subjects;  // scenario names (path below the folder, no .toml)
+  std::string baseline;               // for the comparing rules
+  std::string metric;                 // a key of summary.json "metrics"
+  std::string rule;
+  double limit = 0;   // for the rules against a number
+  std::string where;  // claims file:line
+};
+
+struct Claim {
+  std::string id;
+  std::string text;
+  std::vector<ClaimCheck> checks;  // all must hold
+};
+
+struct ClaimsFile {
+  std::string path;
+  std::vector<std::string> experiments;  // the scenarios the folder should hold
+  std::vector<Claim> claims;
+};
+
+// The rules a check may use, with what each means (for messages and the docs).
+const std::vector<std::pair<std::string, std::string>>& claim_rules();
+
+// Throws ScenarioError naming the file, line and field.
+ClaimsFile load_claims(const std::string& path);
+
+enum class Verdict { reproduces, does_not_reproduce, not_judged };
+const char* verdict_text(Verdict verdict);
+
+struct ClaimOutcome {
+  Verdict verdict = Verdict::not_judged;
+  std::vector<std::string> evidence;  // one line per subject and check, with the numbers
+};
+
+// The metrics of a scenario by name; nullptr if it is missing or its run failed, with a
+// reason in *why.
+using MetricsLookup =
+    std::function<const nlohmann::json*(const std::string& name, std::string* why)>;
+
+// All checks must hold. A check that cannot be judged (a scenario missing, a metric null
+// where a comparison needs it) leaves the claim not judged unless another check fails.
+ClaimOutcome judge_claim(const Claim& claim, const MetricsLookup& metrics_of);
+
+}  // namespace servopneu::sim::report

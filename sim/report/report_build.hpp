@@ -1,0 +1,45 @@
+#pragma once
+// `servopneu report` as a library call: check every input first (scenarios, claims, grids),
+// then run, write the runs, the sweeps and index.html.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "sim/report/report_page.hpp"
+
+namespace servopneu::sim::report {
+
+struct ReportOptions {
+  std::string scenario_dir;
+  std::string out_dir;
+  unsigned jobs = 0;               // 0 = all cores
+  std::vector<std::string> grids;  // sweeps to run and summarize
+};
+
+struct PreparedReport {
+  ReportData data;
+  std::vector<std::pair<Grid, std::vector<SweepPoint>>> grids;
+};
+
+// Loads and checks everything; throws ScenarioError (nothing has run or been written).
+PreparedReport prepare_report(const ReportOptions& options);
+
+struct ReportFigures {
+  std::size_t experiments = 0;
+  double experiments_s = 0;
+  std::size_t sweep_runs = 0;
+  double sweeps_s = 0;
+  double total_s = 0;  // runs, files and the page
+};
+
+using ProgressFactory = std::function<Progress(const std::string& label)>;
+
+// Runs, then writes out_dir/runs/<name>/, out_dir/sweeps/<grid>/, out_dir/comparison.csv
+// and out_dir/index.html (the page last, so a finished page means finished files).
+ReportFigures build_report(PreparedReport& report, const ReportOptions& options,
+                           const ProgressFactory& progress = {});
+
+// One row per closed-loop experiment: name, law, move, sensor, the metrics, pass.
+std::string comparison_csv(const ReportData& data);
+
+}  // namespace servopneu::sim::report

@@ -1,0 +1,139 @@
+#!/usr/bin/python3
+"""`servopneu report` end to end on a temporary folder of two small scenarios and a claims
+file: the page is self-contained and holds every experiment, the claims and the sweep;
+the CSVs lie beside it; bad input writes nothing.
+
+usage: report_test.py SERVOPNEU_BINARY SOURCE_DIR
+"""
+import csv
+import os
+import re
+import subprocess
+import sys
+import tempfile
+import unittest
+import xml.etree.ElementTree as ET
+
+BINARY = sys.argv[1]
+SOURCE = os.path.abspath(sys.argv[2])
+QUICK = os.path.join(SOURCE, "scenarios", "robustness", "quick.toml")
+
+SCENARIO = """[axis]
+preset = "dsnu25"
+[controller]
+law = "{law}"
+[demand]
+from_mm = 80
+to_mm = 100
+at_s = 0.05
+[run]
+duration_s = 0.6
+"""
+
+CLAIMS = """experiments = ["smc", "linear/pid", "not_written_yet"]
+[[claim]]
+id = "accuracy"
+text = "within one count"
+subject = ["smc", "linear/pid"]
+metric = "final_error_counts"
+rule = "abs_at_most"
+limit = 1
+[[claim]]
+id = "needs_a_missing_file"
+text = "judged on a scenario that is not there"
+subject = "not_written_yet"
+metric = "settled"
+rule = "is_true"
+"""
+
+
+def run(*args):
+    return subprocess.run([BINARY, *args], capture_output=True, text=True, timeout=240)
+
+
+class ReportCommand(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        self.scenarios = os.path.join(self.tmp.name, "scenarios")
+        os.makedirs(os.path.join(self.scenarios, "linear"))
+        self.write("smc.toml", SCENARIO.format(law="smc_fig17_18"))
+        self.write("linear/pid.toml", SCENARIO.format(law="pid"))
+        self.write("claims.toml", CLAIMS)
+        self.out = os.path.join(self.tmp.name, "report")
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def write(self, name, text):
+        with open(os.path.join(self.scenarios, name), "w") as f:
+            f.write(text)
+
+    def test_page_is_self_contained_and_holds_everything(self):
+        r = run("report", self.scenarios, "--out", self.out, "--jobs", "2", "--sweep", QUICK)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertRegex(r.stdout, r"2 experiments in [0-9.]+ s on 2 threads: [0-9.]+ experiments/s")
+        self.assertRegex(r.stdout, r"8 sweep runs in [0-9.]+ s: [0-9.]+ runs/s")
+        with open(os.path.join(self.out, "index.html")) as f:
+            page = f.read()
+        # Opens from disk: nothing fetched, no scripts.
+        self.assertIsNone(re.search(r"https?://", page))
+        self.assertNotIn("<script", page)
+        self.assertNotIn("<link", page)
+        self.assertIsNone(re.search(r"\bsrc=", page))
+        for name in ("smc", "linear/pid"):
+            self.assertIn(">%s</h3>" % name, page)
+            self.assertIn('href="runs/%s/trace.csv"' % name, page)
+            with open(os.path.join(self.out, "runs", name, "trace.csv")) as f:
+                header = next(csv.reader(f))
+            for column in ("t_s", "x_m", "y_d_m", "u", "e_m", "e_dot_m_s", "pa_pa", "pb_pa"):
+                self.assertIn(column, header)
+            self.assertTrue(os.path.exists(os.path.join(self.out, "runs", name, "summary.json")))
+        # The claims table: a verdict per claim, and the missing file said plainly.
+        self.assertIn("<b>accuracy</b>", page)
+        self.assertRegex(page, r'class="(reproduces|does-not-reproduce)">(reproduces|does not reproduce)<')
+        self.assertIn("<b>needs_a_missing_file</b>", page)
+        self.assertIn('class="not-judged">not judged<', page)
+        self.assertIn("<code>not_written_yet.toml</code>", page)
+        # Comparison table and CSV.
+        with open(os.path.join(self.out, "comparison.csv")) as f:
+            rows = list(csv.DictReader(f))
+        self.assertEqual([row["experiment"] for row in rows], ["linear/pid", "smc"])
+        self.assertEqual(rows[0]["law"], "pid")
+        for column in ("final_error_counts", "overshoot_mm", "settling_time_s",
+                       "min_exhaust_pressure_bar", "pass"):
+            self.assertIn(column, rows[0])
+        # The robustness summary links its CSV, which lies beside the page.
+        self.assertIn('href="sweeps/quick/runs.csv"', page)
+        with open(os.path.join(self.out, "sweeps", "quick", "runs.csv")) as f:
+            self.assertEqual(len(list(csv.DictReader(f))), 8)
+        # Every plot is well-formed SVG: 5 per closed-loop experiment.
+        svgs = re.findall(r"<svg.*?</svg>", page, re.S)
+        self.assertEqual(len(svgs), 10)
+        for svg in svgs:
+            root = ET.fromstring(svg)
+            self.assertTrue(root.findall("polyline"), "a plot without a line")
+        for title in ("Time response", "Valve command", "Phase plane", "Phase plane near the target",
+                      "Chamber pressures"):
+            self.assertIn("<title>%s</title>" % title, page)
+
+    def test_bad_scenario_in_the_folder_writes_nothing(self):
+        self.write("broken.toml", "[axis]\npayload = 3\n")
+        r = run("report", self.scenarios, "--out", self.out)
+        self.assertEqual(r.returncode, 2, r.stdout + r.stderr)
+        self.assertIn("broken.toml:2", r.stderr)
+        self.assertFalse(os.path.exists(self.out))
+
+    def test_bad_claims_or_grid_write_nothing(self):
+        self.write("claims.toml", CLAIMS.replace('rule = "is_true"', 'rule = "mostly"'))
+        r = run("report", self.scenarios, "--out", self.out)
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("unknown rule 'mostly'", r.stderr)
+        self.write("claims.toml", CLAIMS)
+        r = run("report", self.scenarios, "--out", self.out, "--sweep", "/nonexistent.toml")
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("cannot read the grid file", r.stderr)
+        self.assertFalse(os.path.exists(self.out))
+
+
+if __name__ == "__main__":
+    unittest.main(argv=[sys.argv[0], "-v"])
