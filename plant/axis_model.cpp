@@ -300,6 +300,8 @@ void AxisModel::fast_step(double t_s, double h_s) {
 }
 
 void AxisModel::advance(double dt_s, const ActuatorCommand& command) {
+  // A copied model starts with only the capacity its samples needed: restore it once.
+  if (substeps_.capacity() < kMaxSubstepSamples) substeps_.reserve(kMaxSubstepSamples);
   substeps_.clear();
   substeps_.push_back(PositionSample{state_.time_s, state_.x_m});
   if (!(dt_s > 0.0) || !std::isfinite(dt_s)) return;

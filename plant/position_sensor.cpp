@@ -43,6 +43,8 @@ void IncrementalEncoder::reset(double x_m) {
 }
 
 void IncrementalEncoder::update(std::span<const PositionSample> samples) {
+  // A copied encoder starts with only the capacity its transitions needed: restore it once.
+  if (transitions_.capacity() < kMaxTransitions) transitions_.reserve(kMaxTransitions);
   transitions_.clear();
   dropped_ = 0;
   for (const PositionSample& sample : samples) {

@@ -60,5 +60,15 @@ TEST(NoAllocation, AdvanceAndSensorsDoNotAllocate) {
   }
 }
 
+TEST(NoAllocation, ACopiedModelAllocatesAtMostOnceMore) {
+  AxisModel original(test::preset("dsnu25"));
+  original.reset_at_rest(0.1);
+  AxisModel copy = original;
+  copy.advance(0.002, ActuatorCommand{8.0, 0});  // may restore the sample buffer's capacity
+  const long before = g_allocations.load();
+  for (int k = 0; k < 200; ++k) copy.advance(0.002, ActuatorCommand{8.0, 0});
+  EXPECT_EQ(g_allocations.load(), before);
+}
+
 }  // namespace
 }  // namespace servopneu::plant
