@@ -18,6 +18,7 @@ using servopneu::fw::estimation::Estimate;
 using servopneu::fw::estimation::Estimator;
 using servopneu::fw::estimation::EstimatorConfig;
 using servopneu::fw::estimation::EstimatorKind;
+using servopneu::fw::estimation::LevantDiscretization;
 
 constexpr double kDt = 0.002;
 constexpr double kMaxLag_s = 0.05;  // a lag printed as 50.0 ms means "50 ms or more"
@@ -41,11 +42,16 @@ std::vector<Setting> settings(double quantum_m) {
     out.push_back({std::move(label), c});
   };
   add("backward_difference", [](auto& c) { c.kind = EstimatorKind::backward_difference; });
-  for (float l : {30.f, 100.f, 500.f})
-    add("levant L=" + std::to_string(static_cast<int>(l)), [l](auto& c) {
-      c.kind = EstimatorKind::levant;
-      c.levant.lipschitz_m_s3 = l;
-    });
+  for (auto disc : {LevantDiscretization::explicit_taylor, LevantDiscretization::implicit})
+    for (float l : {30.f, 100.f, 500.f, 2000.f})
+      add(std::string(disc == LevantDiscretization::implicit ? "levant implicit"
+                                                             : "levant explicit") +
+              " L=" + std::to_string(static_cast<int>(l)),
+          [l, disc](auto& c) {
+            c.kind = EstimatorKind::levant;
+            c.levant.lipschitz_m_s3 = l;
+            c.levant.discretization = disc;
+          });
   for (float th : {0.6f, 0.7f, 0.85f})
     add("alpha_beta_gamma theta=" + std::to_string(th).substr(0, 4), [th](auto& c) {
       c.kind = EstimatorKind::alpha_beta_gamma;

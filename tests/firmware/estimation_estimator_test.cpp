@@ -237,3 +237,57 @@ TEST(KalmanCA, CovarianceStaysSymmetricPositive) {
   }
   EXPECT_GT(p[0][0] * p[1][1] - p[0][1] * p[0][1], 0.f);
 }
+
+// The explicit discretization chatters by ~lambda0 L dt in z2 at any constant input; the
+// implicit one lands on the measurement and rests.
+TEST(LevantDifferentiator, ImplicitRestsAfterAStepWhereExplicitChatters) {
+  for (auto disc :
+       {est::LevantDiscretization::explicit_taylor, est::LevantDiscretization::implicit}) {
+    est::LevantDifferentiator<float> lev;
+    est::LevantConfig<float> cfg;
+    cfg.discretization = disc;
+    cfg.lipschitz_m_s3 = 500;
+    lev.configure(cfg);
+    lev.reset(0.05f);
+    float a_late = 0, v_late = 0;
+    for (int k = 1; k <= 1000; ++k) {
+      const auto x = lev.update(0.051f, 0.002f);  // a 1 mm step, then constant
+      if (k > 500) {
+        a_late = std::max(a_late, std::fabs(x.a_m_s2));
+        v_late = std::max(v_late, std::fabs(x.v_m_s));
+      }
+    }
+    if (disc == est::LevantDiscretization::implicit) {
+      EXPECT_LT(a_late, 1e-3f);
+      EXPECT_LT(v_late, 1e-6f);
+    } else {
+      EXPECT_GT(a_late, 0.5f);  // ~ 1.1 * 500 * 0.002 = 1.1 m/s^2
+    }
+  }
+}
+
+// On the trajectory of a parabola the implicit form stays on it to rounding; the explicit
+// one is knocked off by the rounding itself (|e|^(1/3) of a 1e-17 error is 2e-6) and
+// then stays within its discrete accuracy: z2 moves in steps of 1.1 L dt = 0.11 m/s^2 for
+// L = 50, and two of them were seen.
+TEST(LevantDifferentiator, ParabolaIsFollowedWithinTheDiscreteAccuracy) {
+  for (auto disc :
+       {est::LevantDiscretization::explicit_taylor, est::LevantDiscretization::implicit}) {
+    const bool implicit = disc == est::LevantDiscretization::implicit;
+    est::LevantDifferentiator<double> lev;
+    est::LevantConfig<double> cfg;
+    cfg.discretization = disc;
+    cfg.lipschitz_m_s3 = 50;
+    lev.configure(cfg);
+    const double a0 = 1.5, v0 = 0.02;
+    auto y = [&](double t) { return 0.1 + v0 * t + 0.5 * a0 * t * t; };
+    lev.seed({y(0), v0, a0});  // on the trajectory: nothing to converge
+    for (int k = 1; k <= 500; ++k) {
+      const double t = k * kDt;
+      const auto x = lev.update(y(t), kDt);
+      ASSERT_NEAR(x.y_m, y(t), implicit ? 1e-12 : 1e-6) << k << " implicit " << implicit;
+      ASSERT_NEAR(x.v_m_s, v0 + a0 * t, implicit ? 1e-9 : 1e-3) << k << " implicit " << implicit;
+      ASSERT_NEAR(x.a_m_s2, a0, implicit ? 1e-6 : 0.25) << k << " implicit " << implicit;
+    }
+  }
+}
