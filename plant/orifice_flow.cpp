@@ -40,44 +40,18 @@ double OrificeFlow::nozzle_subsonic_flow(double r) {
   return nozzle_flow_function(r) / nozzle_choked_flow_function();
 }
 
-double OrificeFlow::normalized_flow_slope(double r) const {
-  if (r > laminar_ratio_) return -flow_at_laminar_ratio_ / (1.0 - laminar_ratio_);
-  if (r <= critical_ratio_) return 0.0;
-  if (model_ == FlowModel::nozzle) {
-    // dPsi/dr = k/(k-1) * (2/k * r^(2/k-1) - (k+1)/k * r^(1/k)) / (2*Psi)
-    const double psi = nozzle_flow_function(r);
-    if (psi <= 0.0) return 0.0;
-    const double d = kKappa / (kKappa - 1.0) *
-                     (2.0 / kKappa * std::pow(r, 2.0 / kKappa - 1.0) -
-                      (kKappa + 1.0) / kKappa * std::pow(r, 1.0 / kKappa));
-    return d / (2.0 * psi) / nozzle_choked_flow_function();
+void OrificeFlow::nozzle_flow_and_slope(double r, double& phi, double& slope) {
+  // dPsi/dr = k/(k-1) * (2/k * r^(2/k-1) - (k+1)/k * r^(1/k)) / (2*Psi)
+  const double psi = nozzle_flow_function(r);
+  phi = psi / nozzle_choked_flow_function();
+  if (psi <= 0.0) {
+    slope = 0.0;
+    return;
   }
-  const double s = (r - critical_ratio_) / (1.0 - critical_ratio_);
-  const double phi = std::sqrt(std::max(1.0 - s * s, 1e-300));
-  return -s / (phi * (1.0 - critical_ratio_));
-}
-
-OrificeFlow::FlowWithSlopes OrificeFlow::mass_flow_with_slopes(double c_m3_per_s_pa, double p1_pa,
-                                                               double p2_pa) const {
-  FlowWithSlopes f;
-  if (c_m3_per_s_pa <= 0.0) return f;
-  const bool forward = p1_pa >= p2_pa;
-  const double p_up = forward ? p1_pa : p2_pa;
-  const double p_down = forward ? p2_pa : p1_pa;
-  if (p_up <= 0.0) return f;
-  const double k = c_m3_per_s_pa * density_factor_;
-  const double r = p_down / p_up;
-  const double phi = normalized_flow(r);
-  const double slope = normalized_flow_slope(r);
-  // mdot = k*p_up*phi(p_down/p_up)
-  const double d_up = k * (phi - r * slope);
-  const double d_down = k * slope;
-  if (forward) {
-    f = FlowWithSlopes{k * p_up * phi, d_up, d_down};
-  } else {
-    f = FlowWithSlopes{-k * p_up * phi, -d_down, -d_up};
-  }
-  return f;
+  const double d = kKappa / (kKappa - 1.0) *
+                   (2.0 / kKappa * std::pow(r, 2.0 / kKappa - 1.0) -
+                    (kKappa + 1.0) / kKappa * std::pow(r, 1.0 / kKappa));
+  slope = d / (2.0 * psi) / nozzle_choked_flow_function();
 }
 
 }  // namespace servopneu::plant

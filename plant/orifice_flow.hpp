@@ -47,11 +47,47 @@ class OrificeFlow {
     double d_dp2_kg_s_pa = 0.0;  // d(mdot)/d(p2)
   };
   // The flow and its partial derivatives (for the integrator's stiffness estimate).
-  FlowWithSlopes mass_flow_with_slopes(double c_m3_per_s_pa, double p1_pa, double p2_pa) const;
+  FlowWithSlopes mass_flow_with_slopes(double c_m3_per_s_pa, double p1_pa, double p2_pa) const {
+    FlowWithSlopes f;
+    if (c_m3_per_s_pa <= 0.0) return f;
+    const bool forward = p1_pa >= p2_pa;
+    const double p_up = forward ? p1_pa : p2_pa;
+    const double p_down = forward ? p2_pa : p1_pa;
+    if (p_up <= 0.0) return f;
+    const double k = c_m3_per_s_pa * density_factor_;
+    const double r = p_down / p_up;
+    double phi = 0.0, slope = 0.0;
+    flow_and_slope(r, phi, slope);
+    // mdot = k*p_up*phi(p_down/p_up)
+    const double d_up = k * (phi - r * slope);
+    const double d_down = k * slope;
+    if (forward) return FlowWithSlopes{k * p_up * phi, d_up, d_down};
+    return FlowWithSlopes{-k * p_up * phi, -d_down, -d_up};
+  }
   // d(normalized_flow)/dr.
-  double normalized_flow_slope(double r) const;
+  double normalized_flow_slope(double r) const {
+    double phi = 0.0, slope = 0.0;
+    flow_and_slope(r, phi, slope);
+    return slope;
+  }
 
  private:
+  void flow_and_slope(double r, double& phi, double& slope) const {
+    if (r > laminar_ratio_) {
+      phi = laminar_slope_ * (1.0 - r);
+      slope = -laminar_slope_;
+    } else if (r <= critical_ratio_) {
+      phi = 1.0;
+      slope = 0.0;
+    } else if (model_ == FlowModel::nozzle) {
+      nozzle_flow_and_slope(r, phi, slope);
+    } else {
+      const double s = (r - critical_ratio_) * inv_subsonic_span_;
+      phi = std::sqrt(std::max(1.0 - s * s, 1e-300));
+      slope = -s * inv_subsonic_span_ / phi;
+    }
+  }
+  static void nozzle_flow_and_slope(double r, double& phi, double& slope);
   double subsonic_flow(double r) const {
     if (r <= critical_ratio_) return 1.0;
     if (model_ == FlowModel::nozzle) return nozzle_subsonic_flow(r);
