@@ -30,6 +30,9 @@ if "$ARM_NM" "$out/$name.elf" | awk '{print $NF}' | grep -E "$forbidden"; then
   exit 1
 fi
 "$ARM_SIZE" "$out/$name.elf" | tee "$out/$name.size"
-read -r text data bss _ < <(tail -1 "$out/$name.size")
-echo "build-image: flash $((text + data)) bytes of 1048576, RAM $((data + bss)) bytes of 131072" \
-  "(static; stack not included)"
+read -r text data _ < <(tail -1 "$out/$name.size")
+# .bss in the size report also holds the linker script's 8 KiB minimum-stack reservation.
+addr() { "$ARM_NM" "$out/$name.elf" | awk -v s="$1" '$3 == s {print "0x" $1}'; }
+static_ram=$(($(addr _ebss) - $(addr _sdata)))
+echo "build-image: flash $((text + data)) bytes of 1048576; RAM $static_ram bytes of static" \
+  "data (+ 8192 reserved for the stack) of 131072"
