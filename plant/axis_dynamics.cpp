@@ -43,8 +43,9 @@ ValvePathConductances AxisDynamics::conductances(double t_s, double spool) const
 }
 
 template <bool kSlopes>
-AxisDynamics::ChamberFlow AxisDynamics::chamber_flow(double c_from_supply, double c_to_exhaust,
-                                                     double p_pa) const {
+inline AxisDynamics::ChamberFlow AxisDynamics::chamber_flow(double c_from_supply,
+                                                            double c_to_exhaust,
+                                                            double p_pa) const {
   ChamberFlow f;
   double from_supply = 0.0;
   double to_exhaust = 0.0;
@@ -64,6 +65,7 @@ AxisDynamics::ChamberFlow AxisDynamics::chamber_flow(double c_from_supply, doubl
   return f;
 }
 
+template <bool kRates>
 void AxisDynamics::evaluate(double t_s, const StateVector& s, StateVector& ds,
                             DynamicsDiagnostics* diagnostics, StateVector* rates) const {
   const double x = s[kX];
@@ -73,8 +75,7 @@ void AxisDynamics::evaluate(double t_s, const StateVector& s, StateVector& ds,
 
   const ValvePathConductances c = conductances(t_s, s[kSpool]);
   const auto flows = [&](double c_in, double c_out, double p) {
-    return rates != nullptr ? chamber_flow<true>(c_in, c_out, p)
-                            : chamber_flow<false>(c_in, c_out, p);
+    return chamber_flow<kRates>(c_in, c_out, p);
   };
   const ChamberFlow flow_a = flows(c.supply_to_a_m3_per_s_pa, c.a_to_exhaust_m3_per_s_pa, pa);
   const ChamberFlow flow_b = flows(c.supply_to_b_m3_per_s_pa, c.b_to_exhaust_m3_per_s_pa, pb);
@@ -105,7 +106,7 @@ void AxisDynamics::evaluate(double t_s, const StateVector& s, StateVector& ds,
     ds[kSpoolRate] = 0.0;
   }
 
-  if (rates != nullptr) {
+  if constexpr (kRates) {
     rates->fill(0.0);
     (*rates)[kBristle] = friction_.bristle_relaxation_per_s(v);
     (*rates)[kPa] = chamber_.pressure_relaxation_per_s(va, dva, flow_a.d_net_in_dp_kg_s_pa);
@@ -120,6 +121,11 @@ void AxisDynamics::evaluate(double t_s, const StateVector& s, StateVector& ds,
     diagnostics->mdot_supply_kg_s = ds[kSupplyMass];
   }
 }
+
+template void AxisDynamics::evaluate<false>(double, const StateVector&, StateVector&,
+                                            DynamicsDiagnostics*, StateVector*) const;
+template void AxisDynamics::evaluate<true>(double, const StateVector&, StateVector&,
+                                           DynamicsDiagnostics*, StateVector*) const;
 
 void AxisDynamics::project(StateVector& s) const {
   if (s[kSpool] > 1.0) {

@@ -55,14 +55,14 @@ class AxisDynamics {
 
   void derivative(double t_s, const StateVector& s, StateVector& ds,
                   DynamicsDiagnostics* diagnostics = nullptr) const {
-    evaluate(t_s, s, ds, diagnostics, nullptr);
+    evaluate<false>(t_s, s, ds, diagnostics, nullptr);
   }
   // The derivative and, in the same pass, -d(ds_i/dt)/d(s_i) >= 0 for the stiff components
   // (LuGre bristle, chamber pressures), 0 for the others: the linear part an exponential
   // integrator treats exactly.
   void derivative_and_stiff_rates(double t_s, const StateVector& s, StateVector& ds,
                                   StateVector& rates) const {
-    evaluate(t_s, s, ds, nullptr, &rates);
+    evaluate<true>(t_s, s, ds, nullptr, &rates);
   }
   // Keeps a state physical after a step: spool within its travel, pressures above the floor,
   // masses non-negative.
@@ -89,6 +89,7 @@ class AxisDynamics {
   };
   template <bool kSlopes>
   ChamberFlow chamber_flow(double c_from_supply, double c_to_exhaust, double p_pa) const;
+  template <bool kRates>
   void evaluate(double t_s, const StateVector& s, StateVector& ds, DynamicsDiagnostics* diagnostics,
                 StateVector* rates) const;
   ValvePathConductances conductances(double t_s, double spool) const;
