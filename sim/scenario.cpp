@@ -192,11 +192,34 @@ void check_consistency(const Scenario& s, const std::map<std::string, Pending>& 
   if (v.critical_ratio >= v.laminar_ratio)
     throw ScenarioError(where("valve.critical_ratio") +
                         ": valve.critical_ratio must be below valve.laminar_ratio");
+  const std::pair<const char*, double> demand_positions[] = {{"demand.from_mm", s.demand.from_m},
+                                                             {"demand.to_mm", s.demand.to_m}};
+  for (const auto& [key, x_m] : demand_positions) {
+    if (x_m > c.stroke_m)
+      throw ScenarioError(where(key) + ": " + key + " must lie within the stroke (0 to " +
+                          std::to_string(c.stroke_m * 1e3) + " mm)");
+  }
   if (s.run.period_s > s.run.duration_s)
     throw ScenarioError(where("run.period_s") + ": run.period_s must not exceed the duration");
   if (s.axis.integrator.fast_step_s > s.run.period_s)
     throw ScenarioError(where("integrator.fast_step_s") +
                         ": integrator.fast_step_s must not exceed run.period_s");
+}
+
+// Unit settings that follow the axis unless the scenario sets them: the software limits
+// keep 0.5 mm off each end stop, the SSI plausibility range is the stroke.
+void derive_axis_dependent_defaults(Scenario& s, const std::map<std::string, Pending>& given) {
+  constexpr double kEndMarginM = 0.5e-3;
+  auto& unit = s.controller.unit;
+  const double stroke_m = s.axis.cylinder.stroke_m;
+  if (!given.contains("controller.soft_limit_min"))
+    unit.unit.soft_limit_min_nm = static_cast<std::int32_t>(std::llround(kEndMarginM * 1e9));
+  if (!given.contains("controller.soft_limit_max"))
+    unit.unit.soft_limit_max_nm =
+        static_cast<std::int32_t>(std::llround((stroke_m - kEndMarginM) * 1e9));
+  if (!given.contains("controller.ssi_max_count"))
+    unit.ssi.max_count = static_cast<std::int32_t>(
+        std::min(std::ceil(stroke_m / s.axis.sensor.absolute_resolution_m), 16777215.0));
 }
 
 }  // namespace
@@ -223,6 +246,11 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
     const auto it = given.find(key.path);
     if (it != given.end()) key.apply(scenario, it->second.value);
   }
+  for (const auto& [key_path, pending] : given) {
+    if (key_path.starts_with("controller.") || key_path.starts_with("demand."))
+      scenario.closed_loop = true;
+  }
+  derive_axis_dependent_defaults(scenario, given);
   check_consistency(scenario, given);
   scenario.axis.sensor.seed = scenario.run.seed;
   return scenario;

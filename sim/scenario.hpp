@@ -6,6 +6,8 @@
 #include <utility>
 #include <vector>
 
+#include "firmware/control/law_bank.hpp"
+#include "firmware/unit/unit_parameters.hpp"
 #include "plant/axis_params.hpp"
 
 namespace servopneu::sim {
@@ -22,11 +24,43 @@ struct RunParams {
   unsigned seed = 1;
 };
 
+// What the virtual PLC asks the unit to do in a closed-loop run.
+enum class DemandKind { step, trapezoid, jerk_limited, sine, sequence };
+
+struct DemandSpec {
+  DemandKind kind = DemandKind::step;
+  double from_m = 0.100;  // the piston starts at rest here, pressures in balance
+  double to_m = 0.150;    // the set-point issued at at_s
+  double at_s = 0.1;
+  double velocity_m_s = 0;       // profile velocity, 0 = the unit's maximum
+  double acceleration_m_s2 = 0;  // profile acceleration and deceleration, 0 = maximum
+  // sequence: set-points [t_s, position_m] issued in turn ("change set immediately").
+  std::vector<std::pair<double, double>> sequence_m;
+};
+
+using UnitParameters = fw::unit::UnitParameters<float>;
+
+struct ControllerSpec {
+  fw::control::LawKind law = fw::control::LawKind::smc_fig17_18;
+  fw::control::LawParams<float> law_params;
+  UnitParameters unit;                     // estimator, demand, limits, monitors
+  double computation_delay_s = 0;          // from reading the sensors to the valve command
+  double position_window_m = 10e-6;        // target reached tolerance (0x6067)
+  double position_window_time_s = 0.01;    // "exact stop" time inside it (0x6068)
+  double following_error_window_m = 0;     // 0 = check off (0x6065)
+  double following_error_timeout_s = 0.5;  // (0x6066)
+};
+
 struct Scenario {
   std::string source;  // the file it came from, for messages and the summary
   plant::AxisParams axis;
   OpenLoopInput input;
   RunParams run;
+  // A closed-loop run has a [controller] or [demand] section.
+  bool closed_loop = false;
+  ControllerSpec controller;
+  DemandSpec demand;
+  double settling_band_m = 0;  // 0 = max(0.01 mm, one sensor count)
 };
 
 // Reads `path`, applies the overrides ("section.key=value", TOML value syntax; bare words

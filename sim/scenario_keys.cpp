@@ -107,6 +107,7 @@ const std::vector<KeySpec>& scenario_keys() {
     std::vector<KeySpec> all;
     add_plant_keys(all);
     add_run_keys(all);
+    add_controller_keys(all);
     return all;
   }();
   return keys;

@@ -83,5 +83,6 @@ KeySpec choice_key(std::string path, std::string help,
 // Each layer contributes its keys.
 void add_plant_keys(std::vector<KeySpec>& keys);
 void add_run_keys(std::vector<KeySpec>& keys);
+void add_controller_keys(std::vector<KeySpec>& keys);
 
 }  // namespace servopneu::sim

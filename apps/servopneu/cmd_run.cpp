@@ -3,7 +3,7 @@
 #include <iostream>
 
 #include "apps/servopneu/commands.hpp"
-#include "sim/open_loop.hpp"
+#include "sim/closed_loop.hpp"
 #include "sim/output_files.hpp"
 #include "sim/scenario.hpp"
 #include "sim/scenario_error.hpp"
@@ -37,7 +37,7 @@ void add_run_command(CLI::App& app, int& exit_code) {
       return;
     }
     try {
-      const sim::RunResult result = sim::run_open_loop(scenario);
+      const sim::RunResult result = sim::run_scenario(scenario);
       sim::ensure_output_dir(options.out_dir);
       sim::write_file_atomically(options.out_dir + "/trace.csv", result.trace.to_csv());
       sim::write_file_atomically(options.out_dir + "/summary.json", result.summary.dump(2) + "\n");

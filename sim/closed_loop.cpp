@@ -1,0 +1,184 @@
+#include "sim/closed_loop.hpp"
+#include <memory>
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "firmware/unit/positioning_unit.hpp"
+#include "plant/axis_model.hpp"
+#include "sim/metrics.hpp"
+#include "sim/run_summary.hpp"
+#include "sim/sensor_readout.hpp"
+#include "sim/twin_hal.hpp"
+#include "sim/virtual_plc.hpp"
+
+namespace servopneu::sim {
+
+namespace {
+
+using Unit = fw::unit::PositioningUnit<float, fw::control::LawBank<float>>;
+
+fw::PositionSensorKind firmware_sensor_kind(plant::PositionSensorKind kind) {
+  switch (kind) {
+    case plant::PositionSensorKind::incremental:
+      return fw::PositionSensorKind::incremental;
+    case plant::PositionSensorKind::absolute_ssi:
+      return fw::PositionSensorKind::absolute_ssi;
+    case plant::PositionSensorKind::fine_incremental:
+      return fw::PositionSensorKind::fine_incremental;
+  }
+  return fw::PositionSensorKind::incremental;
+}
+
+fw::motion::DemandKind firmware_demand_kind(DemandKind kind) {
+  switch (kind) {
+    case DemandKind::step:
+    case DemandKind::sequence:
+      return fw::motion::DemandKind::step;
+    case DemandKind::trapezoid:
+      return fw::motion::DemandKind::trapezoid;
+    case DemandKind::jerk_limited:
+      return fw::motion::DemandKind::scurve;
+    case DemandKind::sine:
+      return fw::motion::DemandKind::sine;
+  }
+  return fw::motion::DemandKind::step;
+}
+
+std::uint32_t to_nm(double m) {
+  return static_cast<std::uint32_t>(std::llround(m * 1e9));
+}
+std::uint32_t to_um(double m) {
+  return static_cast<std::uint32_t>(std::llround(m * 1e6));
+}
+std::uint16_t to_ms(double s) {
+  return static_cast<std::uint16_t>(std::llround(s * 1e3));
+}
+
+// The unit as the scenario configures it: its parameters through the unit's own range
+// checks (a rejected set is a scenario error, not a silent default).
+void configure_unit(const Scenario& scenario, Unit& unit) {
+  UnitParameters params = scenario.controller.unit;
+  params.unit.sensor = firmware_sensor_kind(scenario.axis.sensor.kind);
+  params.unit.cycle_us = static_cast<std::uint32_t>(std::llround(scenario.run.period_s * 1e6));
+  params.motion.kind = firmware_demand_kind(scenario.demand.kind);
+  if (!unit.set_parameters(params))
+    throw std::runtime_error(scenario.source +
+                             ": the unit refused the [controller] parameters (range check)");
+  unit.law().params() = scenario.controller.law_params;
+  unit.law().select(scenario.controller.law);
+  if (!fw::control::valid(scenario.controller.law_params, scenario.controller.law))
+    throw std::runtime_error(scenario.source + ": the control law's parameters are out of range");
+  fw::unit::PlcObjects plc = unit.plc();
+  plc.profile_velocity_um_s = to_um(scenario.demand.velocity_m_s);
+  plc.profile_acceleration_um_s2 = to_um(scenario.demand.acceleration_m_s2);
+  plc.profile_deceleration_um_s2 = to_um(scenario.demand.acceleration_m_s2);
+  plc.position_window_nm = to_nm(scenario.controller.position_window_m);
+  plc.position_window_time_ms = to_ms(scenario.controller.position_window_time_s);
+  plc.following_error_window_nm = to_nm(scenario.controller.following_error_window_m);
+  plc.following_error_timeout_ms = to_ms(scenario.controller.following_error_timeout_s);
+  unit.set_plc(plc);
+}
+
+}  // namespace
+
+RunResult run_closed_loop(const Scenario& scenario) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  plant::AxisModel axis(scenario.axis);
+  axis.reset_at_rest(scenario.demand.from_m);
+  TwinHal hal(scenario.axis);
+  hal.power_up(axis);
+  auto unit = std::make_unique<Unit>();
+  configure_unit(scenario, *unit);
+  VirtualPlc plc(scenario);
+
+  Trace trace({"t_s",       "valve_cmd_v", "spool",      "x_m",       "v_m_s",       "a_m_s2",
+               "pa_pa",     "pb_pa",       "x_meas_m",   "y_d_m",     "y_d_dot_m_s", "y_est_m",
+               "v_est_m_s", "a_est_m_s2",  "e_m",        "e_dot_m_s", "e_ddot_m_s2", "u_law",
+               "u",         "statusword",  "error_code", "friction_n"});
+  const double period_s = scenario.run.period_s;
+  const double delay_s = std::min(scenario.controller.computation_delay_s, period_s);
+  const auto periods = static_cast<std::size_t>(std::llround(scenario.run.duration_s / period_s));
+  trace.reserve_rows(periods);
+
+  plant::ActuatorCommand previous = hal.actuator_command();
+  for (std::size_t k = 0; k < periods; ++k) {
+    const double t_s = static_cast<double>(k) * period_s;
+    fw::unit::PlcObjects objects = unit->plc();
+    plc.before_tick(t_s, unit->snapshot().statusword, objects);
+    unit->set_plc(objects);
+    unit->tick(hal);
+
+    const auto& snap = unit->snapshot();
+    const auto& s = axis.state();
+    const auto out = axis.outputs();
+    trace.add_row({s.time_s,
+                   hal.valve_volts(),
+                   s.spool,
+                   s.x_m,
+                   s.v_m_s,
+                   out.acceleration_m_s2,
+                   s.pa_pa,
+                   s.pb_pa,
+                   snap.y_meas_m,
+                   snap.y_d_m,
+                   snap.y_d_dot_m_s,
+                   snap.y_m,
+                   snap.v_m_s,
+                   snap.a_m_s2,
+                   snap.e_m,
+                   snap.e_dot_m_s,
+                   snap.e_ddot_m_s2,
+                   snap.u_law,
+                   snap.u,
+                   static_cast<double>(snap.statusword),
+                   static_cast<double>(static_cast<std::uint16_t>(snap.error_code)),
+                   out.friction_force_n});
+
+    // The new command reaches the valve after the computation delay; until then the
+    // previous one is still held.
+    const plant::ActuatorCommand command = hal.actuator_command();
+    if (delay_s > 0) {
+      axis.advance(delay_s, previous);
+      hal.observe(axis);
+    }
+    if (period_s - delay_s > 0) {
+      axis.advance(period_s - delay_s, command);
+      hal.observe(axis);
+    }
+    previous = command;
+  }
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+
+  RunResult result{std::move(trace), {}};
+  result.summary = summarize_run(scenario, "closed_loop", result.trace, axis, wall_s);
+
+  // The move the metrics judge: the last set-point, from the one before it.
+  const auto& points = plc.set_points();
+  MoveWindow move;
+  move.resolution_m = SensorReadout::resolution_of(scenario.axis.sensor);
+  move.band_m =
+      scenario.settling_band_m > 0 ? scenario.settling_band_m : std::max(10e-6, move.resolution_m);
+  move.from_m = points.size() >= 2 ? points[points.size() - 2].second : scenario.demand.from_m;
+  move.start_s = points.empty() ? 0.0 : points.back().first;
+  move.target_m = points.empty() ? scenario.demand.from_m : points.back().second;
+  const double air_nl = axis.state().air_from_supply_kg / kNormalAirDensityKgPerM3 * 1e3;
+  result.summary["metrics"] = measure_positioning(result.trace, move, air_nl).to_json();
+
+  const auto& snap = unit->snapshot();
+  result.summary["unit"] = {
+      {"statusword", snap.statusword},
+      {"error_code", static_cast<std::uint16_t>(snap.error_code)},
+      {"target_reached", (snap.statusword & (1u << 10)) != 0},
+      {"missed_deadlines", snap.timing.missed_deadlines},
+  };
+  return result;
+}
+
+RunResult run_scenario(const Scenario& scenario) {
+  return scenario.closed_loop ? run_closed_loop(scenario) : run_open_loop(scenario);
+}
+
+}  // namespace servopneu::sim

@@ -1,0 +1,31 @@
+#pragma once
+// The PLC side of a closed-loop experiment: the CiA 402 enable sequence, then each
+// set-point of the scenario with the handshake of plc-interface.md (bit 4 rising edge,
+// "change set immediately", bit 4 cleared once acknowledged).
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "firmware/unit/plc_objects.hpp"
+#include "sim/scenario.hpp"
+
+namespace servopneu::sim {
+
+class VirtualPlc {
+ public:
+  explicit VirtualPlc(const Scenario& scenario);
+
+  // Called before every unit tick with the unit's statusword of the last tick.
+  void before_tick(double t_s, std::uint16_t statusword, fw::unit::PlcObjects& plc);
+
+  // The set-point in force at t_s (the demand the metrics measure against).
+  double target_at(double t_s) const;
+  const std::vector<std::pair<double, double>>& set_points() const { return set_points_; }
+
+ private:
+  std::vector<std::pair<double, double>> set_points_;  // [t_s, position_m]
+  std::size_t next_ = 0;
+  bool pulse_high_ = false;
+};
+
+}  // namespace servopneu::sim
