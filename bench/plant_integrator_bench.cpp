@@ -106,8 +106,8 @@ void print(const std::string& name, const Run& run, const Run& truth) {
   std::printf(
       "%-40s %7.0f x real time (wall) %7.0f x (cpu)  %6ld steps  %7.3f ms wall  "
       "max |x - x_ref| %7.3f um\n",
-      name.c_str(), simulated_s / run.wall_s, simulated_s / run.cpu_s, run.steps,
-      run.wall_s * 1e3, max_error_m(run, truth) * 1e6);
+      name.c_str(), simulated_s / run.wall_s, simulated_s / run.cpu_s, run.steps, run.wall_s * 1e3,
+      max_error_m(run, truth) * 1e6);
 }
 
 }  // namespace
@@ -132,7 +132,8 @@ int main() {
 
   std::printf("\ncontinuous-motion scenario: dsnu25, 2 Hz valve sine 5 +- 0.6 V, 2 s simulated\n");
   const Run sine_truth = simulate(axis(IntegratorMode::reference, 0.0, 1e-11), sine_volts);
-  const Run sine_reference = best_of(axis(IntegratorMode::reference, 0.0, 0.0), kRepeats, sine_volts);
+  const Run sine_reference =
+      best_of(axis(IntegratorMode::reference, 0.0, 0.0), kRepeats, sine_volts);
   const Run sine_fast = best_of(axis(IntegratorMode::fast, 0.0, 0.0), kRepeats, sine_volts);
   print("reference (Dormand-Prince, rtol 1e-9)", sine_reference, sine_truth);
   print("fast (ETDRK4, default step)", sine_fast, sine_truth);
