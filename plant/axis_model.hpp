@@ -1,7 +1,9 @@
 #pragma once
 // The physics twin of one servopneumatic axis: cylinder + chambers + valve + friction,
 // integrated over a period with the actuator command held (zero-order hold).
-// Host code: may allocate at construction, never in advance().
+// Host code: may allocate at construction, never in advance() (a copy restores its sample
+// buffer once, on its first advance()). The constructor throws std::invalid_argument for an
+// unusable parameter set (plant/axis_params_check.hpp).
 #include <cstdint>
 #include <span>
 #include <vector>
