@@ -307,7 +307,7 @@ class PositioningUnit {
     if (to == DriveState::operation_enabled) {
       // Hold the present position; a fresh law sees no stale integrator.
       const std::int32_t here = m_to_nm(s_.y_m);
-      pp_.hold(here);
+      pp_.hold(here, plc_.controlword);
       demand_.hold(s_.y_m);
       law_.reset();
       following_monitor_.reset();

@@ -39,7 +39,10 @@ struct PositionLimits {
 class ProfilePosition {
  public:
   // Entering Operation enabled: hold the present position, forget any handshake state.
-  void hold(std::int32_t position_nm) {
+  // Bit 4 as it is now counts as already seen: a set-point needs a rising edge while
+  // enabled, so a controlword that arrives with bit 4 set does not start a move.
+  void hold(std::int32_t position_nm, std::uint16_t controlword = 0) {
+    last_bit4_ = (controlword & cw::new_set_point) != 0;
     active_ = SetPoint{};
     active_.target_nm = position_nm;
     buffered_valid_ = false;

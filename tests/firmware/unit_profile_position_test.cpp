@@ -86,6 +86,15 @@ TEST(ProfilePosition, SingleSetPointIsBufferedUntilTheMoveIsDone) {
   EXPECT_TRUE(pp.has_buffered());
 }
 
+TEST(ProfilePosition, BitFourAlreadySetWhenEnabledIsNoEdge) {
+  ProfilePosition pp;
+  pp.hold(100'000'000, kEnable | kNew);
+  EXPECT_FALSE(pp.step(kEnable | kNew, target(150'000'000), kLimits, true));
+  EXPECT_EQ(pp.active().target_nm, 100'000'000);
+  pp.step(kEnable, target(150'000'000), kLimits, true);
+  EXPECT_TRUE(pp.step(kEnable | kNew, target(150'000'000), kLimits, true));
+}
+
 TEST(ProfilePosition, ChangeSetImmediatelyReplacesTheMove) {
   ProfilePosition pp;
   pp.hold(100'000'000);

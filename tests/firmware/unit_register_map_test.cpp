@@ -227,7 +227,9 @@ TEST(RegisterMap, LawChoiceAndGainsThroughTheMapDriveTheLawBank) {
   };
   ASSERT_EQ(write_i32("law_kind", static_cast<int>(servopneu::fw::control::LawKind::pid)),
             ModbusException::none);
-  ASSERT_EQ(write_f32("pid.ki", 0.0f), ModbusException::none);
+  for (const auto& row : servopneu::test::kBenchPid) {
+    ASSERT_EQ(write_f32(row.name, row.value), ModbusException::none) << row.name;
+  }
   EXPECT_EQ(unit.law().selected(), servopneu::fw::control::LawKind::pid);
   EXPECT_EQ(unit.law().params().pid.gains.ki_per_m_s, 0.0f);
   // The law's own range rules hold: u_min above u_max is refused.

@@ -22,8 +22,7 @@ namespace servopneu::test {
 namespace fw = servopneu::fw;
 
 // Plant: dv/dt = (k u - v) / tau, dx/dt = v, with a stuck mode (piston blocked) and sensor
-// faults to inject. k = 0.75 m/s at full spool matches the PID's feed-forward default
-// (firmware/control/pid_core.hpp, kff_v = 1.3 s/m ~ 1/0.75).
+// faults to inject. A stand-in for the unit's logic tests, not a model of the axis.
 class FakeAxis final : public fw::Hal {
  public:
   double x_m = 0.100;
@@ -95,10 +94,20 @@ struct NanInjectingPid {
   }
 };
 
-// The toy plant integrates u, so P + D + velocity feed-forward settle without offset; the
-// default integral gain (tuned for the twin's friction) only winds up on it.
+// Gains for the bench plant (not the twin): the plant integrates u with 0.75 m/s at full
+// spool, so P + D on the velocity + velocity feed-forward 1/0.75 settle without offset
+// (crossover about 15 rad/s, well below the 100 rad/s velocity lag); an integrator would
+// only wind up.
+struct BenchRow {
+  const char* name;  // parameter-table row (register map) of the same value
+  float value;
+};
+inline constexpr BenchRow kBenchPid[] = {
+    {"pid.kp", 20.0f}, {"pid.ki", 0.0f}, {"pid.kd", 0.4f}, {"pid.kff_v", 1.0f / 0.75f}};
+
 inline void tune_for_bench(fw::control::Pid<float>& pid) {
-  pid.params().gains.ki_per_m_s = 0;
+  pid.params().gains = {kBenchPid[0].value, kBenchPid[1].value, kBenchPid[2].value};
+  pid.params().shared.kff_v_s_per_m = kBenchPid[3].value;
 }
 inline void tune_for_bench(NanInjectingPid<float>& law) {
   tune_for_bench(law.pid);

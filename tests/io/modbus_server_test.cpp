@@ -67,8 +67,10 @@ TEST(ModbusServer, EnableAndMoveOverTcp) {
   std::uint16_t r[2];
   put_i32(r, static_cast<int>(servopneu::fw::control::LawKind::pid));
   ASSERT_EQ(modbus_write_registers(c.get(), param_addr("law_kind"), 2, r), 2);
-  put_f32(r, 0.0f);
-  ASSERT_EQ(modbus_write_registers(c.get(), param_addr("pid.ki"), 2, r), 2);
+  for (const auto& row : servopneu::test::kBenchPid) {
+    put_f32(r, row.value);
+    ASSERT_EQ(modbus_write_registers(c.get(), param_addr(row.name), 2, r), 2) << row.name;
+  }
   ASSERT_EQ(write_cw(c.get(), 0x06), 1);
   ASSERT_TRUE(wait_status(c.get(), 0x6F, 0x21));
   ASSERT_EQ(write_cw(c.get(), 0x07), 1);
