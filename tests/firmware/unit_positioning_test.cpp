@@ -380,3 +380,51 @@ TEST(PositioningUnit, SnapshotCarriesEverySignalAndCounts) {
 }
 
 }  // namespace
+
+namespace {
+
+using servopneu::test::UnitBench;
+using namespace servopneu::fw::unit;
+
+TEST(PositioningUnit, QuickStopOptionStayReturnsToOperationEnabled) {
+  UnitBench<> b;
+  UnitParameters<float> p = b.unit.parameters();
+  p.unit.quick_stop_option = QuickStopOption::ramp_then_stay;
+  ASSERT_TRUE(b.unit.set_parameters(p));
+  ASSERT_TRUE(b.enable());
+  b.move(180'000'000);
+  b.run_ms(100);
+  b.controlword(0x02);
+  ASSERT_TRUE(b.run_until([&] { return std::fabs(b.unit.snapshot().y_d_dot_m_s) == 0.0f; }, 500));
+  b.run_ms(50);
+  EXPECT_EQ(b.statusword() & 0x6F, 0x07);  // stays in quick stop active
+  const double x_stop = b.axis.x_m;
+  b.controlword(0x0F);  // transition 16
+  EXPECT_EQ(b.statusword() & 0x6F, 0x27);
+  b.run_ms(200);
+  EXPECT_NEAR(b.axis.x_m, x_stop, 0.001);  // holds where it stopped, no jump to the old target
+}
+
+TEST(PositioningUnit, RequestsAnsweredWithAnExceptionDoNotFeedTheWatchdog) {
+  UnitBench<> b;
+  ASSERT_TRUE(b.enable());
+  b.write(16, {20});
+  std::uint16_t r[2];
+  for (int i = 0; i < 20 && !b.status(sw::fault); ++i) {
+    EXPECT_EQ(read_holding(b.unit, 40, 1, r), ModbusException::illegal_data_address);
+    b.tick();
+  }
+  EXPECT_EQ(b.unit.snapshot().state == DriveState::fault_reaction_active ||
+                b.unit.snapshot().state == DriveState::fault,
+            true);
+  EXPECT_EQ(b.unit.snapshot().error_code, ErrorCode::communication_watchdog);
+}
+
+TEST(PositioningUnit, WatchdogOffByDefault) {
+  UnitBench<> b;
+  ASSERT_TRUE(b.enable());
+  b.run_ms(2000);
+  EXPECT_EQ(b.statusword() & 0x6F, 0x27);
+}
+
+}  // namespace
