@@ -557,12 +557,16 @@ Progress stderr_progress(std::string label) {
   const bool terminal = ::isatty(STDERR_FILENO) == 1;
   const auto start = std::chrono::steady_clock::now();
   auto last_decile = std::make_shared<std::size_t>(0);
-  return [terminal, start, last_decile, label = std::move(label)](std::size_t done,
-                                                                  std::size_t total) {
+  auto last_drawn_s = std::make_shared<double>(-1.0);
+  return [terminal, start, last_decile, last_drawn_s, label = std::move(label)](std::size_t done,
+                                                                                std::size_t total) {
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const double rate = elapsed > 0 ? static_cast<double>(done) / elapsed : 0.0;
     if (terminal) {
+      // Ten redraws a second are enough to watch; thousands would cost terminal time.
+      if (done != total && elapsed - *last_drawn_s < 0.1) return;
+      *last_drawn_s = elapsed;
       constexpr int kWidth = 30;
       const int filled = static_cast<int>(kWidth * done / std::max<std::size_t>(total, 1));
       const double eta = rate > 0 ? static_cast<double>(total - done) / rate : 0.0;

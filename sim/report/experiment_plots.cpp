@@ -101,7 +101,21 @@ std::vector<Plot> experiment_plots(const Trace& trace, double resolution_m, doub
   phase.y_label = "e' [mm/s]";
   phase.series.push_back({"(e, e')", e_mm, e_dot_mm_s, kBlue, false});
   plots.push_back(std::move(phase));
-  plots.push_back(phase_zoom(e_mm, e_dot_mm_s, zoom_counts * resolution_m * 1e3));
+  const double window_mm = zoom_counts * resolution_m * 1e3;
+  plots.push_back(phase_zoom(e_mm, e_dot_mm_s, window_mm));
+
+  // The last counts of the approach, invisible on the scale of the move: the true error.
+  std::vector<double> error_mm = scaled(trace.column("y_d_m"), 1e3);
+  const auto x_mm = scaled(trace.column("x_m"), 1e3);
+  for (std::size_t i = 0; i < error_mm.size(); ++i) error_mm[i] -= x_mm[i];
+  Plot near;
+  near.title = "Error near the target";
+  near.x_label = "t [s]";
+  near.y_label = "y_d - x [mm]";
+  near.series.push_back({"y_d - x", t, std::move(error_mm), kBlue, false});
+  near.x_range = std::pair{t.front(), t.back()};
+  near.y_range = std::pair{-window_mm, window_mm};
+  plots.push_back(std::move(near));
   plots.push_back(pressures(t, trace));
   return plots;
 }

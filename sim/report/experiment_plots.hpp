@@ -9,7 +9,8 @@
 namespace servopneu::sim::report {
 
 // Closed loop (the trace has y_d_m): x and y_d over t, u over t, the phase plane (e, e')
-// whole and zoomed to +-zoom_counts sensor counts around the target, pa and pb over t.
+// whole and zoomed to +-zoom_counts sensor counts around the target, the true error over t
+// in that window, pa and pb over t.
 // Open loop: x over t, valve volts over t, pa and pb over t.
 std::vector<Plot> experiment_plots(const Trace& trace, double resolution_m,
                                    double zoom_counts = 25);

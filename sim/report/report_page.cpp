@@ -25,6 +25,7 @@ th { background: #f0f0f0; } td.num { text-align: right; font-variant-numeric: ta
 .meta, .note { color: #555; font-size: 0.9em; } ul.evidence { margin: 0; padding-left: 1.2em; }
 code { background: #f4f4f4; padding: 0 3px; }
 tr.group td { background: #e8eef6; font-weight: bold; }
+td.pass, td.fail { min-width: 11em; }
 )";
 
 std::string esc(const std::string& text) {
@@ -53,7 +54,8 @@ std::string heading(const std::string& key) {
 
 std::string anchor(const std::string& name) {
   std::string out = "exp-";
-  for (const char c : name) out += std::isalnum(static_cast<unsigned char>(c)) ? c : '-';
+  for (const char c : name)
+    out += std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' ? c : '.';
   return out;
 }
 
@@ -188,9 +190,13 @@ std::string sweep_block(const SweepSection& sweep) {
                                     : std::string()) +
            ":</p>\n<ul>";
     for (std::size_t i = 0; i < std::min(kShown, failing.size()); ++i) {
+      // In the grid's key order (by_key keeps it; a JSON object does not).
       std::string values;
-      for (const auto& [key, value] : failing[i]["values"].items())
-        values += (values.empty() ? "" : ", ") + key + " = " + value.get<std::string>();
+      for (const auto& row : s["by_key"]) {
+        const std::string key = row["key"].get<std::string>();
+        values += (values.empty() ? "" : ", ") + key + " = " +
+                  failing[i]["values"][key].get<std::string>();
+      }
       out += "<li>#" + std::to_string(failing[i]["index"].get<std::size_t>()) + " " + esc(values) +
              ": " + esc(failing[i]["failure"].get<std::string>()) + "</li>";
     }

@@ -210,8 +210,12 @@ std::string tick_label(double value, double step) {
 std::string render_svg(const Plot& plot) {
   const double w = plot.width_px, h = plot.height_px;
   const Box box{kLeft, kTop, w - kRight, h - kBottom};
-  const auto [x_lo, x_hi] = plot.x_range ? *plot.x_range : data_range(plot.series, true);
-  const auto [y_lo, y_hi] = plot.y_range ? *plot.y_range : data_range(plot.series, false);
+  // A fixed range must be a range: an empty one is widened like constant data.
+  auto fixed = [](std::pair<double, double> r) {
+    return r.second > r.first ? r : padded(r.first, r.second);
+  };
+  const auto [x_lo, x_hi] = plot.x_range ? fixed(*plot.x_range) : data_range(plot.series, true);
+  const auto [y_lo, y_hi] = plot.y_range ? fixed(*plot.y_range) : data_range(plot.series, false);
   const Scale sx{x_lo, x_hi, box.x0, box.x1};
   const Scale sy{y_lo, y_hi, box.y1, box.y0};
 

@@ -106,14 +106,14 @@ class ReportCommand(unittest.TestCase):
         self.assertIn('href="sweeps/quick/runs.csv"', page)
         with open(os.path.join(self.out, "sweeps", "quick", "runs.csv")) as f:
             self.assertEqual(len(list(csv.DictReader(f))), 8)
-        # Every plot is well-formed SVG: 5 per closed-loop experiment.
+        # Every plot is well-formed SVG: 6 per closed-loop experiment.
         svgs = re.findall(r"<svg.*?</svg>", page, re.S)
-        self.assertEqual(len(svgs), 10)
+        self.assertEqual(len(svgs), 12)
         for svg in svgs:
             root = ET.fromstring(svg)
             self.assertTrue(root.findall("polyline"), "a plot without a line")
         for title in ("Time response", "Valve command", "Phase plane", "Phase plane near the target",
-                      "Chamber pressures"):
+                      "Error near the target", "Chamber pressures"):
             self.assertIn("<title>%s</title>" % title, page)
 
     def test_bad_scenario_in_the_folder_writes_nothing(self):

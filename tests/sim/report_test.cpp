@@ -94,6 +94,7 @@ TEST(SvgPlot, EmptyConstantAndNanDataStillRender) {
   plot.series.push_back({"flat", {0, 1, 2}, {3, 3, 3}, "#000", false});
   plot.series.push_back({"gap", {0, 1, 2, 3}, {1, NAN, 2, 4}, "#000", false});
   plot.series.push_back({"none", {}, {}, "#000", false});
+  plot.x_range = std::pair{2.0, 2.0};  // an empty fixed range is widened, not divided by
   const std::string svg = render_svg(plot);
   EXPECT_EQ(xml_problem(svg), "");
   EXPECT_EQ(svg.find("nan"), std::string::npos);
@@ -362,11 +363,11 @@ TEST_F(ClaimsFileTest, PageHoldsEveryExperimentTheClaimsAndTheComparison) {
   EXPECT_NE(page.find("<code>absent.toml</code>"), std::string::npos);  // said plainly
   EXPECT_NE(page.find("the twin diverged"), std::string::npos);
   EXPECT_NE(page.find("runs/fast/trace.csv"), std::string::npos);
-  // Time response, valve, phase plane, zoomed phase plane, pressures for each run.
+  // Time response, valve, phase plane, zoomed phase plane, error, pressures for each run.
   std::size_t plots = 0;
   for (std::size_t at = page.find("<svg"); at != std::string::npos; at = page.find("<svg", at + 1))
     ++plots;
-  EXPECT_EQ(plots, 2u * 5u);
+  EXPECT_EQ(plots, 2u * 6u);
   // Each plot is well formed XML on its own.
   for (std::size_t at = page.find("<svg"); at != std::string::npos;
        at = page.find("<svg", at + 1)) {
@@ -376,6 +377,7 @@ TEST_F(ClaimsFileTest, PageHoldsEveryExperimentTheClaimsAndTheComparison) {
   EXPECT_NE(page.find("Time response"), std::string::npos);
   EXPECT_NE(page.find("Phase plane near the target"), std::string::npos);
   EXPECT_NE(page.find("Chamber pressures"), std::string::npos);
+  EXPECT_NE(page.find("Error near the target"), std::string::npos);
 }
 
 }  // namespace
