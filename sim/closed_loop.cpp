@@ -66,10 +66,6 @@ void configure_unit(const Scenario& scenario, Unit& unit) {
   if (!unit.set_parameters(params))
     throw std::runtime_error(scenario.source +
                              ": the unit refused the [controller] parameters (range check)");
-  unit.law().params() = scenario.controller.law_params;
-  unit.law().select(scenario.controller.law);
-  if (!fw::control::valid(scenario.controller.law_params, scenario.controller.law))
-    throw std::runtime_error(scenario.source + ": the control law's parameters are out of range");
   fw::unit::PlcObjects plc = unit.plc();
   plc.profile_velocity_um_s = to_um(scenario.demand.velocity_m_s);
   plc.profile_acceleration_um_s2 = to_um(scenario.demand.acceleration_m_s2);

@@ -1,6 +1,7 @@
 // Scenario keys of a closed-loop run: [controller] (the unit's law, estimator and every
 // parameter of its parameter table, the one the PLC registers use) and [demand] (what the
 // virtual PLC asks for).
+#include <cctype>
 #include <cstring>
 
 #include "firmware/estimation/estimator.hpp"
@@ -18,9 +19,25 @@ bool spelled_elsewhere(const char* name) {
   return false;
 }
 
+// The unit's table numbers the sliding mode configurations ("smc2.pulse.enabled", as the
+// registers do); scenarios name them by their figure ("smc_fig9_10.pulse.enabled").
+std::string scenario_name(const char* row_name) {
+  const std::string name = row_name;
+  std::size_t digits_end = 3;
+  while (digits_end < name.size() && std::isdigit(static_cast<unsigned char>(name[digits_end])))
+    ++digits_end;
+  if (name.starts_with("smc") && digits_end > 3 && digits_end < name.size() &&
+      name[digits_end] == '.') {
+    const auto index = std::stoul(name.substr(3, digits_end - 3));
+    return fw::control::law_name(static_cast<fw::control::LawKind>(index)) +
+           name.substr(digits_end);
+  }
+  return name;
+}
+
 KeySpec parameter_key(const fw::unit::ParamDescriptor<UnitParameters>& row) {
   KeySpec k;
-  k.path = std::string("controller.") + row.name;
+  k.path = "controller." + scenario_name(row.name);
   k.type = row.type == fw::unit::ParamType::i32 ? KeyType::integer : KeyType::number;
   k.unit = row.unit;
   k.help = "unit parameter (PLC register map, docs/plc.md)";
@@ -72,7 +89,7 @@ KeySpec law_key() {
   }
   return choice_key<fw::control::LawKind>(
       "controller.law", "control law (docs/control.md); sliding mode laws by thesis figure", names,
-      [](Scenario& s) -> fw::control::LawKind& { return s.controller.law; });
+      [](Scenario& s) -> fw::control::LawKind& { return s.controller.unit.law_kind; });
 }
 
 KeySpec sequence_key() {

@@ -131,21 +131,31 @@ KeyValue convert(const KeySpec& key, const toml::node& node, const std::string& 
   throw ScenarioError(message + " (servopneu keys lists them all)");
 }
 
-void collect(const std::string& file, const toml::table& root,
-             std::map<std::string, Pending>& out) {
+// Dotted keys and sub-tables ([controller] smc_fig9_10.pulse.enabled = 0) flatten to
+// one path, "controller.smc_fig9_10.pulse.enabled".
+void collect_table(const std::string& file, const std::string& prefix, const toml::table& table,
+                   std::map<std::string, Pending>& out) {
+  for (const auto& [name, value] : table) {
+    const std::string path = prefix + "." + std::string(name.str());
+    if (const auto* sub = value.as_table()) {
+      collect_table(file, path, *sub, out);
+      continue;
+    }
+    const std::string where = where_in_file(file, value);
+    const KeySpec* key = find_scenario_key(path);
+    if (!key) unknown_key(where, path);
+    out[path] = Pending{convert(*key, value, where), where};
+  }
+}
+
+void collect(const std::string& file, const toml::table& root, std::map<std::string, Pending>& out) {
   for (const auto& [section, node] : root) {
     const auto* table = node.as_table();
     if (!table) {
       throw ScenarioError(where_in_file(file, node) + ": '" + std::string(section.str()) +
                           "' must be a section such as [axis], not a plain key");
     }
-    for (const auto& [name, value] : *table) {
-      const std::string path = std::string(section.str()) + "." + std::string(name.str());
-      const std::string where = where_in_file(file, value);
-      const KeySpec* key = find_scenario_key(path);
-      if (!key) unknown_key(where, path);
-      out[path] = Pending{convert(*key, value, where), where};
-    }
+    collect_table(file, std::string(section.str()), *table, out);
   }
 }
 

@@ -6,7 +6,6 @@
 #include <utility>
 #include <vector>
 
-#include "firmware/control/law_bank.hpp"
 #include "firmware/unit/unit_parameters.hpp"
 #include "plant/axis_params.hpp"
 

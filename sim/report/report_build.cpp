@@ -73,9 +73,23 @@ ReportFigures build_report(PreparedReport& report, const ReportOptions& options,
   data.sweeps_wall_s = figures.sweeps_s;
 
   write_file_atomically(options.out_dir + "/comparison.csv", comparison_csv(data));
+  write_file_atomically(options.out_dir + "/claims.json", claims_json(data).dump(2) + "\n");
   write_file_atomically(options.out_dir + "/index.html", render_report_page(data));
   figures.total_s = seconds_since(start);
   return figures;
+}
+
+nlohmann::json claims_json(const ReportData& data) {
+  nlohmann::json out = nlohmann::json::array();
+  const auto outcomes = judge_claims(data);
+  for (std::size_t i = 0; i < outcomes.size(); ++i) {
+    const auto& claim = data.claims->claims[i];
+    out.push_back({{"id", claim.id},
+                   {"text", claim.text},
+                   {"verdict", verdict_text(outcomes[i].verdict)},
+                   {"evidence", outcomes[i].evidence}});
+  }
+  return out;
 }
 
 std::string comparison_csv(const ReportData& data) {

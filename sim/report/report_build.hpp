@@ -34,10 +34,14 @@ struct ReportFigures {
 
 using ProgressFactory = std::function<Progress(const std::string& label)>;
 
-// Runs, then writes out_dir/runs/<name>/, out_dir/sweeps/<grid>/, out_dir/comparison.csv
-// and out_dir/index.html (the page last, so a finished page means finished files).
+// Runs, then writes out_dir/runs/<name>/, out_dir/sweeps/<grid>/, out_dir/comparison.csv,
+// out_dir/claims.json and out_dir/index.html (the page last, so a finished page means
+// finished files).
 ReportFigures build_report(PreparedReport& report, const ReportOptions& options,
                            const ProgressFactory& progress = {});
+
+// The claims as judged: id, text, verdict and the measured evidence, for scripts and CI.
+nlohmann::json claims_json(const ReportData& data);
 
 // One row per closed-loop experiment: name, law, move, sensor, the metrics, pass.
 std::string comparison_csv(const ReportData& data);

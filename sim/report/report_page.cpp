@@ -213,6 +213,23 @@ std::string robustness_section(const ReportData& data) {
            "adds one).</p>\n</section>\n";
   out += "<p class=\"note\">" + std::to_string(data.sweeps.size()) + " sweeps in " +
          number(data.sweeps_wall_s, "%.1f") + " s.</p>\n";
+  // The sweeps side by side (the baseline's figures beside the best law's), then each.
+  out +=
+      "<table>\n<tr><th>sweep</th><th>law</th><th>runs</th><th>pass rate</th>"
+      "<th>settled</th><th>p95 |final_error_counts|</th><th>p95 overshoot_mm</th>"
+      "<th>max overshoot_mm</th><th>p95 settling_time_s</th></tr>\n";
+  for (const auto& sweep : data.sweeps) {
+    const auto& s = sweep.summary;
+    const auto& p = s["percentiles"];
+    out += "<tr><td>" + esc(sweep.name) + "</td><td>" +
+           esc(s["law"].is_string() ? s["law"].get<std::string>() : "of the base") + "</td>" +
+           cell(s["runs"]) + "<td class=\"num\">" +
+           number(100.0 * s.value("pass_rate", 0.0), "%.1f") + " %</td>" + cell(s["settled_runs"]) +
+           percentile_cell(p["abs_final_error_counts"], "p95") +
+           percentile_cell(p["overshoot_mm"], "p95") + percentile_cell(p["overshoot_mm"], "max") +
+           percentile_cell(p["settling_time_s"], "p95") + "</tr>\n";
+  }
+  out += "</table>\n";
   for (const auto& sweep : data.sweeps) out += sweep_block(sweep);
   return out + "</section>\n";
 }
