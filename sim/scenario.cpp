@@ -148,7 +148,8 @@ void collect_table(const std::string& file, const std::string& prefix, const tom
   }
 }
 
-void collect(const std::string& file, const toml::table& root, std::map<std::string, Pending>& out) {
+void collect(const std::string& file, const toml::table& root,
+             std::map<std::string, Pending>& out) {
   for (const auto& [section, node] : root) {
     const auto* table = node.as_table();
     if (!table) {
@@ -234,6 +235,32 @@ void derive_axis_dependent_defaults(Scenario& s, const std::map<std::string, Pen
 
 }  // namespace
 
+namespace {
+
+Scenario scenario_from_table(const std::string& source, const toml::table& root,
+                             const std::vector<std::string>& overrides) {
+  std::map<std::string, Pending> given;
+  collect(source, root, given);
+  for (const auto& text : overrides) collect_override(text, given);
+
+  Scenario scenario;
+  scenario.source = source;
+  for (const auto& key : scenario_keys()) {
+    const auto it = given.find(key.path);
+    if (it != given.end()) key.apply(scenario, it->second.value);
+  }
+  for (const auto& [key_path, pending] : given) {
+    if (key_path.starts_with("controller.") || key_path.starts_with("demand."))
+      scenario.closed_loop = true;
+  }
+  derive_axis_dependent_defaults(scenario, given);
+  check_consistency(scenario, given);
+  scenario.axis.sensor.seed = scenario.run.seed;
+  return scenario;
+}
+
+}  // namespace
+
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
@@ -246,23 +273,12 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
                         std::to_string(e.source().begin.column) +
                         ": TOML syntax error: " + std::string(e.description()));
   }
-  std::map<std::string, Pending> given;
-  collect(path, root, given);
-  for (const auto& text : overrides) collect_override(text, given);
+  return scenario_from_table(path, root, overrides);
+}
 
-  Scenario scenario;
-  scenario.source = path;
-  for (const auto& key : scenario_keys()) {
-    const auto it = given.find(key.path);
-    if (it != given.end()) key.apply(scenario, it->second.value);
-  }
-  for (const auto& [key_path, pending] : given) {
-    if (key_path.starts_with("controller.") || key_path.starts_with("demand."))
-      scenario.closed_loop = true;
-  }
-  derive_axis_dependent_defaults(scenario, given);
-  check_consistency(scenario, given);
-  scenario.axis.sensor.seed = scenario.run.seed;
+Scenario default_closed_loop_scenario(const std::vector<std::string>& overrides) {
+  Scenario scenario = scenario_from_table("(built-in defaults)", toml::table{}, overrides);
+  scenario.closed_loop = true;
   return scenario;
 }
 

@@ -66,6 +66,10 @@ struct Scenario {
 // are strings), checks every key, type, range and cross-field rule. Throws ScenarioError.
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides = {});
 
+// The built-in closed-loop scenario (the dsnu25 lab axis, the unit's default law), with
+// overrides; what `servopneu serve` runs without a scenario file.
+Scenario default_closed_loop_scenario(const std::vector<std::string>& overrides = {});
+
 // Volts commanded at time t (piecewise constant; before the first point: closed centre).
 double valve_volts_at(const OpenLoopInput& input, double t_s);
 

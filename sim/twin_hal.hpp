@@ -13,7 +13,7 @@
 
 namespace servopneu::sim {
 
-class TwinHal final : public fw::Hal {
+class TwinHal : public fw::Hal {
  public:
   explicit TwinHal(const plant::AxisParams& params);
 

@@ -1,0 +1,161 @@
+// `servopneu serve [SCENARIO.toml] [--modbus-tcp ADDR:PORT] [--serial PATH] ...`: the
+// real-time twin with the positioning unit's PLC link (Modbus TCP and RTU).
+#include <csignal>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "apps/servopneu/commands.hpp"
+#include "io/modbus/file_parameter_store.hpp"
+#include "io/modbus/modbus_server.hpp"
+#include "io/modbus/unit_gateway.hpp"
+#include "sim/output_files.hpp"
+#include "sim/realtime_twin.hpp"
+#include "sim/scenario.hpp"
+#include "sim/scenario_error.hpp"
+
+namespace servopneu::app {
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+void on_signal(int) {
+  g_stop.store(true);
+}
+
+struct ServeOptions {
+  std::string scenario;
+  std::vector<std::string> overrides;
+  std::string modbus_tcp = "127.0.0.1:1502";
+  std::string serial;
+  int serial_baud = 115200;
+  int unit_id = 1;
+  std::string params_file;
+  double duration_s = 0;
+  std::string stats_json;
+};
+
+// "ADDR:PORT" -> address and port; false when malformed.
+bool split_endpoint(const std::string& text, std::string& address, int& port) {
+  const auto colon = text.rfind(':');
+  if (colon == std::string::npos || colon == 0) return false;
+  address = text.substr(0, colon);
+  try {
+    std::size_t used = 0;
+    port = std::stoi(text.substr(colon + 1), &used);
+    return used == text.size() - colon - 1 && port >= 0 && port <= 65535;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+int serve(const ServeOptions& options) {
+  sim::Scenario scenario;
+  try {
+    scenario = options.scenario.empty() ? sim::default_closed_loop_scenario(options.overrides)
+                                        : sim::load_scenario(options.scenario, options.overrides);
+  } catch (const sim::ScenarioError& e) {
+    std::cerr << "servopneu: error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  io::modbus::ModbusServerOptions modbus;
+  modbus.tcp_enabled = options.modbus_tcp != "off";
+  if (modbus.tcp_enabled &&
+      !split_endpoint(options.modbus_tcp, modbus.tcp_address, modbus.tcp_port)) {
+    std::cerr << "servopneu: error: --modbus-tcp '" << options.modbus_tcp
+              << "': expected ADDRESS:PORT (port 0-65535) or off\n";
+    return kExitBadInput;
+  }
+  modbus.rtu_device = options.serial;
+  modbus.rtu_baud = options.serial_baud;
+  modbus.unit_id = options.unit_id;
+
+  std::unique_ptr<sim::RealtimeTwin> twin;
+  try {
+    twin = std::make_unique<sim::RealtimeTwin>(scenario);
+  } catch (const std::exception& e) {
+    std::cerr << "servopneu: error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  std::unique_ptr<io::modbus::FileParameterStore> store;
+  if (!options.params_file.empty()) {
+    store = std::make_unique<io::modbus::FileParameterStore>(options.params_file);
+    // A stored set replaces the scenario's; a missing or damaged file keeps the scenario's
+    // and says so (the store never half-reads).
+    if (twin->unit().load_parameters(*store)) {
+      std::cerr << "servopneu: parameters loaded from " << options.params_file << "\n";
+    } else {
+      std::cerr << "servopneu: no valid parameter set in " << options.params_file
+                << ", using the scenario's\n";
+    }
+  }
+  io::modbus::UnitGateway<float> gateway(store.get());
+  io::modbus::ModbusServer server(gateway, modbus);
+  if (modbus.tcp_enabled || !modbus.rtu_device.empty()) {
+    std::string error;
+    if (!server.start(&error)) {
+      std::cerr << "servopneu: error: " << error << "\n";
+      return kExitRunFailed;
+    }
+  }
+  twin->set_tick_hook([&gateway](sim::SimUnit& unit) { gateway.on_tick(unit); });
+
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  std::cerr << "servopneu: serving " << scenario.source << " every " << scenario.run.period_s * 1e3
+            << " ms";
+  if (modbus.tcp_enabled)
+    std::cerr << ", Modbus TCP " << modbus.tcp_address << ":" << server.tcp_port();
+  if (!modbus.rtu_device.empty()) std::cerr << ", Modbus RTU " << modbus.rtu_device;
+  std::cerr << std::endl;
+
+  twin->run(g_stop, options.duration_s);
+  server.stop();
+
+  const sim::RealtimeStats s = twin->stats();
+  const auto m = server.stats();
+  nlohmann::json figures = {{"ticks", s.ticks},
+                            {"missed_deadlines", s.missed_deadlines},
+                            {"jitter_p50_us", s.jitter_p50_us},
+                            {"jitter_p99_us", s.jitter_p99_us},
+                            {"jitter_p999_us", s.jitter_p999_us},
+                            {"jitter_max_us", s.jitter_max_us},
+                            {"exec_max_us", s.exec_max_us},
+                            {"realtime_priority", s.realtime_priority},
+                            {"modbus_requests", m.requests},
+                            {"modbus_exceptions", m.exceptions}};
+  std::cerr << "servopneu: stopped: " << figures.dump() << std::endl;
+  if (!options.stats_json.empty())
+    sim::write_file_atomically(options.stats_json, figures.dump(2) + "\n");
+  return 0;
+}
+
+}  // namespace
+
+void add_serve_command(CLI::App& app, int& exit_code) {
+  static ServeOptions options;
+  auto* cmd =
+      app.add_subcommand("serve", "run the real-time twin with the PLC link (Modbus TCP/RTU)");
+  cmd->add_option("scenario", options.scenario,
+                  "scenario file (TOML); default: built-in dsnu25 axis");
+  cmd->add_option("--set", options.overrides, "override a key: section.key=value (repeatable)");
+  cmd->add_option("--modbus-tcp", options.modbus_tcp, "Modbus TCP ADDRESS:PORT, or off")
+      ->capture_default_str();
+  cmd->add_option("--serial", options.serial, "Modbus RTU on this serial device (e.g. a pty)");
+  cmd->add_option("--baud", options.serial_baud, "RTU baud rate")->capture_default_str();
+  cmd->add_option("--unit-id", options.unit_id, "RTU unit id")
+      ->check(CLI::Range(1, 247))
+      ->capture_default_str();
+  cmd->add_option("--params", options.params_file,
+                  "parameter store file (loaded at start, saved by holding register 100)");
+  cmd->add_option("--duration", options.duration_s,
+                  "stop after this many seconds (0 = at SIGINT/SIGTERM)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--stats-json", options.stats_json, "write the timing figures here at exit");
+  cmd->callback([&exit_code] { exit_code = serve(options); });
+}
+
+}  // namespace servopneu::app

@@ -1,0 +1,124 @@
+#include "sim/realtime_twin.hpp"
+
+#include <pthread.h>
+#include <sched.h>
+#include <sys/mman.h>
+#include <time.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace servopneu::sim {
+
+namespace {
+
+std::int64_t now_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+void sleep_until_ns(std::int64_t deadline_ns) {
+  timespec ts{};
+  ts.tv_sec = deadline_ns / 1'000'000'000;
+  ts.tv_nsec = deadline_ns % 1'000'000'000;
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+  }
+}
+
+bool ask_for_realtime_priority() {
+  sched_param param{};
+  param.sched_priority = 50;
+  const bool fifo = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param) == 0;
+  const bool locked = mlockall(MCL_CURRENT | MCL_FUTURE) == 0;
+  return fifo && locked;
+}
+
+}  // namespace
+
+// The twin's sensors with the wall clock as the unit's time base.
+class RealtimeTwin::WallClockHal final : public TwinHal {
+ public:
+  explicit WallClockHal(const plant::AxisParams& params) : TwinHal(params), start_ns_(now_ns()) {}
+  std::uint32_t micros() const override {
+    return static_cast<std::uint32_t>((now_ns() - start_ns_) / 1000);
+  }
+
+ private:
+  std::int64_t start_ns_;
+};
+
+RealtimeTwin::RealtimeTwin(const Scenario& scenario)
+    : scenario_(scenario),
+      axis_(scenario.axis),
+      hal_(std::make_unique<WallClockHal>(scenario.axis)),
+      unit_(std::make_unique<SimUnit>()),
+      lateness_histogram_(std::make_unique<std::array<std::uint32_t, kHistogramBins>>()) {
+  lateness_histogram_->fill(0);
+  axis_.reset_at_rest(scenario.demand.from_m);
+  hal_->power_up(axis_);
+  configure_unit(scenario, *unit_);
+}
+
+RealtimeTwin::~RealtimeTwin() = default;
+
+void RealtimeTwin::run(const std::atomic<bool>& stop, double duration_s) {
+  realtime_priority_ = ask_for_realtime_priority();
+  const double period_s = scenario_.run.period_s;
+  const auto period_ns = static_cast<std::int64_t>(std::llround(period_s * 1e9));
+  const std::int64_t start_ns = now_ns();
+  const std::int64_t end_ns =
+      duration_s > 0 ? start_ns + static_cast<std::int64_t>(duration_s * 1e9) : INT64_MAX;
+  std::int64_t deadline_ns = start_ns + period_ns;
+  while (!stop.load(std::memory_order_relaxed)) {
+    sleep_until_ns(deadline_ns);
+    const std::int64_t woke_ns = now_ns();
+    if (woke_ns >= end_ns) break;
+    const std::int64_t late_ns = std::max<std::int64_t>(0, woke_ns - deadline_ns);
+
+    unit_->tick(*hal_);
+    if (hook_) hook_(*unit_);
+    axis_.advance(period_s, hal_->actuator_command());
+    hal_->observe(axis_);
+
+    const double late_us = static_cast<double>(late_ns) / 1e3;
+    const auto bin = std::min<std::size_t>(static_cast<std::size_t>(late_us), kHistogramBins - 1);
+    ++(*lateness_histogram_)[bin];
+    lateness_max_us_ = std::max(lateness_max_us_, late_us);
+    exec_max_us_ = std::max(exec_max_us_, static_cast<double>(now_ns() - woke_ns) / 1e3);
+    ticks_.fetch_add(1, std::memory_order_relaxed);
+    // Absolute deadlines: a late tick does not shift the schedule; a tick that lost a
+    // whole period is a missed deadline and the schedule skips to the next one ahead.
+    deadline_ns += period_ns;
+    if (now_ns() > deadline_ns) {
+      const std::int64_t behind = (now_ns() - deadline_ns) / period_ns + 1;
+      missed_.fetch_add(static_cast<std::uint64_t>(behind), std::memory_order_relaxed);
+      deadline_ns += behind * period_ns;
+    }
+  }
+}
+
+RealtimeStats RealtimeTwin::stats() const {
+  RealtimeStats s;
+  s.ticks = ticks_.load();
+  s.missed_deadlines = missed_.load();
+  s.jitter_max_us = lateness_max_us_;
+  s.exec_max_us = exec_max_us_;
+  s.realtime_priority = realtime_priority_;
+  auto percentile = [&](double q) {
+    const auto wanted = static_cast<std::uint64_t>(std::ceil(q * static_cast<double>(s.ticks)));
+    std::uint64_t seen = 0;
+    for (std::size_t bin = 0; bin < kHistogramBins; ++bin) {
+      seen += (*lateness_histogram_)[bin];
+      if (seen >= wanted && wanted > 0) return static_cast<double>(bin) + 1.0;  // upper edge
+    }
+    return 0.0;
+  };
+  s.jitter_p50_us = percentile(0.5);
+  s.jitter_p99_us = percentile(0.99);
+  s.jitter_p999_us = percentile(0.999);
+  return s;
+}
+
+}  // namespace servopneu::sim

@@ -1,0 +1,67 @@
+#pragma once
+// The real-time twin: the positioning unit ticks every period of wall clock, on absolute
+// deadlines, with the physics twin advancing in lockstep. The unit's clock is the wall
+// clock, so the jitter it reports (input registers 100+) is the host's real jitter.
+// Host links (Modbus, the operating window) attach through the tick hook, which runs on
+// the tick thread right after each unit tick and must never block.
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+
+#include "plant/axis_model.hpp"
+#include "sim/scenario.hpp"
+#include "sim/twin_hal.hpp"
+#include "sim/unit_setup.hpp"
+
+namespace servopneu::sim {
+
+struct RealtimeStats {
+  std::uint64_t ticks = 0;
+  std::uint64_t missed_deadlines = 0;  // a tick that started a whole period late or more
+  double jitter_p50_us = 0;            // lateness of the tick start against its absolute deadline
+  double jitter_p99_us = 0;
+  double jitter_p999_us = 0;
+  double jitter_max_us = 0;
+  double exec_max_us = 0;  // the tick's own work (unit + twin + hook)
+  bool realtime_priority = false;
+};
+
+class RealtimeTwin {
+ public:
+  using TickHook = std::function<void(SimUnit&)>;
+
+  explicit RealtimeTwin(const Scenario& scenario);
+  ~RealtimeTwin();
+
+  SimUnit& unit() { return *unit_; }
+  const plant::AxisModel& axis() const { return axis_; }
+  void set_tick_hook(TickHook hook) { hook_ = std::move(hook); }
+
+  // Runs the tick loop on the calling thread until `stop` turns true or duration_s of
+  // wall clock have passed (0 = no limit). Asks for SCHED_FIFO and locked memory, and
+  // runs without them (reported in the stats) where the host refuses.
+  void run(const std::atomic<bool>& stop, double duration_s);
+  // The loop's timing figures; call after run() has returned.
+  RealtimeStats stats() const;
+
+ private:
+  class WallClockHal;
+
+  Scenario scenario_;
+  plant::AxisModel axis_;
+  std::unique_ptr<WallClockHal> hal_;
+  std::unique_ptr<SimUnit> unit_;
+  TickHook hook_;
+  // Lateness histogram, 1 us bins up to 100 ms (fixed memory: the loop never allocates).
+  static constexpr std::size_t kHistogramBins = 100'000;
+  std::unique_ptr<std::array<std::uint32_t, kHistogramBins>> lateness_histogram_;
+  std::atomic<std::uint64_t> ticks_{0};
+  std::atomic<std::uint64_t> missed_{0};
+  double exec_max_us_ = 0;
+  double lateness_max_us_ = 0;
+  bool realtime_priority_ = false;
+};
+
+}  // namespace servopneu::sim
