@@ -42,3 +42,5 @@ endif()
 if(SERVOPNEU_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+add_subdirectory(targets)
