@@ -13,7 +13,7 @@ namespace servopneu::sim::report {
 namespace {
 
 constexpr const char* kStyle = R"(
-body { font-family: sans-serif; margin: 1.5em auto; max-width: 1200px; color: #222; }
+body { font-family: sans-serif; margin: 1.5em auto; max-width: 1500px; padding: 0 1em; color: #222; }
 h1 { font-size: 1.5em; } h2 { border-bottom: 1px solid #bbb; margin-top: 2em; }
 h3 { margin-top: 1.6em; }
 table { border-collapse: collapse; font-size: 0.85em; margin: 0.6em 0; }
@@ -25,7 +25,8 @@ th { background: #f0f0f0; } td.num { text-align: right; font-variant-numeric: ta
 .meta, .note { color: #555; font-size: 0.9em; } ul.evidence { margin: 0; padding-left: 1.2em; }
 code { background: #f4f4f4; padding: 0 3px; }
 tr.group td { background: #e8eef6; font-weight: bold; }
-td.pass, td.fail { min-width: 11em; }
+td.pass, td.fail { min-width: 9em; }
+div.wide { overflow-x: auto; }
 )";
 
 std::string esc(const std::string& text) {
@@ -122,7 +123,7 @@ std::string comparison_section(const ReportData& data) {
   std::map<std::string, std::vector<const Experiment*>> by_move;
   for (const auto& e : data.experiments)
     if (e.scenario.closed_loop) by_move[move_of(e.scenario)].push_back(&e);
-  out += "<table>\n<tr><th>experiment</th><th>law</th><th>sensor</th>";
+  out += "<div class=\"wide\"><table>\n<tr><th>experiment</th><th>law</th><th>sensor</th>";
   for (const auto& key : metric_keys()) out += heading(key);
   out += "<th>pass</th></tr>\n";
   const std::string columns = std::to_string(metric_keys().size() + 4);
@@ -144,7 +145,7 @@ std::string comparison_section(const ReportData& data) {
       out += "</tr>\n";
     }
   }
-  return out + "</table>\n</section>\n";
+  return out + "</table></div>\n</section>\n";
 }
 
 std::string percentile_cell(const nlohmann::json& p, const char* key) {

@@ -6,6 +6,7 @@ the CSVs lie beside it; bad input writes nothing.
 usage: report_test.py SERVOPNEU_BINARY SOURCE_DIR
 """
 import csv
+import json
 import os
 import re
 import subprocess
@@ -94,6 +95,11 @@ class ReportCommand(unittest.TestCase):
         self.assertIn("<b>needs_a_missing_file</b>", page)
         self.assertIn('class="not-judged">not judged<', page)
         self.assertIn("<code>not_written_yet.toml</code>", page)
+        with open(os.path.join(self.out, "claims.json")) as f:
+            claims = {c["id"]: c for c in json.load(f)}
+        self.assertEqual(claims["needs_a_missing_file"]["verdict"], "not judged")
+        self.assertIn(claims["accuracy"]["verdict"], ("reproduces", "does not reproduce"))
+        self.assertEqual(len(claims["accuracy"]["evidence"]), 2)
         # Comparison table and CSV.
         with open(os.path.join(self.out, "comparison.csv")) as f:
             rows = list(csv.DictReader(f))
