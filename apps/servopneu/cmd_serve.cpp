@@ -11,6 +11,7 @@
 #include "io/modbus/file_parameter_store.hpp"
 #include "io/modbus/modbus_server.hpp"
 #include "io/modbus/unit_gateway.hpp"
+#include "io/web/operating_window_server.hpp"
 #include "sim/output_files.hpp"
 #include "sim/realtime_twin.hpp"
 #include "sim/scenario.hpp"
@@ -36,6 +37,9 @@ struct ServeOptions {
   std::string params_file;
   double duration_s = 0;
   std::string stats_json;
+  std::string http = "127.0.0.1:8080";
+  std::string web_dir = io::web::default_static_dir();
+  std::string report_dir;
 };
 
 // "ADDR:PORT" -> address and port; false when malformed.
@@ -101,7 +105,23 @@ int serve(const ServeOptions& options) {
       return kExitRunFailed;
     }
   }
-  twin->set_tick_hook([&gateway](sim::SimUnit& unit) { gateway.on_tick(unit); });
+  io::web::WebOptions web_options{.static_dir = options.web_dir, .report_dir = options.report_dir};
+  int web_port = 0;
+  if (options.http != "off" && !split_endpoint(options.http, web_options.address, web_port)) {
+    std::cerr << "servopneu: error: --http '" << options.http
+              << "': expected ADDRESS:PORT or off\n";
+    return kExitBadInput;
+  }
+  web_options.port = static_cast<std::uint16_t>(web_port);
+  io::web::OperatingWindowServer web(gateway, web_options);
+  if (std::string error; options.http != "off" && !web.start(&error)) {
+    std::cerr << "servopneu: error: " << error << "\n";
+    return kExitRunFailed;
+  }
+  twin->set_tick_hook([&gateway, &web](sim::SimUnit& unit) {
+    gateway.on_tick(unit);
+    web.publish(unit.snapshot());
+  });
 
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -110,9 +130,12 @@ int serve(const ServeOptions& options) {
   if (modbus.tcp_enabled)
     std::cerr << ", Modbus TCP " << modbus.tcp_address << ":" << server.tcp_port();
   if (!modbus.rtu_device.empty()) std::cerr << ", Modbus RTU " << modbus.rtu_device;
+  if (options.http != "off")
+    std::cerr << ", operating window http://" << web_options.address << ":" << web.port() << "/";
   std::cerr << std::endl;
 
   twin->run(g_stop, options.duration_s);
+  web.stop();
   server.stop();
 
   const sim::RealtimeStats s = twin->stats();
@@ -154,6 +177,12 @@ void add_serve_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--duration", options.duration_s,
                   "stop after this many seconds (0 = at SIGINT/SIGTERM)")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--http", options.http, "operating window ADDRESS:PORT, or off")
+      ->capture_default_str();
+  cmd->add_option("--web-dir", options.web_dir, "the built page (scripts/build-web.sh)")
+      ->capture_default_str();
+  cmd->add_option("--report-dir", options.report_dir,
+                  "served at /report/ (e.g. a report's folder)");
   cmd->add_option("--stats-json", options.stats_json, "write the timing figures here at exit");
   cmd->callback([&exit_code] { exit_code = serve(options); });
 }

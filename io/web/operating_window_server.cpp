@@ -1,0 +1,478 @@
+#include "io/web/operating_window_server.hpp"
+
+#include <httplib.h>
+#include <pthread.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "firmware/control/law_bank.hpp"
+#include "firmware/unit/cia402.hpp"
+#include "io/web/sample_format.hpp"
+#include "io/web/sample_history.hpp"
+#include "io/web/snapshot_ring.hpp"
+#include "io/web/unit_link.hpp"
+
+namespace servopneu::io::web {
+namespace {
+
+using json = nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+std::int64_t now_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch())
+      .count();
+}
+
+void reply_json(httplib::Response& res, const json& body, int status = 200) {
+  res.status = status;
+  res.set_content(body.dump(), "application/json");
+}
+
+// Figures a page reports back about itself (tick-to-pixel latency, frames, drops).
+struct PageFigures {
+  std::vector<double> latency_ms;  // the latest reports, bounded
+  std::uint64_t frames = 0;
+  std::uint64_t stream_drops = 0;  // samples the server could not deliver to this page
+  bool open = false;
+};
+
+json percentiles(std::vector<double> v) {
+  if (v.empty()) return json::object();
+  std::sort(v.begin(), v.end());
+  auto at = [&](double q) { return v[std::min(v.size() - 1, std::size_t(q * (v.size() - 1)))]; };
+  return {{"n", v.size()}, {"p50", at(0.5)}, {"p95", at(0.95)}, {"max", v.back()}};
+}
+
+constexpr std::size_t kRingSize = 4096;  // 8 s of 2 ms ticks between collector runs
+
+}  // namespace
+
+struct OperatingWindowServer::Impl {
+  Impl(modbus::UnitGateway<float>& g, WebOptions o)
+      : gateway(g), options(std::move(o)), link(g), history(options.history_samples) {}
+
+  modbus::UnitGateway<float>& gateway;
+  WebOptions options;
+  UnitLink link;
+  SampleHistory history;
+  std::unique_ptr<SpscRing<Sample, kRingSize>> ring =
+      std::make_unique<SpscRing<Sample, kRingSize>>();
+  httplib::Server http;
+  std::thread listener;
+  std::thread collector;
+  std::atomic<bool> running{false};
+  std::uint16_t bound_port = 0;
+
+  std::mutex pages_mutex;
+  std::map<std::uint64_t, PageFigures> pages;
+  std::uint64_t next_page = 1;
+
+  void collect() {
+    pthread_setname_np(pthread_self(), "web-collect");
+    std::vector<Sample> batch;
+    batch.reserve(kRingSize);
+    while (running.load()) {
+      Sample s;
+      while (ring->pop(s)) batch.push_back(s);
+      history.append(batch.data(), batch.size());
+      batch.clear();
+      // Far more often than the ring could fill; cheap when idle.
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+  }
+
+  void routes();
+  void stream(const httplib::Request& req, httplib::Response& res);
+  void command(const httplib::Request& req, httplib::Response& res);
+  void state(httplib::Response& res);
+  void parameters_get(httplib::Response& res);
+  void parameters_post(const httplib::Request& req, httplib::Response& res);
+  void record(const httplib::Request& req, httplib::Response& res);
+  void stats(httplib::Response& res);
+  void latency(const httplib::Request& req, httplib::Response& res);
+};
+
+void OperatingWindowServer::Impl::stream(const httplib::Request& req, httplib::Response& res) {
+  std::uint64_t page = 0;
+  {
+    std::lock_guard lock(pages_mutex);
+    page = next_page++;
+    pages[page].open = true;
+  }
+  // ?backlog=N: start N samples back (a page that reconnects fills its plot at once).
+  std::uint64_t start = history.next_seq();
+  if (req.has_param("backlog")) {
+    const auto backlog = std::stoull(req.get_param_value("backlog"));
+    start = start > backlog ? start - backlog : 0;
+  }
+  struct Cursor {
+    std::uint64_t next = 0;
+    std::uint64_t drops = 0;
+    bool hello_sent = false;
+    Clock::time_point deadline = Clock::now();
+    std::vector<Sample> samples;
+    std::string text;
+  };
+  auto cursor = std::make_shared<Cursor>();
+  cursor->next = start;
+  const auto period = std::chrono::microseconds(1'000'000 / std::max(1u, options.batch_rate_hz));
+  res.set_header("Cache-Control", "no-cache");
+  res.set_header("X-Accel-Buffering", "no");
+  res.set_chunked_content_provider(
+      "text/event-stream",
+      [this, cursor, page, period](std::size_t, httplib::DataSink& sink) {
+        Cursor& c = *cursor;
+        if (!c.hello_sent) {
+          c.hello_sent = true;
+          const json hello = {
+              {"page", page},
+              {"columns", json::parse(sample_columns_json())},
+              {"batch_rate_hz", options.batch_rate_hz},
+              {"laws", [] {
+                 json names = json::array();
+                 for (std::size_t k = 0; k < fw::control::kLawKindCount; ++k)
+                   names.push_back(fw::control::law_name(static_cast<fw::control::LawKind>(k)));
+                 return names;
+               }()}};
+          const std::string text = "event: hello\ndata: " + hello.dump() + "\n\n";
+          return sink.write(text.data(), text.size());
+        }
+        c.deadline += period;
+        std::this_thread::sleep_until(c.deadline);
+        if (Clock::now() - c.deadline > 10 * period) c.deadline = Clock::now();  // resync
+        if (history.closed() || !running.load()) {
+          sink.done();
+          return false;
+        }
+        c.samples.clear();
+        std::uint64_t skipped = 0;
+        c.next = history.read_from(c.next, kRingSize, c.samples, skipped);
+        c.drops += skipped;
+        if (c.samples.empty()) return true;
+        c.text.clear();
+        c.text += "data: {\"seq\":";
+        c.text += std::to_string(c.next);
+        c.text += ",\"drops\":";
+        c.text += std::to_string(c.drops);
+        c.text += ",\"pub_ns\":";
+        c.text += std::to_string(c.samples.back().publish_ns);
+        c.text += ",\"rows\":[";
+        for (std::size_t i = 0; i < c.samples.size(); ++i) {
+          if (i) c.text += ',';
+          append_sample_json(c.samples[i], c.text);
+        }
+        c.text += "]}\n\n";
+        if (skipped) {
+          std::lock_guard lock(pages_mutex);
+          pages[page].stream_drops = c.drops;
+        }
+        return sink.write(c.text.data(), c.text.size());
+      },
+      [this, page](bool) {
+        std::lock_guard lock(pages_mutex);
+        pages[page].open = false;
+      });
+}
+
+void OperatingWindowServer::Impl::state(httplib::Response& res) {
+  modbus::UnitGateway<float>::Snapshot s;
+  if (!gateway.latest_snapshot(s)) {
+    reply_json(res, {{"error", "the control tick has not run yet"}}, 503);
+    return;
+  }
+  // The published snapshot carries what input registers 0-13 and 100-117 encode; reading
+  // it, not the registers, keeps a watching page from feeding a PLC's watchdog.
+  json bits = json::object();
+  const std::pair<const char*, std::uint16_t> names[] = {
+      {"ready_to_switch_on", fw::unit::sw::ready_to_switch_on},
+      {"switched_on", fw::unit::sw::switched_on},
+      {"operation_enabled", fw::unit::sw::operation_enabled},
+      {"fault", fw::unit::sw::fault},
+      {"voltage_enabled", fw::unit::sw::voltage_enabled},
+      {"quick_stop_n", fw::unit::sw::quick_stop_n},
+      {"switch_on_disabled", fw::unit::sw::switch_on_disabled},
+      {"warning", fw::unit::sw::warning},
+      {"remote", fw::unit::sw::remote},
+      {"target_reached", fw::unit::sw::target_reached},
+      {"internal_limit_active", fw::unit::sw::internal_limit_active},
+      {"set_point_acknowledge", fw::unit::sw::set_point_acknowledge},
+      {"following_error", fw::unit::sw::following_error}};
+  for (const auto& [name, mask] : names) bits[name] = (s.statusword & mask) != 0;
+  const auto& t = s.timing;
+  reply_json(res, {{"cycle", s.cycle},
+                   {"time_us", s.time_us},
+                   {"state", drive_state_name(s.state)},
+                   {"statusword", s.statusword},
+                   {"bits", bits},
+                   {"error_code", static_cast<unsigned>(s.error_code)},
+                   {"error_text", error_code_text(s.error_code)},
+                   {"position_nm", s.position_nm},
+                   {"target_nm", s.target_nm},
+                   {"following_error_nm", s.following_error_nm},
+                   {"timing",
+                    {{"last_period_us", t.last_period_us},
+                     {"min_period_us", t.min_period_us},
+                     {"max_period_us", t.max_period_us},
+                     {"max_abs_jitter_us", t.max_abs_jitter_us},
+                     {"missed_deadlines", t.missed_deadlines},
+                     {"last_exec_us", t.last_exec_us},
+                     {"max_exec_us", t.max_exec_us}}}});
+}
+
+void OperatingWindowServer::Impl::command(const httplib::Request& req, httplib::Response& res) {
+  const json body = json::parse(req.body, nullptr, false);
+  if (!body.is_object() || !body.contains("command") || !body["command"].is_string()) {
+    reply_json(res, {{"ok", false}, {"message", "expected {\"command\": ...}"}}, 400);
+    return;
+  }
+  const std::string name = body["command"];
+  const double mm = 1e-3;
+  auto number = [&](const char* key, double fallback) {
+    return body.contains(key) && body[key].is_number() ? body[key].get<double>() : fallback;
+  };
+  const double velocity_m_s = number("velocity_mm_s", 0) * mm;
+  const std::uint64_t seq = history.next_seq();
+  CommandResult r;
+  if (name == "enable") {
+    r = link.enable();
+  } else if (name == "disable") {
+    r = link.disable();
+  } else if (name == "fault_reset") {
+    r = link.fault_reset();
+  } else if (name == "go_to") {
+    r = link.go_to(number("position_mm", NAN) * mm, false, velocity_m_s);
+  } else if (name == "move" || name == "step") {
+    // A step test is a relative move; the page records the response from `seq` on.
+    r = link.go_to(number("distance_mm", NAN) * mm, true, velocity_m_s);
+  } else if (name == "jog_start") {
+    r = link.jog_start(number("direction", 1) >= 0 ? 1 : -1, velocity_m_s);
+  } else if (name == "jog_stop") {
+    r = link.jog_stop();
+  } else if (name == "halt") {
+    r = link.halt(true);
+  } else if (name == "resume") {
+    r = link.halt(false);
+  } else {
+    r = {false, "unknown command '" + name + "'"};
+  }
+  reply_json(res, {{"ok", r.ok}, {"message", r.message}, {"seq", seq}}, r.ok ? 200 : 409);
+}
+
+void OperatingWindowServer::Impl::parameters_get(httplib::Response& res) {
+  std::vector<ParameterValue> rows;
+  std::string error;
+  if (!link.read_parameters(rows, &error)) {
+    reply_json(res, {{"error", error}}, 503);
+    return;
+  }
+  json out = json::array();
+  for (const ParameterValue& p : rows) {
+    const auto& d = *p.descriptor;
+    out.push_back({{"row", p.row},
+                   {"address", p.address},
+                   {"name", d.name},
+                   {"unit", d.unit},
+                   {"type", d.type == fw::unit::ParamType::i32 ? "i32" : "f32"},
+                   {"min", d.min},
+                   {"max", d.max},
+                   {"value", p.value}});
+  }
+  json laws = json::array();
+  for (std::size_t k = 0; k < fw::control::kLawKindCount; ++k) {
+    laws.push_back(fw::control::law_name(static_cast<fw::control::LawKind>(k)));
+  }
+  reply_json(res, {{"parameters", out}, {"laws", laws}});
+}
+
+void OperatingWindowServer::Impl::parameters_post(const httplib::Request& req,
+                                                  httplib::Response& res) {
+  const json body = json::parse(req.body, nullptr, false);
+  if (!body.is_object() || body.empty()) {
+    reply_json(res, {{"ok", false}, {"message", "expected {\"name\": value, ...}"}}, 400);
+    return;
+  }
+  std::vector<std::pair<std::string, double>> values;
+  for (const auto& [name, value] : body.items()) {
+    if (!value.is_number()) {
+      reply_json(res, {{"ok", false}, {"message", "parameter '" + name + "': not a number"}}, 400);
+      return;
+    }
+    values.emplace_back(name, value.get<double>());
+  }
+  const CommandResult r = link.write_parameters(values);
+  reply_json(res, {{"ok", r.ok}, {"message", r.message}}, r.ok ? 200 : 409);
+}
+
+void OperatingWindowServer::Impl::record(const httplib::Request& req, httplib::Response& res) {
+  // ?seconds=N: the last N s; ?from=SEQ: every sample since a command's `seq`.
+  const std::uint64_t newest = history.next_seq();
+  std::uint64_t from = 0;
+  if (req.has_param("from")) {
+    from = std::stoull(req.get_param_value("from"));
+  } else {
+    const double seconds =
+        req.has_param("seconds") ? std::stod(req.get_param_value("seconds")) : 10;
+    const auto count = static_cast<std::uint64_t>(std::max(0.0, seconds) * 500.0);
+    from = newest > count ? newest - count : 0;
+  }
+  std::vector<Sample> samples;
+  std::uint64_t skipped = 0;
+  history.read_from(from, options.history_samples, samples, skipped);
+  std::string csv = sample_csv_header();
+  csv.reserve(samples.size() * 160);
+  for (const Sample& s : samples) append_sample_csv(s, csv);
+  res.set_header("Content-Disposition", "attachment; filename=\"servopneu-record.csv\"");
+  res.set_content(csv, "text/csv");
+}
+
+void OperatingWindowServer::Impl::stats(httplib::Response& res) {
+  json pages_json = json::object();
+  {
+    std::lock_guard lock(pages_mutex);
+    for (const auto& [id, p] : pages) {
+      pages_json[std::to_string(id)] = {{"open", p.open},
+                                        {"frames", p.frames},
+                                        {"stream_drops", p.stream_drops},
+                                        {"latency_ms", percentiles(p.latency_ms)}};
+    }
+  }
+  reply_json(
+      res,
+      {{"samples", history.next_seq()}, {"publish_drops", ring->dropped()}, {"pages", pages_json}});
+}
+
+void OperatingWindowServer::Impl::latency(const httplib::Request& req, httplib::Response& res) {
+  const json body = json::parse(req.body, nullptr, false);
+  if (!body.is_object() || !body.contains("page") || !body.contains("latency_ms")) {
+    reply_json(res, {{"ok", false}}, 400);
+    return;
+  }
+  std::lock_guard lock(pages_mutex);
+  PageFigures& p = pages[body["page"].get<std::uint64_t>()];
+  for (const auto& v : body["latency_ms"]) {
+    if (v.is_number()) p.latency_ms.push_back(v.get<double>());
+  }
+  constexpr std::size_t kKeep = 5000;
+  if (p.latency_ms.size() > kKeep) {
+    p.latency_ms.erase(p.latency_ms.begin(), p.latency_ms.end() - kKeep);
+  }
+  if (body.contains("frames") && body["frames"].is_number()) p.frames = body["frames"];
+  reply_json(res, {{"ok", true}});
+}
+
+void OperatingWindowServer::Impl::routes() {
+  // SSE holds a worker per open page; 5 pages, their polls and commands fit in 32.
+  http.new_task_queue = [] { return new httplib::ThreadPool(32); };
+  http.Get("/api/stream",
+           [this](const httplib::Request& q, httplib::Response& r) { stream(q, r); });
+  http.Get("/api/state", [this](const httplib::Request&, httplib::Response& r) { state(r); });
+  http.Get("/api/clock", [](const httplib::Request&, httplib::Response& r) {
+    reply_json(r, {{"now_ns", now_ns()}});
+  });
+  http.Post("/api/command",
+            [this](const httplib::Request& q, httplib::Response& r) { command(q, r); });
+  http.Get("/api/parameters",
+           [this](const httplib::Request&, httplib::Response& r) { parameters_get(r); });
+  http.Post("/api/parameters",
+            [this](const httplib::Request& q, httplib::Response& r) { parameters_post(q, r); });
+  http.Get("/api/record",
+           [this](const httplib::Request& q, httplib::Response& r) { record(q, r); });
+  http.Get("/api/stats", [this](const httplib::Request&, httplib::Response& r) { stats(r); });
+  http.Post("/api/latency",
+            [this](const httplib::Request& q, httplib::Response& r) { latency(q, r); });
+  http.Get("/api/info", [this](const httplib::Request&, httplib::Response& r) {
+    reply_json(r, {{"report", !options.report_dir.empty()}});
+  });
+  http.set_exception_handler(
+      [](const httplib::Request&, httplib::Response& r, std::exception_ptr e) {
+        std::string what = "internal error";
+        try {
+          if (e) std::rethrow_exception(e);
+        } catch (const std::exception& ex) {
+          what = ex.what();
+        } catch (...) {
+        }
+        reply_json(r, {{"ok", false}, {"message", what}}, 400);
+      });
+}
+
+OperatingWindowServer::OperatingWindowServer(modbus::UnitGateway<float>& gateway,
+                                             WebOptions options)
+    : impl_(std::make_unique<Impl>(gateway, std::move(options))) {}
+
+OperatingWindowServer::~OperatingWindowServer() {
+  stop();
+}
+
+bool OperatingWindowServer::start(std::string* error) {
+  Impl& m = *impl_;
+  m.routes();
+  // Without a built page the API still serves (a PLC-side test needs no front end).
+  if (m.options.static_dir.empty() || !m.http.set_mount_point("/", m.options.static_dir)) {
+    const std::string missing = m.options.static_dir;
+    m.http.Get("/", [missing](const httplib::Request&, httplib::Response& r) {
+      r.status = 404;
+      r.set_content("The page is not built (no " + missing +
+                        "): run scripts/build-web.sh, or pass --web-dir.\n",
+                    "text/plain");
+    });
+  }
+  if (!m.options.report_dir.empty() && !m.http.set_mount_point("/report", m.options.report_dir)) {
+    if (error) *error = "operating window: no report directory " + m.options.report_dir;
+    return false;
+  }
+  if (m.options.port == 0) {
+    const int port = m.http.bind_to_any_port(m.options.address);
+    if (port <= 0) {
+      if (error) *error = "operating window: cannot bind " + m.options.address;
+      return false;
+    }
+    m.bound_port = static_cast<std::uint16_t>(port);
+  } else {
+    if (!m.http.bind_to_port(m.options.address, m.options.port)) {
+      if (error) {
+        *error = "operating window: cannot bind " + m.options.address + ":" +
+                 std::to_string(m.options.port);
+      }
+      return false;
+    }
+    m.bound_port = m.options.port;
+  }
+  m.running.store(true);
+  m.collector = std::thread([&m] { m.collect(); });
+  m.listener = std::thread([&m] {
+    pthread_setname_np(pthread_self(), "web-listen");
+    m.http.listen_after_bind();
+  });
+  return true;
+}
+
+void OperatingWindowServer::stop() {
+  Impl& m = *impl_;
+  if (!m.running.exchange(false)) return;
+  m.history.close();
+  m.http.stop();
+  if (m.listener.joinable()) m.listener.join();
+  if (m.collector.joinable()) m.collector.join();
+}
+
+void OperatingWindowServer::publish(const fw::unit::UnitSnapshot<float>& snapshot) {
+  if (!impl_->running.load(std::memory_order_relaxed)) return;
+  impl_->ring->push(Sample{snapshot, now_ns()});
+}
+
+const char* default_static_dir() {
+  return SERVOPNEU_WEB_DIST_DIR;
+}
+
+std::uint16_t OperatingWindowServer::port() const {
+  return impl_->bound_port;
+}
+
+}  // namespace servopneu::io::web

@@ -1,0 +1,388 @@
+#include "io/web/unit_link.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "firmware/unit/cia402.hpp"
+#include "firmware/unit/parameter_registers.hpp"
+#include "firmware/unit/register_map.hpp"
+
+namespace servopneu::io::web {
+namespace {
+
+using fw::unit::ModbusException;
+using Params = fw::unit::UnitParameters<float>;
+namespace cw = fw::unit::cw;
+namespace sw = fw::unit::sw;
+template <typename T>
+constexpr const auto& kTable = fw::unit::kParameterTable<T>;
+constexpr std::size_t kRows = fw::unit::kParameterCount<float>;
+
+constexpr std::uint16_t kHoldingControlword = 0;
+constexpr std::uint16_t kHoldingWatchdog = 16;
+constexpr std::uint16_t kInputStatusword = 0;
+constexpr std::uint16_t kInputPosition = 2;
+// plc-interface.md "State decoding".
+constexpr std::uint16_t kStateMask = 0x6F;
+constexpr std::uint16_t kReadyToSwitchOn = 0x21;
+constexpr std::uint16_t kOperationEnabled = 0x27;
+constexpr std::uint16_t kEnable =
+    cw::enable_voltage | cw::quick_stop_n | cw::switch_on | cw::enable_operation;  // 0x0F
+constexpr std::uint16_t kShutdown = cw::enable_voltage | cw::quick_stop_n;         // 0x06
+// A state change takes one tick per transition; 50 ticks (100 ms) is ample.
+constexpr int kWaitTicks = 50;
+
+CommandResult fail(std::string message) {
+  return {false, std::move(message)};
+}
+CommandResult done(std::string message) {
+  return {true, std::move(message)};
+}
+
+std::uint16_t row_address(std::size_t row) {
+  return static_cast<std::uint16_t>(fw::unit::regs::kHoldingParamBase + 2 * row);
+}
+
+int find_row(const std::string& name) {
+  for (std::size_t k = 0; k < kRows; ++k) {
+    if (name == kTable<float>[k].name) return static_cast<int>(k);
+  }
+  return -1;
+}
+
+std::string format_number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
+
+bool controller_running(std::uint16_t statusword) {
+  const std::uint16_t s = statusword & kStateMask;
+  // Operation enabled, Quick stop active (0x07), Fault reaction active (0x0F, mask 0x4F).
+  return s == kOperationEnabled || s == 0x07 || (statusword & 0x4F) == 0x0F;
+}
+
+}  // namespace
+
+const char* exception_text(ModbusException e) {
+  switch (e) {
+    case ModbusException::none:
+      return "ok";
+    case ModbusException::illegal_function:
+      return "illegal function (01)";
+    case ModbusException::illegal_data_address:
+      return "illegal data address (02)";
+    case ModbusException::illegal_data_value:
+      return "value refused by the unit (03)";
+    case ModbusException::server_device_failure:
+      return "device failure (04)";
+    case ModbusException::server_device_busy:
+      return "the control tick did not answer in time (06, busy)";
+  }
+  return "unknown exception";
+}
+
+const char* drive_state_name(fw::unit::DriveState state) {
+  using fw::unit::DriveState;
+  switch (state) {
+    case DriveState::not_ready_to_switch_on:
+      return "Not ready to switch on";
+    case DriveState::switch_on_disabled:
+      return "Switch on disabled";
+    case DriveState::ready_to_switch_on:
+      return "Ready to switch on";
+    case DriveState::switched_on:
+      return "Switched on";
+    case DriveState::operation_enabled:
+      return "Operation enabled";
+    case DriveState::quick_stop_active:
+      return "Quick stop active";
+    case DriveState::fault_reaction_active:
+      return "Fault reaction active";
+    case DriveState::fault:
+      return "Fault";
+  }
+  return "?";
+}
+
+const char* error_code_text(fw::unit::ErrorCode code) {
+  using fw::unit::ErrorCode;
+  switch (code) {
+    case ErrorCode::none:
+      return "no error";
+    case ErrorCode::supply_pressure_low:
+      return "supply pressure too low";
+    case ErrorCode::parameter_error:
+      return "parameter error (stored set invalid)";
+    case ErrorCode::internal_software:
+      return "internal software (NaN or infinity in the loop)";
+    case ErrorCode::position_sensor:
+      return "position sensor fault";
+    case ErrorCode::communication_watchdog:
+      return "communication watchdog";
+    case ErrorCode::following_error:
+      return "following error";
+  }
+  return "unknown error code";
+}
+
+bool UnitLink::read_holding(std::uint16_t address, std::uint16_t count, std::uint16_t* out,
+                            std::string* error) {
+  modbus::RegisterRequest request;
+  request.kind = modbus::RequestKind::read_holding;
+  request.address = address;
+  request.count = count;
+  const modbus::RegisterReply reply = mailbox_.transact(request);
+  if (reply.exception != ModbusException::none) {
+    if (error) *error = exception_text(reply.exception);
+    return false;
+  }
+  std::copy_n(reply.values.begin(), count, out);
+  return true;
+}
+
+bool UnitLink::read_input(std::uint16_t address, std::uint16_t count, std::uint16_t* out,
+                          std::string* error) {
+  modbus::RegisterRequest request;
+  request.kind = modbus::RequestKind::read_input;
+  request.address = address;
+  request.count = count;
+  const modbus::RegisterReply reply = mailbox_.transact(request);
+  if (reply.exception != ModbusException::none) {
+    if (error) *error = exception_text(reply.exception);
+    return false;
+  }
+  std::copy_n(reply.values.begin(), count, out);
+  return true;
+}
+
+bool UnitLink::write_holding(std::uint16_t address, std::uint16_t count,
+                             const std::uint16_t* values, std::string* error) {
+  modbus::RegisterRequest request;
+  request.kind = modbus::RequestKind::write_holding;
+  request.address = address;
+  request.count = count;
+  std::copy_n(values, count, request.values.begin());
+  const modbus::RegisterReply reply = mailbox_.transact(request);
+  if (reply.exception != ModbusException::none) {
+    if (error) *error = exception_text(reply.exception);
+    return false;
+  }
+  return true;
+}
+
+bool UnitLink::write_controlword(std::uint16_t controlword, std::string* error) {
+  return write_holding(kHoldingControlword, 1, &controlword, error);
+}
+
+bool UnitLink::wait_status(std::uint16_t mask, std::uint16_t value, int ticks,
+                           std::uint16_t* last) {
+  // Each read waits for the next tick, so this polls once per tick.
+  for (int i = 0; i < ticks; ++i) {
+    std::uint16_t statusword = 0;
+    if (!read_input(kInputStatusword, 1, &statusword, nullptr)) return false;
+    if (last) *last = statusword;
+    if ((statusword & mask) == value) return true;
+  }
+  return false;
+}
+
+bool UnitLink::locked_out(std::string* error) {
+  std::uint16_t watchdog_ms = 0;
+  if (!read_holding(kHoldingWatchdog, 1, &watchdog_ms, error)) return false;
+  return watchdog_ms != 0;
+}
+
+CommandResult UnitLink::locked_or_failed() {
+  std::string error;
+  if (locked_out(&error)) {
+    return fail(
+        "locked out: a PLC is in control (communication watchdog armed, holding 16 != 0); "
+        "the operating window only watches");
+  }
+  if (!error.empty()) return fail("the unit did not answer: " + error);
+  return done("");
+}
+
+CommandResult UnitLink::enable() {
+  if (CommandResult r = locked_or_failed(); !r.ok) return r;
+  std::uint16_t statusword = 0;
+  std::string error;
+  if (!read_input(kInputStatusword, 1, &statusword, &error)) return fail(error);
+  if (statusword & sw::fault) return fail("the unit is in Fault: reset the fault first");
+  if ((statusword & kStateMask) == kOperationEnabled) return done("already enabled");
+  if (!write_controlword(kShutdown, &error)) return fail("shutdown (0x06): " + error);
+  if (!wait_status(kStateMask, kReadyToSwitchOn, kWaitTicks, &statusword)) {
+    return fail("the unit did not reach Ready to switch on");
+  }
+  if (!write_controlword(kEnable, &error)) return fail("enable operation (0x0F): " + error);
+  if (!wait_status(kStateMask, kOperationEnabled, kWaitTicks, &statusword)) {
+    return fail("the unit did not reach Operation enabled");
+  }
+  return done("Operation enabled");
+}
+
+CommandResult UnitLink::disable() {
+  if (CommandResult r = locked_or_failed(); !r.ok) return r;
+  std::string error;
+  if (!write_controlword(kShutdown, &error)) return fail("shutdown (0x06): " + error);
+  std::uint16_t statusword = 0;
+  if (!wait_status(kStateMask, kReadyToSwitchOn, kWaitTicks, &statusword)) {
+    return fail(statusword & sw::fault ? "the unit is in Fault"
+                                       : "the unit did not reach Ready to switch on");
+  }
+  return done("disabled (Ready to switch on)");
+}
+
+CommandResult UnitLink::fault_reset() {
+  if (CommandResult r = locked_or_failed(); !r.ok) return r;
+  std::string error;
+  // The reset is the rising edge of bit 7: clear it first in case it was left set.
+  if (!write_controlword(0, &error) || !write_controlword(cw::fault_reset, &error)) {
+    return fail("fault reset: " + error);
+  }
+  std::uint16_t statusword = 0;
+  const bool cleared = wait_status(sw::fault, 0, kWaitTicks, &statusword);
+  write_controlword(0, nullptr);
+  if (!cleared) return fail("fault persists: its cause is still present");
+  return done("fault reset (Switch on disabled)");
+}
+
+CommandResult UnitLink::set_point(std::int32_t target_nm, bool relative, double velocity_m_s) {
+  std::uint16_t statusword = 0;
+  std::string error;
+  if (!read_input(kInputStatusword, 1, &statusword, &error)) return fail(error);
+  if ((statusword & kStateMask) != kOperationEnabled) return fail("not enabled: enable first");
+  if (!(velocity_m_s >= 0) || velocity_m_s * 1e6 > 2147483647.0) {
+    return fail("velocity out of range");
+  }
+  const auto velocity_um_s = static_cast<std::uint32_t>(std::llround(velocity_m_s * 1e6));
+  const std::uint16_t mode = relative ? cw::relative : 0;
+  const std::uint16_t base = kEnable | cw::change_set_immediately | mode;
+  // cw, mode of operation, target, profile velocity: one write, bit 4 still clear.
+  std::uint16_t r[6] = {base, static_cast<std::uint16_t>(fw::unit::kModeProfilePosition)};
+  fw::unit::put_i32(r + 2, target_nm);
+  fw::unit::put_u32(r + 4, velocity_um_s);
+  if (!write_holding(0, 6, r, &error)) return fail("set-point: " + error);
+  const std::uint16_t edge = base | cw::new_set_point;
+  if (!write_controlword(edge, &error)) return fail("new set-point: " + error);
+  const bool acknowledged =
+      wait_status(sw::set_point_acknowledge, sw::set_point_acknowledge, kWaitTicks, nullptr);
+  write_controlword(base, nullptr);
+  if (!acknowledged) return fail("set-point not acknowledged by the unit");
+  return done("set-point " + format_number(target_nm * 1e-6) + " mm" +
+              (relative ? " (relative)" : ""));
+}
+
+CommandResult UnitLink::go_to(double position_m, bool relative, double velocity_m_s) {
+  if (CommandResult r = locked_or_failed(); !r.ok) return r;
+  const double nm = std::round(position_m * 1e9);
+  if (!std::isfinite(nm) || std::fabs(nm) > std::numeric_limits<std::int32_t>::max()) {
+    return fail("position out of range");
+  }
+  return set_point(static_cast<std::int32_t>(nm), relative, velocity_m_s);
+}
+
+CommandResult UnitLink::jog_start(int direction, double velocity_m_s) {
+  if (CommandResult r = locked_or_failed(); !r.ok) return r;
+  // soft_limit_min, soft_limit_max: rows 2 and 3.
+  std::uint16_t limits[4] = {};
+  std::string error;
+  if (!read_holding(row_address(2), 4, limits, &error)) return fail(error);
+  const std::int32_t target = fw::unit::get_i32(direction > 0 ? limits + 2 : limits);
+  return set_point(target, false, velocity_m_s);
+}
+
+CommandResult UnitLink::jog_stop() {
+  if (CommandResult r = locked_or_failed(); !r.ok) return r;
+  std::uint16_t position[2] = {};
+  std::string error;
+  if (!read_input(kInputPosition, 2, position, &error)) return fail(error);
+  // A new set-point at the present position: the demand brakes on its ramp and returns.
+  return set_point(fw::unit::get_i32(position), false, 0.0);
+}
+
+CommandResult UnitLink::halt(bool on) {
+  if (CommandResult r = locked_or_failed(); !r.ok) return r;
+  std::uint16_t controlword = 0;
+  std::string error;
+  if (!read_holding(kHoldingControlword, 1, &controlword, &error)) return fail(error);
+  controlword = on ? (controlword | cw::halt) : (controlword & ~cw::halt);
+  if (!write_controlword(controlword, &error)) return fail("halt: " + error);
+  return done(on ? "halted" : "halt released");
+}
+
+bool UnitLink::read_parameters(std::vector<ParameterValue>& out, std::string* error) {
+  std::uint16_t regs[2 * kRows];
+  constexpr std::size_t kChunk = 124;  // even, <= 125 per read
+  for (std::size_t at = 0; at < 2 * kRows; at += kChunk) {
+    const auto count = static_cast<std::uint16_t>(std::min(kChunk, 2 * kRows - at));
+    if (!read_holding(static_cast<std::uint16_t>(fw::unit::regs::kHoldingParamBase + at), count,
+                      regs + at, error)) {
+      return false;
+    }
+  }
+  out.clear();
+  for (std::size_t k = 0; k < kRows; ++k) {
+    const auto& d = kTable<float>[k];
+    const double value = d.type == fw::unit::ParamType::f32
+                             ? static_cast<double>(fw::unit::get_f32(regs + 2 * k))
+                             : static_cast<double>(fw::unit::get_i32(regs + 2 * k));
+    out.push_back({k, row_address(k), &d, value});
+  }
+  return true;
+}
+
+CommandResult UnitLink::write_parameters(
+    const std::vector<std::pair<std::string, double>>& values) {
+  if (values.empty()) return fail("no parameter given");
+  if (CommandResult r = locked_or_failed(); !r.ok) return r;
+  std::size_t lo = kRows, hi = 0;
+  for (const auto& [name, value] : values) {
+    const int row = find_row(name);
+    if (row < 0) return fail("unknown parameter '" + name + "'");
+    const auto& d = kTable<float>[row];
+    if (!fw::unit::value_in_range(d, value)) {
+      return fail("parameter '" + name + "' = " + format_number(value) + " refused: outside [" +
+                  format_number(d.min) + ", " + format_number(d.max) + "] " + d.unit +
+                  (d.type == fw::unit::ParamType::i32 ? " (integer)" : ""));
+    }
+    lo = std::min(lo, static_cast<std::size_t>(row));
+    hi = std::max(hi, static_cast<std::size_t>(row));
+  }
+  // One request (<= 123 registers) so the unit checks the rows as one set.
+  const std::size_t span = hi - lo + 1;
+  if (2 * span > fw::unit::regs::kMaxWriteCount) {
+    return fail("rows too far apart for one write (at most 61 rows from first to last)");
+  }
+  std::uint16_t regs[fw::unit::regs::kMaxWriteCount];
+  std::string error;
+  if (!read_holding(row_address(lo), static_cast<std::uint16_t>(2 * span), regs, &error)) {
+    return fail(error);
+  }
+  Params scratch{};
+  for (const auto& [name, value] : values) {
+    const auto row = static_cast<std::size_t>(find_row(name));
+    const auto& d = kTable<float>[row];
+    d.set(scratch, value);
+    fw::unit::encode_parameter(d, scratch, regs + 2 * (row - lo));
+  }
+  if (write_holding(row_address(lo), static_cast<std::uint16_t>(2 * span), regs, &error)) {
+    return done("written");
+  }
+  std::string names;
+  for (const auto& [name, value] : values) names += (names.empty() ? "'" : ", '") + name + "'";
+  std::uint16_t statusword = 0;
+  if (read_input(kInputStatusword, 1, &statusword, nullptr) && controller_running(statusword)) {
+    return fail("parameter " + names +
+                " refused while enabled: parameters are writable only outside Operation "
+                "enabled, Quick stop active and Fault reaction active (disable first)");
+  }
+  return fail("parameter " + names + " refused by the unit (" + error +
+              "): in range, but the set breaks a cross-row rule (soft_limit_min < "
+              "soft_limit_max, ssi_min_count < ssi_max_count) or the law's own rules (e.g. "
+              "u_min < u_max)");
+}
+
+}  // namespace servopneu::io::web

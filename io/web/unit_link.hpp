@@ -1,0 +1,72 @@
+#pragma once
+// The operating window's commands, as register transactions through the same mailbox
+// the Modbus server uses (gateway.transact): the unit's own checks apply, and a PLC and
+// the page see one state. Every call blocks its (web) thread for a few control ticks at
+// most; none runs on the tick thread.
+//
+// PLC lock-out: a PLC that arms the communication watchdog (holding 16 != 0) is in
+// control; every command that writes to the unit is then refused (docs/operating-window.md).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "firmware/unit/unit_parameters.hpp"
+#include "io/modbus/register_mailbox.hpp"
+
+namespace servopneu::io::web {
+
+struct CommandResult {
+  bool ok = false;
+  std::string message;  // what happened, or why not, for the page
+};
+
+struct ParameterValue {
+  std::size_t row = 0;
+  std::uint16_t address = 0;
+  const fw::unit::ParamDescriptor<fw::unit::UnitParameters<float>>* descriptor = nullptr;
+  double value = 0;
+};
+
+class UnitLink {
+ public:
+  explicit UnitLink(modbus::RegisterMailbox& mailbox) : mailbox_(mailbox) {}
+
+  CommandResult enable();
+  CommandResult disable();
+  CommandResult fault_reset();
+  // Absolute (metres) or relative; velocity 0 = the unit's maximum.
+  CommandResult go_to(double position_m, bool relative, double velocity_m_s);
+  // Runs towards the software limit in `direction` (+1/-1) until jog_stop().
+  CommandResult jog_start(int direction, double velocity_m_s);
+  CommandResult jog_stop();
+  CommandResult halt(bool on);
+
+  // Whether a PLC has locked the page out (holding 16 != 0); false with `error` set when
+  // the unit did not answer.
+  bool locked_out(std::string* error);
+
+  bool read_parameters(std::vector<ParameterValue>& out, std::string* error);
+  // Writes the named rows as one set (one request, so the unit checks them together).
+  CommandResult write_parameters(const std::vector<std::pair<std::string, double>>& values);
+
+ private:
+  CommandResult locked_or_failed();
+  bool read_holding(std::uint16_t address, std::uint16_t count, std::uint16_t* out,
+                    std::string* error);
+  bool read_input(std::uint16_t address, std::uint16_t count, std::uint16_t* out,
+                  std::string* error);
+  bool write_holding(std::uint16_t address, std::uint16_t count, const std::uint16_t* values,
+                     std::string* error);
+  bool write_controlword(std::uint16_t controlword, std::string* error);
+  // Polls the statusword until (sw & mask) == value or about `ticks` ticks passed.
+  bool wait_status(std::uint16_t mask, std::uint16_t value, int ticks, std::uint16_t* last);
+  CommandResult set_point(std::int32_t target_nm, bool relative, double velocity_m_s);
+
+  modbus::RegisterMailbox& mailbox_;
+};
+
+const char* exception_text(fw::unit::ModbusException e);
+const char* drive_state_name(fw::unit::DriveState state);
+const char* error_code_text(fw::unit::ErrorCode code);
+
+}  // namespace servopneu::io::web
