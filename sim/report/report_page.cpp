@@ -1,6 +1,7 @@
 #include "sim/report/report_page.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <map>
 
@@ -42,7 +43,12 @@ std::string number(double x, const char* format = "%.4g") {
 std::string cell(const nlohmann::json& v) {
   if (v.is_null()) return "<td class=\"num\">n/a</td>";
   if (v.is_boolean()) return std::string("<td>") + (v.get<bool>() ? "yes" : "no") + "</td>";
-  if (v.is_number()) return "<td class=\"num\">" + number(v.get<double>()) + "</td>";
+  if (v.is_number()) {
+    // Counts and large figures in full (13824, not 1.382e+04); the rest to 4 digits.
+    const double x = v.get<double>();
+    const bool whole = std::abs(x) >= 1e4 || (x == std::round(x) && std::abs(x) < 1e12);
+    return "<td class=\"num\">" + number(x, whole ? "%.0f" : "%.4g") + "</td>";
+  }
   return "<td>" + esc(v.dump()) + "</td>";
 }
 
