@@ -59,8 +59,14 @@ bool split_endpoint(const std::string& text, std::string& address, int& port) {
 int serve(const ServeOptions& options) {
   sim::Scenario scenario;
   try {
-    scenario = options.scenario.empty() ? sim::default_closed_loop_scenario(options.overrides)
-                                        : sim::load_scenario(options.scenario, options.overrides);
+    if (options.scenario.empty()) {
+      // A PLC's moves are profiled (CiA 402 profile position): jerk-limited by default.
+      std::vector<std::string> overrides{"demand.kind=jerk_limited"};
+      overrides.insert(overrides.end(), options.overrides.begin(), options.overrides.end());
+      scenario = sim::default_closed_loop_scenario(overrides);
+    } else {
+      scenario = sim::load_scenario(options.scenario, options.overrides);
+    }
   } catch (const sim::ScenarioError& e) {
     std::cerr << "servopneu: error: " << e.what() << "\n";
     return kExitBadInput;
