@@ -61,7 +61,10 @@ int serve(const ServeOptions& options) {
   try {
     if (options.scenario.empty()) {
       // A PLC's moves are profiled (CiA 402 profile position): jerk-limited by default.
-      std::vector<std::string> overrides{"demand.kind=jerk_limited"};
+      // The law is the sliding mode configuration that held PLC moves, halts and the ends
+      // of the stroke most reliably on the twin (fig. 9/10; fig. 17/18 creeps while halted,
+      // see docs/plc.md).
+      std::vector<std::string> overrides{"demand.kind=jerk_limited", "controller.law=smc_fig9_10"};
       overrides.insert(overrides.end(), options.overrides.begin(), options.overrides.end());
       scenario = sim::default_closed_loop_scenario(overrides);
     } else {

@@ -16,3 +16,13 @@ if(TARGET servopneu)
                    $<TARGET_FILE:servopneu> ${PROJECT_SOURCE_DIR})
   set_tests_properties(e2e.report PROPERTIES LABELS e2e TIMEOUT 300)
 endif()
+if(TARGET servopneu)
+  add_test(NAME e2e.modbus
+           COMMAND ${SERVOPNEU_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/modbus_test.py $<TARGET_FILE:servopneu>)
+  # RESOURCE_LOCK: the real-time twin wants a quiet machine while its deadlines are checked.
+  set_tests_properties(e2e.modbus PROPERTIES LABELS e2e TIMEOUT 300 RESOURCE_LOCK realtime)
+endif()
+if(EXISTS ${PROJECT_SOURCE_DIR}/tests/fuzz/run.sh)
+  add_test(NAME fuzz.register_map COMMAND ${PROJECT_SOURCE_DIR}/tests/fuzz/run.sh 30 ${CMAKE_BINARY_DIR}/fuzz)
+  set_tests_properties(fuzz.register_map PROPERTIES LABELS fuzz TIMEOUT 300)
+endif()

@@ -1,0 +1,251 @@
+#!/usr/bin/python3
+"""`servopneu serve` driven by real Modbus clients, as a PLC programmer meets it:
+pymodbus over TCP, mbpoll, and RTU over a socat pty pair.
+
+usage: modbus_test.py SERVOPNEU_BINARY
+"""
+import os
+import shutil
+import signal
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+import unittest
+
+from pymodbus.client import ModbusSerialClient, ModbusTcpClient
+
+BINARY = sys.argv[1]
+
+# plc-interface.md
+CONTROLWORD, MODE, TARGET, POS_WINDOW, POS_WINDOW_TIME, FE_WINDOW, FE_TIMEOUT, WATCHDOG = 0, 1, 2, 10, 12, 13, 15, 16
+STATUSWORD, POSITION, FOLLOWING_ERROR, ERROR_CODE = 0, 2, 6, 8
+TARGET_REACHED, SETPOINT_ACK, LIMIT_ACTIVE = 1 << 10, 1 << 12, 1 << 11
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def words(value):
+    value &= 0xFFFFFFFF
+    return [value >> 16, value & 0xFFFF]
+
+
+def signed32(hi, lo):
+    v = (hi << 16) | lo
+    return v - (1 << 32) if v & 0x80000000 else v
+
+
+def state_of(sw):
+    if sw & 0x4F == 0x08:
+        return "fault"
+    if sw & 0x4F == 0x40:
+        return "switch_on_disabled"
+    return {0x21: "ready_to_switch_on", 0x23: "switched_on", 0x27: "operation_enabled",
+            0x07: "quick_stop_active"}.get(sw & 0x6F, "other")
+
+
+class Unit:
+    """A pymodbus client with the PLC's handshakes."""
+
+    def __init__(self, client):
+        self.c = client
+
+    def input(self, address, count=1):
+        r = self.c.read_input_registers(address, count, slave=1)
+        assert not r.isError(), r
+        return r.registers
+
+    def holding(self, address, count=1):
+        r = self.c.read_holding_registers(address, count, slave=1)
+        assert not r.isError(), r
+        return r.registers
+
+    def write(self, address, values):
+        r = self.c.write_registers(address, values, slave=1)
+        assert not r.isError(), (address, values, r)
+
+    def statusword(self):
+        return self.input(STATUSWORD)[0]
+
+    def position_nm(self):
+        return signed32(*self.input(POSITION, 2))
+
+    def wait(self, predicate, timeout_s, what):
+        end = time.monotonic() + timeout_s
+        while time.monotonic() < end:
+            sw = self.statusword()
+            if predicate(sw):
+                return sw
+            time.sleep(0.01)
+        raise AssertionError(f"timed out waiting for {what}; statusword 0x{self.statusword():04x}, "
+                             f"position {self.position_nm()} nm")
+
+    def enable(self):
+        self.write(CONTROLWORD, [0x06])
+        self.wait(lambda sw: state_of(sw) == "ready_to_switch_on", 2, "ready to switch on")
+        self.write(CONTROLWORD, [0x07])
+        self.wait(lambda sw: state_of(sw) == "switched_on", 2, "switched on")
+        self.write(CONTROLWORD, [0x0F])
+        self.wait(lambda sw: state_of(sw) == "operation_enabled", 2, "operation enabled")
+
+    def move(self, target_nm, relative=False, wait_reached=True):
+        self.write(TARGET, words(target_nm))
+        self.write(CONTROLWORD, [0x5F if relative else 0x1F])
+        self.wait(lambda sw: sw & SETPOINT_ACK, 2, "set-point acknowledge")
+        self.write(CONTROLWORD, [0x0F])
+        self.wait(lambda sw: not sw & SETPOINT_ACK, 2, "acknowledge cleared")
+        if wait_reached:
+            return self.wait(lambda sw: sw & TARGET_REACHED, 8, "target reached")
+
+
+class ServeTcp(unittest.TestCase):
+    def setUp(self):
+        self.port = free_port()
+        self.proc = subprocess.Popen([BINARY, "serve", "--http", "off",
+                                      "--modbus-tcp", f"127.0.0.1:{self.port}"],
+                                     stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        self.client = ModbusTcpClient("127.0.0.1", port=self.port, timeout=2)
+        end = time.monotonic() + 10
+        while not self.client.connect():
+            if time.monotonic() > end or self.proc.poll() is not None:
+                raise AssertionError("serve did not come up: " + self.proc.stderr.read())
+            time.sleep(0.05)
+        self.unit = Unit(self.client)
+        self.unit.wait(lambda sw: state_of(sw) == "switch_on_disabled", 3, "switch on disabled")
+
+    def tearDown(self):
+        self.client.close()
+        self.proc.send_signal(signal.SIGTERM)
+        _, err = self.proc.communicate(timeout=10)
+        self.assertEqual(self.proc.returncode, 0, err)
+
+    def test_enable_move_and_reach_the_target_within_the_window(self):
+        u = self.unit
+        # The PLC sets its tolerance: 0.2 mm for 50 ms ("exact stop"). How close the laws
+        # really get is what the experiments measure (docs/metrics.md), not this link test.
+        window_nm = 200_000
+        u.write(POS_WINDOW, words(window_nm))
+        u.write(POS_WINDOW_TIME, [50])
+        u.enable()
+        u.move(150_000_000)
+        self.assertLessEqual(abs(u.position_nm() - 150_000_000), window_nm)
+        # Relative move: 20 mm back from the present target.
+        u.move(-20_000_000, relative=True)
+        self.assertLessEqual(abs(u.position_nm() - 130_000_000), window_nm)
+
+    def test_target_beyond_the_software_limit_is_clamped_with_bit_11(self):
+        u = self.unit
+        u.write(POS_WINDOW, words(100_000))
+        u.enable()
+        sw = u.move(400_000_000, wait_reached=False)
+        time.sleep(0.05)
+        self.assertTrue(u.statusword() & LIMIT_ACTIVE)
+        u.wait(lambda s: s & TARGET_REACHED, 8, "target reached at the limit")
+        self.assertLessEqual(abs(u.position_nm() - 199_500_000), 100_000)  # the limit, 0.5 mm off the stop
+
+    def test_halt_stops_the_move_short_of_the_target(self):
+        u = self.unit
+        u.enable()
+        u.write(4, words(50_000))  # profile velocity 50 mm/s: a slow move, 2 s for 100 mm
+        u.move(20_000_000, wait_reached=False)
+        time.sleep(0.3)
+        u.write(CONTROLWORD, [0x0F | 0x100])  # halt
+        time.sleep(0.8)
+        first = u.position_nm()
+        time.sleep(0.3)
+        self.assertLess(abs(u.position_nm() - first), 500_000, "the axis keeps moving while halted")
+        self.assertGreater(first, 25_000_000, "halted position must be short of the target")
+
+    def test_following_error_faults_and_resets(self):
+        u = self.unit
+        u.write(FE_WINDOW, words(100_000))  # 0.1 mm
+        u.write(FE_TIMEOUT, [10])
+        u.enable()
+        u.write(6, words(0))
+        u.move(20_000_000, wait_reached=False)
+        u.wait(lambda sw: state_of(sw) == "fault", 3, "fault")
+        self.assertEqual(u.input(ERROR_CODE)[0], 0x8611)
+        valve_mv = signed32(0, u.input(11)[0])
+        self.assertEqual(valve_mv, 0, "the valve must be at its safe command (closed centre)")
+        u.write(FE_WINDOW, words(0))
+        u.write(CONTROLWORD, [0x00])
+        u.write(CONTROLWORD, [0x80])  # fault reset, rising edge of bit 7
+        u.wait(lambda sw: state_of(sw) == "switch_on_disabled", 2, "switch on disabled after reset")
+        self.assertEqual(u.input(ERROR_CODE)[0], 0)
+
+    def test_watchdog_faults_when_the_plc_goes_quiet(self):
+        u = self.unit
+        u.write(WATCHDOG, [100])
+        u.enable()
+        time.sleep(0.5)  # no request for 500 ms
+        self.assertEqual(state_of(u.statusword()), "fault")
+        self.assertEqual(u.input(ERROR_CODE)[0], 0x8130)
+
+    def test_illegal_address_and_value_get_exceptions_and_change_nothing(self):
+        r = self.client.read_holding_registers(5000, 1, slave=1)
+        self.assertTrue(r.isError())
+        self.assertEqual(r.exception_code, 2)
+        r = self.client.read_input_registers(60000, 2, slave=1)
+        self.assertEqual(r.exception_code, 2)
+        before = self.unit.holding(0, 17)
+        r = self.client.write_register(MODE, 7, slave=1)  # only profile position (1)
+        self.assertEqual(r.exception_code, 3)
+        self.assertEqual(self.unit.holding(0, 17), before)
+
+    def test_parameters_are_refused_while_enabled(self):
+        u = self.unit
+        u.enable()
+        r = self.client.write_registers(110, [0, 1], slave=1)
+        self.assertTrue(r.isError())
+        self.assertEqual(r.exception_code, 3)
+
+    def test_mbpoll_reads_the_position(self):
+        out = subprocess.run(["mbpoll", "-m", "tcp", "-p", str(self.port), "-a", "1", "-t", "3:int",
+                              "-B", "-r", "3", "-c", "1", "-1", "127.0.0.1"],
+                             capture_output=True, text=True, timeout=20)
+        self.assertEqual(out.returncode, 0, out.stderr)
+        values = [line for line in out.stdout.splitlines() if line.startswith("[3]")]
+        self.assertTrue(values, out.stdout)
+        position_nm = int(values[0].split()[1])
+        self.assertLess(abs(position_nm - 100_000_000), 20_000)  # the built-in axis rests at 100 mm
+
+
+@unittest.skipUnless(shutil.which("socat"), "socat is not installed")
+class ServeRtu(unittest.TestCase):
+    def test_rtu_over_a_pty_pair_serves_the_same_map(self):
+        tmp = tempfile.mkdtemp()
+        a, b = os.path.join(tmp, "ttyA"), os.path.join(tmp, "ttyB")
+        socat = subprocess.Popen(["socat", f"pty,raw,echo=0,link={a}", f"pty,raw,echo=0,link={b}"])
+        try:
+            end = time.monotonic() + 5
+            while not (os.path.exists(a) and os.path.exists(b)) and time.monotonic() < end:
+                time.sleep(0.05)
+            serve = subprocess.Popen([BINARY, "serve", "--http", "off", "--modbus-tcp", "off",
+                                      "--serial", a],
+                                     stderr=subprocess.PIPE, text=True)
+            try:
+                time.sleep(0.5)
+                client = ModbusSerialClient(method="rtu", port=b, baudrate=115200, timeout=1)
+                self.assertTrue(client.connect())
+                u = Unit(client)
+                u.wait(lambda sw: state_of(sw) == "switch_on_disabled", 3, "switch on disabled")
+                self.assertLess(abs(u.position_nm() - 100_000_000), 20_000)
+                r = client.read_holding_registers(5000, 1, slave=1)
+                self.assertEqual(r.exception_code, 2)
+                client.close()
+            finally:
+                serve.send_signal(signal.SIGTERM)
+                serve.communicate(timeout=10)
+        finally:
+            socat.terminate()
+            socat.wait(timeout=5)
+            shutil.rmtree(tmp, ignore_errors=True)
+
+
+if __name__ == "__main__":
+    unittest.main(argv=[sys.argv[0], "-v"])
