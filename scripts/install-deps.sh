@@ -10,8 +10,10 @@ packages=(
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm
   clang libclang-rt-14-dev clang-format
   mbpoll socat python3-pymodbus python3-numpy
-  nodejs npm chromium
+  chromium
 )
+# Node.js: the machine's own (which may bundle npm) when there is one, else Debian's.
+command -v npm >/dev/null 2>&1 || packages+=(nodejs npm)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
