@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
-# The main job on the built-in twin (make demo): the thesis's experiments and their report.
+# The main job on the built-in twin (make demo): every experiment of the thesis on the twin,
+# the robustness sweeps, and the report page that compares them and judges the claims.
 set -euo pipefail
 build=${1:-build}
 bin="$build/apps/servopneu/servopneu"
 out=out/demo
 mkdir -p "$out"
 for scenario in scenarios/open_loop/*.toml; do
-  name=$(basename "$scenario" .toml)
-  "$bin" run "$scenario" --out "$out/$name"
+  "$bin" run "$scenario" --out "$out/open_loop/$(basename "$scenario" .toml)"
 done
-echo "demo: results in $out/"
+"$bin" report scenarios/thesis --out "$out/report" \
+  --sweep scenarios/robustness/quick.toml --sweep scenarios/robustness/smallest_step.toml
+echo "demo: open $out/report/index.html in a browser (no server needed)"
