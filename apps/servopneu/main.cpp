@@ -10,6 +10,7 @@ int main(int argc, char** argv) {
   servopneu::app::add_run_command(app, exit_code);
   servopneu::app::add_keys_command(app, exit_code);
   servopneu::app::add_serve_command(app, exit_code);
+  servopneu::app::add_tune_command(app, exit_code);
   servopneu::app::add_sweep_command(app, exit_code);
   servopneu::app::add_report_command(app, exit_code);
   try {
