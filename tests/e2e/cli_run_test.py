@@ -110,6 +110,14 @@ class RunCommand(unittest.TestCase):
     def test_missing_file(self):
         self.assert_refused(run("run", "/nonexistent.toml", "--out", self.out), "cannot read")
 
+    def test_docs_list_every_key_the_program_knows(self):
+        r = run("keys", "--markdown")
+        with open(os.path.join(SOURCE, "docs", "scenarios.md")) as f:
+            docs = f.read()
+        missing = [line for line in r.stdout.splitlines() if line not in docs]
+        self.assertEqual(missing, [], "docs/scenarios.md is out of date: regenerate its table "
+                         "with `servopneu keys --markdown`")
+
     def test_keys_lists_every_key(self):
         r = run("keys")
         self.assertEqual(r.returncode, 0)
