@@ -8,6 +8,7 @@
 #include <toml++/toml.h>
 
 #include "sim/scenario_error.hpp"
+#include "sim/toml_file.hpp"
 #include "sim/scenario_keys.hpp"
 
 namespace servopneu::sim {
@@ -262,17 +263,7 @@ Scenario scenario_from_table(const std::string& source, const toml::table& root,
 }  // namespace
 
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw ScenarioError(path + ": cannot read the scenario file (no such file)");
-  toml::table root;
-  try {
-    root = toml::parse_file(path);
-  } catch (const toml::parse_error& e) {
-    throw ScenarioError(path + ":" + std::to_string(e.source().begin.line) + ":" +
-                        std::to_string(e.source().begin.column) +
-                        ": TOML syntax error: " + std::string(e.description()));
-  }
+  const toml::table root = parse_toml_file(path, "scenario");
   return scenario_from_table(path, root, overrides);
 }
 

@@ -19,6 +19,7 @@
 #include "sim/closed_loop.hpp"
 #include "sim/output_files.hpp"
 #include "sim/scenario_error.hpp"
+#include "sim/toml_file.hpp"
 #include "sim/scenario_keys.hpp"
 
 namespace servopneu::sim {
@@ -190,17 +191,7 @@ std::size_t Grid::size() const {
 }
 
 Grid load_grid(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw ScenarioError(path + ": cannot read the grid file (no such file)");
-  toml::table root;
-  try {
-    root = toml::parse_file(path);
-  } catch (const toml::parse_error& e) {
-    throw ScenarioError(path + ":" + std::to_string(e.source().begin.line) + ":" +
-                        std::to_string(e.source().begin.column) +
-                        ": TOML syntax error: " + std::string(e.description()));
-  }
+  const toml::table root = parse_toml_file(path, "grid");
   Grid grid;
   grid.file = path;
   std::string base;
