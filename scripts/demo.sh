@@ -10,5 +10,6 @@ for scenario in scenarios/open_loop/*.toml; do
   "$bin" run "$scenario" --out "$out/open_loop/$(basename "$scenario" .toml)"
 done
 "$bin" report scenarios/thesis --out "$out/report" \
-  --sweep scenarios/robustness/quick.toml --sweep scenarios/robustness/smallest_step.toml
+  --sweep scenarios/robustness/default.toml --sweep scenarios/robustness/pid.toml \
+  --sweep scenarios/robustness/smallest_step.toml
 echo "demo: open $out/report/index.html in a browser (no server needed)"
