@@ -1,0 +1,53 @@
+// Every control law of the firmware, closed-loop on the dsnu25 twin, on the thesis's 50 mm
+// step (100 -> 150 mm, 1 kg): it must stabilize the axis, i.e. no fault, no end-stop
+// contact, and a bounded hold phase near the target. How accurate each law is, is what
+// the experiments measure and the report shows; this test only says that none runs away.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "sim/closed_loop.hpp"
+#include "sim/scenario.hpp"
+
+namespace servopneu::sim {
+namespace {
+
+using fw::control::LawKind;
+
+class EveryLaw : public ::testing::TestWithParam<std::size_t> {};
+
+TEST_P(EveryLaw, StabilizesTheDsnu25OnA50mmStep) {
+  const auto law = static_cast<LawKind>(GetParam());
+  if (law == LawKind::adaptive_str) {
+    // Finding (docs/control.md): the self-tuning regulator identifies a first-order
+    // velocity model, but a closed-centre valve sets the pressure rate, not the speed; on
+    // the twin it identifies a huge gain and drives into the end stop.
+    GTEST_SKIP() << "adaptive_str does not stabilize the twin (known finding, docs/control.md)";
+  }
+  const Scenario scenario = default_closed_loop_scenario(
+      {std::string("controller.law=") + fw::control::law_name(law), "axis.payload_kg=1",
+       "demand.from_mm=100", "demand.to_mm=150", "demand.at_s=0.1", "run.duration_s=1.5"});
+  const RunResult run = run_closed_loop(scenario);
+  const auto x = run.trace.column("x_m");
+  const auto& m = run.summary["metrics"];
+
+  EXPECT_EQ(run.summary["unit"]["error_code"].get<int>(), 0);
+  EXPECT_GT(*std::min_element(x.begin(), x.end()), 0.001) << "touched the cap-end stop";
+  EXPECT_LT(*std::max_element(x.begin(), x.end()), 0.199) << "touched the rod-end stop";
+  // Switching laws chatter by design (the thesis's reason for boundary layers): a bounded
+  // limit cycle around the target is their stability; every other law comes to rest.
+  const bool switching = law == LawKind::smc_classical || law == LawKind::smc_fig6_7;
+  const double hold_bound_mm = switching ? 10.0 : 1.0;
+  EXPECT_LT(m["hold_peak_to_peak_mm"].get<double>(), hold_bound_mm);
+  EXPECT_LT(std::abs(m["final_error_mm"].get<double>()), switching ? 15.0 : 5.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllLaws, EveryLaw,
+                         ::testing::Range<std::size_t>(0, fw::control::kLawKindCount),
+                         [](const ::testing::TestParamInfo<std::size_t>& param_info) {
+                           return std::string(
+                               fw::control::law_name(static_cast<LawKind>(param_info.param)));
+                         });
+
+}  // namespace
+}  // namespace servopneu::sim
