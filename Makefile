@@ -11,6 +11,7 @@ deps:
 	bash scripts/install-deps.sh
 
 build: deps
+	bash scripts/build-web.sh
 	cmake -S . -B $(BUILD) $(CMAKE_FLAGS)
 	cmake --build $(BUILD) -j $(JOBS)
 
