@@ -115,47 +115,76 @@ void ModbusServer::stop() {
   running_ = false;
 }
 
+// One thread accepts; each client gets its own thread and libmodbus context, so a slow or
+// stalled client never holds up another, and several clients' requests reach the same
+// control tick (the mailbox has a slot for each).
 void ModbusServer::tcp_loop(int listen_fd, void* raw_ctx) {
-  Context ctx(static_cast<modbus_t*>(raw_ctx));
-  std::vector<int> clients;
-  std::vector<pollfd> fds;
+  Context listener(static_cast<modbus_t*>(raw_ctx));
+  struct Client {
+    std::thread thread;
+    std::shared_ptr<std::atomic<bool>> done;
+  };
+  std::vector<Client> clients;
+  auto reap = [&clients](bool all) {
+    for (auto it = clients.begin(); it != clients.end();) {
+      if (all || it->done->load()) {
+        it->thread.join();
+        it = clients.erase(it);
+      } else {
+        ++it;
+      }
+    }
+  };
+  std::vector<pollfd> fds(2);
+  while (true) {
+    fds[1] = {listen_fd, POLLIN, 0};
+    if (!wait_readable(wake_fd_, fds, 1000)) break;
+    reap(false);
+    if (!(fds[1].revents & POLLIN)) continue;
+    const int fd = ::accept4(listen_fd, nullptr, nullptr, SOCK_CLOEXEC);
+    if (fd < 0) continue;
+    if (static_cast<int>(clients.size()) >= options_.max_tcp_clients) {
+      ::close(fd);
+      rejected_ += 1;
+      continue;
+    }
+    modbus_t* ctx = modbus_new_tcp(options_.tcp_address.c_str(), options_.tcp_port);
+    if (ctx == nullptr) {
+      ::close(fd);
+      rejected_ += 1;
+      continue;
+    }
+    set_timeouts(ctx, options_.byte_timeout);
+    modbus_set_debug(ctx, options_.debug ? TRUE : FALSE);
+    modbus_set_socket(ctx, fd);
+    connections_ += 1;
+    auto done = std::make_shared<std::atomic<bool>>(false);
+    clients.push_back({std::thread([this, ctx, fd, done] {
+                         client_loop(ctx, fd);
+                         done->store(true);
+                       }),
+                       done});
+  }
+  reap(true);
+  ::close(listen_fd);
+  modbus_set_socket(listener.get(), -1);
+}
+
+void ModbusServer::client_loop(void* raw_ctx, int fd) {
+  Context ctx(static_cast<modbus_t*>(raw_ctx));  // closes fd when the client goes
+  std::vector<pollfd> fds(2);
   std::uint8_t frame[MODBUS_TCP_MAX_ADU_LENGTH];
   while (true) {
-    fds.assign(2 + clients.size(), pollfd{});
-    fds[1] = {listen_fd, POLLIN, 0};
-    for (std::size_t i = 0; i < clients.size(); ++i) fds[2 + i] = {clients[i], POLLIN, 0};
+    fds[1] = {fd, POLLIN, 0};
     if (!wait_readable(wake_fd_, fds, -1)) break;
-    std::vector<int> closed;
-    for (std::size_t i = 0; i < clients.size(); ++i) {
-      if (!(fds[2 + i].revents & (POLLIN | POLLHUP | POLLERR))) continue;
-      modbus_set_socket(ctx.get(), clients[i]);
-      const int rc = modbus_receive(ctx.get(), frame);
-      if (rc > 0) {
-        handle(ctx.get(), frame, rc, false);
-      } else if (rc < 0) {
-        closed.push_back(clients[i]);  // peer closed, reset, or a frame that cannot be framed
-      }
-    }
-    for (int fd : closed) {
-      ::close(fd);
-      clients.erase(std::find(clients.begin(), clients.end(), fd));
-    }
-    if (fds[1].revents & POLLIN) {
-      const int fd = ::accept4(listen_fd, nullptr, nullptr, SOCK_CLOEXEC);
-      if (fd >= 0) {
-        if (static_cast<int>(clients.size()) >= options_.max_tcp_clients) {
-          ::close(fd);
-          rejected_ += 1;
-        } else {
-          clients.push_back(fd);
-          connections_ += 1;
-        }
-      }
+    if (!(fds[1].revents & (POLLIN | POLLHUP | POLLERR))) continue;
+    const int rc = modbus_receive(ctx.get(), frame);
+    if (rc > 0) {
+      handle(ctx.get(), frame, rc, false);
+    } else if (rc < 0) {
+      break;  // peer closed, reset, or a frame that cannot be framed
     }
   }
-  for (int fd : clients) ::close(fd);
-  ::close(listen_fd);
-  modbus_set_socket(ctx.get(), -1);
 }
 
 void ModbusServer::rtu_loop(void* raw_ctx) {

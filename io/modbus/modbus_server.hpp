@@ -1,10 +1,10 @@
 #pragma once
 // Modbus TCP (several clients at once) and Modbus RTU (a serial device) in front of a
 // unit's register map. Each transport runs on its own thread: it receives a frame with
-// libmodbus, parses the PDU itself (pdu.hpp), hands the request to the control tick
-// through the RegisterMailbox (a UnitGateway) and answers with the register data or the
-// exception the map returned. libmodbus's own register mapping is used only to format a
-// reply, never to decide one. The control loop is never blocked by the network: the
+// libmodbus (TCP: a thread per client connection), parses the PDU itself (pdu.hpp), hands the
+// request to the control tick through the RegisterMailbox (a UnitGateway) and answers with the
+// register data or the exception the map returned. libmodbus's own register mapping is used only to
+// format a reply, never to decide one. The control loop is never blocked by the network: the
 // mailbox is the only thing shared, and the tick side of it never waits.
 #include <atomic>
 #include <chrono>
@@ -60,6 +60,7 @@ class ModbusServer {
 
  private:
   void tcp_loop(int listen_fd, void* ctx);
+  void client_loop(void* ctx, int fd);
   void rtu_loop(void* ctx);
   // Answers one received frame on `ctx` (a modbus_t*).
   void handle(void* ctx, const std::uint8_t* frame, int length, bool rtu);

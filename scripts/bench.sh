@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# make bench: every benchmark, each printing its figures as ratios against a baseline
+# measured in the same run. Timing figures depend on the machine and its load.
+set -euo pipefail
+build=${1:-build}
+for bench in "$build"/bench/*_bench; do
+  [ -x "$bench" ] || continue
+  echo "== $(basename "$bench")"
+  "$bench"
+done
+echo "== modbus (60 s at 1000 requests/s)"
+/usr/bin/python3 bench/modbus_bench.py "$build/apps/servopneu/servopneu" 60 1000
+if [ -f web/bench-web.mjs ] || [ -x scripts/bench-web.sh ]; then
+  echo "== operating window"
+  bash scripts/bench-web.sh "$build" || true
+fi
