@@ -30,7 +30,9 @@ const mm = (m) => (m * 1e3).toFixed(3) + ' mm';
 function frame() {
   if (plots && stream.batches !== figures.renderedBatches) {
     figures.renderedBatches = stream.batches;
+    const t0 = performance.now();
     plots.render();
+    figures.render_ms = (figures.render_ms || 0) * 0.9 + (performance.now() - t0) * 0.1;
     const row = stream.latest();
     $('position').textContent = mm(stream.value(row, 'y_meas_m'));
     $('position').dataset.m = stream.value(row, 'y_meas_m');
