@@ -49,6 +49,25 @@ json percentiles(std::vector<double> v) {
   return {{"n", v.size()}, {"p50", at(0.5)}, {"p95", at(0.95)}, {"max", v.back()}};
 }
 
+// A page on another site may POST to this loopback server from the user's browser (a
+// "simple" cross-origin request needs no preflight). Commands move the axis, so a write
+// must be JSON (which forces a CORS preflight, never granted here) and, when the browser
+// names its origin, come from this server's own origin.
+bool same_origin_json(const httplib::Request& req, httplib::Response& res) {
+  const std::string type = req.get_header_value("Content-Type");
+  const std::string origin = req.get_header_value("Origin");
+  const std::string host = req.get_header_value("Host");
+  const bool json_body = type.rfind("application/json", 0) == 0;
+  const bool same_origin = origin.empty() || origin == "http://" + host;
+  if (json_body && same_origin) return true;
+  reply_json(res,
+             {{"ok", false},
+              {"message", json_body ? "refused: cross-origin request"
+                                    : "refused: the body must be application/json"}},
+             403);
+  return false;
+}
+
 constexpr std::size_t kRingSize = 4096;  // 8 s of 2 ms ticks between collector runs
 
 }  // namespace
@@ -375,17 +394,20 @@ void OperatingWindowServer::Impl::routes() {
   http.Get("/api/clock", [](const httplib::Request&, httplib::Response& r) {
     reply_json(r, {{"now_ns", now_ns()}});
   });
-  http.Post("/api/command",
-            [this](const httplib::Request& q, httplib::Response& r) { command(q, r); });
+  http.Post("/api/command", [this](const httplib::Request& q, httplib::Response& r) {
+    if (same_origin_json(q, r)) command(q, r);
+  });
   http.Get("/api/parameters",
            [this](const httplib::Request&, httplib::Response& r) { parameters_get(r); });
-  http.Post("/api/parameters",
-            [this](const httplib::Request& q, httplib::Response& r) { parameters_post(q, r); });
+  http.Post("/api/parameters", [this](const httplib::Request& q, httplib::Response& r) {
+    if (same_origin_json(q, r)) parameters_post(q, r);
+  });
   http.Get("/api/record",
            [this](const httplib::Request& q, httplib::Response& r) { record(q, r); });
   http.Get("/api/stats", [this](const httplib::Request&, httplib::Response& r) { stats(r); });
-  http.Post("/api/latency",
-            [this](const httplib::Request& q, httplib::Response& r) { latency(q, r); });
+  http.Post("/api/latency", [this](const httplib::Request& q, httplib::Response& r) {
+    if (same_origin_json(q, r)) latency(q, r);
+  });
   http.Get("/api/info", [this](const httplib::Request&, httplib::Response& r) {
     reply_json(r, {{"report", !options.report_dir.empty()}});
   });
