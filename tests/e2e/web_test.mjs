@@ -87,6 +87,14 @@ try {
   const waitState = (name, ms = 5000) =>
     page.waitForFunction((n) => document.getElementById('state').textContent === n, name, { timeout: ms });
   const message = () => page.textContent('#message');
+  // Clicks and returns the page's verdict on that click (the message box is cleared first,
+  // so an earlier verdict is never taken for this one).
+  const act = async (selector) => {
+    await page.evaluate(() => (document.getElementById('message').textContent = ''));
+    await page.click(selector);
+    await page.waitForFunction(() => document.getElementById('message').textContent !== '');
+    return message();
+  };
   const position = async () => Number(await page.getAttribute('#position', 'data-m'));
 
   await waitState('Switch on disabled', 10000);
@@ -94,9 +102,8 @@ try {
 
   // PLC lock-out: a PLC arms the watchdog (holding 16); the page's commands are refused.
   await modbusWrite(modbusPort, 16, 1000);
-  await page.click('#enable');
-  await page.waitForFunction(() => /locked out/.test(document.getElementById('message').textContent));
-  check((await state()) === 'Switch on disabled', 'enable refused while a PLC holds the lock-out');
+  check(/locked out/.test(await act('#enable')), 'enable refused: locked out by the PLC');
+  check((await state()) === 'Switch on disabled', 'the unit stayed in Switch on disabled');
   await modbusWrite(modbusPort, 16, 0);
 
   await page.click('#enable');
@@ -111,32 +118,31 @@ try {
     targetMm * 1e-3, { timeout: 15000 });
   check(true, `displayed position reached ${targetMm} mm within 0.5 mm (from ${(start * 1e3).toFixed(2)} mm)`);
 
-  // Parameter of the active law (smc7 by default): refused while enabled, then accepted.
+  // The law choice: refused while enabled, accepted after disable; then a parameter of
+  // the chosen law (smc_fig17_18, LawParams::smc[7]) written and read back.
+  await page.selectOption('#law', '7');
+  check(/refused while enabled/.test(await act('#law-apply')), 'law choice refused while enabled');
+  check((await message()).includes('law_kind'), 'the refusal names law_kind');
+  await page.click('#disable');
+  await waitState('Ready to switch on');
+  await page.selectOption('#law', '7');
+  check((await act('#law-apply')) === 'written', 'law choice written after disable');
+  check((await page.inputValue('#law')) === '7', 'law smc_fig17_18 chosen after disable');
   const row = 'smc7.reaching.u_max';
   const input = `#params input[data-name="${row}"]`;
   await page.waitForSelector(input);
   await page.fill(input, '0.5');
-  await page.click(`#params button[data-apply="${row}"]`);
-  await page.waitForFunction(() => /refused while enabled/.test(document.getElementById('message').textContent));
-  check((await message()).includes(row), `parameter ${row} refused while enabled, named in the message`);
-  await page.click('#disable');
-  await waitState('Ready to switch on');
-  await page.fill(input, '0.5');
-  await page.click(`#params button[data-apply="${row}"]`);
-  await page.waitForFunction(() => document.getElementById('message').textContent === 'written');
+  check((await act(`#params button[data-apply="${row}"]`)) === 'written', `${row} written`);
   await page.waitForFunction((sel) => Number(document.querySelector(sel).value) === 0.5, input);
-  check(true, `parameter ${row} accepted after disable and read back as 0.5`);
+  check(true, `parameter ${row} accepted and read back as 0.5`);
   // An out-of-range value is refused with its range.
   await page.fill(input, '7');
-  await page.click(`#params button[data-apply="${row}"]`);
-  await page.waitForFunction(() => /outside \[0, 1\]/.test(document.getElementById('message').textContent));
-  check(true, 'out-of-range value refused with the row\'s range');
+  check(/outside \[0, 1\]/.test(await act(`#params button[data-apply="${row}"]`)), `${row} = 7 refused with its range`);
 
   // Fault: the valve limited to 2 % cannot follow the demand -> following error 0x8611.
   await page.selectOption('#param-group', 'unit');
   await page.fill('#params input[data-name="valve_limit"]', '0.02');
-  await page.click('#params button[data-apply="valve_limit"]');
-  await page.waitForFunction(() => document.getElementById('message').textContent === 'written');
+  check((await act('#params button[data-apply="valve_limit"]')) === 'written', 'valve_limit written');
   // The built-in scenario turns the following-error check off; a PLC sets a 5 mm window
   // (holding 13-14 = 5e6 nm, high word first) over Modbus, as it would at commissioning.
   await modbusWrite(modbusPort, 13, 5e6 >> 16);
@@ -152,8 +158,7 @@ try {
   await waitState('Switch on disabled');
   check((await page.textContent('#fault')) === 'none', 'fault reset from the page');
   await page.fill('#params input[data-name="valve_limit"]', '1');
-  await page.click('#params button[data-apply="valve_limit"]');
-  await page.waitForFunction(() => document.getElementById('message').textContent === 'written');
+  check((await act('#params button[data-apply="valve_limit"]')) === 'written', 'valve_limit written');
 
   const figures = await page.evaluate(() => {
     const s = window.__ow.stream;

@@ -10,7 +10,7 @@ let plots = null;
 let clockOffsetMs = 0;
 const latencies = [];
 // Figures for tests and the bench (tests/e2e/web_test.mjs, web/bench.mjs).
-const figures = (window.__ow = { frames: 0, latency_ms: [], stream, lastState: null });
+const figures = (window.__ow = { frames: 0, latency_ms: [], stream, lastState: null, renderedBatches: 0 });
 
 function say(result) {
   const m = $('message');
@@ -28,7 +28,7 @@ async function command(body) {
 const mm = (m) => (m * 1e3).toFixed(3) + ' mm';
 
 function frame() {
-  if (plots && stream.batches !== figures.renderedBatches) {
+  if (plots && stream.rows.length && stream.batches !== figures.renderedBatches) {
     figures.renderedBatches = stream.batches;
     const t0 = performance.now();
     plots.render();
