@@ -75,7 +75,7 @@ async function pollState() {
     const t = s.timing;
     $('jitter').textContent = `${t.last_period_us} µs (max |j| ${t.max_abs_jitter_us} µs, ` +
       `missed ${t.missed_deadlines}, exec ${t.last_exec_us}/${t.max_exec_us} µs)`;
-    $('bits').innerHTML = `<b>statusword 0x${s.statusword.toString(16).padStart(4, '0')}</b><span></span>` +
+    $('bits').innerHTML = `<b>statusword 0x${s.statusword.toString(16).padStart(4, '0')}</b><i></i>` +
       BIT_NAMES.map((n) => `<span class="${s.bits[n] ? 'on' : ''}">${n.replaceAll('_', ' ')}</span>`).join('');
   } catch {
     $('state').textContent = 'no connection';
