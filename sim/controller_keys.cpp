@@ -92,26 +92,6 @@ KeySpec law_key() {
       [](Scenario& s) -> fw::control::LawKind& { return s.controller.unit.law_kind; });
 }
 
-KeySpec sequence_key() {
-  KeySpec k;
-  k.path = "demand.sequence";
-  k.type = KeyType::points;
-  k.unit = "mm";
-  k.help = "set-points [t_s, position_mm] issued in turn (kind = sequence)";
-  k.min = 0;
-  k.max = 5000;
-  k.apply = [](Scenario& s, const KeyValue& v) {
-    s.demand.sequence_m.clear();
-    for (const auto& [t, mm] : v.points) s.demand.sequence_m.emplace_back(t, mm * 1e-3);
-  };
-  k.read = [](const Scenario& s) -> nlohmann::json {
-    nlohmann::json points = nlohmann::json::array();
-    for (const auto& [t, m] : s.demand.sequence_m) points.push_back({t, m * 1e3});
-    return points;
-  };
-  return k;
-}
-
 }  // namespace
 
 void add_controller_keys(std::vector<KeySpec>& keys) {
@@ -156,7 +136,11 @@ void add_controller_keys(std::vector<KeySpec>& keys) {
   keys.push_back(scaled_key("demand.acceleration_mm_s2", "mm/s^2",
                             "profile acceleration and deceleration, 0 = unit maximum", 0, 1e6, 1e-3,
                             [](Scenario& s) -> double& { return s.demand.acceleration_m_s2; }));
-  keys.push_back(sequence_key());
+  keys.push_back(points_key(
+      "demand.sequence", "mm", "set-points [t_s, position_mm] issued in turn (kind = sequence)", 0,
+      5000,
+      [](Scenario& s) -> std::vector<std::pair<double, double>>& { return s.demand.sequence_m; },
+      1e-3));
   keys.push_back(scaled_key("metrics.band_mm", "mm",
                             "settling band, 0 = max(0.01 mm, one sensor count)", 0, 100, 1e-3,
                             [](Scenario& s) -> double& { return s.settling_band_m; }));

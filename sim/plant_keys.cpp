@@ -48,23 +48,6 @@ KeySpec supply_key() {
   return k;
 }
 
-KeySpec external_force_key() {
-  KeySpec k;
-  k.path = "axis.external_force_n";
-  k.type = KeyType::points;
-  k.unit = "N";
-  k.help = "external force on the piston, +x direction, piecewise linear in time";
-  k.min = -1e5;
-  k.max = 1e5;
-  k.apply = [](Scenario& s, const KeyValue& v) { s.axis.load.external_force_n = v.points; };
-  k.read = [](const Scenario& s) -> nlohmann::json {
-    nlohmann::json points = nlohmann::json::array();
-    for (const auto& [t, f] : s.axis.load.external_force_n) points.push_back({t, f});
-    return points;
-  };
-  return k;
-}
-
 }  // namespace
 
 void add_plant_keys(std::vector<KeySpec>& keys) {
@@ -89,7 +72,11 @@ void add_plant_keys(std::vector<KeySpec>& keys) {
       10, [](Scenario& s) -> double& { return s.axis.load.spring_rest_position_m; });
   num("axis.viscous_load_n_s_per_m", "N s/m", "external viscous damping d (thesis eq. 3.5)", 0, 1e5,
       [](Scenario& s) -> double& { return s.axis.load.viscous_load_n_s_per_m; });
-  keys.push_back(external_force_key());
+  keys.push_back(points_key("axis.external_force_n", "N",
+                            "external force on the piston, +x direction, piecewise linear in time",
+                            -1e5, 1e5, [](Scenario& s) -> std::vector<std::pair<double, double>>& {
+                              return s.axis.load.external_force_n;
+                            }));
 
   // [cylinder]
   keys.push_back(choice_key<plant::CylinderKind>(

@@ -3,29 +3,11 @@
 
 namespace servopneu::sim {
 
-namespace {
-
-KeySpec valve_volts_key() {
-  KeySpec k;
-  k.path = "input.valve_volts";
-  k.type = KeyType::points;
-  k.unit = "V";
-  k.help = "open-loop valve command, piecewise constant from each t_s on (5 V = closed centre)";
-  k.min = 0;
-  k.max = 10;
-  k.apply = [](Scenario& s, const KeyValue& v) { s.input.valve_volts = v.points; };
-  k.read = [](const Scenario& s) -> nlohmann::json {
-    nlohmann::json points = nlohmann::json::array();
-    for (const auto& [t, u] : s.input.valve_volts) points.push_back({t, u});
-    return points;
-  };
-  return k;
-}
-
-}  // namespace
-
 void add_run_keys(std::vector<KeySpec>& keys) {
-  keys.push_back(valve_volts_key());
+  keys.push_back(points_key(
+      "input.valve_volts", "V",
+      "open-loop valve command, piecewise constant from each t_s on (5 V = closed centre)", 0, 10,
+      [](Scenario& s) -> std::vector<std::pair<double, double>>& { return s.input.valve_volts; }));
   KeySpec start =
       number_key("input.start_position_mm", "mm", "piston at rest here at t = 0", 0, 5000, nullptr);
   start.apply = [](Scenario& s, const KeyValue& v) { s.input.start_position_m = v.number * 1e-3; };

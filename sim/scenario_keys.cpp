@@ -102,6 +102,28 @@ KeySpec bool_key(std::string path, std::string help, std::function<bool&(Scenari
   return k;
 }
 
+KeySpec points_key(std::string path, std::string unit, std::string help, double min, double max,
+                   PointsRef ref, double scale) {
+  KeySpec k;
+  k.path = std::move(path);
+  k.type = KeyType::points;
+  k.unit = std::move(unit);
+  k.help = std::move(help);
+  k.min = min;
+  k.max = max;
+  k.apply = [ref, scale](Scenario& s, const KeyValue& v) {
+    auto& points = ref(s);
+    points.clear();
+    for (const auto& [t, y] : v.points) points.emplace_back(t, y * scale);
+  };
+  k.read = [ref, scale](const Scenario& s) -> nlohmann::json {
+    nlohmann::json points = nlohmann::json::array();
+    for (const auto& [t, y] : ref(const_cast<Scenario&>(s))) points.push_back({t, y / scale});
+    return points;
+  };
+  return k;
+}
+
 const std::vector<KeySpec>& scenario_keys() {
   static const std::vector<KeySpec> keys = [] {
     std::vector<KeySpec> all;

@@ -57,6 +57,11 @@ KeySpec integer_key(std::string path, std::string help, double min, double max,
                     std::function<void(Scenario&, long long)> set,
                     std::function<long long(const Scenario&)> get);
 KeySpec bool_key(std::string path, std::string help, std::function<bool&(Scenario&)> ref);
+// [t_s, value] points; the file's values are `scale` times the stored ones' inverse
+// (scale 1e-3: the file says mm, the scenario keeps m).
+using PointsRef = std::function<std::vector<std::pair<double, double>>&(Scenario&)>;
+KeySpec points_key(std::string path, std::string unit, std::string help, double min, double max,
+                   PointsRef ref, double scale = 1.0);
 
 template <typename Enum>
 KeySpec choice_key(std::string path, std::string help,
