@@ -196,6 +196,11 @@ void OperatingWindowServer::Impl::stream(const httplib::Request& req, httplib::R
       [this, page](bool) {
         std::lock_guard lock(pages_mutex);
         pages[page].open = false;
+        // Keep the figures of the last closed pages only (a page reconnects with a new id).
+        constexpr std::size_t kKeepPages = 64;
+        for (auto it = pages.begin(); pages.size() > kKeepPages && it != pages.end();) {
+          it = it->second.open ? std::next(it) : pages.erase(it);
+        }
       });
 }
 
