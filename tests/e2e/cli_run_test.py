@@ -73,6 +73,27 @@ class RunCommand(unittest.TestCase):
         with open(os.path.join(self.out, "trace.csv")) as a, open(os.path.join(other, "trace.csv")) as b:
             self.assertEqual(a.read(), b.read())
 
+    def test_closed_loop_is_deterministic_and_measured(self):
+        scenario = os.path.join(SOURCE, "scenarios", "thesis", "fig9_10.toml")
+        other = os.path.join(self.tmp.name, "again")
+        for out in (self.out, other):
+            r = run("run", scenario, "--out", out, "--set", "sensor.position_noise_m=2e-6")
+            self.assertEqual(r.returncode, 0, r.stderr)
+        with open(os.path.join(self.out, "trace.csv")) as a, open(os.path.join(other, "trace.csv")) as b:
+            self.assertEqual(a.read(), b.read())
+        with open(os.path.join(self.out, "summary.json")) as f:
+            summary = json.load(f)
+        self.assertEqual(summary["kind"], "closed_loop")
+        for key in ("final_error_mm", "final_error_counts", "overshoot_mm", "rise_time_s",
+                    "settling_time_s", "hold_peak_to_peak_mm", "valve_reversals_per_s",
+                    "min_exhaust_pressure_bar", "air_consumption_nl", "max_abs_u"):
+            self.assertIn(key, summary["metrics"])
+        # A different seed draws different sensor noise.
+        r = run("run", scenario, "--out", other, "--set", "sensor.position_noise_m=2e-6",
+                "--set", "run.seed=7")
+        with open(os.path.join(self.out, "trace.csv")) as a, open(os.path.join(other, "trace.csv")) as b:
+            self.assertNotEqual(a.read(), b.read())
+
     def assert_refused(self, result, *fragments):
         self.assertEqual(result.returncode, 2, result.stdout + result.stderr)
         for fragment in fragments:
