@@ -343,8 +343,12 @@ CommandResult UnitLink::write_parameters(
     const int row = find_row(name);
     if (row < 0) return fail("unknown parameter '" + name + "'");
     const auto& d = kTable<float>[row];
-    if (!fw::unit::value_in_range(d, value)) {
-      return fail("parameter '" + name + "' = " + format_number(value) + " refused: outside [" +
+    // An f32 row travels as float32: the unit checks the rounded value (0.01 becomes
+    // 0.0099999998, below a row minimum of 0.01), so the page checks the same number.
+    const double sent =
+        d.type == fw::unit::ParamType::f32 ? static_cast<double>(static_cast<float>(value)) : value;
+    if (!fw::unit::value_in_range(d, sent)) {
+      return fail("parameter '" + name + "' = " + format_number(sent) + " refused: outside [" +
                   format_number(d.min) + ", " + format_number(d.max) + "] " + d.unit +
                   (d.type == fw::unit::ParamType::i32 ? " (integer)" : ""));
     }
@@ -379,8 +383,8 @@ CommandResult UnitLink::write_parameters(
                 " refused while enabled: parameters are writable only outside Operation "
                 "enabled, Quick stop active and Fault reaction active (disable first)");
   }
-  return fail("parameter " + names + " refused by the unit (" + error +
-              "): in range, but the set breaks a cross-row rule (soft_limit_min < "
+  return fail("parameter " + names + ": " + error +
+              "; in range, but the set breaks a cross-row rule (soft_limit_min < "
               "soft_limit_max, ssi_min_count < ssi_max_count) or the law's own rules (e.g. "
               "u_min < u_max)");
 }
