@@ -166,6 +166,13 @@ try {
   });
   check(figures.received > 1000 && figures.drops === 0,
     `stream delivered ${figures.received} samples, ${figures.drops} dropped, ${figures.frames} frames`);
+  // Recording: the last second as CSV, every tick of it.
+  const csv = await page.evaluate(async () => (await fetch('api/record?seconds=1')).text());
+  const lines = csv.trim().split('\n');
+  const cycles = lines.slice(1).map((l) => Number(l.split(',')[1]));
+  check(lines[0].startsWith('time_s,cycle,y_d_m') && cycles.length === 500 &&
+    cycles.every((c, i) => i === 0 || c === cycles[i - 1] + 1),
+    `recording: ${cycles.length} consecutive ticks in the last second`);
   const shot = path.join(outDir, 'web_test.png');
   await page.screenshot({ path: shot, fullPage: true });
   console.log(`screenshot: ${shot}`);
