@@ -24,7 +24,9 @@ if(TARGET servopneu)
 endif()
 if(EXISTS ${PROJECT_SOURCE_DIR}/tests/fuzz/run.sh)
   add_test(NAME fuzz.register_map COMMAND ${PROJECT_SOURCE_DIR}/tests/fuzz/run.sh 30 ${CMAKE_BINARY_DIR}/fuzz)
-  set_tests_properties(fuzz.register_map PROPERTIES LABELS fuzz TIMEOUT 300)
+  # The fuzzer saturates a core for its 30 s: it never overlaps the tests that run the
+# real-time twin against wall-clock deadlines.
+  set_tests_properties(fuzz.register_map PROPERTIES LABELS fuzz TIMEOUT 300 RESOURCE_LOCK realtime)
 endif()
 # The operating window in headless Chromium (needs web/dist: scripts/build-web.sh).
 find_program(SERVOPNEU_NODE node)
@@ -32,5 +34,5 @@ if(TARGET servopneu AND TARGET servopneu::web AND SERVOPNEU_NODE)
   add_test(NAME e2e.web
            COMMAND ${SERVOPNEU_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/web_test.mjs
                    $<TARGET_FILE:servopneu> ${CMAKE_CURRENT_BINARY_DIR})
-  set_tests_properties(e2e.web PROPERTIES LABELS e2e TIMEOUT 300)
+  set_tests_properties(e2e.web PROPERTIES LABELS e2e TIMEOUT 300 RESOURCE_LOCK realtime)
 endif()
