@@ -1,8 +1,8 @@
 #include "sim/closed_loop.hpp"
-#include <memory>
 
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 
 #include "plant/axis_model.hpp"
