@@ -2,6 +2,9 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
+
+#include "sim/scenario_error.hpp"
 
 namespace servopneu::sim {
 
@@ -46,6 +49,25 @@ std::uint16_t to_ms(double s) {
 
 // The unit as the scenario configures it: its parameters through the unit's own range
 // checks (a rejected set is a scenario error, not a silent default).
+// Why the unit refused a parameter set: the first row out of its range, else the law's
+// own rules that span several parameters.
+std::string refusal(const std::string& source, const UnitParameters& params) {
+  for (const auto& row : fw::unit::kParameterTable<float>) {
+    const double value = row.get(params);
+    if (!fw::unit::value_in_range(row, value))
+      return source + ": the unit refused [controller] " + row.name + " = " +
+             std::to_string(value) + " (allowed " + std::to_string(row.min) + " to " +
+             std::to_string(row.max) + " " + row.unit + ")";
+  }
+  for (std::size_t i = 0; i < fw::control::kLawKindCount; ++i) {
+    const auto kind = static_cast<fw::control::LawKind>(i);
+    if (!fw::control::valid(params.law, kind))
+      return source + ": the unit refused the parameters of law " + fw::control::law_name(kind) +
+             ": they break the law's own rules (docs/control.md, e.g. s_k1 < s_k2, u0 < u_max)";
+  }
+  return source + ": the unit refused the [controller] parameters (limits or SSI range)";
+}
+
 }  // namespace
 
 void configure_unit(const Scenario& scenario, SimUnit& unit) {
@@ -53,9 +75,7 @@ void configure_unit(const Scenario& scenario, SimUnit& unit) {
   params.unit.sensor = firmware_sensor_kind(scenario.axis.sensor.kind);
   params.unit.cycle_us = static_cast<std::uint32_t>(std::llround(scenario.run.period_s * 1e6));
   params.motion.kind = firmware_demand_kind(scenario.demand.kind);
-  if (!unit.set_parameters(params))
-    throw std::runtime_error(scenario.source +
-                             ": the unit refused the [controller] parameters (range check)");
+  if (!unit.set_parameters(params)) throw ScenarioError(refusal(scenario.source, params));
   fw::unit::PlcObjects plc = unit.plc();
   plc.profile_velocity_um_s = to_um(scenario.demand.velocity_m_s);
   plc.profile_acceleration_um_s2 = to_um(scenario.demand.acceleration_m_s2);

@@ -10,7 +10,7 @@ namespace servopneu::sim {
 using SimUnit = fw::unit::PositioningUnit<float, fw::control::LawBank<float>>;
 
 // Applies [controller], [sensor] and [demand] through the unit's own range checks; throws
-// std::runtime_error naming the scenario when the unit refuses them.
+// ScenarioError naming the scenario and the refused parameter when the unit refuses them.
 void configure_unit(const Scenario& scenario, SimUnit& unit);
 
 }  // namespace servopneu::sim

@@ -44,6 +44,9 @@ void add_run_command(CLI::App& app, int& exit_code) {
       std::cout << "servopneu: " << result.trace.rows() << " samples written to " << options.out_dir
                 << "\n";
       exit_code = 0;
+    } catch (const sim::ScenarioError& e) {  // parameters the unit itself refuses
+      std::cerr << "servopneu: error: " << e.what() << "\n";
+      exit_code = kExitBadInput;
     } catch (const std::exception& e) {
       std::cerr << "servopneu: run failed: " << e.what() << "\n";
       exit_code = kExitRunFailed;

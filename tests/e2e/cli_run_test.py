@@ -128,6 +128,12 @@ class RunCommand(unittest.TestCase):
             self.assertEqual(f.read(), before)
         self.assertEqual(sorted(os.listdir(self.out)), ["summary.json", "trace.csv"])
 
+    def test_parameters_the_unit_refuses_are_bad_input(self):
+        scenario = os.path.join(SOURCE, "scenarios", "thesis", "fig13.toml")
+        self.assert_refused(run("run", scenario, "--out", self.out,
+                                "--set", "controller.smc_fig13.reaching.s_k1=0.5"),
+                            "refused the parameters of law smc_fig13")
+
     def test_missing_file(self):
         self.assert_refused(run("run", "/nonexistent.toml", "--out", self.out), "cannot read")
 
