@@ -5,9 +5,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <string>
+#include <vector>
 
 #include "sim/closed_loop.hpp"
 #include "sim/scenario.hpp"
+#include "sim/scenario_keys.hpp"
 
 namespace servopneu::sim {
 namespace {
@@ -18,15 +21,24 @@ class EveryLaw : public ::testing::TestWithParam<std::size_t> {};
 
 TEST_P(EveryLaw, StabilizesTheDsnu25OnA50mmStep) {
   const auto law = static_cast<LawKind>(GetParam());
+  std::vector<std::string> overrides{std::string("controller.law=") + fw::control::law_name(law),
+                                     "axis.payload_kg=1",
+                                     "demand.from_mm=100",
+                                     "demand.to_mm=150",
+                                     "demand.at_s=0.1",
+                                     "run.duration_s=1.5"};
   if (law == LawKind::adaptive_str) {
-    // Finding (docs/control.md): the self-tuning regulator identifies a first-order
-    // velocity model, but a closed-centre valve sets the pressure rate, not the speed; on
-    // the twin it identifies a huge gain and drives into the end stop.
-    GTEST_SKIP() << "adaptive_str does not stabilize the twin (known finding, docs/control.md)";
+    // With its compiled-in defaults the self-tuning regulator does not stabilize this axis
+    // (docs/control.md); the axis-specific tuning of scenarios/thesis/adaptive.toml does.
+    const Scenario tuned = load_scenario(SERVOPNEU_SOURCE_DIR "/scenarios/thesis/adaptive.toml");
+    const auto effective = scenario_to_json(tuned)["controller"];
+    for (const char* key : {"prior_gain", "prior_tau", "position_time_constant",
+                            "velocity_time_constant", "gain_max", "u_limit"}) {
+      const std::string name = std::string("adaptive_str.") + key;
+      overrides.push_back("controller." + name + "=" + effective[name].dump());
+    }
   }
-  const Scenario scenario = default_closed_loop_scenario(
-      {std::string("controller.law=") + fw::control::law_name(law), "axis.payload_kg=1",
-       "demand.from_mm=100", "demand.to_mm=150", "demand.at_s=0.1", "run.duration_s=1.5"});
+  const Scenario scenario = default_closed_loop_scenario(overrides);
   const RunResult run = run_closed_loop(scenario);
   const auto x = run.trace.column("x_m");
   const auto& m = run.summary["metrics"];
