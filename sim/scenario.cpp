@@ -7,9 +7,10 @@
 
 #include <toml++/toml.h>
 
+#include "firmware/unit/axis_io.hpp"
 #include "sim/scenario_error.hpp"
-#include "sim/toml_file.hpp"
 #include "sim/scenario_keys.hpp"
+#include "sim/toml_file.hpp"
 
 namespace servopneu::sim {
 
@@ -210,6 +211,33 @@ void check_consistency(const Scenario& s, const std::map<std::string, Pending>& 
     if (x_m > c.stroke_m)
       throw ScenarioError(where(key) + ": " + key + " must lie within the stroke (0 to " +
                           std::to_string(c.stroke_m * 1e3) + " mm)");
+  }
+  // The unit decodes counts with its sensor's fixed resolution (firmware/unit/axis_io.hpp);
+  // a closed loop whose twin quantizes differently would misread every position.
+  if (s.closed_loop) {
+    struct SensorKey {
+      plant::PositionSensorKind kind;
+      fw::PositionSensorKind firmware_kind;
+      const char* key;
+      double resolution_m;
+    };
+    const SensorKey sensors[] = {
+        {plant::PositionSensorKind::incremental, fw::PositionSensorKind::incremental,
+         "sensor.incremental_resolution_m", s.axis.sensor.incremental_resolution_m},
+        {plant::PositionSensorKind::absolute_ssi, fw::PositionSensorKind::absolute_ssi,
+         "sensor.absolute_resolution_m", s.axis.sensor.absolute_resolution_m},
+        {plant::PositionSensorKind::fine_incremental, fw::PositionSensorKind::fine_incremental,
+         "sensor.fine_resolution_m", s.axis.sensor.fine_resolution_m}};
+    for (const auto& sensor : sensors) {
+      if (sensor.kind != s.axis.sensor.kind) continue;
+      const double unit_m =
+          static_cast<double>(fw::unit::resolution_nm_x32(sensor.firmware_kind)) / 32.0 * 1e-9;
+      if (std::abs(sensor.resolution_m - unit_m) > 1e-9 * unit_m)
+        throw ScenarioError(where(sensor.key) + ": " + sensor.key +
+                            " must be the positioning unit's " + std::to_string(unit_m) +
+                            " m per count in a closed-loop run (the unit decodes that sensor "
+                            "with its fixed resolution)");
+    }
   }
   if (s.run.period_s > s.run.duration_s)
     throw ScenarioError(where("run.period_s") + ": run.period_s must not exceed the duration");

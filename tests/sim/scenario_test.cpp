@@ -138,6 +138,16 @@ TEST_F(ScenarioFile, RejectsInconsistentGeometry) {
             std::string::npos);
 }
 
+TEST_F(ScenarioFile, ClosedLoopSensorResolutionMustBeTheUnits) {
+  const std::string e =
+      error_of("[sensor]\nincremental_resolution_m = 5e-6\n[controller]\nlaw = \"pid\"\n");
+  EXPECT_NE(e.find(":2: sensor.incremental_resolution_m must be the positioning unit's"),
+            std::string::npos)
+      << e;
+  // Open loop, the twin may quantize as it likes: nothing decodes it but the readout.
+  EXPECT_EQ(error_of("[sensor]\nincremental_resolution_m = 5e-6\n"), "");
+}
+
 TEST_F(ScenarioFile, SyntaxErrorNamesLineAndColumn) {
   const std::string e = error_of("[axis]\npayload_kg = = 2\n");
   EXPECT_NE(e.find(path_.string() + ":2:"), std::string::npos) << e;
