@@ -75,6 +75,17 @@ class Unit:
     def position_nm(self):
         return signed32(*self.input(POSITION, 2))
 
+    def reached_position_nm(self, timeout_s=8):
+        """The actual position from the same read that shows target reached (bit 10): the
+        unit's promise is that the two agree, not that the piston stays put afterwards."""
+        end = time.monotonic() + timeout_s
+        while time.monotonic() < end:
+            sw, _, hi, lo = self.input(STATUSWORD, 4)
+            if sw & TARGET_REACHED:
+                return signed32(hi, lo)
+            time.sleep(0.01)
+        raise AssertionError(f"target reached never seen; position {self.position_nm()} nm")
+
     def wait(self, predicate, timeout_s, what):
         end = time.monotonic() + timeout_s
         while time.monotonic() < end:
@@ -133,10 +144,10 @@ class ServeTcp(unittest.TestCase):
         u.write(POS_WINDOW_TIME, [50])
         u.enable()
         u.move(150_000_000)
-        self.assertLessEqual(abs(u.position_nm() - 150_000_000), window_nm)
+        self.assertLessEqual(abs(u.reached_position_nm() - 150_000_000), window_nm)
         # Relative move: 20 mm back from the present target.
         u.move(-20_000_000, relative=True)
-        self.assertLessEqual(abs(u.position_nm() - 130_000_000), window_nm)
+        self.assertLessEqual(abs(u.reached_position_nm() - 130_000_000), window_nm)
 
     def test_target_beyond_the_software_limit_is_clamped_with_bit_11(self):
         u = self.unit
@@ -146,7 +157,7 @@ class ServeTcp(unittest.TestCase):
         time.sleep(0.05)
         self.assertTrue(u.statusword() & LIMIT_ACTIVE)
         u.wait(lambda s: s & TARGET_REACHED, 8, "target reached at the limit")
-        self.assertLessEqual(abs(u.position_nm() - 199_500_000), 100_000)  # the limit, 0.5 mm off the stop
+        self.assertLessEqual(abs(u.reached_position_nm() - 199_500_000), 100_000)  # the limit, 0.5 mm off the stop
 
     def test_halt_stops_the_move_short_of_the_target(self):
         u = self.unit
