@@ -9,7 +9,11 @@ packages=(
   libmodbus-dev libcpp-httplib-dev
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm
   clang libclang-rt-14-dev clang-format
-  mbpoll socat python3-pymodbus python3-numpy
+  # callgrind's client requests (bench/firmware_instructions_bench.cpp) and the count itself
+  valgrind
+  # pymodbus's serial (RTU) client needs serial_asyncio, which Debian only recommends and
+  # --no-install-recommends leaves out
+  mbpoll socat python3-pymodbus python3-serial-asyncio python3-numpy
   chromium
 )
 # Node.js: the machine's own (which may bundle npm) when there is one, else Debian's.
