@@ -111,17 +111,25 @@ c::PidParams<double> pi(double kp, double ki, c::AntiWindup aw) {
 }
 
 TEST(ControlPid, ClampingStopsIntegratingWhileSaturatedSameWay) {
-  c::Pid<double> pid(pi(50.0, 100.0, c::AntiWindup::clamping));
-  // e = 10 mm: P alone is 0.5; the integrator grows until u saturates at 1, then stops.
-  for (int k = 0; k < 2000; ++k) pid.update(at(0.01, 0.0));
-  const double i_sat = pid.integral();
-  EXPECT_GE(i_sat, 0.5 - 1e-9);
-  EXPECT_LT(i_sat, 0.5 + 100.0 * 0.01 * 0.002 + 1e-9);  // at most one step past 1
-  for (int k = 0; k < 500; ++k) pid.update(at(0.01, 0.0));
-  EXPECT_DOUBLE_EQ(pid.integral(), i_sat);
-  // An error of the other sign unwinds it at once.
-  pid.update(at(-0.001, 0.0));
-  EXPECT_LT(pid.integral(), i_sat);
+  // Both limits, with different magnitudes so that a swapped limit shows too.
+  for (const double sign : {1.0, -1.0}) {
+    SCOPED_TRACE(sign);
+    auto p = pi(50.0, 100.0, c::AntiWindup::clamping);
+    p.shared.u_min = -0.8;
+    c::Pid<double> pid(p);
+    // e = 10 mm: P alone is 0.5; the integrator grows until u saturates, then stops.
+    const double limit = sign > 0 ? 1.0 : 0.8;
+    for (int k = 0; k < 2000; ++k) pid.update(at(sign * 0.01, 0.0));
+    const double i_sat = sign * pid.integral();
+    EXPECT_GE(i_sat, limit - 0.5 - 1e-9);
+    EXPECT_LT(i_sat, limit - 0.5 + 100.0 * 0.01 * 0.002 + 1e-9);  // at most one step past
+    EXPECT_TRUE(pid.terms().saturated);
+    for (int k = 0; k < 500; ++k) pid.update(at(sign * 0.01, 0.0));
+    EXPECT_DOUBLE_EQ(sign * pid.integral(), i_sat);
+    // An error of the other sign unwinds it at once.
+    pid.update(at(-sign * 0.001, 0.0));
+    EXPECT_LT(sign * pid.integral(), i_sat);
+  }
 }
 
 TEST(ControlPid, BackCalculationTracksTheLimit) {

@@ -274,6 +274,30 @@ TEST(PositioningUnit, SupplyPressureTooLow) {
   EXPECT_EQ(b.unit.snapshot().error_code, ErrorCode::supply_pressure_low);
 }
 
+TEST(PositioningUnit, SupplyMonitorWatchesTheHigherChamber) {
+  // A long move as the real axis makes it: one chamber at supply, the other exhausted
+  // to near atmosphere, each way in turn. Only a supply lost in both is a fault.
+  UnitBench<> b;
+  b.axis.pressures = true;
+  b.axis.pa_pa = 5e5;
+  b.axis.pb_pa = 1.05e5;
+  ASSERT_TRUE(b.enable());
+  b.move(190'000'000);
+  b.run_ms(1500);
+  EXPECT_FALSE(b.status(sw::fault));
+  EXPECT_FALSE(b.status(sw::warning));
+  b.axis.pa_pa = 1.05e5;
+  b.axis.pb_pa = 5e5;
+  b.move(10'000'000);
+  b.run_ms(1500);
+  EXPECT_FALSE(b.status(sw::fault));
+  EXPECT_FALSE(b.status(sw::warning));
+  EXPECT_NEAR(b.axis.x_m, 0.010, 30e-6);
+  b.axis.pb_pa = 1.9e5;  // now both are below the 2 bar minimum
+  ASSERT_TRUE(b.run_until([&] { return b.status(sw::fault); }, 600));
+  EXPECT_EQ(b.unit.snapshot().error_code, ErrorCode::supply_pressure_low);
+}
+
 TEST(PositioningUnit, WatchdogQuickStopsThenFaults) {
   UnitBench<> b;
   ASSERT_TRUE(b.enable());

@@ -46,6 +46,35 @@ TEST(ProfilePosition, RelativeMovesAddToThePrecedingTargetExactly) {
   EXPECT_EQ(pp.active().target_nm, 99'000'124);
 }
 
+TEST(ProfilePosition, RelativeSetPointDuringAMoveAddsToTheActiveTarget) {
+  ProfilePosition pp;
+  pp.hold(100'000'000);
+  pp.step(kEnable | kNew, target(150'000'000), kLimits, true);
+  pp.step(kEnable, target(0), kLimits, false);
+  // Buffered (bit 5 clear) while moving: relative to the target the move is heading for,
+  // not to where the demand is now.
+  EXPECT_FALSE(pp.step(kEnable | kNew | kRelative, target(10'000'000), kLimits, false));
+  ASSERT_TRUE(pp.has_buffered());
+  pp.step(kEnable, target(0), kLimits, false);
+  EXPECT_TRUE(pp.step(kEnable, target(0), kLimits, true));
+  EXPECT_EQ(pp.active().target_nm, 160'000'000);
+}
+
+TEST(ProfilePosition, RelativeSetPointIsRelativeToTheBufferedOne) {
+  ProfilePosition pp;
+  pp.hold(100'000'000);
+  pp.step(kEnable | kNew, target(150'000'000), kLimits, true);
+  pp.step(kEnable, target(0), kLimits, false);
+  pp.step(kEnable | kNew, target(60'000'000), kLimits, false);  // buffered
+  ASSERT_TRUE(pp.has_buffered());
+  pp.step(kEnable, target(0), kLimits, false);
+  // Change immediately, relative: the preceding target is the buffered 60 mm, not the
+  // active 150 mm (positioning option 0x60F2 bits 0-1 = 00).
+  EXPECT_TRUE(pp.step(kEnable | kNew | kImmediate | kRelative, target(5'000'001), kLimits, false));
+  EXPECT_EQ(pp.active().target_nm, 65'000'001);
+  EXPECT_FALSE(pp.has_buffered());
+}
+
 TEST(ProfilePosition, ClampsToSoftwareLimitsAndFlagsIt) {
   ProfilePosition pp;
   pp.hold(100'000'000);

@@ -73,6 +73,22 @@ TEST(RegisterMap, IllegalQuantities) {
   EXPECT_EQ(write_holding(b.unit, regs::kHoldingParamBase, 124, r),
             ModbusException::illegal_data_value);
   EXPECT_EQ(read_input(b.unit, 0, 0, r), ModbusException::illegal_data_value);
+  EXPECT_EQ(read_input(b.unit, 0, 126, r), ModbusException::illegal_data_value);
+}
+
+TEST(RegisterMap, TheLargestQuantitiesModbusAllowsAreServed) {
+  // Modbus V1.1b3: up to 125 registers per read, 123 per write (6.3, 6.12).
+  UnitBench<> b;
+  ASSERT_GE(kHoldingParamEnd<float> - regs::kHoldingParamBase, 125);
+  std::uint16_t r[125] = {};
+  ASSERT_EQ(read_holding(b.unit, regs::kHoldingParamBase, 125, r), ModbusException::none);
+  // Rewriting 123 registers with what they hold is valid and leaves them as they were.
+  EXPECT_EQ(write_holding(b.unit, regs::kHoldingParamBase, 123, r), ModbusException::none);
+  std::uint16_t again[125] = {};
+  ASSERT_EQ(read_holding(b.unit, regs::kHoldingParamBase, 125, again), ModbusException::none);
+  EXPECT_TRUE(std::equal(r, r + 125, again));
+  EXPECT_EQ(write_holding(b.unit, regs::kHoldingParamBase, 124, r),
+            ModbusException::illegal_data_value);
 }
 
 TEST(RegisterMap, IllegalValuesChangeNothing) {
