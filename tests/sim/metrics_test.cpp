@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstddef>
+#include <iterator>
 
 #include "sim/metrics.hpp"
 
@@ -77,6 +79,66 @@ TEST(PositioningMetrics, FinalErrorInCountsUsesTheMeasuredPosition) {
   const auto m = measure_positioning(synthetic(0.5, 1e-3, x, u), {0.1, 0.0, 0.01, 10e-6, 10e-6}, 0);
   EXPECT_DOUBLE_EQ(m.final_error_counts, -2.0);  // floor(10.0251 mm / 10 um) = 1002 counts
   EXPECT_NEAR(m.final_error_mm, -0.0251, 1e-9);
+}
+
+// Every figure of docs/metrics.md pinned on a hand-made trace of 17 samples, 0.125 s apart,
+// so that an off-by-one sample in any definition moves it by a whole period.
+TEST(PositioningMetrics, EveryFigureOnAHandMadeTrace) {
+  struct Row {
+    double x_m, x_meas_m, u, pa_pa, pb_pa;
+  };
+  const Row rows[] = {
+      {0.0, 0.0, 0.0, 3e5, 3e5},            // 0.000
+      {0.0, 0.0, -0.95, 3e5, 1.0e5},        // 0.125  before the start: u counts, pb not
+      {0.0, 0.0, 0.5, 3e5, 3e5},            // 0.250  start
+      {0.005, 0.005, 0.5, 3e5, 3e5},        // 0.375  5 %
+      {0.02, 0.02, 0.5, 3e5, 3e5},          // 0.500  20 %: first past 10 %
+      {0.08, 0.08, -0.9, 1.1e5, 3e5},       // 0.625  pa low, but A is not exhausting
+      {0.095, 0.095, -0.5, 3e5, 3e5},       // 0.750  95 %: first past 90 %
+      {0.104, 0.104, -0.5, 3e5, 3e5},       // 0.875  peak, 4 mm past
+      {0.1015, 0.1015, 0.1, 3e5, 1.5e5},    // 1.000  outside the 1 mm band
+      {0.0995, 0.0995, 0.1, 3e5, 3e5},      // 1.125  inside
+      {0.0985, 0.0985, 0.1, 3e5, 3e5},      // 1.250  outside: the last time
+      {0.0992, 0.0992, -0.3, 3e5, 1.45e5},  // 1.375  settled from here (move ends here)
+      {0.1002, 0.1002, 0.2, 3e5, 1.2e5},    // 1.500  hold phase from here
+      {0.1008, 0.1008, -0.1, 3e5, 3e5},     // 1.625  reversal 1
+      {0.0997, 0.0997, 0.003, 3e5, 3e5},    // 1.750  within the centre dead band
+      {0.1003, 0.1003, 0.1, 3e5, 3e5},      // 1.875  reversal 2
+      {0.1001, 0.1003, -0.004, 3e5, 3e5},   // 2.000  dead band; measured 3 counts short
+  };
+  Trace trace({"t_s", "x_m", "x_meas_m", "u", "pa_pa", "pb_pa"});
+  for (std::size_t k = 0; k < std::size(rows); ++k) {
+    const Row& r = rows[k];
+    trace.add_row({0.125 * static_cast<double>(k), r.x_m, r.x_meas_m, r.u, r.pa_pa, r.pb_pa});
+  }
+  const MoveWindow move{0.25, 0.0, 0.1, 0.001, 1e-4};
+  const auto m = measure_positioning(trace, move, 2.5);
+  constexpr double kExact = 1e-12;
+  EXPECT_NEAR(m.final_error_mm, -0.1, kExact);     // true position
+  EXPECT_EQ(m.final_error_counts, -3.0);           // measured position
+  EXPECT_NEAR(m.overshoot_mm, 4.0, kExact);        // 104 mm
+  EXPECT_NEAR(m.rise_time_s, 0.75 - 0.5, kExact);  // 20 % sample to 95 % sample
+  EXPECT_TRUE(m.settled);
+  EXPECT_NEAR(m.settling_time_s, 1.375 - 0.25, kExact);  // first sample of the good stay
+  // Hold phase: the last 30 % of the 1.75 s after the start begins at 1.475 s, so its
+  // first sample is the one at 1.5 s: x from 99.7 to 100.8 mm, 2 reversals in 0.5 s.
+  EXPECT_NEAR(m.hold_peak_to_peak_mm, 1.1, kExact);
+  EXPECT_NEAR(m.valve_reversals_per_s, 4.0, kExact);
+  // Chamber B from the start to the settling sample, both included.
+  EXPECT_NEAR(m.min_exhaust_pressure_bar, 1.45, kExact);
+  EXPECT_EQ(m.air_consumption_nl, 2.5);
+  EXPECT_EQ(m.max_abs_u, 0.95);  // the whole run, before the start too
+  const auto json = m.to_json();
+  EXPECT_NEAR(json.at("settling_time_s").get<double>(), 1.125, kExact);
+  EXPECT_EQ(json.at("settled").get<bool>(), true);
+
+  // Never outside the band after the start: settled at once.
+  Trace still({"t_s", "x_m", "x_meas_m", "u", "pa_pa", "pb_pa"});
+  for (int k = 0; k < 5; ++k) still.add_row({0.125 * k, 0.1, 0.1, 0.0, 3e5, 3e5});
+  const auto s = measure_positioning(still, move, 0.0);
+  EXPECT_TRUE(s.settled);
+  EXPECT_EQ(s.settling_time_s, 0.0);
+  EXPECT_NEAR(s.overshoot_mm, 0.0, kExact);
 }
 
 }  // namespace
