@@ -1,7 +1,11 @@
 // libFuzzer target: arbitrary Modbus PDUs through the PDU parser and the register map of
 // a running unit (ticked between requests on the test bench's fake axis).
 // Input: a sequence of [length byte][PDU bytes]. Oracles, each a crash when violated:
-//   - only exceptions 01, 02, 03 or success come back;
+//   - every reply carries exactly the exception the Modbus application protocol asks for
+//     (V1.1b3, 6.3/6.4/6.6/6.12: unknown function 01; quantity 03, checked first, at most
+//     125 registers read and 123 written; then an unmapped address 02; then the values);
+//   - a value refusal (03) is about the values: the same request rewriting the registers'
+//     present contents is accepted whenever parameters may be written at all;
 //   - a refused write changes no register; an accepted one reads back as written
 //     (register 100 reads a status, and "factory defaults" rewrites the parameters);
 //   - the valve never gets a non-finite command, and outside the controlled states it
@@ -50,9 +54,171 @@ std::size_t image_index(std::uint32_t addr) {
   return 18 + (addr - regs::kHoldingParamBase);
 }
 
+// The Modbus limits per request (V1.1b3 6.3, 6.4, 6.12), written out rather than taken
+// from the code under test.
+constexpr std::uint32_t kMaxRead = 125;
+constexpr std::uint32_t kMaxWrite = 123;
+
+// The documented maps (docs/plc.md): holding 0-16, 100 and two per parameter from 110;
+// input 0-13 or 100-117, one block per request.
+bool holding_mapped(std::uint32_t addr, std::uint32_t count) {
+  for (std::uint32_t a = addr; a < addr + count; ++a) {
+    const bool mapped = a < 17 || a == 100 || (a >= 110 && a < kHoldingParamEnd<float>);
+    if (!mapped) return false;
+  }
+  return true;
+}
+bool input_mapped(std::uint32_t addr, std::uint32_t count) {
+  const std::uint32_t end = addr + count;
+  return end <= 14 || (addr >= 100 && end <= 118);
+}
+
+std::uint16_t be16(const std::uint8_t* p) {
+  return static_cast<std::uint16_t>((p[0] << 8) | p[1]);
+}
+
+// What parse_pdu must answer for these bytes.
+ModbusException expected_parse(const std::uint8_t* pdu, std::size_t n) {
+  if (n < 1) return ModbusException::illegal_function;
+  const std::uint8_t f = pdu[0];
+  if (f != 0x03 && f != 0x04 && f != 0x06 && f != 0x10) return ModbusException::illegal_function;
+  if (n < 5) return ModbusException::illegal_data_value;
+  const std::uint32_t count = be16(pdu + 3);
+  if (f == 0x03 || f == 0x04) {
+    return count >= 1 && count <= kMaxRead ? ModbusException::none
+                                           : ModbusException::illegal_data_value;
+  }
+  if (f == 0x06) return ModbusException::none;
+  if (n < 6 || count < 1 || count > kMaxWrite || pdu[5] != 2 * count || n < 6 + 2 * count) {
+    return ModbusException::illegal_data_value;
+  }
+  return ModbusException::none;
+}
+
+// The exception a request must get before any value is looked at (none: values decide).
+ModbusException expected_before_values(const RegisterRequest& r) {
+  const bool write = r.kind == RequestKind::write_holding;
+  if (r.count < 1 || r.count > (write ? kMaxWrite : kMaxRead)) {
+    return ModbusException::illegal_data_value;
+  }
+  const bool mapped = r.kind == RequestKind::read_input ? input_mapped(r.address, r.count)
+                                                        : holding_mapped(r.address, r.count);
+  return mapped ? ModbusException::none : ModbusException::illegal_data_address;
+}
+
+// The write `r` with the values replaced by what the registers hold now (register 100:
+// "no command"), run on a copy of the unit so that the fuzzed one is not disturbed.
+ModbusException rewrite_present_values(const Unit& unit, const RegisterRequest& r,
+                                       const std::vector<std::uint16_t>& image) {
+  Unit copy = unit;
+  RegisterRequest same = r;
+  for (std::uint32_t i = 0; i < r.count; ++i) {
+    const std::uint32_t addr = r.address + i;
+    same.values[i] = addr == 100 ? 0 : image[image_index(addr)];
+  }
+  return execute(copy, same).exception;
+}
+
+// One request through the parser and the map, every oracle checked, then one tick.
+void exercise(Unit& unit, servopneu::test::FakeAxis& axis, const std::uint8_t* pdu, std::size_t n) {
+  RegisterRequest request;
+  const ModbusException parsed = parse_pdu(pdu, n, request);
+  check(parsed == expected_parse(pdu, n));
+  if (parsed == ModbusException::none) {
+    const bool write = request.kind == RequestKind::write_holding;
+    const std::vector<std::uint16_t> before =
+        write ? holding_image(unit) : std::vector<std::uint16_t>{};
+    const ModbusException structural = expected_before_values(request);
+    bool touches_parameters = false;
+    for (std::uint32_t i = 0; write && i < request.count; ++i)
+      touches_parameters |= request.address + i >= 100;
+    const ModbusException present_values = write && structural == ModbusException::none
+                                               ? rewrite_present_values(unit, request, before)
+                                               : ModbusException::none;
+    const bool writable = unit.parameters_writable();
+    const auto reply = execute(unit, request);
+    const auto e = reply.exception;
+    if (structural != ModbusException::none || !write) {
+      check(e == structural);  // reads have no values to refuse
+    } else if (touches_parameters && !writable) {
+      check(e == ModbusException::illegal_data_value);
+      check(present_values == ModbusException::illegal_data_value);
+    } else {
+      check(present_values == ModbusException::none);
+      check(e == ModbusException::none || e == ModbusException::illegal_data_value);
+    }
+    if (write) {
+      const std::vector<std::uint16_t> after = holding_image(unit);
+      if (e != ModbusException::none) {
+        check(before == after);
+      } else {
+        bool defaults = false;
+        for (std::uint32_t i = 0; i < request.count; ++i) {
+          const std::uint32_t addr = request.address + i;
+          if (addr == 100) {
+            defaults |= request.values[i] == 3;
+            continue;
+          }
+          check(after[image_index(addr)] == request.values[i]);
+        }
+        if (!defaults) {
+          for (std::size_t k = 0; k < before.size(); ++k) {
+            const bool written = k >= image_index(request.address) &&
+                                 k < image_index(request.address) + request.count;
+            if (!written && k != 17) check(before[k] == after[k]);
+          }
+        }
+      }
+    }
+  }
+  unit.tick(axis);
+  axis.advance();
+  const auto& s = unit.snapshot();
+  check(std::isfinite(s.u));
+  const bool controlled = s.state == DriveState::operation_enabled ||
+                          s.state == DriveState::quick_stop_active ||
+                          s.state == DriveState::fault_reaction_active;
+  if (!controlled) check(s.u == unit.parameters().unit.safe_valve_command);
+}
+
+// Requests at the edges of the quantity limits and of the maps, once per process: the
+// fuzzer need not stumble on a 246-byte write of exactly 123 registers by itself.
+void exercise_limits() {
+  servopneu::test::FakeAxis axis;
+  Unit unit;
+  const auto request = [&](std::uint8_t function, std::uint32_t addr, std::uint32_t count) {
+    std::vector<std::uint8_t> pdu{
+        function, static_cast<std::uint8_t>(addr >> 8), static_cast<std::uint8_t>(addr),
+        static_cast<std::uint8_t>(count >> 8), static_cast<std::uint8_t>(count)};
+    if (function == 0x10) {
+      pdu.push_back(static_cast<std::uint8_t>(2 * count));
+      pdu.resize(pdu.size() + 2 * count, 0);
+    }
+    exercise(unit, axis, pdu.data(), pdu.size());
+  };
+  const std::uint32_t end = kHoldingParamEnd<float>;
+  for (const std::uint32_t count : {kMaxWrite - 1, kMaxWrite, kMaxWrite + 1}) {
+    request(0x10, regs::kHoldingParamBase, count);
+    request(0x10, end - count, count);
+  }
+  for (const std::uint32_t count : {kMaxRead - 1, kMaxRead, kMaxRead + 1}) {
+    request(0x03, regs::kHoldingParamBase, count);
+    request(0x03, end - count, count);
+  }
+  for (const std::uint32_t count : {1u, 16u, 17u, 18u}) request(0x10, 0, count);
+  for (const std::uint32_t count : {13u, 14u, 15u}) request(0x04, 0, count);
+  for (const std::uint32_t count : {17u, 18u, 19u}) request(0x04, 100, count);
+  request(0x03, end - 1, 2);
+  request(0x06, end, 0);
+  request(0x06, 17, 0);
+  request(0x06, 110 - 1, 0);
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  static const bool limits_checked = (exercise_limits(), true);
+  (void)limits_checked;
   servopneu::test::UnitBench<> bench;  // PID law, toy plant
   Unit unit;                           // the default unit (LawBank)
   servopneu::test::FakeAxis& axis = bench.axis;
@@ -64,52 +230,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   while (pos < size) {
     const std::size_t len = data[pos++];
     const std::size_t n = std::min(len, size - pos);
-    RegisterRequest request;
-    const ModbusException parsed = parse_pdu(data + pos, n, request);
+    exercise(unit, axis, data + pos, n);
     pos += n;
-    if (parsed == ModbusException::none) {
-      const bool write = request.kind == RequestKind::write_holding;
-      const std::vector<std::uint16_t> before =
-          write ? holding_image(unit) : std::vector<std::uint16_t>{};
-      const auto reply = execute(unit, request);
-      const auto e = reply.exception;
-      check(e == ModbusException::none || e == ModbusException::illegal_data_address ||
-            e == ModbusException::illegal_data_value);
-      if (write) {
-        const std::vector<std::uint16_t> after = holding_image(unit);
-        if (e != ModbusException::none) {
-          check(before == after);
-        } else {
-          bool defaults = false;
-          for (std::uint32_t i = 0; i < request.count; ++i) {
-            const std::uint32_t addr = request.address + i;
-            if (addr == 100) {
-              defaults |= request.values[i] == 3;
-              continue;
-            }
-            check(after[image_index(addr)] == request.values[i]);
-          }
-          if (!defaults) {
-            for (std::size_t k = 0; k < before.size(); ++k) {
-              const bool written = k >= image_index(request.address) &&
-                                   k < image_index(request.address) + request.count;
-              if (!written && k != 17) check(before[k] == after[k]);
-            }
-          }
-        }
-      }
-    } else {
-      check(parsed == ModbusException::illegal_function ||
-            parsed == ModbusException::illegal_data_value);
-    }
-    unit.tick(axis);
-    axis.advance();
-    const auto& s = unit.snapshot();
-    check(std::isfinite(s.u));
-    const bool controlled = s.state == DriveState::operation_enabled ||
-                            s.state == DriveState::quick_stop_active ||
-                            s.state == DriveState::fault_reaction_active;
-    if (!controlled) check(s.u == unit.parameters().unit.safe_valve_command);
   }
   return 0;
 }
