@@ -231,6 +231,24 @@ void add_plant_keys(std::vector<KeySpec>& keys) {
                           [](Scenario& s) -> bool& { return s.axis.sensor.has_pressure_sensors; }));
   num("sensor.pressure_noise_pa", "Pa", "RMS pressure sensor noise", 0, 1e5,
       [](Scenario& s) -> double& { return s.axis.sensor.pressure_noise_pa; });
+
+  // Keys that only some models read (plant/friction.hpp, chamber.cpp, onoff_valves.cpp,
+  // position_sensor.cpp): set with another model they are refused, not dropped.
+  only_with(keys, "friction.model", {"lugre", "karnopp"},
+            {"friction.static_n", "friction.coulomb_n", "friction.viscous_n_s_per_m",
+             "friction.stribeck_m_per_s"});
+  only_with(keys, "friction.model", {"lugre"},
+            {"friction.bristle_stiffness_n_per_m", "friction.bristle_damping_n_s_per_m"});
+  only_with(keys, "friction.model", {"karnopp"}, {"friction.karnopp_stick_band_m_per_s"});
+  only_with(keys, "gas.model", {"polytropic"}, {"gas.alpha_in", "gas.alpha_out", "gas.alpha"});
+  only_with(keys, "valve.kind", {"onoff"},
+            {"valve.onoff_sonic_conductance_m3_per_s_pa", "valve.onoff_critical_ratio",
+             "valve.onoff_switching_delay_s", "valve.onoff_rise_time_s"});
+  only_with(keys, "sensor.kind", {"incremental"}, {"sensor.incremental_resolution_m"});
+  only_with(keys, "sensor.kind", {"absolute_ssi"},
+            {"sensor.absolute_resolution_m", "sensor.absolute_latency_s"});
+  only_with(keys, "sensor.kind", {"fine_incremental"}, {"sensor.fine_resolution_m"});
+  only_with(keys, "sensor.pressure_sensors", {"true"}, {"sensor.pressure_noise_pa"});
 }
 
 }  // namespace servopneu::sim

@@ -282,6 +282,10 @@ Scenario scenario_from_table(const std::string& source, const toml::table& root,
     if (key_path.starts_with("controller.") || key_path.starts_with("demand."))
       scenario.closed_loop = true;
   }
+  for (const auto& [path, pending] : given) {
+    const std::string why = why_without_effect(*find_scenario_key(path), scenario);
+    if (!why.empty()) throw ScenarioError(pending.where + ": " + path + " " + why);
+  }
   derive_axis_dependent_defaults(scenario, given);
   check_consistency(scenario, given);
   scenario.axis.sensor.seed = scenario.run.seed;

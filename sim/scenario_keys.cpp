@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <map>
 #include <sstream>
+#include <stdexcept>
 
 namespace servopneu::sim {
 
@@ -61,6 +62,54 @@ std::string KeySpec::allowed() const {
       return "an array of numbers" + range();
   }
   return {};
+}
+
+namespace {
+
+std::string alternatives(const std::vector<std::string>& values) {
+  std::string out;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (i) out += i + 1 == values.size() ? " or " : ", ";
+    out += values[i];
+  }
+  return out;
+}
+
+// A selector's effective value as its choices spell it ("none", "true").
+std::string selector_text(const KeySpec& selector, const Scenario& scenario) {
+  const nlohmann::json value = selector.read(scenario);
+  return value.is_string() ? value.get<std::string>() : value.dump();
+}
+
+}  // namespace
+
+std::string KeySpec::acts_when() const {
+  if (selector.empty()) return {};
+  return "only with " + selector + " = " + alternatives(selector_values);
+}
+
+std::string why_without_effect(const KeySpec& key, const Scenario& scenario) {
+  if (key.selector.empty()) return {};
+  const KeySpec* selector = find_scenario_key(key.selector);
+  if (!selector) return {};
+  const std::string value = selector_text(*selector, scenario);
+  for (const auto& v : key.selector_values)
+    if (v == value) return {};
+  const std::string shown = selector->type == KeyType::choice ? "\"" + value + "\"" : value;
+  return "has no effect with " + key.selector + " = " + shown + " (it acts " + key.acts_when() +
+         "); remove it or set " + key.selector;
+}
+
+void only_with(std::vector<KeySpec>& keys, const std::string& selector,
+               const std::vector<std::string>& values, const std::vector<std::string>& paths) {
+  for (const auto& path : paths) {
+    const auto it =
+        std::find_if(keys.begin(), keys.end(), [&](const KeySpec& k) { return k.path == path; });
+    // A misspelt path here is a bug of the key table, caught by the first test that loads it.
+    if (it == keys.end()) throw std::logic_error("only_with: no key " + path);
+    it->selector = selector;
+    it->selector_values = values;
+  }
 }
 
 KeySpec number_key(std::string path, std::string unit, std::string help, double min, double max,

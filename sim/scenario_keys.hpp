@@ -37,14 +37,27 @@ struct KeySpec {
   std::vector<std::string> choices;  // for KeyType::choice
   std::function<void(Scenario&, const KeyValue&)> apply;
   std::function<nlohmann::json(const Scenario&)> read;
+  // A key that acts only while another key (its selector) has one of these values, e.g.
+  // friction.stribeck_m_per_s only with friction.model lugre or karnopp. Empty: always.
+  // Setting it otherwise is refused: the model would drop it without a word.
+  std::string selector;
+  std::vector<std::string> selector_values;
 
-  std::string allowed() const;  // "a number in [0, 50] kg", "one of lugre, karnopp, none"
+  std::string allowed() const;    // "a number in [0, 50] kg", "one of lugre, karnopp, none"
+  std::string acts_when() const;  // "only with friction.model = lugre or karnopp", or ""
 };
 
 const std::vector<KeySpec>& scenario_keys();
 const KeySpec* find_scenario_key(const std::string& path);
 // The known keys closest to a misspelt one, for "did you mean" hints.
 std::vector<std::string> closest_scenario_keys(const std::string& path, std::size_t count = 3);
+
+// Why `key`, when a scenario sets it, has no effect on `scenario` (its selector has another
+// value); empty when it acts.
+std::string why_without_effect(const KeySpec& key, const Scenario& scenario);
+// Marks `paths` as acting only while `selector` has one of `values`.
+void only_with(std::vector<KeySpec>& keys, const std::string& selector,
+               const std::vector<std::string>& values, const std::vector<std::string>& paths);
 
 // Effective values of every key, grouped by section.
 nlohmann::json scenario_to_json(const Scenario& scenario);

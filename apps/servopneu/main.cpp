@@ -3,8 +3,28 @@
 
 #include "apps/servopneu/commands.hpp"
 
+namespace {
+
+// CLI11 answers a misspelt command ("servopneu rnu") with "A subcommand is required";
+// this names it and the valid ones. False when `word` is a command or an option.
+bool is_unknown_command(CLI::App& app, const std::string& word) {
+  if (word.empty() || word[0] == '-') return false;
+  for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
+    if (sub->check_name(word)) return false;
+  return true;
+}
+
+std::string command_list(CLI::App& app) {
+  std::string list;
+  for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
+    list += (list.empty() ? "" : ", ") + sub->get_name();
+  return list;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
-  CLI::App app{"servopneu: servopneumatic positioning on a physics twin"};
+  CLI::App app{"servopneu: servopneumatic positioning on a physics twin", "servopneu"};
   app.require_subcommand(1);
   int exit_code = 0;
   servopneu::app::add_run_command(app, exit_code);
@@ -13,6 +33,15 @@ int main(int argc, char** argv) {
   servopneu::app::add_tune_command(app, exit_code);
   servopneu::app::add_sweep_command(app, exit_code);
   servopneu::app::add_report_command(app, exit_code);
+  if (argc < 2) {
+    std::cout << app.help();
+    return 0;
+  }
+  if (is_unknown_command(app, argv[1])) {
+    std::cerr << "servopneu: error: unknown command '" << argv[1] << "'; the commands are "
+              << command_list(app) << " (servopneu --help)\n";
+    return servopneu::app::kExitBadInput;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -22,6 +22,12 @@ if(TARGET servopneu)
   # RESOURCE_LOCK: the real-time twin wants a quiet machine while its deadlines are checked.
   set_tests_properties(e2e.modbus PROPERTIES LABELS e2e TIMEOUT 300 RESOURCE_LOCK realtime)
 endif()
+if(TARGET servopneu)
+  add_test(NAME e2e.cli_usage
+           COMMAND ${SERVOPNEU_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli_usage_test.py
+                   $<TARGET_FILE:servopneu> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(e2e.cli_usage PROPERTIES LABELS e2e TIMEOUT 120)
+endif()
 if(EXISTS ${PROJECT_SOURCE_DIR}/tests/fuzz/run.sh)
   add_test(NAME fuzz.register_map COMMAND ${PROJECT_SOURCE_DIR}/tests/fuzz/run.sh 30 ${CMAKE_BINARY_DIR}/fuzz)
   # The fuzzer saturates a core for its 30 s: it never overlaps the tests that run the
