@@ -27,6 +27,12 @@ if(TARGET servopneu)
            COMMAND ${SERVOPNEU_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli_usage_test.py
                    $<TARGET_FILE:servopneu> ${PROJECT_SOURCE_DIR})
   set_tests_properties(e2e.cli_usage PROPERTIES LABELS e2e TIMEOUT 120)
+  # docs/plc.md's walk-through (docs/examples/plc_move.sh, mbpoll) against serve.
+  add_test(NAME e2e.plc_walkthrough
+           COMMAND ${SERVOPNEU_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/plc_walkthrough_test.py
+                   $<TARGET_FILE:servopneu> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(e2e.plc_walkthrough PROPERTIES LABELS e2e TIMEOUT 300
+                                                      RESOURCE_LOCK realtime)
 endif()
 if(EXISTS ${PROJECT_SOURCE_DIR}/tests/fuzz/run.sh)
   add_test(NAME fuzz.register_map COMMAND ${PROJECT_SOURCE_DIR}/tests/fuzz/run.sh 30 ${CMAKE_BINARY_DIR}/fuzz)
