@@ -103,6 +103,8 @@ class AdaptiveStr {
   const Params& params() const { return params_; }
   StrModel<Real> model() const { return {theta_[0], theta_[1], theta_[2]}; }
   Real covariance_trace() const { return P_[0][0] + P_[1][1] + P_[2][2]; }
+  const std::array<std::array<Real, kN>, kN>& covariance() const { return P_; }
+  Real integral_m_s() const { return xi_; }  // the velocity reference's integral part
   unsigned long updates() const { return updates_; }
 
   // Forget everything, the identified model included (back to the prior).

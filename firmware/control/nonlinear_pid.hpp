@@ -56,6 +56,7 @@ class NonlinearPid {
   const Params& params() const { return params_; }
   const PidTerms<Real>& terms() const { return core_.terms(); }
   Real integral() const { return core_.integral(); }
+  Real filtered_velocity_m_s() const { return core_.filtered_velocity_m_s(); }
 
   void reset() { core_.reset(); }
   Real update(const ControlInput<Real>& in) {

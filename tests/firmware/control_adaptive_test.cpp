@@ -214,13 +214,28 @@ TEST(ControlAdaptive, Validation) {
   EXPECT_FALSE(c::valid(p));
 }
 
-TEST(ControlAdaptive, OutputFiniteAndBoundedForRandomInputs) {
+// A bounded output alone proves nothing (valve_command() turns a NaN into 0): the
+// estimates, the covariance and the integral must stay finite, and the law must still
+// push towards the target afterwards.
+TEST(ControlAdaptive, StateStaysFiniteAndLawStillWorksAfterRandomInputs) {
   c::AdaptiveStr<float> str;
   TestRandom rnd;
   for (int k = 0; k < 20000; ++k) {
-    const float u = str.update(rnd.input<float>());
+    const float u = str.update(rnd.input_sometimes_non_finite<float>());
     ASSERT_TRUE(std::isfinite(u));
     ASSERT_LE(std::fabs(u), 1.0f);
+    const auto m = str.model();
+    ASSERT_TRUE(std::isfinite(m.a) && std::isfinite(m.b) && std::isfinite(m.c)) << k;
+    for (const auto& row : str.covariance()) ASSERT_TRUE(servopneu::test::all_finite(row)) << k;
+    ASSERT_TRUE(std::isfinite(str.integral_m_s())) << k;
+  }
+  EXPECT_GT(str.updates(), 0u);  // the random stretch did exercise the estimator
+  // Not stuck at the closed centre. The sign is not asserted: the piston held still tells
+  // the estimator nothing, and a large load estimate left by the random stretch may call
+  // for braking first.
+  for (const float sign : {1.0f, -1.0f}) {
+    SCOPED_TRACE(sign);
+    EXPECT_GT(std::fabs(servopneu::test::steady_response(str, sign * 0.2f)), 0.3f);
   }
 }
 

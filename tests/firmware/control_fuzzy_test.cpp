@@ -145,13 +145,20 @@ TEST(ControlFuzzy, ReachesTargetAgainstALoad) {
   EXPECT_LT(peak - 0.05, 0.0005);  // the thesis's overshoot target
 }
 
-TEST(ControlFuzzy, OutputFiniteAndBoundedForRandomInputs) {
+// A bounded output alone proves nothing (valve_command() turns a NaN into 0): the
+// integral must stay finite and the law must still push towards the target.
+TEST(ControlFuzzy, StateStaysFiniteAndLawStillWorksAfterRandomInputs) {
   c::FuzzyPd<float> f;
   TestRandom rnd;
   for (int k = 0; k < 20000; ++k) {
-    const float u = f.update(rnd.input<float>());
+    const float u = f.update(rnd.input_sometimes_non_finite<float>());
     ASSERT_TRUE(std::isfinite(u));
     ASSERT_LE(std::fabs(u), 1.0f);
+    ASSERT_TRUE(std::isfinite(f.integral())) << k;
+  }
+  for (const float sign : {1.0f, -1.0f}) {
+    SCOPED_TRACE(sign);
+    EXPECT_GT(sign * servopneu::test::steady_response(f, sign * 0.2f), 0.1f);
   }
 }
 

@@ -149,16 +149,57 @@ TEST(ControlLawBank, NonFiniteInputGivesClosedCentre) {
   }
 }
 
-TEST(ControlLawBank, EveryLawFiniteAndBoundedForRandomInputs) {
+// The state of the selected law, through the bank's diagnostics: all finite?
+bool selected_state_finite(const c::LawBank<float>& bank) {
+  using servopneu::test::all_finite;
+  const auto f = [](float x) { return std::isfinite(x); };
+  switch (bank.selected()) {
+    case c::LawKind::pid:
+      return f(bank.pid().integral()) && f(bank.pid().filtered_velocity_m_s());
+    case c::LawKind::nonlinear_pid:
+      return f(bank.nonlinear_pid().integral()) && f(bank.nonlinear_pid().filtered_velocity_m_s());
+    case c::LawKind::pva:
+      return true;  // no state of its own
+    case c::LawKind::adaptive_str: {
+      const auto& str = bank.adaptive_str();
+      const auto m = str.model();
+      bool ok = f(m.a) && f(m.b) && f(m.c) && f(str.integral_m_s());
+      for (const auto& row : str.covariance()) ok = ok && all_finite(row);
+      return ok;
+    }
+    case c::LawKind::fuzzy_pd:
+      return f(bank.fuzzy_pd().integral());
+    case c::LawKind::neural_rbf:
+      return all_finite(bank.neural_rbf().weights()) && f(bank.neural_rbf().last_network_output());
+    default:
+      // Sliding mode: no state beyond the pulse counter; a non-finite input is not run.
+      return !c::is_sliding_mode(bank.selected()) ||
+             (f(bank.sliding_mode().signals().s_m) && f(bank.sliding_mode().signals().u_ba));
+  }
+}
+
+// valve_command() turns a NaN into 0 and clamps, so a bounded output alone proves
+// nothing: the selected law's state must stay finite, and it must still push towards
+// the target afterwards.
+TEST(ControlLawBank, EveryLawKeepsAFiniteStateAndStillWorksAfterRandomInputs) {
   for (std::size_t i = 0; i < c::kLawKindCount; ++i) {
+    SCOPED_TRACE(c::law_name(kind(i)));
     c::LawBank<float> bank;
     bank.select(kind(i));
     TestRandom rnd;
     rnd.state += i;
     for (int k = 0; k < 20000; ++k) {
-      const float u = bank.update(rnd.input<float>());
-      ASSERT_TRUE(std::isfinite(u)) << c::law_name(kind(i));
-      ASSERT_LE(std::fabs(u), 1.0f) << c::law_name(kind(i));
+      const float u = bank.update(rnd.input_sometimes_non_finite<float>());
+      ASSERT_TRUE(std::isfinite(u));
+      ASSERT_LE(std::fabs(u), 1.0f);
+      ASSERT_TRUE(selected_state_finite(bank)) << "tick " << k;
+    }
+    // Not stuck at the closed centre, and towards the target (but for the adaptive law,
+    // whose load estimate may call for braking while the piston is held still).
+    for (const float sign : {1.0f, -1.0f}) {
+      SCOPED_TRACE(sign);
+      const float u = servopneu::test::steady_response(bank, sign * 0.2f);
+      EXPECT_GT(kind(i) == c::LawKind::adaptive_str ? std::fabs(u) : sign * u, 0.02f);
     }
   }
 }

@@ -84,10 +84,16 @@ TEST(ControlNeural, WeightsStayBoundedAndResetForgets) {
   c::RbfCompensator<double> law(p);
   TestRandom rnd;
   for (int k = 0; k < 20000; ++k) {
-    const double u = law.update(rnd.input<double>());
+    const double u = law.update(rnd.input_sometimes_non_finite<double>());
     ASSERT_TRUE(std::isfinite(u));
     ASSERT_LE(std::fabs(u), 1.0);
-    for (double w : law.weights()) ASSERT_LE(std::fabs(w), p.weight_max);
+    for (double w : law.weights()) ASSERT_LE(std::fabs(w), p.weight_max);  // false for NaN
+    ASSERT_TRUE(std::isfinite(law.last_network_output())) << k;
+  }
+  // valve_command() would hide a poisoned network as 0: the law still pushes to the target.
+  for (const double sign : {1.0, -1.0}) {
+    SCOPED_TRACE(sign);
+    EXPECT_GT(sign * servopneu::test::steady_response(law, sign * 0.2), 0.3);
   }
   law.restart();
   double norm = 0.0;

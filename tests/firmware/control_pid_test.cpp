@@ -340,17 +340,29 @@ TEST(ControlPva, TracksARampWithFeedForward) {
 }
 
 // ---------------------------------------------------------------- robustness
-TEST(ControlPidFamily, OutputFiniteAndBoundedForRandomInputs) {
+// valve_command() turns a NaN into 0 and clamps, so a bounded output alone proves
+// nothing: the state must stay finite, and the laws must still push towards the target.
+TEST(ControlPidFamily, StateStaysFiniteAndLawsStillWorkAfterRandomInputs) {
   c::Pid<float> pid;
   c::NonlinearPid<float> npid;
   c::Pva<float> pva;
   TestRandom rnd;
   for (int k = 0; k < 20000; ++k) {
-    const auto in = rnd.input<float>();
+    const auto in = rnd.input_sometimes_non_finite<float>();
     for (const float u : {pid.update(in), npid.update(in), pva.update(in)}) {
       ASSERT_TRUE(std::isfinite(u));
       ASSERT_LE(std::fabs(u), 1.0f);
     }
+    ASSERT_TRUE(std::isfinite(pid.integral())) << k;
+    ASSERT_TRUE(std::isfinite(pid.filtered_velocity_m_s())) << k;
+    ASSERT_TRUE(std::isfinite(npid.integral())) << k;
+    ASSERT_TRUE(std::isfinite(npid.filtered_velocity_m_s())) << k;
+  }
+  for (const float sign : {1.0f, -1.0f}) {
+    SCOPED_TRACE(sign);
+    EXPECT_GT(sign * servopneu::test::steady_response(pid, sign * 0.2f), 0.3f);
+    EXPECT_GT(sign * servopneu::test::steady_response(npid, sign * 0.2f), 0.3f);
+    EXPECT_GT(sign * servopneu::test::steady_response(pva, sign * 0.2f), 0.3f);
   }
 }
 

@@ -11,6 +11,7 @@
 #include "firmware/control/smc_pulse_number.hpp"
 #include "firmware/control/smc_reaching.hpp"
 #include "firmware/control/smc_surface.hpp"
+#include "tests/firmware/control_test_plant.hpp"
 
 namespace c = servopneu::fw::control;
 using servopneu::fw::ControlInput;
@@ -415,6 +416,18 @@ TEST(ControlSmcController, OutputBoundedAndFiniteForRandomInputs) {
       const float u = smc.update(input(rnd(scale), rnd(scale), rnd(scale)));
       ASSERT_TRUE(std::isfinite(u));
       ASSERT_LE(std::fabs(u), 1.0f);
+      // valve_command() would turn a NaN into 0: the signals behind u must be finite.
+      const auto& s = smc.signals();
+      ASSERT_TRUE(std::isfinite(s.s_m) && std::isfinite(s.u_b) && std::isfinite(s.u_p) &&
+                  std::isfinite(s.u_ba))
+          << i;
+      ASSERT_LE(std::fabs(s.u_b), smc.params().reaching.u_max) << i;
+    }
+    // Still pushing towards the target for a steady error of either sign (the pulse
+    // number reverses at most every second sample).
+    for (const float sign : {1.0f, -1.0f}) {
+      SCOPED_TRACE(sign);
+      EXPECT_GT(sign * servopneu::test::steady_response(smc, sign * 0.2f), 0.1f);
     }
   }
 }

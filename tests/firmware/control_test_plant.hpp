@@ -3,7 +3,11 @@
 // shape of a valve-driven cylinder (u -> velocity lag -> position), optionally with a
 // command dead band (valve overlap + static friction) and a constant disturbance.
 // It is a test fixture, not the physics twin: it only has to be simple and exact.
+#include <array>
 #include <cmath>
+#include <cstddef>
+#include <iterator>
+#include <limits>
 
 #include "firmware/control/control_input.hpp"
 
@@ -72,15 +76,6 @@ struct TestRandom {
   double symmetric(double scale) { return scale * (2.0 * uniform() - 1.0); }
 
   // A finite input of wildly varying magnitude (1e-6 .. 1e6), as a fuzzer would.
-  // The dsnu25 twin's small-signal behaviour near the closed centre (docs/control.md:
-  // about 6 m/s per unit command with the MPYE-5-1/8-HF valve), which the laws' default
-  // gains are for. The default-constructed plant is a slower axis (0.75 m/s at u = 1).
-  static TestPlant dsnu25_like() {
-    TestPlant p;
-    p.gain_m_s = 6.0;
-    return p;
-  }
-
   template <typename Real>
   fw::ControlInput<Real> input() {
     const auto r = [this] {
@@ -103,6 +98,48 @@ struct TestRandom {
     in.pb_pa = static_cast<Real>(1e5 + 6e5 * uniform());
     return in;
   }
+
+  // As input(), but one in 16 has a NaN or an infinity in one field (the period
+  // included): a law must refuse such a tick without letting it into its state.
+  template <typename Real>
+  fw::ControlInput<Real> input_sometimes_non_finite() {
+    fw::ControlInput<Real> in = input<Real>();
+    if (uniform() >= 1.0 / 16.0) return in;
+    Real* fields[] = {&in.dt_s,      &in.y_d_m,       &in.y_d_dot_m_s, &in.y_d_ddot_m_s2,
+                      &in.y_m,       &in.v_m_s,       &in.a_m_s2,      &in.e_m,
+                      &in.e_dot_m_s, &in.e_ddot_m_s2, &in.pa_pa,       &in.pb_pa};
+    const double which = uniform();
+    const Real bad = which < 1.0 / 3.0   ? std::numeric_limits<Real>::quiet_NaN()
+                     : which < 2.0 / 3.0 ? std::numeric_limits<Real>::infinity()
+                                         : -std::numeric_limits<Real>::infinity();
+    const auto field = static_cast<std::size_t>(uniform() * std::size(fields));
+    *fields[field] = bad;
+    if (field >= 10) in.has_pressures = true;
+    return in;
+  }
 };
+
+// The mean command of the last 100 of 500 ticks at a steady error e (piston at rest,
+// demand still): whatever a law has been through, it must still push towards the target.
+template <typename Real, typename Law>
+Real steady_response(Law& law, Real e_m) {
+  fw::ControlInput<Real> in;
+  in.dt_s = static_cast<Real>(0.002);
+  in.y_d_m = e_m;
+  in.e_m = e_m;
+  Real sum = 0;
+  for (int k = 0; k < 500; ++k) {
+    const Real u = law.update(in);
+    if (k >= 400) sum += u;
+  }
+  return sum / Real(100);
+}
+
+template <typename Real, std::size_t N>
+bool all_finite(const std::array<Real, N>& a) {
+  for (const Real x : a)
+    if (!std::isfinite(x)) return false;
+  return true;
+}
 
 }  // namespace servopneu::test
