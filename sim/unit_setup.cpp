@@ -74,6 +74,12 @@ void configure_unit(const Scenario& scenario, SimUnit& unit) {
   UnitParameters params = scenario.controller.unit;
   params.unit.sensor = firmware_sensor_kind(scenario.axis.sensor.kind);
   params.unit.cycle_us = static_cast<std::uint32_t>(std::llround(scenario.run.period_s * 1e6));
+  // The run steps the unit at run.period_s: the only cycle_time it may honour.
+  if (!unit.set_tick_period_us(params.unit.cycle_us)) {
+    throw ScenarioError(scenario.source +
+                        ": run.period_s = " + std::to_string(scenario.run.period_s) +
+                        " s is not a cycle time the unit accepts (100 to 100000 us)");
+  }
   params.motion.kind = firmware_demand_kind(scenario.demand.kind);
   if (!unit.set_parameters(params)) throw ScenarioError(refusal(scenario.source, params));
   fw::unit::PlcObjects plc = unit.plc();

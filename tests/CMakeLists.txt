@@ -18,6 +18,12 @@ if(TARGET sim_tests)
 endif()
 if(TARGET servopneu::modbus)
   servopneu_add_test_dir(io io_tests servopneu::modbus servopneu::sim)
+  if(TARGET io_tests AND TARGET servopneu::web)
+    # The operating window's server, driven by an HTTP client (cpp-httplib).
+    find_package(nlohmann_json REQUIRED)
+    target_link_libraries(io_tests PRIVATE servopneu::web PkgConfig::CPP_HTTPLIB
+                                           nlohmann_json::nlohmann_json)
+  endif()
 endif()
 # End-to-end tests (CLI, Modbus clients, browser) register themselves here.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/CMakeLists.txt)

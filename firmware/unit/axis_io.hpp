@@ -81,10 +81,12 @@ class AxisIo {
     return code;
   }
 
-  // The command a code stands for, in mV around the calibrated closed centre.
-  std::int16_t valve_millivolts(std::uint16_t code) const {
-    const Real mv =
-        (drivers::ValveDac<Real>::code_to_volts(code) - dac_.config().null_v) * Real(1000);
+  // What the DAC actually puts out, in mV around the valve's nominal closed centre (5 V),
+  // not around the calibrated null: input 11 must show a miscalibrated null as the
+  // offset it is, whatever the command was.
+  static std::int16_t valve_millivolts(std::uint16_t code) {
+    using Dac = drivers::ValveDac<Real>;
+    const Real mv = (Dac::code_to_volts(code) - Dac::kFullScaleV / Real(2)) * Real(1000);
     const Real clamped = mv > Real(32767) ? Real(32767) : (mv < Real(-32768) ? Real(-32768) : mv);
     return static_cast<std::int16_t>(clamped >= 0 ? clamped + Real(0.5) : clamped - Real(0.5));
   }

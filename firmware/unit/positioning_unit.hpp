@@ -195,19 +195,37 @@ class PositioningUnit {
     return !controller_active(st) && st != DriveState::fault_reaction_active;
   }
   bool set_parameters(const UnitParameters<Real>& p) {
-    if (!parameters_writable() || !parameters_valid(p)) return false;
+    if (!parameters_writable() || !parameters_valid(p) || p.unit.cycle_us != tick_period_us_) {
+      return false;
+    }
     apply_parameters(p);
     parameter_error_ = false;
     return true;
   }
   void note_valid_request() { watchdog_.note_request(); }
 
+  // The period the host really ticks the unit at (its timer, the real-time loop, the
+  // offline step), 2 ms unless the host says otherwise. The unit integrates its demand,
+  // estimator and law on cycle_time, so a cycle_time the host does not tick at is refused
+  // rather than run 50x too fast (docs/plc.md, row cycle_time). False when out of range.
+  bool set_tick_period_us(std::uint32_t period_us) {
+    UnitParameters<Real> next = params_;
+    next.unit.cycle_us = period_us;
+    if (!parameters_writable() || !parameters_valid(next)) return false;
+    tick_period_us_ = period_us;
+    params_.unit.cycle_us = period_us;
+    return true;
+  }
+  std::uint32_t tick_period_us() const { return tick_period_us_; }
+
   // ---- persistence ------------------------------------------------------------------------
   // Holding 100 requests a store operation; the host (or board main loop) performs it
   // outside the tick and reports back, so the tick never waits on flash or a file.
   void request_parameter_command(ParameterCommand command) {
     if (command == ParameterCommand::factory_defaults) {
-      const bool ok = set_parameters(UnitParameters<Real>{});
+      UnitParameters<Real> defaults{};
+      defaults.unit.cycle_us = tick_period_us_;  // the host's tick is no parameter to reset
+      const bool ok = set_parameters(defaults);
       command_status_ =
           ok ? param_status::idle_ok : static_cast<std::uint16_t>(param_status::failed | 3u);
       return;
@@ -402,6 +420,7 @@ class PositioningUnit {
   SupplyPressureMonitor<Real> pressure_monitor_{};
   CommunicationWatchdog watchdog_{};
   DwellTimer window_timer_{};
+  std::uint32_t tick_period_us_ = UnitConfig<Real>{}.cycle_us;
   ErrorCode error_code_ = ErrorCode::none;
   FaultReaction reaction_ = FaultReaction::immediate_safe_state;
   ParameterCommand pending_command_ = ParameterCommand::none;

@@ -28,6 +28,20 @@ enum class ModbusException : std::uint8_t {
   server_device_busy = 6,
 };
 
+// Who sent a request, which decides what it may change and whether it proves the PLC alive
+// (docs/plc.md "Who may write what").
+enum class RequestOrigin : std::uint8_t {
+  plc,            // an addressed Modbus request (TCP, or RTU to this unit id)
+  plc_broadcast,  // RTU unit id 0: nobody answers it, so it may not change parameters
+  local_page,     // the operating window: never feeds the PLC's communication watchdog
+};
+
+// Only the PLC's own requests show the PLC is alive; a page polling the unit must not
+// hide a dead PLC from the watchdog.
+constexpr bool feeds_watchdog(RequestOrigin origin) {
+  return origin != RequestOrigin::local_page;
+}
+
 // Holding 100: persistence commands, and their state when read back.
 enum class ParameterCommand : std::uint16_t { none = 0, save = 1, load = 2, factory_defaults = 3 };
 namespace param_status {
@@ -146,7 +160,7 @@ constexpr std::uint16_t saturate_u16(double v) {
 
 template <RegisterUnit Unit>
 ModbusException read_holding(Unit& unit, std::uint16_t addr, std::uint16_t count,
-                             std::uint16_t* out) {
+                             std::uint16_t* out, RequestOrigin origin = RequestOrigin::plc) {
   using Real = typename Unit::real_type;
   if (count == 0 || count > regs::kMaxReadCount) return ModbusException::illegal_data_value;
   if (!detail::holding_range_mapped<Real>(addr, count))
@@ -158,13 +172,14 @@ ModbusException read_holding(Unit& unit, std::uint16_t addr, std::uint16_t count
     if (index < 0) return ModbusException::illegal_data_address;  // checked above already
     out[i] = image[index];
   }
-  unit.note_valid_request();
+  if (feeds_watchdog(origin)) unit.note_valid_request();
   return ModbusException::none;
 }
 
 template <RegisterUnit Unit>
 ModbusException write_holding(Unit& unit, std::uint16_t addr, std::uint16_t count,
-                              const std::uint16_t* values) {
+                              const std::uint16_t* values,
+                              RequestOrigin origin = RequestOrigin::plc) {
   using Real = typename Unit::real_type;
   if (count == 0 || count > regs::kMaxWriteCount) return ModbusException::illegal_data_value;
   if (!detail::holding_range_mapped<Real>(addr, count))
@@ -182,7 +197,8 @@ ModbusException write_holding(Unit& unit, std::uint16_t addr, std::uint16_t coun
     command_touched |= index == regs::kHoldingPlcCount;
     params_touched |= index > regs::kHoldingPlcCount;
   }
-  if ((params_touched || command_touched) && !unit.parameters_writable()) {
+  if ((params_touched || command_touched) &&
+      (!unit.parameters_writable() || origin == RequestOrigin::plc_broadcast)) {
     return ModbusException::illegal_data_value;
   }
   PlcObjects plc = unit.plc();
@@ -205,17 +221,18 @@ ModbusException write_holding(Unit& unit, std::uint16_t addr, std::uint16_t coun
     }
     if (!parameters_valid(params)) return ModbusException::illegal_data_value;
   }
-  // Everything checked: commit. set_parameters re-checks and cannot fail here.
+  // Everything checked: commit. set_parameters re-checks, and also refuses a cycle_time
+  // the host does not tick at (the one rule that depends on the target, not the set).
   if (params_touched && !unit.set_parameters(params)) return ModbusException::illegal_data_value;
   if (plc_touched) unit.set_plc(plc);
   if (command != ParameterCommand::none) unit.request_parameter_command(command);
-  unit.note_valid_request();
+  if (feeds_watchdog(origin)) unit.note_valid_request();
   return ModbusException::none;
 }
 
 template <RegisterUnit Unit>
-ModbusException read_input(Unit& unit, std::uint16_t addr, std::uint16_t count,
-                           std::uint16_t* out) {
+ModbusException read_input(Unit& unit, std::uint16_t addr, std::uint16_t count, std::uint16_t* out,
+                           RequestOrigin origin = RequestOrigin::plc) {
   using Real = typename Unit::real_type;
   if (count == 0 || count > regs::kMaxReadCount) return ModbusException::illegal_data_value;
   const std::uint32_t end = std::uint32_t{addr} + count;
@@ -252,7 +269,7 @@ ModbusException read_input(Unit& unit, std::uint16_t addr, std::uint16_t count,
     put_i32(image + 16, s.target_nm);
   }
   for (std::uint32_t i = 0; i < count; ++i) out[i] = image[addr - base + i];
-  unit.note_valid_request();
+  if (feeds_watchdog(origin)) unit.note_valid_request();
   return ModbusException::none;
 }
 

@@ -18,6 +18,15 @@ namespace servopneu::fw::unit {
 
 inline constexpr std::uint16_t kParameterLayoutVersion = 1;
 
+// The rows that define the safe state are bounded so that no value a client may write
+// makes it unsafe (docs/plc.md "Who may write what"): the valve's null is a calibration
+// within 0.25 V of the nominal 5 V closed centre (a proportional valve's tolerance is
+// about 0.1 V), and the safe command may bias the spool by 1/16 of its travel at most
+// (a slow drift, never a drive into an end stop). Both bounds are exact in float32.
+inline constexpr double kValveNullMinV = 4.75;
+inline constexpr double kValveNullMaxV = 5.25;
+inline constexpr double kSafeValveCommandMax = 0.0625;
+
 template <typename Real = float>
 struct UnitParameters {
   UnitConfig<Real> unit{};
@@ -45,7 +54,8 @@ inline constexpr ParamDescriptor<UnitParameters<Real>> kParameterTable[] = {
     P("max_acceleration", "um/s^2", i32, 1, 1e9, unit.max_acceleration_um_s2),
     P("quick_stop_deceleration", "um/s^2", i32, 1, 1e9, unit.quick_stop_deceleration_um_s2),
     P("valve_limit", "1 = full spool", f32, 0.01, 1, unit.valve_limit),
-    P("safe_valve_command", "-1..1, 0 = closed centre", f32, -1, 1, unit.safe_valve_command),
+    P("safe_valve_command", "0 = closed centre", f32, -kSafeValveCommandMax, kSafeValveCommandMax,
+      unit.safe_valve_command),
     P("quick_stop_option", "2 or 6 (0x605A)", i32, 2, 6, unit.quick_stop_option),
     P("illegal_transitions_max", "count", i32, 0, 1e6, unit.illegal_transitions_max),
     P("ssi_bad_frames_max", "consecutive frames", i32, 0, 1000, unit.ssi_bad_frames_max),
@@ -53,7 +63,7 @@ inline constexpr ParamDescriptor<UnitParameters<Real>> kParameterTable[] = {
     P("frozen_valve_threshold", "|u|", f32, 0.05, 1, unit.frozen_valve_threshold),
     P("supply_min_pressure", "Pa absolute", i32, 0, 1e6, unit.supply_min_pa),
     P("supply_low_time", "ms, 0 = off", i32, 0, 60000, unit.supply_low_time_ms),
-    P("cycle_time", "us", i32, 100, 100000, unit.cycle_us),
+    P("cycle_time", "us, the host's tick only", i32, 100, 100000, unit.cycle_us),
     P("deadline_tolerance", "us", i32, 0, 100000, unit.deadline_tolerance_us),
     // the estimator (firmware/estimation/)
     P("estimator_kind", "0 bd, 1 levant, 2 abg, 3 kalman", i32, 0, 3, estimator.kind),
@@ -72,7 +82,7 @@ inline constexpr ParamDescriptor<UnitParameters<Real>> kParameterTable[] = {
     P("sine_amplitude", "m", f32, 0, 1, motion.sine.amplitude_m),
     P("sine_frequency", "Hz", f32, 1e-3, 100, motion.sine.frequency_hz),
     // valve DAC calibration and SSI plausibility (firmware/drivers/)
-    P("valve_null", "V", f32, 0, 10, valve.null_v),
+    P("valve_null", "V", f32, kValveNullMinV, kValveNullMaxV, valve.null_v),
     P("valve_gain", "-", f32, 0.1, 2, valve.gain),
     P("ssi_min_count", "count", i32, 0, 16777215, ssi.min_count),
     P("ssi_max_count", "count", i32, 0, 16777215, ssi.max_count),

@@ -221,6 +221,8 @@ void ModbusServer::handle(void* raw_ctx, const std::uint8_t* frame, int length, 
                           ? parse_pdu(frame + offset, static_cast<std::size_t>(pdu_length), request)
                           : ModbusException::illegal_function;
   RegisterReply reply;
+  // A broadcast may not change parameters (docs/plc.md "Who may write what").
+  request.origin = broadcast ? RequestOrigin::plc_broadcast : RequestOrigin::plc;
   if (e == ModbusException::none) {
     if (broadcast && request.kind != RequestKind::write_holding) return;  // reads need a reply
     reply = gateway_.transact(request);

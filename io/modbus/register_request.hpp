@@ -9,6 +9,7 @@
 namespace servopneu::io::modbus {
 
 using fw::unit::ModbusException;
+using fw::unit::RequestOrigin;
 
 enum class RequestKind : std::uint8_t { read_holding, read_input, write_holding };
 
@@ -18,6 +19,7 @@ struct RegisterRequest {
   RequestKind kind = RequestKind::read_holding;
   std::uint16_t address = 0;
   std::uint16_t count = 0;
+  RequestOrigin origin = RequestOrigin::plc;  // what it may change, whether it feeds the watchdog
   std::array<std::uint16_t, kMaxRegisters> values{};  // write data
 };
 
@@ -32,16 +34,16 @@ RegisterReply execute(Unit& unit, const RegisterRequest& request) {
   RegisterReply reply;
   switch (request.kind) {
     case RequestKind::read_holding:
-      reply.exception =
-          fw::unit::read_holding(unit, request.address, request.count, reply.values.data());
+      reply.exception = fw::unit::read_holding(unit, request.address, request.count,
+                                               reply.values.data(), request.origin);
       break;
     case RequestKind::read_input:
-      reply.exception =
-          fw::unit::read_input(unit, request.address, request.count, reply.values.data());
+      reply.exception = fw::unit::read_input(unit, request.address, request.count,
+                                             reply.values.data(), request.origin);
       break;
     case RequestKind::write_holding:
-      reply.exception =
-          fw::unit::write_holding(unit, request.address, request.count, request.values.data());
+      reply.exception = fw::unit::write_holding(unit, request.address, request.count,
+                                                request.values.data(), request.origin);
       break;
   }
   return reply;

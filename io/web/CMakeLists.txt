@@ -5,12 +5,14 @@ find_package(nlohmann_json REQUIRED)
 # Debian builds cpp-httplib as a shared library (the header declares, libcpp-httplib0.11
 # defines; with OpenSSL and zlib as Debian configured it).
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+# GLOBAL: the tests link it too (an HTTP client against the server).
+pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
 if(NOT TARGET servopneu::modbus)
   return()
 endif()
 add_library(servopneu_web STATIC
   operating_window_server.cpp
+  request_guard.cpp
   sample_format.cpp
   sample_history.cpp
   unit_link.cpp)

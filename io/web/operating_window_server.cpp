@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -13,6 +15,7 @@
 
 #include "firmware/control/law_bank.hpp"
 #include "firmware/unit/cia402.hpp"
+#include "io/web/request_guard.hpp"
 #include "io/web/sample_format.hpp"
 #include "io/web/sample_history.hpp"
 #include "io/web/snapshot_ring.hpp"
@@ -49,26 +52,41 @@ json percentiles(std::vector<double> v) {
   return {{"n", v.size()}, {"p50", at(0.5)}, {"p95", at(0.95)}, {"max", v.back()}};
 }
 
-// A page on another site may POST to this loopback server from the user's browser (a
-// "simple" cross-origin request needs no preflight). Commands move the axis, so a write
-// must be JSON (which forces a CORS preflight, never granted here) and, when the browser
-// names its origin, come from this server's own origin.
-bool same_origin_json(const httplib::Request& req, httplib::Response& res) {
-  const std::string type = req.get_header_value("Content-Type");
-  const std::string origin = req.get_header_value("Origin");
-  const std::string host = req.get_header_value("Host");
-  const bool json_body = type.rfind("application/json", 0) == 0;
-  const bool same_origin = origin.empty() || origin == "http://" + host;
-  if (json_body && same_origin) return true;
+// A query parameter as a number in [lo, hi] (an integer when `integer`); absent leaves
+// `value` as it is. Otherwise replies 400 naming the parameter and the range.
+bool query_number(const httplib::Request& req, const char* name, double lo, double hi, bool integer,
+                  double& value, httplib::Response& res) {
+  if (!req.has_param(name)) return true;
+  const std::string text = req.get_param_value(name);
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  const bool parsed = !text.empty() && end == text.c_str() + text.size();
+  if (parsed && std::isfinite(v) && v >= lo && v <= hi && (!integer || std::trunc(v) == v)) {
+    value = v;
+    return true;
+  }
+  char range[96];
+  std::snprintf(range, sizeof range, "%s in [%.15g, %.15g]", integer ? "an integer" : "a number",
+                lo, hi);
   reply_json(res,
              {{"ok", false},
-              {"message", json_body ? "refused: cross-origin request"
-                                    : "refused: the body must be application/json"}},
-             403);
+              {"message", std::string("query parameter '") + name + "' = '" + text +
+                              "' refused: allowed is " + range}},
+             400);
   return false;
 }
 
-constexpr std::size_t kRingSize = 4096;  // 8 s of 2 ms ticks between collector runs
+constexpr std::size_t kRingSize = 4096;    // 8 s of 2 ms ticks between collector runs
+constexpr double kTicksPerSecond = 500.0;  // the unit's 2 ms tick
+// The largest body any route needs (every parameter row by name is about 20 kB); larger
+// ones are refused (413) without being buffered.
+constexpr std::size_t kMaxBodyBytes = 64 * 1024;
+// Each open stream holds one of the pool's threads for as long as it is open. Capping the
+// streams keeps the rest of the pool for commands and state, whatever the streams do.
+constexpr int kMaxStreams = 8;
+constexpr std::size_t kPoolThreads = 32;
+// Figures of closed pages kept for /api/stats (a page reconnects with a new id).
+constexpr std::size_t kKeepClosedPages = 64;
 
 }  // namespace
 
@@ -89,8 +107,43 @@ struct OperatingWindowServer::Impl {
   std::uint16_t bound_port = 0;
 
   std::mutex pages_mutex;
-  std::map<std::uint64_t, PageFigures> pages;
+  std::map<std::uint64_t, PageFigures> pages;  // ids issued by stream() only: bounded
   std::uint64_t next_page = 1;
+  std::atomic<int> open_streams{0};
+
+  using Handler = std::function<void(const httplib::Request&, httplib::Response&)>;
+  struct Route {
+    std::string method;
+    std::string path;
+    Handler handler;
+  };
+  std::vector<Route> api;  // what the network and handle() dispatch to
+
+  std::uint16_t served_port() const { return bound_port != 0 ? bound_port : options.port; }
+  // Host, Origin and Content-Type, before any body is read; true when refused (replied).
+  bool refused(const httplib::Request& req, httplib::Response& res) const {
+    const std::string host = req.get_header_value("Host");
+    const std::string origin = req.get_header_value("Origin");
+    const std::string type = req.get_header_value("Content-Type");
+    const auto refusal =
+        refuse_request({req.method, host, origin, type, req.local_addr}, served_port());
+    if (!refusal) return false;
+    res.set_header("Connection", "close");
+    reply_json(res, {{"ok", false}, {"message", refusal->message}}, refusal->status);
+    return true;
+  }
+  void forget_closed_pages() {  // pages_mutex held
+    std::size_t closed = 0;
+    for (const auto& [id, p] : pages) closed += p.open ? 0 : 1;
+    for (auto it = pages.begin(); closed > kKeepClosedPages && it != pages.end();) {
+      if (it->second.open) {
+        ++it;
+      } else {
+        it = pages.erase(it);
+        --closed;
+      }
+    }
+  }
 
   void collect() {
     pthread_setname_np(pthread_self(), "web-collect");
@@ -118,18 +171,31 @@ struct OperatingWindowServer::Impl {
 };
 
 void OperatingWindowServer::Impl::stream(const httplib::Request& req, httplib::Response& res) {
+  // ?backlog=N: start N samples back (a page that reconnects fills its plot at once).
+  double backlog = 0;
+  if (!query_number(req, "backlog", 0, static_cast<double>(options.history_samples), true, backlog,
+                    res)) {
+    return;
+  }
+  if (open_streams.fetch_add(1) >= kMaxStreams) {
+    open_streams.fetch_sub(1);
+    res.set_header("Connection", "close");
+    reply_json(res,
+               {{"ok", false},
+                {"message", "too many open streams (at most " + std::to_string(kMaxStreams) +
+                                "): close another operating window first"}},
+               503);
+    return;
+  }
   std::uint64_t page = 0;
   {
     std::lock_guard lock(pages_mutex);
     page = next_page++;
     pages[page].open = true;
   }
-  // ?backlog=N: start N samples back (a page that reconnects fills its plot at once).
   std::uint64_t start = history.next_seq();
-  if (req.has_param("backlog")) {
-    const auto backlog = std::stoull(req.get_param_value("backlog"));
-    start = start > backlog ? start - backlog : 0;
-  }
+  const auto back = static_cast<std::uint64_t>(backlog);
+  start = start > back ? start - back : 0;
   struct Cursor {
     std::uint64_t next = 0;
     std::uint64_t drops = 0;
@@ -194,13 +260,10 @@ void OperatingWindowServer::Impl::stream(const httplib::Request& req, httplib::R
         return sink.write(c.text.data(), c.text.size());
       },
       [this, page](bool) {
+        open_streams.fetch_sub(1);
         std::lock_guard lock(pages_mutex);
-        pages[page].open = false;
-        // Keep the figures of the last closed pages only (a page reconnects with a new id).
-        constexpr std::size_t kKeepPages = 64;
-        for (auto it = pages.begin(); pages.size() > kKeepPages && it != pages.end();) {
-          it = it->second.open ? std::next(it) : pages.erase(it);
-        }
+        if (auto it = pages.find(page); it != pages.end()) it->second.open = false;
+        forget_closed_pages();
       });
 }
 
@@ -336,13 +399,18 @@ void OperatingWindowServer::Impl::parameters_post(const httplib::Request& req,
 void OperatingWindowServer::Impl::record(const httplib::Request& req, httplib::Response& res) {
   // ?seconds=N: the last N s; ?from=SEQ: every sample since a command's `seq`.
   const std::uint64_t newest = history.next_seq();
+  const double history_s = static_cast<double>(options.history_samples) / kTicksPerSecond;
+  double seconds = std::min(10.0, history_s);
+  double from_seq = -1;
+  if (!query_number(req, "from", 0, 9007199254740992.0, true, from_seq, res) ||
+      !query_number(req, "seconds", 0, history_s, false, seconds, res)) {
+    return;
+  }
   std::uint64_t from = 0;
-  if (req.has_param("from")) {
-    from = std::stoull(req.get_param_value("from"));
+  if (from_seq >= 0) {
+    from = static_cast<std::uint64_t>(from_seq);
   } else {
-    const double seconds =
-        req.has_param("seconds") ? std::stod(req.get_param_value("seconds")) : 10;
-    const auto count = static_cast<std::uint64_t>(std::max(0.0, seconds) * 500.0);
+    const auto count = static_cast<std::uint64_t>(seconds * kTicksPerSecond);
     from = newest > count ? newest - count : 0;
   }
   std::vector<Sample> samples;
@@ -373,12 +441,24 @@ void OperatingWindowServer::Impl::stats(httplib::Response& res) {
 
 void OperatingWindowServer::Impl::latency(const httplib::Request& req, httplib::Response& res) {
   const json body = json::parse(req.body, nullptr, false);
-  if (!body.is_object() || !body.contains("page") || !body.contains("latency_ms")) {
-    reply_json(res, {{"ok", false}}, 400);
+  if (!body.is_object() || !body.contains("page") || !body["page"].is_number_unsigned() ||
+      !body.contains("latency_ms") || !body["latency_ms"].is_array() ||
+      (body.contains("frames") && !body["frames"].is_number_unsigned())) {
+    reply_json(res,
+               {{"ok", false},
+                {"message", "expected {\"page\": id, \"latency_ms\": [...], \"frames\": count}"}},
+               400);
     return;
   }
   std::lock_guard lock(pages_mutex);
-  PageFigures& p = pages[body["page"].get<std::uint64_t>()];
+  // Only pages this server opened report figures: a made-up id would grow the map.
+  const auto it = pages.find(body["page"].get<std::uint64_t>());
+  if (it == pages.end()) {
+    reply_json(res, {{"ok", false}, {"message", "unknown page id (ids come from /api/stream)"}},
+               404);
+    return;
+  }
+  PageFigures& p = it->second;
   for (const auto& v : body["latency_ms"]) {
     if (v.is_number()) p.latency_ms.push_back(v.get<double>());
   }
@@ -386,36 +466,43 @@ void OperatingWindowServer::Impl::latency(const httplib::Request& req, httplib::
   if (p.latency_ms.size() > kKeep) {
     p.latency_ms.erase(p.latency_ms.begin(), p.latency_ms.end() - kKeep);
   }
-  if (body.contains("frames") && body["frames"].is_number()) p.frames = body["frames"];
+  if (body.contains("frames")) p.frames = body["frames"].get<std::uint64_t>();
   reply_json(res, {{"ok", true}});
 }
 
 void OperatingWindowServer::Impl::routes() {
-  // SSE holds a worker per open page; 5 pages, their polls and commands fit in 32.
-  http.new_task_queue = [] { return new httplib::ThreadPool(32); };
-  http.Get("/api/stream",
-           [this](const httplib::Request& q, httplib::Response& r) { stream(q, r); });
-  http.Get("/api/state", [this](const httplib::Request&, httplib::Response& r) { state(r); });
-  http.Get("/api/clock", [](const httplib::Request&, httplib::Response& r) {
-    reply_json(r, {{"now_ns", now_ns()}});
+  http.new_task_queue = [] { return new httplib::ThreadPool(kPoolThreads); };
+  http.set_payload_max_length(kMaxBodyBytes);
+  // Every request, the page's files included, passes the guard before its body is read.
+  http.set_pre_routing_handler([this](const httplib::Request& q, httplib::Response& r) {
+    return refused(q, r) ? httplib::Server::HandlerResponse::Handled
+                         : httplib::Server::HandlerResponse::Unhandled;
   });
-  http.Post("/api/command", [this](const httplib::Request& q, httplib::Response& r) {
-    if (same_origin_json(q, r)) command(q, r);
-  });
-  http.Get("/api/parameters",
-           [this](const httplib::Request&, httplib::Response& r) { parameters_get(r); });
-  http.Post("/api/parameters", [this](const httplib::Request& q, httplib::Response& r) {
-    if (same_origin_json(q, r)) parameters_post(q, r);
-  });
-  http.Get("/api/record",
-           [this](const httplib::Request& q, httplib::Response& r) { record(q, r); });
-  http.Get("/api/stats", [this](const httplib::Request&, httplib::Response& r) { stats(r); });
-  http.Post("/api/latency", [this](const httplib::Request& q, httplib::Response& r) {
-    if (same_origin_json(q, r)) latency(q, r);
-  });
-  http.Get("/api/info", [this](const httplib::Request&, httplib::Response& r) {
-    reply_json(r, {{"report", !options.report_dir.empty()}});
-  });
+  api = {
+      {"GET", "/api/stream", [this](const auto& q, auto& r) { stream(q, r); }},
+      {"GET", "/api/state", [this](const auto&, auto& r) { state(r); }},
+      {"GET", "/api/clock",
+       [](const auto&, auto& r) {
+         reply_json(r, {{"now_ns", now_ns()}});
+       }},
+      {"POST", "/api/command", [this](const auto& q, auto& r) { command(q, r); }},
+      {"GET", "/api/parameters", [this](const auto&, auto& r) { parameters_get(r); }},
+      {"POST", "/api/parameters", [this](const auto& q, auto& r) { parameters_post(q, r); }},
+      {"GET", "/api/record", [this](const auto& q, auto& r) { record(q, r); }},
+      {"GET", "/api/stats", [this](const auto&, auto& r) { stats(r); }},
+      {"POST", "/api/latency", [this](const auto& q, auto& r) { latency(q, r); }},
+      {"GET", "/api/info",
+       [this](const auto&, auto& r) {
+         reply_json(r, {{"report", !options.report_dir.empty()}});
+       }},
+  };
+  for (const Route& route : api) {
+    if (route.method == "GET") {
+      http.Get(route.path, route.handler);
+    } else {
+      http.Post(route.path, route.handler);
+    }
+  }
   http.set_exception_handler(
       [](const httplib::Request&, httplib::Response& r, std::exception_ptr e) {
         std::string what = "internal error";
@@ -439,7 +526,7 @@ OperatingWindowServer::~OperatingWindowServer() {
 
 bool OperatingWindowServer::start(std::string* error) {
   Impl& m = *impl_;
-  m.routes();
+  if (m.api.empty()) m.routes();
   // Without a built page the API still serves (a PLC-side test needs no front end).
   if (m.options.static_dir.empty() || !m.http.set_mount_point("/", m.options.static_dir)) {
     const std::string missing = m.options.static_dir;
@@ -500,6 +587,27 @@ const char* default_static_dir() {
 
 std::uint16_t OperatingWindowServer::port() const {
   return impl_->bound_port;
+}
+
+void OperatingWindowServer::handle(const httplib::Request& req, httplib::Response& res) {
+  Impl& m = *impl_;
+  if (m.api.empty()) m.routes();
+  if (m.refused(req, res)) return;
+  if (req.body.size() > kMaxBodyBytes) {
+    reply_json(res, {{"ok", false}, {"message", "body too large"}}, 413);
+    return;
+  }
+  for (const Impl::Route& route : m.api) {
+    if (route.method == req.method && route.path == req.path) {
+      try {
+        route.handler(req, res);
+      } catch (const std::exception& e) {
+        reply_json(res, {{"ok", false}, {"message", e.what()}}, 400);
+      }
+      return;
+    }
+  }
+  reply_json(res, {{"ok", false}, {"message", "no such route"}}, 404);
 }
 
 }  // namespace servopneu::io::web

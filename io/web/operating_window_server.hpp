@@ -16,6 +16,11 @@
 #include "io/modbus/unit_gateway.hpp"
 #include "io/web/web_options.hpp"
 
+namespace httplib {
+struct Request;
+struct Response;
+}  // namespace httplib
+
 namespace servopneu::io::web {
 
 class OperatingWindowServer {
@@ -35,6 +40,10 @@ class OperatingWindowServer {
 
   // The port actually bound (useful with port 0).
   std::uint16_t port() const;
+
+  // One API request through the same guard and handlers as the network, without a socket
+  // (tests/fuzz/http_api_fuzz.cpp). The stream route only sets up its provider.
+  void handle(const httplib::Request& req, httplib::Response& res);
 
  private:
   struct Impl;

@@ -30,6 +30,8 @@ constexpr std::uint16_t kOperationEnabled = 0x27;
 constexpr std::uint16_t kEnable =
     cw::enable_voltage | cw::quick_stop_n | cw::switch_on | cw::enable_operation;  // 0x0F
 constexpr std::uint16_t kShutdown = cw::enable_voltage | cw::quick_stop_n;         // 0x06
+// The page's requests never feed the PLC's communication watchdog (docs/operating-window.md).
+constexpr auto kPage = fw::unit::RequestOrigin::local_page;
 // A state change takes one tick per transition; 50 ticks (100 ms) is ample.
 constexpr int kWaitTicks = 50;
 
@@ -130,6 +132,7 @@ const char* error_code_text(fw::unit::ErrorCode code) {
 bool UnitLink::read_holding(std::uint16_t address, std::uint16_t count, std::uint16_t* out,
                             std::string* error) {
   modbus::RegisterRequest request;
+  request.origin = kPage;
   request.kind = modbus::RequestKind::read_holding;
   request.address = address;
   request.count = count;
@@ -145,6 +148,7 @@ bool UnitLink::read_holding(std::uint16_t address, std::uint16_t count, std::uin
 bool UnitLink::read_input(std::uint16_t address, std::uint16_t count, std::uint16_t* out,
                           std::string* error) {
   modbus::RegisterRequest request;
+  request.origin = kPage;
   request.kind = modbus::RequestKind::read_input;
   request.address = address;
   request.count = count;
@@ -160,6 +164,7 @@ bool UnitLink::read_input(std::uint16_t address, std::uint16_t count, std::uint1
 bool UnitLink::write_holding(std::uint16_t address, std::uint16_t count,
                              const std::uint16_t* values, std::string* error) {
   modbus::RegisterRequest request;
+  request.origin = kPage;
   request.kind = modbus::RequestKind::write_holding;
   request.address = address;
   request.count = count;
@@ -369,6 +374,16 @@ CommandResult UnitLink::write_parameters(
   for (const auto& [name, value] : values) {
     const auto row = static_cast<std::size_t>(find_row(name));
     const auto& d = kTable<float>[row];
+    if (name == "cycle_time") {
+      // The only cycle_time the unit accepts is the period its host ticks at, which is
+      // therefore the present value (docs/plc.md "Who may write what").
+      const std::int32_t tick_us = fw::unit::get_i32(regs + 2 * (row - lo));
+      if (value != tick_us) {
+        return fail("parameter 'cycle_time' = " + format_number(value) +
+                    " refused: this target ticks every " + std::to_string(tick_us) +
+                    " us and runs only at that period");
+      }
+    }
     d.set(scratch, value);
     fw::unit::encode_parameter(d, scratch, regs + 2 * (row - lo));
   }
