@@ -345,6 +345,8 @@ void OperatingWindowServer::Impl::command(const httplib::Request& req, httplib::
     r = link.halt(true);
   } else if (name == "resume") {
     r = link.halt(false);
+  } else if (name == "save") {
+    r = link.save_parameters();
   } else {
     r = {false, "unknown command '" + name + "'"};
   }

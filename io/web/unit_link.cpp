@@ -404,4 +404,29 @@ CommandResult UnitLink::write_parameters(
               "u_min < u_max)");
 }
 
+CommandResult UnitLink::save_parameters() {
+  if (CommandResult r = locked_or_failed(); !r.ok) return r;
+  namespace status = fw::unit::param_status;
+  const auto save = static_cast<std::uint16_t>(fw::unit::ParameterCommand::save);
+  std::string error;
+  if (!write_holding(fw::unit::regs::kHoldingParamCommand, 1, &save, &error)) {
+    std::uint16_t statusword = 0;
+    if (read_input(kInputStatusword, 1, &statusword, nullptr) && controller_running(statusword))
+      return fail("save refused while enabled: disable first (holding 100, like every parameter)");
+    return fail("save (holding 100 = 1): " + error);
+  }
+  // Each read waits for the next tick: 1000 reads are about 2 s.
+  for (int i = 0; i < 1000; ++i) {
+    std::uint16_t state = 0;
+    if (!read_holding(fw::unit::regs::kHoldingParamCommand, 1, &state, &error)) return fail(error);
+    if (state == status::idle_ok) return done("parameters saved to the store (holding 100)");
+    if (state == (status::failed | save)) {
+      return fail(
+          "save failed (holding 100 reads 0x0201): no parameter store (start serve with "
+          "--params FILE) or the store could not write");
+    }
+  }
+  return fail("save: the store did not answer within 2 s (holding 100 still pending)");
+}
+
 }  // namespace servopneu::io::web

@@ -48,6 +48,9 @@ class UnitLink {
   bool read_parameters(std::vector<ParameterValue>& out, std::string* error);
   // Writes the named rows as one set (one request, so the unit checks them together).
   CommandResult write_parameters(const std::vector<std::pair<std::string, double>>& values);
+  // Holding 100 = 1: the unit's present set to its store (`serve --params FILE`); waits
+  // for the store's verdict (a file write and fsync: up to about 2 s).
+  CommandResult save_parameters();
 
  private:
   CommandResult locked_or_failed();

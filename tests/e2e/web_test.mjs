@@ -1,11 +1,15 @@
 // End to end: the operating window in headless Chromium against `servopneu serve`.
 //   node tests/e2e/web_test.mjs SERVOPNEU_BINARY [OUTPUT_DIR]
-// Enables the unit from the page, moves it and watches the displayed position arrive,
-// changes a parameter (refused while enabled, accepted after disable), provokes a
-// following-error fault and resets it, checks the PLC lock-out over Modbus TCP, and saves
-// a screenshot (OUTPUT_DIR/web_test.png). Exits non-zero on the first failed check.
+// Checks the layout at 900, 1400 and 1920 px (every plot within its column, the panel
+// beside or below the plots, never over them; screenshots OUTPUT_DIR/window-WIDTH.png),
+// the valve axis in -1..1, the pressures of the built-in axis, enables the unit from the
+// page, moves it and watches the displayed position arrive, jogs at the jog speed, a step
+// test's metrics, a trace trigger, parameters in mm (shortest text, written back exactly),
+// the law choice and a parameter (refused while enabled, accepted after disable), Save
+// (holding 100), a following-error fault and its reset, the PLC lock-out over Modbus TCP,
+// and saves a screenshot (OUTPUT_DIR/web_test.png). Exits non-zero on the first failed check.
 import { spawn } from 'node:child_process';
-import { mkdtempSync, rmSync, existsSync } from 'node:fs';
+import { mkdtempSync, rmSync, existsSync, statSync } from 'node:fs';
 import { createRequire } from 'node:module';
 import net from 'node:net';
 import os from 'node:os';
@@ -54,8 +58,11 @@ function check(condition, what) {
 
 const httpPort = await freePort();
 const modbusPort = await freePort();
+const storeDir = mkdtempSync(path.join(os.tmpdir(), 'servopneu-store-'));
+const paramsFile = path.join(storeDir, 'params.bin');
 const serve = spawn(binary, ['serve', '--http', `127.0.0.1:${httpPort}`, '--modbus-tcp',
-  `127.0.0.1:${modbusPort}`, '--web-dir', dist], { stdio: ['ignore', 'inherit', 'pipe'] });
+  `127.0.0.1:${modbusPort}`, '--web-dir', dist, '--params', paramsFile],
+{ stdio: ['ignore', 'inherit', 'pipe'] });
 let serveLog = '';
 await new Promise((resolve, reject) => {
   const timer = setTimeout(() => reject(new Error(`serve did not start:\n${serveLog}`)), 20000);
@@ -99,6 +106,81 @@ try {
 
   await waitState('Switch on disabled', 10000);
   check(true, 'page shows the unit in Switch on disabled');
+  await page.waitForFunction(() => window.__ow.plots && window.__ow.frames > 5);
+
+  // Layout: each plot as wide as its container (the newest sample in view), following the
+  // window; the panel beside the plots or, when narrow, below them.
+  for (const width of [900, 1400, 1920]) {
+    await page.setViewportSize({ width, height: 1000 });
+    await page.waitForTimeout(400);  // the ResizeObserver and a few frames
+    const layout = await page.evaluate(() => {
+      const box = (sel) => document.querySelector(sel).getBoundingClientRect().toJSON();
+      return { plots: window.__ow.plots.layout(), section: box('section.plots'), aside: box('aside'),
+        page: document.documentElement.scrollWidth };
+    });
+    for (const p of layout.plots) {
+      check(p.plot_px <= p.container_px + 0.5 && p.plot_px >= p.container_px - 2 &&
+        p.container_px <= layout.section.width + 0.5,
+      `${width} px: ${p.id} ${p.plot_px.toFixed(0)} px in its ${p.container_px.toFixed(0)} px container`);
+    }
+    const { section, aside } = layout;
+    const apart = aside.left >= section.right - 0.5 || aside.top >= section.bottom - 0.5;
+    check(apart && layout.page <= width, `${width} px: the panel does not cover the plots ` +
+      `(${aside.left >= section.right - 0.5 ? 'beside' : 'below'} them), no horizontal scroll ` +
+      `(plots ${section.left.toFixed(0)}-${section.right.toFixed(0)} px, panel from ` +
+      `${aside.left.toFixed(0)} px, page ${layout.page} px)`);
+    if (width === 900) check(aside.top >= section.bottom - 0.5, '900 px: the panel is below the plots');
+    const shot = path.join(outDir, `window-${width}.png`);
+    await page.screenshot({ path: shot, fullPage: true });
+    console.log(`screenshot: ${shot}`);
+  }
+  await page.setViewportSize({ width: 1400, height: 1000 });
+
+  const valveTicks = await page.evaluate(() =>
+    window.__ow.plots.layout().find((p) => p.id === 'plot-valve').y_ticks);
+  check(JSON.stringify(valveTicks) === JSON.stringify(['-1', '-0.5', '0', '0.5', '1']),
+    `valve axis ticks ${valveTicks.join(' ')}`);
+  const pressure = await page.evaluate(() => {
+    const s = window.__ow.stream;
+    return { pa: s.value(s.latest(), 'pa_pa'), title: document.querySelector('#plot-pressure .u-title').textContent };
+  });
+  check(pressure.pa > 1e5 && pressure.title === 'Chamber pressures',
+    `the built-in axis has pressure sensors: p_A ${(pressure.pa * 1e-5).toFixed(2)} bar abs plotted`);
+
+  // Parameters in the motion panel's units, the shortest text that writes back exactly.
+  await page.selectOption('#param-group', 'unit');
+  const limit = '#params input[data-name="soft_limit_max"]';
+  await page.waitForSelector(limit);
+  const limitUnit = await page.evaluate((sel) =>
+    document.querySelector(sel).closest('tr').querySelector('.unit').textContent, limit);
+  check((await page.inputValue(limit)) === '199.5' && limitUnit === 'mm',
+    `soft_limit_max shown as ${await page.inputValue(limit)} ${limitUnit}`);
+  const vmax = '#params input[data-name="max_velocity"]';
+  check((await page.inputValue(vmax)) === '300', `max_velocity shown as ${await page.inputValue(vmax)} mm/s`);
+  const quantum = '#params input[data-name="kalman_quantum"]';
+  check((await page.inputValue(quantum)) === '0.01', `kalman_quantum (float32 1e-5 m) shown as ${await page.inputValue(quantum)} mm`);
+  await page.fill(limit, '199.4');
+  check((await act('#params button[data-apply="soft_limit_max"]')) === 'written', 'soft_limit_max = 199.4 mm written');
+  const held = await page.evaluate(async () =>
+    (await (await fetch('api/parameters')).json()).parameters.find((p) => p.name === 'soft_limit_max').value);
+  check(held === 199400000 && (await page.inputValue(limit)) === '199.4',
+    `the unit holds ${held} nm, the page reads back 199.4 mm`);
+  await page.fill(limit, '3000');
+  check(/outside \[-2000, 2000\] mm/.test(await act('#params button[data-apply="soft_limit_max"]')),
+    `an out-of-range limit refused in mm: ${await message()}`);
+  const lambda1 = '#params input[data-name="levant_lambda1"]';
+  check((await page.inputValue(lambda1)) === '2.12', `levant_lambda1 (float32 2.11999989) shown as ${await page.inputValue(lambda1)}`);
+  // Every row of the active law: no float32 tail (0.0599999986) in what the page shows.
+  await page.selectOption('#param-group', 'law');
+  const lawTexts = await page.evaluate(() =>
+    [...document.querySelectorAll('#params input[data-name]')].map((i) => [i.dataset.name, i.value]));
+  const tails = lawTexts.filter(([, v]) => /\.\d*[1-9]\d*(0000|9999)\d/.test(v) || v.length > 10);
+  check(lawTexts.length > 5 && tails.length === 0,
+    `${lawTexts.length} rows of the active law shown without float32 tails ${JSON.stringify(tails)}`);
+
+  // Save (holding 100 = 1) to the --params file, from Ready to switch on's neighbour state.
+  check(/saved/.test(await act('#save')) && existsSync(paramsFile) && statSync(paramsFile).size > 100,
+    `Save: ${await message()}; ${paramsFile} written`);
 
   // PLC lock-out: a PLC arms the watchdog (holding 16); the page's commands are refused.
   await modbusWrite(modbusPort, 16, 1000);
@@ -117,6 +199,49 @@ try {
   await page.waitForFunction((t) => Math.abs(Number(document.getElementById('position').dataset.m) - t) < 0.5e-3,
     targetMm * 1e-3, { timeout: 15000 });
   check(true, `displayed position reached ${targetMm} mm within 0.5 mm (from ${(start * 1e3).toFixed(2)} mm)`);
+  check(/refused while enabled|disable first/.test(await act('#save')), `Save refused while enabled: ${await message()}`);
+
+  // Jog at the jog speed (10 mm/s), not at the move velocity (0 = the unit's maximum).
+  await page.fill('#jog-speed', '10');
+  const jogFrom = await position();
+  const jogDir = jogFrom > 0.1 ? 'jog-minus' : 'jog-plus';
+  await page.hover(`#${jogDir}`);
+  await page.mouse.down();
+  await page.waitForTimeout(1000);
+  await page.mouse.up();
+  await page.waitForTimeout(800);  // the demand brakes on its ramp and returns
+  const jogged = Math.abs((await position()) - jogFrom) * 1e3;
+  check(jogged > 3 && jogged < 25, `a 1 s jog press at 10 mm/s moved ${jogged.toFixed(2)} mm`);
+
+  // Trace trigger: position rising through +5 mm from here, 200 ms before, 400 ms after.
+  const trigAt = (await position()) * 1e3 + 5;
+  await page.selectOption('#trig-signal', '0');
+  await page.selectOption('#trig-edge', 'rising');
+  await page.fill('#trig-level', String(trigAt));
+  await page.fill('#trig-pre', '200');
+  await page.fill('#trig-post', '400');
+  await page.click('#trig-arm');
+  await page.fill('#move-mm', '10');
+  await page.click('#move');
+  await page.waitForFunction(() => window.__ow.trigger, null, { timeout: 10000 });
+  const trig = await page.evaluate(() => window.__ow.trigger);
+  check(trig.rows === 301 && trig.pre === 100 && trig.consecutive,
+    `trigger at ${trigAt.toFixed(2)} mm: ${trig.rows} samples, ${trig.pre} before, consecutive 2 ms ticks`);
+  check(await page.isVisible('#trig-status button'), 'the trigger capture is offered as CSV');
+
+  // Step test: its metrics beside the download.
+  await page.waitForTimeout(1000);
+  await page.fill('#step-mm', '-10');
+  await page.fill('#step-s', '2');
+  await page.click('#step');
+  await page.waitForSelector('#step-result [data-metric="final"]', { timeout: 10000 });
+  const metric = async (name) => page.textContent(`#step-result [data-metric="${name}"]`);
+  const m = await page.evaluate(() => window.__ow.stepMetrics);
+  check(/counts, -?[0-9.]+ µm/.test(await metric('final')) && m.rise_s > 0 && m.rise_s < 1 &&
+    Math.abs(m.distance_mm + 10) < 0.5,
+  `step -10 mm: rise ${await metric('rise')}, overshoot ${await metric('overshoot')}, ` +
+    `settling ${await metric('settling')}, final ${await metric('final')}`);
+  check(await page.isVisible('#step-result button'), 'the step CSV is offered beside the metrics');
 
   // The law choice: refused while enabled, accepted after disable; then a parameter of
   // the chosen law (smc_fig17_18, LawParams::smc[7]) written and read back.
@@ -189,5 +314,6 @@ try {
   serve.kill('SIGTERM');
   await new Promise((r) => serve.once('exit', r));
   rmSync(profile, { recursive: true, force: true });
+  rmSync(storeDir, { recursive: true, force: true });
 }
 process.exit(failed ? 1 : 0);

@@ -1,10 +1,14 @@
 // The operating window: live plots, the unit's state, commands and parameters.
 import './style.css';
 import { download, getJson, postJson } from './api.js';
+import { metricsHtml, stepMetrics, countOf } from './metrics.js';
+import { ParameterEditor } from './params.js';
 import { Plots } from './plots.js';
 import { SampleStream, serverClockOffsetMs } from './stream.js';
+import { TRIGGER_SIGNALS, Trigger } from './trigger.js';
 
 const $ = (id) => document.getElementById(id);
+const SAMPLE_MS = 2;  // the unit's tick: every sample reaches the page
 const stream = new SampleStream(5000);  // 10 s of 2 ms samples
 let plots = null;
 let clockOffsetMs = 0;
@@ -18,9 +22,11 @@ function say(result) {
   m.className = 'message ' + (result.ok ? 'ok' : 'error');
 }
 
-async function command(body) {
-  const velocity = Number($('velocity').value) || 0;
-  const r = await postJson('api/command', { velocity_mm_s: velocity, ...body });
+const params = new ParameterEditor(say);
+figures.params = params;
+
+async function command(body, velocityMmS = Number($('velocity').value) || 0) {
+  const r = await postJson('api/command', { velocity_mm_s: velocityMmS, ...body });
   say(r);
   return r;
 }
@@ -37,7 +43,7 @@ function frame() {
     $('position').textContent = mm(stream.value(row, 'y_meas_m'));
     $('position').dataset.m = stream.value(row, 'y_meas_m');
     $('target').textContent = mm(stream.value(row, 'target_nm') * 1e-9);
-    $('ferror').textContent = mm(stream.value(row, 'following_error_nm') * 1e-9);
+    $('ferror').textContent = (stream.value(row, 'following_error_nm') * 1e-3).toFixed(1) + ' µm';
     // Tick to pixel: the newest sample's publish time against now, on the server's clock.
     const latency = performance.now() + clockOffsetMs - stream.lastPubNs / 1e6;
     latencies.push(latency);
@@ -82,47 +88,62 @@ async function pollState() {
   }
 }
 
-// Parameter editor: the law's rows, or the unit's own rows.
-let parameterRows = [];
-let laws = [];
-function lawPrefix(kind) {
-  return kind < 8 ? `smc${kind}.` : `${laws[kind]}.`;
+function offerCsv(target, label, name, rows) {
+  const b = document.createElement('button');
+  b.textContent = label;
+  b.onclick = () => download(name, stream.toCsv(rows));
+  target.appendChild(b);
 }
 
-function renderParameters() {
-  const law = parameterRows.find((p) => p.name === 'law_kind');
-  const group = $('param-group') ? $('param-group').value : 'law';
-  const prefix = lawPrefix(law.value);
-  const rows = parameterRows.filter((p) =>
-    group === 'law' ? p.name.startsWith(prefix) : !p.name.includes('.'));
-  $('params').innerHTML =
-    `<select id="param-group"><option value="law">${laws[law.value]} parameters (active law)</option>` +
-    `<option value="unit">unit, estimator, demand</option></select><table>` +
-    rows.map((p) => `<tr><td>${p.name}</td><td><input data-name="${p.name}" type="number" value="${p.value}"` +
-      ` step="any" title="[${p.min}, ${p.max}]"></td><td class="unit">${p.unit}</td>` +
-      `<td><button data-apply="${p.name}">Apply</button></td></tr>`).join('') + '</table>';
-  $('param-group').value = group;
-  $('param-group').onchange = renderParameters;
-  for (const b of $('params').querySelectorAll('button[data-apply]')) {
-    b.onclick = async () => {
-      const name = b.dataset.apply;
-      const value = Number($('params').querySelector(`input[data-name="${name}"]`).value);
-      const r = await postJson('api/parameters', { [name]: value });
-      await loadParameters();  // the table shows what the unit holds before the verdict
-      say(r);
-    };
-  }
+function wireStepTest() {
+  $('step').onclick = async () => {
+    const seconds = Number($('step-s').value) || 2;
+    const recording = stream.record();
+    const r = await command({ command: 'step', distance_mm: Number($('step-mm').value) });
+    if (!r.ok) return recording.stop();
+    $('step-result').textContent = `recording ${seconds} s…`;
+    setTimeout(() => {
+      const rows = recording.stop();
+      const sensor = params.row('sensor_kind');
+      const m = stepMetrics(rows, stream.index, countOf(sensor ? sensor.value : 0));
+      figures.stepMetrics = m;
+      $('step-result').innerHTML = `step test: ${rows.length} samples ` +
+        (m ? metricsHtml(m) : '<div>no move in the recording</div>');
+      offerCsv($('step-result'), 'Download step CSV', 'servopneu-step.csv', rows);
+    }, seconds * 1000);
+  };
 }
 
-async function loadParameters() {
-  const r = await getJson('api/parameters');
-  if (!r.parameters) return;
-  parameterRows = r.parameters;
-  laws = r.laws;
-  const law = parameterRows.find((p) => p.name === 'law_kind');
-  $('law').innerHTML = laws.map((n, i) => `<option value="${i}">${i} ${n}</option>`).join('');
-  $('law').value = String(law.value);
-  renderParameters();
+function wireTrigger() {
+  $('trig-signal').innerHTML = TRIGGER_SIGNALS.map((s, i) => `<option value="${i}">${s.label}</option>`).join('');
+  const trigger = new Trigger(stream, (rows, hit) => {
+    figures.trigger = { rows: rows.length, pre: hit.pre, cycle: hit.cycle,
+      consecutive: rows.every((r, i) => i === 0 || r[stream.index.cycle] === rows[i - 1][stream.index.cycle] + 1) };
+    const what = hit.signal.change ? `${hit.signal.label}: ${hit.from} → ${hit.to}`
+      : `${hit.signal.label} ${hit.from.toPrecision(4)} → ${hit.to.toPrecision(4)}`;
+    $('trig-status').innerHTML = `triggered at t = ${hit.time_s.toFixed(3)} s (${what}): ` +
+      `${rows.length} samples, ${hit.pre} before `;
+    offerCsv($('trig-status'), 'Download trigger CSV', 'servopneu-trigger.csv', rows);
+  });
+  $('trig-arm').onclick = () => {
+    const pre = Math.round(Math.min(4000, Math.max(0, Number($('trig-pre').value) || 0)) / SAMPLE_MS);
+    const post = Math.max(1, Math.round((Number($('trig-post').value) || 0) / SAMPLE_MS));
+    const signal = Number($('trig-signal').value);
+    trigger.arm({ signal, edge: $('trig-edge').value, level: Number($('trig-level').value), pre, post });
+    figures.trigger = null;
+    $('trig-status').textContent = `armed: ${TRIGGER_SIGNALS[signal].label}` +
+      (TRIGGER_SIGNALS[signal].change ? '' : ` ${$('trig-edge').value} ${$('trig-level').value}`) +
+      `, ${pre} samples before, ${post} after`;
+  };
+  $('trig-cancel').onclick = () => {
+    trigger.disarm();
+    $('trig-status').textContent = 'not armed';
+  };
+  // A state trigger has no level or edge.
+  $('trig-signal').onchange = () => {
+    const change = TRIGGER_SIGNALS[Number($('trig-signal').value)].change;
+    $('trig-edge').disabled = $('trig-level').disabled = !!change;
+  };
 }
 
 function wire() {
@@ -135,28 +156,20 @@ function wire() {
   $('move').onclick = () => command({ command: 'move', distance_mm: Number($('move-mm').value) });
   for (const [id, direction] of [['jog-minus', -1], ['jog-plus', 1]]) {
     const b = $(id);
-    b.onpointerdown = () => command({ command: 'jog_start', direction });
+    // Jog has its own slow speed: the move velocity's 0 means the unit's maximum, which
+    // crosses the stroke within a second's press.
+    b.onpointerdown = () => {
+      const speed = Number($('jog-speed').value);
+      if (!(speed > 0)) return say({ ok: false, message: 'jog speed: give a speed above 0 mm/s' });
+      command({ command: 'jog_start', direction }, speed);
+    };
     b.onpointerup = b.onpointerleave = (e) => {
       if (e.type === 'pointerleave' && !(e.buttons & 1)) return;
       command({ command: 'jog_stop' });
     };
   }
-  $('step').onclick = async () => {
-    const seconds = Number($('step-s').value) || 2;
-    const recording = stream.record();
-    const r = await command({ command: 'step', distance_mm: Number($('step-mm').value) });
-    if (!r.ok) return recording.stop();
-    $('step-result').textContent = `recording ${seconds} s…`;
-    setTimeout(() => {
-      const rows = recording.stop();
-      const csv = stream.toCsv(rows);
-      $('step-result').innerHTML = `step test: ${rows.length} samples `;
-      const a = document.createElement('button');
-      a.textContent = 'Download step CSV';
-      a.onclick = () => download('servopneu-step.csv', csv);
-      $('step-result').appendChild(a);
-    }, seconds * 1000);
-  };
+  wireStepTest();
+  wireTrigger();
   $('record').onclick = async () => {
     const seconds = Number($('record-s').value) || 10;
     const text = await (await fetch(`api/record?seconds=${seconds}`)).text();
@@ -164,23 +177,24 @@ function wire() {
   };
   $('law-apply').onclick = async () => {
     const r = await postJson('api/parameters', { law_kind: Number($('law').value) });
-    await loadParameters();
+    await params.load();
     say(r);
   };
+  $('save').onclick = () => command({ command: 'save' });
 }
 
 async function main() {
   wire();
   clockOffsetMs = await serverClockOffsetMs();
   stream.open(() => {
-    if (!plots) plots = new Plots(stream);
+    if (!plots) figures.plots = plots = new Plots(stream);
   });
   requestAnimationFrame(frame);
   setInterval(pollState, 200);
   setInterval(reportFigures, 1000);
   setInterval(async () => (clockOffsetMs = await serverClockOffsetMs(4)), 30000);
   pollState();
-  loadParameters();
+  params.load();
   const info = await getJson('api/info');
   if (info.report) $('report-link').innerHTML = '<a href="report/" target="_blank">Open the report</a>';
 }
