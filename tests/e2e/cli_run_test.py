@@ -84,15 +84,64 @@ class RunCommand(unittest.TestCase):
         with open(os.path.join(self.out, "summary.json")) as f:
             summary = json.load(f)
         self.assertEqual(summary["kind"], "closed_loop")
-        for key in ("final_error_mm", "final_error_counts", "overshoot_mm", "rise_time_s",
-                    "settling_time_s", "hold_peak_to_peak_mm", "valve_reversals_per_s",
-                    "min_exhaust_pressure_bar", "air_consumption_nl", "max_abs_u"):
-            self.assertIn(key, summary["metrics"])
+        self.check_metrics_of_the_fig9_10_step(summary["metrics"], self.out)
         # A different seed draws different sensor noise.
         r = run("run", scenario, "--out", other, "--set", "sensor.position_noise_m=2e-6",
                 "--set", "run.seed=7")
         with open(os.path.join(self.out, "trace.csv")) as a, open(os.path.join(other, "trace.csv")) as b:
             self.assertNotEqual(a.read(), b.read())
+
+    def check_metrics_of_the_fig9_10_step(self, m, out):
+        """The figures agree with the trace they were measured on (docs/metrics.md), and
+        this known run (100 -> 150 mm at 0.1 s, 1.5 s, 10 um counts) lands where it should."""
+        with open(os.path.join(out, "trace.csv")) as f:
+            rows = [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
+        target_m, start_s, count_m = 0.150, 0.1, 10e-6
+        x = [r["x_m"] for r in rows]
+        after = [r for r in rows if r["t_s"] >= start_s]
+        self.assertAlmostEqual(m["final_error_mm"], (target_m - x[-1]) * 1e3, places=9)
+        self.assertEqual(m["final_error_counts"], round((target_m - rows[-1]["x_meas_m"]) / count_m))
+        self.assertAlmostEqual(m["overshoot_mm"],
+                               max(0.0, max(r["x_m"] - target_m for r in after)) * 1e3, places=9)
+        self.assertAlmostEqual(m["max_abs_u"], max(abs(r["u"]) for r in rows), places=12)
+        # Rise time: first samples past 10 % and 90 % of the 50 mm.
+        t10 = next(r["t_s"] for r in after if r["x_m"] - 0.100 >= 0.1 * 0.050)
+        t90 = next(r["t_s"] for r in after if r["x_m"] - 0.100 >= 0.9 * 0.050)
+        self.assertAlmostEqual(m["rise_time_s"], t90 - t10, places=9)
+        # Settling: the sample after the last one outside the band, from the start.
+        band_m = 10e-6
+        last_out = max(i for i, r in enumerate(rows) if r["t_s"] >= start_s
+                       and abs(target_m - r["x_m"]) > band_m)
+        self.assertEqual(m["settled"], last_out + 1 < len(rows))
+        if m["settled"]:
+            self.assertAlmostEqual(m["settling_time_s"], rows[last_out + 1]["t_s"] - start_s,
+                                   places=9)
+        # Chamber B exhausts on this move to +x, from the start until settled.
+        end = last_out + 1 if m["settled"] else len(rows) - 1
+        self.assertAlmostEqual(m["min_exhaust_pressure_bar"],
+                               min(r["pb_pa"] for r in rows[:end + 1] if r["t_s"] >= start_s) / 1e5,
+                               places=9)
+        # Plausible for this run (measured: 0 counts, -0.005 mm, 0.006 mm overshoot, rise
+        # 0.15 s, settled after 0.34 s, B down to 3.6 bar, 0.3 NL, |u| up to 0.19): at the
+        # target within a count, little overshoot, the exhausting chamber kept up.
+        self.assertTrue(m["settled"])
+        self.assertLessEqual(abs(m["final_error_counts"]), 1)
+        self.assertLess(abs(m["final_error_mm"]), 0.02)
+        self.assertLess(m["overshoot_mm"], 0.1)
+        self.assertGreater(m["rise_time_s"], 0.05)
+        self.assertLess(m["rise_time_s"], 0.4)
+        self.assertGreater(m["settling_time_s"], 0.1)
+        self.assertLess(m["settling_time_s"], 1.0)
+        self.assertGreater(m["min_exhaust_pressure_bar"], 1.5)
+        self.assertLess(m["min_exhaust_pressure_bar"], 7.1)
+        self.assertGreater(m["air_consumption_nl"], 0.05)
+        self.assertLess(m["air_consumption_nl"], 2.0)
+        self.assertGreater(m["max_abs_u"], 0.1)
+        self.assertLessEqual(m["max_abs_u"], 1.0)
+        self.assertGreaterEqual(m["hold_peak_to_peak_mm"], 0.0)
+        self.assertLess(m["hold_peak_to_peak_mm"], 0.05)
+        self.assertGreaterEqual(m["valve_reversals_per_s"], 0.0)
+        self.assertLess(m["valve_reversals_per_s"], 200.0)
 
     def assert_refused(self, result, *fragments):
         self.assertEqual(result.returncode, 2, result.stdout + result.stderr)
