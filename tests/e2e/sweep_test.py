@@ -62,6 +62,8 @@ class SweepCommand(unittest.TestCase):
                 abs(float(row["final_error_counts"])) <= 1 and float(row["overshoot_mm"]) < 0.5
                 and row["settled"] == "true", row)
 
+        self.check_figures(rows)
+
         with open(os.path.join(self.out, "summary.json")) as f:
             summary = json.load(f)
         passed = sum(row["pass"] == "true" for row in rows)
@@ -79,6 +81,49 @@ class SweepCommand(unittest.TestCase):
         self.assertAlmostEqual(summary["percentiles"]["abs_final_error_mm"]["max"], errors[-1])
         self.assertAlmostEqual(summary["percentiles"]["abs_final_error_mm"]["p50"],
                                (errors[3] + errors[4]) / 2)
+
+    def check_figures(self, rows):
+        """The figures of each run agree with each other and with the failure text, and
+        lie in plausible bands for these small steps on the dsnu25 (0.01 mm counts)."""
+        count_mm = 0.01
+        for row in rows:
+            counts = float(row["final_error_counts"])
+            error_mm = float(row["final_error_mm"])
+            self.assertTrue(counts.is_integer(), row)
+            # Counts come from the floor-quantized reading, the mm from the true position:
+            # target - x_meas lies in [e, e + 1 count), so the two differ by < 1.5 counts.
+            self.assertLess(abs(counts * count_mm - error_mm), 1.5 * count_mm + 1e-9, row)
+            settled = row["settled"] == "true"
+            self.assertEqual(settled, row["settling_time_s"] != "", row)
+            if settled:
+                self.assertGreater(float(row["settling_time_s"]), 0.0, row)
+                self.assertLess(float(row["settling_time_s"]), 0.7, row)  # 0.8 s run, step at 0.1
+            # The failure text names exactly the criteria the figures miss, with their values.
+            failure = row["failure"]
+            self.assertEqual("final error %.3g counts" % counts in failure, abs(counts) > 1, row)
+            overshoot = float(row["overshoot_mm"])
+            self.assertEqual("overshoot %.3g mm" % overshoot in failure, overshoot >= 0.5, row)
+            self.assertEqual("not settled" in failure, not settled, row)
+            # Plausible for a 1 or 20 mm step within 0.7 s.
+            self.assertLess(abs(error_mm), 0.5, row)
+            self.assertGreaterEqual(overshoot, 0.0, row)
+            self.assertLess(overshoot, 2.0, row)
+            rise_s = float(row["rise_time_s"])
+            self.assertGreater(rise_s, 0.0, row)
+            self.assertLess(rise_s, 0.5, row)
+            self.assertGreaterEqual(float(row["hold_peak_to_peak_mm"]), 0.0, row)
+            self.assertLess(float(row["hold_peak_to_peak_mm"]), 1.0, row)
+            self.assertGreaterEqual(float(row["valve_reversals_per_s"]), 0.0, row)
+            self.assertLess(float(row["valve_reversals_per_s"]), 500.0, row)
+            self.assertGreater(float(row["min_exhaust_pressure_bar"]), 1.5, row)
+            self.assertLess(float(row["min_exhaust_pressure_bar"]), 7.1, row)
+            self.assertGreater(float(row["air_consumption_nl"]), 0.0, row)
+            self.assertLess(float(row["air_consumption_nl"]), 2.0, row)
+            self.assertGreater(float(row["max_abs_u"]), 0.0, row)
+            self.assertLessEqual(float(row["max_abs_u"]), 1.0, row)
+        # The 20 mm step rises more slowly than the 1 mm step in the same conditions.
+        for small, large in zip(rows[:4], rows[4:]):
+            self.assertLess(float(small["rise_time_s"]), float(large["rise_time_s"]))
 
     def test_same_output_with_one_thread_or_several(self):
         self.assertEqual(run("sweep", QUICK, "--out", self.out, "--jobs", "3").returncode, 0)
