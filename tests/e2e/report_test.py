@@ -108,6 +108,7 @@ class ReportCommand(unittest.TestCase):
         for column in ("final_error_counts", "overshoot_mm", "settling_time_s",
                        "min_exhaust_pressure_bar", "pass"):
             self.assertIn(column, rows[0])
+        self.check_values(rows, claims["accuracy"])
         # The robustness summary links its CSV, which lies beside the page.
         self.assertIn('href="sweeps/quick/runs.csv"', page)
         with open(os.path.join(self.out, "sweeps", "quick", "runs.csv")) as f:
@@ -121,6 +122,48 @@ class ReportCommand(unittest.TestCase):
         for title in ("Time response", "Valve command", "Phase plane", "Phase plane near the target",
                       "Error near the target", "Chamber pressures"):
             self.assertIn("<title>%s</title>" % title, page)
+
+    def check_values(self, rows, accuracy):
+        """The comparison table and the claim carry the figures each run measured, judged
+        as documented, and the figures are plausible for a 20 mm step in 0.55 s."""
+        metrics = {}
+        for name in ("smc", "linear/pid"):
+            with open(os.path.join(self.out, "runs", name, "summary.json")) as f:
+                metrics[name] = json.load(f)["metrics"]
+        for row in rows:
+            m = metrics[row["experiment"]]
+            for key, value in m.items():
+                if value is None:
+                    self.assertEqual(row[key], "", key)
+                elif isinstance(value, bool):
+                    self.assertEqual(row[key], "true" if value else "false", key)
+                else:
+                    self.assertAlmostEqual(float(row[key]), value, places=9, msg=key)
+            counts, overshoot = m["final_error_counts"], m["overshoot_mm"]
+            self.assertEqual(row["pass"] == "true",
+                             abs(counts) <= 1 and overshoot < 0.5 and m["settled"], row)
+            self.assertEqual(m["settled"], m["settling_time_s"] is not None)
+            # Plausible: 80 -> 100 mm on the dsnu25 at 6 bar.
+            self.assertLess(abs(m["final_error_mm"]), 5.0, row)
+            self.assertTrue(abs(counts * 0.01 - m["final_error_mm"]) < 0.015 + 1e-9, row)
+            self.assertGreaterEqual(overshoot, 0.0)
+            self.assertLess(overshoot, 5.0, row)
+            self.assertGreater(m["rise_time_s"], 0.02, row)
+            self.assertLess(m["rise_time_s"], 0.5, row)
+            self.assertGreater(m["min_exhaust_pressure_bar"], 1.5, row)
+            self.assertLess(m["min_exhaust_pressure_bar"], 7.1, row)
+            self.assertGreater(m["air_consumption_nl"], 0.0, row)
+            self.assertLess(m["air_consumption_nl"], 2.0, row)
+            self.assertGreater(m["max_abs_u"], 0.0, row)
+            self.assertLessEqual(m["max_abs_u"], 1.0, row)
+        # The claim "|final_error_counts| <= 1" judged on those very figures.
+        held = 0
+        for subject in accuracy["subjects"]:
+            counts = metrics[subject["subject"]]["final_error_counts"]
+            self.assertIn("final_error_counts = %g" % counts, subject["evidence"])
+            self.assertEqual(subject["holds"], abs(counts) <= 1, subject)
+            held += abs(counts) <= 1
+        self.assertEqual(accuracy["configurations_holding"], held)
 
     def test_bad_scenario_in_the_folder_writes_nothing(self):
         self.write("broken.toml", "[axis]\npayload = 3\n")
