@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include "firmware/unit/plc_objects.hpp"
 #include "firmware/unit/unit_parameters.hpp"
 #include "plant/axis_params.hpp"
 
@@ -42,12 +43,14 @@ using UnitParameters = fw::unit::UnitParameters<float>;
 struct ControllerSpec {
   fw::control::LawKind law = fw::control::LawKind::smc_fig17_18;
   fw::control::LawParams<float> law_params;
-  UnitParameters unit;                     // estimator, demand, limits, monitors
-  double computation_delay_s = 0;          // from reading the sensors to the valve command
-  double position_window_m = 10e-6;        // target reached tolerance (0x6067)
-  double position_window_time_s = 0.01;    // "exact stop" time inside it (0x6068)
-  double following_error_window_m = 0;     // 0 = check off (0x6065)
-  double following_error_timeout_s = 0.5;  // (0x6066)
+  UnitParameters unit;                   // estimator, demand, limits, monitors
+  double computation_delay_s = 0;        // from reading the sensors to the valve command
+  double position_window_m = 10e-6;      // target reached tolerance (0x6067)
+  double position_window_time_s = 0.01;  // "exact stop" time inside it (0x6068)
+  // Following-error supervision (0x6065, 0 = off; 0x6066): the unit's own defaults unless
+  // a scenario sets them, so a run supervises the axis as the firmware does out of the box.
+  double following_error_window_m = fw::unit::PlcObjects{}.following_error_window_nm * 1e-9;
+  double following_error_timeout_s = fw::unit::PlcObjects{}.following_error_timeout_ms * 1e-3;
 };
 
 struct Scenario {
