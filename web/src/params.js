@@ -4,6 +4,7 @@ import { getJson, postJson } from './api.js';
 import { shownRange, shownText, shownUnit, toRegister } from './units.js';
 
 const $ = (id) => document.getElementById(id);
+const breakable = (name) => name.replace(/([._])/g, '$1<wbr>');
 
 export class ParameterEditor {
   // say(result): shows a verdict.
@@ -42,7 +43,8 @@ export class ParameterEditor {
       `<select id="param-group"><option value="law">${this.laws[law.value]} parameters (active law)</option>` +
       '<option value="unit">unit, estimator, demand</option></select><table>' +
       // The law's rows without their prefix (the group names the law; the title has it all).
-      rows.map((p) => `<tr><td title="${p.name}">${group === 'law' ? p.name.slice(prefix.length) : p.name}</td>` +
+      // Long names break after a dot or an underscore, not inside a word.
+      rows.map((p) => `<tr><td title="${p.name}">${breakable(group === 'law' ? p.name.slice(prefix.length) : p.name)}</td>` +
         `<td><input data-name="${p.name}" type="text"` +
         ` inputmode="decimal" value="${shownText(p, p.value)}" title="${shownRange(p).text}"></td>` +
         `<td class="unit">${shownUnit(p.unit)}</td>` +
