@@ -11,15 +11,24 @@ const SHOWN = {
   'm/s': ['mm/s', 1e3],
   'm/s^2': ['mm/s²', 1e3],
   'm/s^3': ['mm/s³', 1e3],
+  'Pa': ['bar', 1e-5],
   'Pa absolute': ['bar abs', 1e-5],
 };
 
+// A unit may carry a note after a comma ("m, 0 = rodless"): the note stays as it is.
+function split(unit) {
+  const comma = unit.indexOf(',');
+  return comma < 0 ? [unit, ''] : [unit.slice(0, comma), unit.slice(comma)];
+}
+
 export function shownUnit(unit) {
-  return SHOWN[unit] ? SHOWN[unit][0] : unit;
+  const [base, note] = split(unit);
+  return SHOWN[base] ? SHOWN[base][0] + note : unit;
 }
 
 function factor(unit) {
-  return SHOWN[unit] ? SHOWN[unit][1] : 1;
+  const [base] = split(unit);
+  return SHOWN[base] ? SHOWN[base][1] : 1;
 }
 
 // The register value that a value typed in the shown unit stands for: i32 rows are
