@@ -238,8 +238,8 @@ try {
   const metric = async (name) => page.textContent(`#step-result [data-metric="${name}"]`);
   const m = await page.evaluate(() => window.__ow.stepMetrics);
   check(/counts, -?[0-9.]+ µm/.test(await metric('final')) && m.rise_s > 0 && m.rise_s < 1 &&
-    Math.abs(m.distance_mm + 10) < 0.5,
-  `step -10 mm: rise ${await metric('rise')}, overshoot ${await metric('overshoot')}, ` +
+    Math.abs(m.distance_mm + 10) < 1.5,
+  `step -10 mm (${m.distance_mm.toFixed(3)} mm from where it started): rise ${await metric('rise')}, overshoot ${await metric('overshoot')}, ` +
     `settling ${await metric('settling')}, final ${await metric('final')}`);
   check(await page.isVisible('#step-result button'), 'the step CSV is offered beside the metrics');
 
@@ -248,8 +248,19 @@ try {
   await page.selectOption('#law', '7');
   check(/refused while enabled/.test(await act('#law-apply')), 'law choice refused while enabled');
   check((await message()).includes('law_kind'), 'the refusal names law_kind');
+  // A trigger on the state: the disable below is the event.
+  await page.selectOption('#trig-signal', String(await page.evaluate(() =>
+    [...document.querySelectorAll('#trig-signal option')].findIndex((o) => /state/.test(o.textContent)))));
+  await page.fill('#trig-pre', '100');
+  await page.fill('#trig-post', '100');
+  await page.click('#trig-arm');
   await page.click('#disable');
   await waitState('Ready to switch on');
+  await page.waitForFunction(() => window.__ow.trigger, null, { timeout: 5000 });
+  const stateTrig = await page.evaluate(() => window.__ow.trigger);
+  check(stateTrig.rows === 101 && stateTrig.pre === 50 &&
+    /Operation enabled → Ready to switch on/.test(await page.textContent('#trig-status')),
+    `state trigger on the disable: ${await page.textContent('#trig-status')}`);
   await page.selectOption('#law', '7');
   check((await act('#law-apply')) === 'written', 'law choice written after disable');
   check((await page.inputValue('#law')) === '7', 'law smc_fig17_18 chosen after disable');

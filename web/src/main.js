@@ -114,12 +114,16 @@ function wireStepTest() {
   };
 }
 
+// The stream's `state` column: DriveState in firmware/unit/cia402.hpp's order.
+const STATE_NAMES = ['Not ready to switch on', 'Switch on disabled', 'Ready to switch on',
+  'Switched on', 'Operation enabled', 'Quick stop active', 'Fault reaction active', 'Fault'];
+
 function wireTrigger() {
   $('trig-signal').innerHTML = TRIGGER_SIGNALS.map((s, i) => `<option value="${i}">${s.label}</option>`).join('');
   const trigger = new Trigger(stream, (rows, hit) => {
     figures.trigger = { rows: rows.length, pre: hit.pre, cycle: hit.cycle,
       consecutive: rows.every((r, i) => i === 0 || r[stream.index.cycle] === rows[i - 1][stream.index.cycle] + 1) };
-    const what = hit.signal.change ? `${hit.signal.label}: ${hit.from} → ${hit.to}`
+    const what = hit.signal.change ? `state ${STATE_NAMES[hit.from]} → ${STATE_NAMES[hit.to]}`
       : `${hit.signal.label} ${hit.from.toPrecision(4)} → ${hit.to.toPrecision(4)}`;
     $('trig-status').innerHTML = `triggered at t = ${hit.time_s.toFixed(3)} s (${what}): ` +
       `${rows.length} samples, ${hit.pre} before `;
