@@ -113,7 +113,11 @@ std::optional<bool> judge_subject(const ClaimCheck& check, const std::string& su
     return std::nullopt;
   }
   const nlohmann::json value = metrics->value(check.metric, nlohmann::json());
-  const std::string lhs = subject + ": " + check.metric + " = " + shown(value);
+  std::string lhs = subject + ": " + check.metric + " = " + shown(value);
+  // A count is 10 um on one sensor and 1 um on another: say the length as well.
+  if (check.metric == "final_error_counts" && metrics->contains("final_error_mm") &&
+      (*metrics)["final_error_mm"].is_number())
+    lhs += " (" + number((*metrics)["final_error_mm"].get<double>() * 1e3) + " um)";
   const std::string& rule = check.rule;
   if (rule == "is_true" || rule == "is_false") {
     if (!value.is_boolean()) {
@@ -168,6 +172,8 @@ const char* verdict_text(Verdict verdict) {
   switch (verdict) {
     case Verdict::reproduces:
       return "reproduces";
+    case Verdict::partly_reproduces:
+      return "partly reproduces";
     case Verdict::does_not_reproduce:
       return "does not reproduce";
     case Verdict::not_judged:
@@ -199,6 +205,17 @@ ClaimsFile load_claims(const std::string& path) {
         if (!text) throw ScenarioError(line_of(path, element) + ": experiments must list names");
         file.experiments.push_back(text->get());
       }
+    } else if (key == "captions") {
+      const auto* table = node.as_table();
+      if (!table)
+        throw ScenarioError(line_of(path, node) + ": write captions as [captions] name = \"...\"");
+      for (const auto& [caption_name, caption] : *table) {
+        const auto* text = caption.as_string();
+        if (!text)
+          throw ScenarioError(line_of(path, caption) + ": caption of '" +
+                              std::string(caption_name.str()) + "' must be a string");
+        file.captions[std::string(caption_name.str())] = text->get();
+      }
     } else if (key == "claim") {
       const auto* list = node.as_array();
       if (!list) throw ScenarioError(line_of(path, node) + ": write each claim as [[claim]]");
@@ -227,29 +244,50 @@ ClaimsFile load_claims(const std::string& path) {
       }
     } else {
       throw ScenarioError(line_of(path, node) + ": unknown key '" + key +
-                          "'; a claims file has experiments = [...] and [[claim]] tables");
+                          "'; a claims file has experiments = [...], [captions] and [[claim]] "
+                          "tables");
     }
+  }
+  for (const auto& [name, text] : file.captions) {
+    if (std::find(file.experiments.begin(), file.experiments.end(), name) == file.experiments.end())
+      throw ScenarioError(path + ": [captions] " + name +
+                          ": not an experiment listed in experiments = [...]");
   }
   return file;
 }
 
 ClaimOutcome judge_claim(const Claim& claim, const MetricsLookup& metrics_of) {
   ClaimOutcome outcome;
-  bool any_failed = false, any_unjudged = false;
-  for (const auto& check : claim.checks) {
+  bool any_failed = false, any_partial = false, any_unjudged = false;
+  for (std::size_t c = 0; c < claim.checks.size(); ++c) {
+    const auto& check = claim.checks[c];
+    std::size_t held = 0, failed = 0;
     for (const auto& subject : check.subjects) {
-      std::string evidence;
-      const auto holds = judge_subject(check, subject, metrics_of, evidence);
-      if (!holds) {
+      SubjectOutcome one{subject, c, std::nullopt, {}};
+      one.holds = judge_subject(check, subject, metrics_of, one.evidence);
+      if (!one.holds) {
         any_unjudged = true;
-        outcome.evidence.push_back(evidence + " (not judged)");
+        outcome.evidence.push_back(one.evidence + " (not judged)");
       } else {
-        any_failed = any_failed || !*holds;
-        outcome.evidence.push_back(evidence + (*holds ? " (holds)" : " (fails)"));
+        (*one.holds ? held : failed) += 1;
+        outcome.evidence.push_back(one.evidence + (*one.holds ? " (holds)" : " (fails)"));
       }
+      outcome.subjects.push_back(std::move(one));
+    }
+    // A check made for several configurations is judged per configuration: one that fails
+    // does not hide the others that hold.
+    if (check.subjects.size() > 1) {
+      outcome.configurations += check.subjects.size();
+      outcome.configurations_holding += held;
+    }
+    if (failed > 0 && (held > 0 && check.subjects.size() > 1)) {
+      any_partial = true;
+    } else if (failed > 0) {
+      any_failed = true;
     }
   }
   outcome.verdict = any_failed     ? Verdict::does_not_reproduce
+                    : any_partial  ? Verdict::partly_reproduces
                     : any_unjudged ? Verdict::not_judged
                                    : Verdict::reproduces;
   return outcome;

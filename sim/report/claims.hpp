@@ -2,7 +2,10 @@
 // The thesis's claims and how each is judged from measured metrics: claims.toml in a
 // scenario folder names, per claim, the scenarios that play the subject and the baseline,
 // the metric and the rule (docs/experiments.md). Scenario files stay pure scenarios.
+#include <cstddef>
 #include <functional>
+#include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,7 +30,10 @@ struct Claim {
 
 struct ClaimsFile {
   std::string path;
-  std::vector<std::string> experiments;  // the scenarios the folder should hold
+  // The scenarios the folder should hold, in the thesis's order (the page's order).
+  std::vector<std::string> experiments;
+  // [captions]: what each experiment shows, by name (each must be listed in experiments).
+  std::map<std::string, std::string> captions;
   std::vector<Claim> claims;
 };
 
@@ -37,12 +43,26 @@ const std::vector<std::pair<std::string, std::string>>& claim_rules();
 // Throws ScenarioError naming the file, line and field.
 ClaimsFile load_claims(const std::string& path);
 
-enum class Verdict { reproduces, does_not_reproduce, not_judged };
+// partly_reproduces: a check made for several configurations (subject = [...]) holds for
+// some of them and fails for others, and no other check fails; the page says which.
+enum class Verdict { reproduces, partly_reproduces, does_not_reproduce, not_judged };
 const char* verdict_text(Verdict verdict);
+
+// One subject of one check: holds, fails, or cannot be judged (nullopt), with the numbers.
+struct SubjectOutcome {
+  std::string subject;
+  std::size_t check = 0;  // index into Claim::checks
+  std::optional<bool> holds;
+  std::string evidence;
+};
 
 struct ClaimOutcome {
   Verdict verdict = Verdict::not_judged;
-  std::vector<std::string> evidence;  // one line per subject and check, with the numbers
+  std::vector<std::string> evidence;     // one line per subject and check, with the numbers
+  std::vector<SubjectOutcome> subjects;  // the same, as data: one per subject and check
+  // Over the checks that name several configurations: how many of their subjects hold.
+  std::size_t configurations = 0;
+  std::size_t configurations_holding = 0;
 };
 
 // The metrics of a scenario by name; nullptr if it is missing or its run failed, with a

@@ -128,4 +128,22 @@ const nlohmann::json* metrics_of(const Experiment& experiment) {
   return it != summary.end() && it->is_object() ? &*it : nullptr;
 }
 
+std::optional<fw::control::SlidingModeParams<float>> smc_of(const Experiment& experiment) {
+  if (!experiment.scenario.closed_loop) return std::nullopt;
+  const auto& unit = experiment.scenario.controller.unit;
+  if (!fw::control::is_sliding_mode(unit.law_kind)) return std::nullopt;
+  return unit.law.smc[static_cast<std::size_t>(unit.law_kind)];
+}
+
+std::vector<std::pair<std::string, nlohmann::json>> law_parameters(const Experiment& experiment) {
+  std::vector<std::pair<std::string, nlohmann::json>> out;
+  if (!experiment.scenario.closed_loop) return out;
+  const std::string prefix = law_of(experiment) + ".";
+  const auto parameters = scenario_to_json(experiment.scenario);
+  if (!parameters.contains("controller")) return out;
+  for (const auto& [key, value] : parameters["controller"].items())
+    if (key.starts_with(prefix)) out.emplace_back(key.substr(prefix.size()), value);
+  return out;
+}
+
 }  // namespace servopneu::sim::report

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "firmware/control/sliding_mode.hpp"
 #include "sim/open_loop.hpp"
 #include "sim/scenario.hpp"
 #include "sim/sweep.hpp"
@@ -39,5 +40,12 @@ std::string law_of(const Experiment& experiment);
 std::string move_of(const Scenario& scenario);
 std::string sensor_of(const Scenario& scenario);
 const nlohmann::json* metrics_of(const Experiment& experiment);
+
+// The sliding mode design the experiment's unit runs (lines, layers), if its law is one.
+std::optional<fw::control::SlidingModeParams<float>> smc_of(const Experiment& experiment);
+
+// The law's effective parameters as summary.json records them ("smc_fig9_10.surface.e_k" =
+// 0.0005): the controller keys that start with the law's name.
+std::vector<std::pair<std::string, nlohmann::json>> law_parameters(const Experiment& experiment);
 
 }  // namespace servopneu::sim::report

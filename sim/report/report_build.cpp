@@ -84,9 +84,19 @@ nlohmann::json claims_json(const ReportData& data) {
   const auto outcomes = judge_claims(data);
   for (std::size_t i = 0; i < outcomes.size(); ++i) {
     const auto& claim = data.claims->claims[i];
+    nlohmann::json subjects = nlohmann::json::array();
+    for (const auto& subject : outcomes[i].subjects)
+      subjects.push_back(
+          {{"subject", subject.subject},
+           {"check", subject.check},
+           {"holds", subject.holds ? nlohmann::json(*subject.holds) : nlohmann::json()},
+           {"evidence", subject.evidence}});
     out.push_back({{"id", claim.id},
                    {"text", claim.text},
                    {"verdict", verdict_text(outcomes[i].verdict)},
+                   {"configurations", outcomes[i].configurations},
+                   {"configurations_holding", outcomes[i].configurations_holding},
+                   {"subjects", std::move(subjects)},
                    {"evidence", outcomes[i].evidence}});
   }
   return out;

@@ -1,7 +1,8 @@
 #pragma once
-// index.html of `servopneu report`: one self-contained page (inline CSS and SVG, no
-// scripts, nothing fetched) with the claims judged, the comparison table, the robustness
-// summary and every experiment's plots; the CSVs it links lie beside it.
+// index.html of `servopneu report`: one self-contained page (inline CSS and SVG, one small
+// inline script for PNG downloads, nothing fetched) with the claims judged, the comparison
+// of all laws, the robustness summary and every experiment's plots; the CSVs it links lie
+// beside it.
 #include <optional>
 #include <string>
 #include <vector>
@@ -29,6 +30,10 @@ struct ReportData {
   double sweeps_wall_s = 0;
   unsigned jobs = 1;
 };
+
+// The experiments in the order of the claims file's experiments = [...] (the thesis's),
+// then any others in name order.
+std::vector<const Experiment*> thesis_order(const ReportData& data);
 
 // The claims judged on the experiments' metrics, in file order.
 std::vector<ClaimOutcome> judge_claims(const ReportData& data);

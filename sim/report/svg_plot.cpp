@@ -34,6 +34,7 @@ std::pair<double, double> data_range(const std::vector<Series>& series, bool alo
   double lo = std::numeric_limits<double>::infinity();
   double hi = -lo;
   for (const auto& s : series) {
+    if (s.guide) continue;
     for (std::size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i) {
       const double v = along_x ? s.x[i] : s.y[i];
       if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
@@ -111,13 +112,49 @@ std::string polylines(const Series& s, const Box& box, const Scale& to_x, const 
   }
   std::string out;
   for (const auto& line : lines) {
-    out += "<polyline fill=\"none\" stroke=\"" + xml_escape(s.color) + "\" stroke-width=\"1.3\"";
+    out += "<polyline fill=\"none\" stroke=\"" + xml_escape(s.color) + "\" stroke-width=\"" +
+           (s.guide ? "1" : "1.3") + "\"";
     if (s.dashed) out += " stroke-dasharray=\"5 3\"";
     out += " points=\"";
     for (std::size_t k = 0; k < line.size(); ++k)
       out += (k ? " " : "") + px(line[k].x) + "," + px(line[k].y);
     out += "\"/>\n";
   }
+  return out;
+}
+
+// The legend, and the top of the plot area below it: rows under the title that wrap at the
+// plot's width (so it never covers data or the title), or a column at the right.
+std::string legend_svg(const Plot& plot, double w, double& top) {
+  std::string out;
+  auto item = [&out](const Series& series, double x, double y) {
+    out += "<line x1=\"" + px(x) + "\" y1=\"" + px(y - 4) + "\" x2=\"" + px(x + 18) + "\" y2=\"" +
+           px(y - 4) + "\" stroke=\"" + xml_escape(series.color) + "\" stroke-width=\"2\"" +
+           (series.dashed ? " stroke-dasharray=\"5 3\"" : "") + "/>\n";
+    out += "<text x=\"" + px(x + 22) + "\" y=\"" + px(y) + "\">" + xml_escape(series.label) +
+           "</text>\n";
+  };
+  if (plot.legend_column_px > 0) {
+    double y = top + 8;
+    for (const auto& series : plot.series) {
+      item(series, w - kRight - plot.legend_column_px + 10, y);
+      y += 14;
+    }
+    return out;
+  }
+  if (plot.series.size() < 2) return out;  // one line: the title and the axis say it
+  constexpr double kRow = 14, kCharPx = 6.2;
+  double x = kLeft, y = 30;
+  for (const auto& series : plot.series) {
+    const double item_w = 30 + kCharPx * static_cast<double>(series.label.size());
+    if (x > kLeft && x + item_w > w - kRight) {
+      x = kLeft;
+      y += kRow;
+    }
+    item(series, x, y);
+    x += item_w;
+  }
+  top = y + 8;
   return out;
 }
 
@@ -209,7 +246,9 @@ std::string tick_label(double value, double step) {
 
 std::string render_svg(const Plot& plot) {
   const double w = plot.width_px, h = plot.height_px;
-  const Box box{kLeft, kTop, w - kRight, h - kBottom};
+  double top = kTop;
+  const std::string legend = legend_svg(plot, w, top);
+  const Box box{kLeft, top, w - kRight - plot.legend_column_px, h - kBottom};
   // A fixed range must be a range: an empty one is widened like constant data.
   auto fixed = [](std::pair<double, double> r) {
     return r.second > r.first ? r : padded(r.first, r.second);
@@ -262,16 +301,7 @@ std::string render_svg(const Plot& plot) {
 
   for (const auto& s : plot.series) out += polylines(s, box, sx, sy, plot.max_buckets);
 
-  // Legend along the top edge, right-aligned, so it never covers data.
-  double legend_x = box.x1;
-  for (auto it = plot.series.rbegin(); it != plot.series.rend(); ++it) {
-    const double text_w = 6.5 * static_cast<double>(it->label.size());
-    legend_x -= text_w + 30;
-    out += "<line x1=\"" + px(legend_x) + "\" y1=\"12\" x2=\"" + px(legend_x + 20) +
-           "\" y2=\"12\" stroke=\"" + xml_escape(it->color) + "\" stroke-width=\"2\"" +
-           (it->dashed ? " stroke-dasharray=\"5 3\"" : "") + "/>\n";
-    out += "<text x=\"" + px(legend_x + 24) + "\" y=\"16\">" + xml_escape(it->label) + "</text>\n";
-  }
+  out += legend;
   out += "</svg>\n";
   return out;
 }

@@ -17,9 +17,13 @@ struct Series {
   std::vector<double> y;
   std::string color = "#1f77b4";
   bool dashed = false;
+  // A line drawn for reference (a sliding line, a layer's edge): thinner, and left out of
+  // the automatic range so it never zooms the data away.
+  bool guide = false;
 };
 
 struct Plot {
+  std::string id;  // short file-name stem for downloads: "phase_plane"
   std::string title;
   std::string x_label;
   std::string y_label;
@@ -28,8 +32,11 @@ struct Plot {
   std::optional<std::pair<double, double>> x_range;
   std::optional<std::pair<double, double>> y_range;
   int width_px = 560;
-  int height_px = 250;
+  int height_px = 290;
   std::size_t max_buckets = 300;  // decimation: at most ~4 points per bucket are drawn
+  // > 0: the legend is a column of this width at the right instead of a row along the top
+  // (for plots with many series).
+  int legend_column_px = 0;
 };
 
 // The SVG element, without an xmlns (inline in HTML5 the parser supplies the namespace).

@@ -13,6 +13,7 @@ import subprocess
 import sys
 import tempfile
 import unittest
+import urllib.parse
 import xml.etree.ElementTree as ET
 
 BINARY = sys.argv[1]
@@ -32,6 +33,8 @@ duration_s = 0.6
 """
 
 CLAIMS = """experiments = ["smc", "linear/pid", "not_written_yet"]
+[captions]
+smc = "The sliding mode law & its caption."
 [[claim]]
 id = "accuracy"
 text = "within one count"
@@ -76,9 +79,10 @@ class ReportCommand(unittest.TestCase):
         self.assertRegex(r.stdout, r"8 sweep runs in [0-9.]+ s: [0-9.]+ runs/s")
         with open(os.path.join(self.out, "index.html")) as f:
             page = f.read()
-        # Opens from disk: nothing fetched, no scripts.
+        # Opens from disk: nothing fetched, one inline script (PNG downloads).
         self.assertIsNone(re.search(r"https?://", page))
-        self.assertNotIn("<script", page)
+        self.assertEqual(page.count("<script"), 1)
+        self.assertIn("<script>", page)
         self.assertNotIn("<link", page)
         self.assertIsNone(re.search(r"\bsrc=", page))
         for name in ("smc", "linear/pid"):
@@ -91,15 +95,33 @@ class ReportCommand(unittest.TestCase):
             self.assertTrue(os.path.exists(os.path.join(self.out, "runs", name, "summary.json")))
         # The claims table: a verdict per claim, and the missing file said plainly.
         self.assertIn("<b>accuracy</b>", page)
-        self.assertRegex(page, r'class="(reproduces|does-not-reproduce)">(reproduces|does not reproduce)<')
+        self.assertRegex(page, r'class="(reproduces|partly-reproduces|does-not-reproduce)">'
+                               r'(reproduces|partly reproduces|does not reproduce)')
         self.assertIn("<b>needs_a_missing_file</b>", page)
         self.assertIn('class="not-judged">not judged<', page)
         self.assertIn("<code>not_written_yet.toml</code>", page)
         with open(os.path.join(self.out, "claims.json")) as f:
             claims = {c["id"]: c for c in json.load(f)}
         self.assertEqual(claims["needs_a_missing_file"]["verdict"], "not judged")
-        self.assertIn(claims["accuracy"]["verdict"], ("reproduces", "does not reproduce"))
+        self.assertIn(claims["accuracy"]["verdict"],
+                      ("reproduces", "partly reproduces", "does not reproduce"))
         self.assertEqual(len(claims["accuracy"]["evidence"]), 2)
+        # Judged per configuration: each subject with its own verdict.
+        self.assertEqual([c["subject"] for c in claims["accuracy"]["subjects"]], ["smc", "linear/pid"])
+        self.assertEqual(claims["accuracy"]["configurations"], 2)
+        holding = sum(1 for c in claims["accuracy"]["subjects"] if c["holds"])
+        self.assertEqual(claims["accuracy"]["configurations_holding"], holding)
+        self.assertEqual(claims["accuracy"]["verdict"],
+                         {0: "does not reproduce", 1: "partly reproduces", 2: "reproduces"}[holding])
+        # The claims file's order (the thesis's), not the name order, with the caption.
+        self.assertLess(page.index('<h3 id="exp-smc">'), page.index('<h3 id="exp-linear.pid">'))
+        self.assertIn('<p class="caption">The sliding mode law &amp; its caption.</p>', page)
+        # The final error in um beside the counts (10 um per count here).
+        with open(os.path.join(self.out, "runs", "smc", "summary.json")) as f:
+            smc_metrics = json.load(f)["metrics"]
+        self.assertIn("<th>final error [um]</th><th>1 count [um]</th>", page)
+        self.assertIn('<td class="num">%.1f</td><td class="num">10</td>'
+                      % (smc_metrics["final_error_mm"] * 1e3), page)
         # Comparison table and CSV.
         with open(os.path.join(self.out, "comparison.csv")) as f:
             rows = list(csv.DictReader(f))
@@ -113,12 +135,35 @@ class ReportCommand(unittest.TestCase):
         self.assertIn('href="sweeps/quick/runs.csv"', page)
         with open(os.path.join(self.out, "sweeps", "quick", "runs.csv")) as f:
             self.assertEqual(len(list(csv.DictReader(f))), 8)
-        # Every plot is well-formed SVG: 6 per closed-loop experiment.
+        # Every figure is well-formed SVG: 7 for the sliding mode law (with s(t)), 6 for
+        # PID, the 2 overlays of both laws on the move, 2 heat maps of the quick grid.
         svgs = re.findall(r"<svg.*?</svg>", page, re.S)
-        self.assertEqual(len(svgs), 12)
+        self.assertEqual(len(svgs), 17)
+        heat = [svg for svg in svgs if 'class="plot heat"' in svg]
+        self.assertEqual(len(heat), 2)
         for svg in svgs:
             root = ET.fromstring(svg)
-            self.assertTrue(root.findall("polyline"), "a plot without a line")
+            if svg not in heat:
+                self.assertTrue(root.findall("polyline"), "a plot without a line")
+        self.assertIn("<title>Pass rate: step_mm x axis.payload_kg</title>", page)
+        self.assertIn("settling_time_s over the settled runs (", page)
+        # The sliding lines are drawn in the sliding mode law's phase plane, not in PID's.
+        smc_block = page[page.index('<h3 id="exp-smc">'):page.index('<h3 id="exp-linear.pid">')]
+        pid_block = page[page.index('<h3 id="exp-linear.pid">'):]
+        self.assertIn("sliding lines s = 0 (lambda2 = ", smc_block)
+        self.assertIn("<title>Sliding variable s(t)</title>", smc_block)
+        self.assertNotIn("sliding line", pid_block)
+        # Every figure downloads: its SVG link decodes to the same figure as a standalone file.
+        links = re.findall(r'<a class="svg" download="([^"]+)\.svg" href="data:image/svg\+xml;'
+                           r'charset=utf-8,([^"]*)">SVG</a> <a class="png" href="#" '
+                           r'data-file="([^"]+)\.png">PNG</a>', page)
+        self.assertEqual(len(links), len(svgs))
+        for (svg_name, data, png_name), svg in zip(links, svgs):
+            self.assertEqual(svg_name, png_name)
+            standalone = urllib.parse.unquote(data)
+            root = ET.fromstring(standalone)
+            self.assertEqual(root.tag, "{http://www.w3.org/2000/svg}svg")
+            self.assertEqual(standalone.replace(' xmlns="http://www.w3.org/2000/svg"', "", 1), svg)
         for title in ("Time response", "Valve command", "Phase plane", "Phase plane near the target",
                       "Error near the target", "Chamber pressures"):
             self.assertIn("<title>%s</title>" % title, page)

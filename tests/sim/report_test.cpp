@@ -5,10 +5,14 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <regex>
 
+#include "firmware/control/smc_presets.hpp"
 #include "sim/report/claims.hpp"
 #include "sim/report/experiment_plots.hpp"
+#include "sim/report/figure_html.hpp"
+#include "sim/report/heat_map.hpp"
 #include "sim/report/report_page.hpp"
 #include "sim/report/svg_plot.hpp"
 #include "sim/scenario_error.hpp"
@@ -289,13 +293,17 @@ Experiment synthetic_experiment(const std::string& name, double final_counts, do
   e.name = name;
   e.path = name + ".toml";
   e.scenario.closed_loop = true;
-  Trace trace({"t_s", "x_m", "x_meas_m", "y_d_m", "u", "e_m", "e_dot_m_s", "pa_pa", "pb_pa"});
+  // A sliding mode law, whatever the unit's default, so the page draws its lines.
+  e.scenario.controller.unit.law_kind = fw::control::LawKind::smc_fig17_18;
+  Trace trace({"t_s", "x_m", "v_m_s", "x_meas_m", "y_d_m", "y_d_dot_m_s", "u_law", "u", "e_m",
+               "e_dot_m_s", "pa_pa", "pb_pa"});
   for (int k = 0; k < 500; ++k) {
     const double t = k * 0.002;
     const double y_d = t < 0.1 ? 0.1 : 0.15;
     const double x = t < 0.1 ? 0.1 : 0.15 - 0.05 * std::exp(-(t - 0.1) / 0.05);
     const double v = t < 0.1 ? 0.0 : std::exp(-(t - 0.1) / 0.05);
-    trace.add_row({t, x, x, y_d, std::tanh(100 * (y_d - x)), y_d - x, -v, 4e5, 3e5});
+    const double u = std::tanh(100 * (y_d - x));
+    trace.add_row({t, x, v, x, y_d, 0.0, u, u, y_d - x, -v, 4e5, 3e5});
   }
   nlohmann::json metrics = {{"final_error_mm", final_counts * 0.01},
                             {"final_error_counts", final_counts},
@@ -320,10 +328,21 @@ TEST_F(ClaimsFileTest, JudgesFromTheMetricsAndSaysWhatIsMissing) {
   data.experiments.push_back(synthetic_experiment("slow", 3, 0.7, 1.2, false));
   const auto outcomes = judge_claims(data);
   ASSERT_EQ(outcomes.size(), 4u);
-  EXPECT_EQ(outcomes[0].verdict, Verdict::does_not_reproduce);  // slow: 3 counts
-  EXPECT_EQ(outcomes[1].verdict, Verdict::reproduces);          // 2.5 bar > 1.2 bar
-  EXPECT_EQ(outcomes[2].verdict, Verdict::not_judged);          // "absent" is missing
-  EXPECT_EQ(outcomes[3].verdict, Verdict::does_not_reproduce);  // slow: 0.7 mm
+  // Claims made for two configurations: fast holds, slow does not; one failure does not
+  // hide the configuration that holds.
+  EXPECT_EQ(outcomes[0].verdict, Verdict::partly_reproduces);  // slow: 3 counts
+  EXPECT_EQ(outcomes[0].configurations, 2u);
+  EXPECT_EQ(outcomes[0].configurations_holding, 1u);
+  ASSERT_EQ(outcomes[0].subjects.size(), 2u);
+  EXPECT_EQ(outcomes[0].subjects[0].subject, "fast");
+  EXPECT_EQ(outcomes[0].subjects[0].holds, std::optional<bool>(true));
+  EXPECT_EQ(outcomes[0].subjects[1].holds, std::optional<bool>(false));
+  // The count as a length: 3 counts of 10 um.
+  EXPECT_NE(outcomes[0].subjects[1].evidence.find("(30 um)"), std::string::npos)
+      << outcomes[0].subjects[1].evidence;
+  EXPECT_EQ(outcomes[1].verdict, Verdict::reproduces);         // 2.5 bar > 1.2 bar
+  EXPECT_EQ(outcomes[2].verdict, Verdict::not_judged);         // "absent" is missing
+  EXPECT_EQ(outcomes[3].verdict, Verdict::partly_reproduces);  // slow: 0.7 mm
   ASSERT_EQ(outcomes[1].evidence.size(), 1u);
   EXPECT_NE(outcomes[1].evidence[0].find("2.5"), std::string::npos) << outcomes[1].evidence[0];
   EXPECT_NE(outcomes[1].evidence[0].find("1.2"), std::string::npos) << outcomes[1].evidence[0];
@@ -332,6 +351,10 @@ TEST_F(ClaimsFileTest, JudgesFromTheMetricsAndSaysWhatIsMissing) {
   // A failing check decides even when another cannot be judged.
   data.experiments[0] = synthetic_experiment("fast", 0, 0.1, 2.5, false);
   EXPECT_EQ(judge_claims(data)[2].verdict, Verdict::does_not_reproduce);
+  // Every configuration failing is not "partly".
+  data.experiments[0] = synthetic_experiment("fast", 2, 0.9, 2.5, true);
+  EXPECT_EQ(judge_claims(data)[0].verdict, Verdict::does_not_reproduce);
+  EXPECT_EQ(judge_claims(data)[0].configurations_holding, 0u);
 }
 
 TEST_F(ClaimsFileTest, PageHoldsEveryExperimentTheClaimsAndTheComparison) {
@@ -352,7 +375,10 @@ TEST_F(ClaimsFileTest, PageHoldsEveryExperimentTheClaimsAndTheComparison) {
   EXPECT_EQ(page.rfind("<!DOCTYPE html>", 0), 0u);
   EXPECT_EQ(page.find("http:"), std::string::npos);
   EXPECT_EQ(page.find("https:"), std::string::npos);
-  EXPECT_EQ(page.find("<script"), std::string::npos);
+  // One inline script (the PNG downloads), nothing loaded.
+  EXPECT_EQ(page.find("<script"), page.rfind("<script"));
+  EXPECT_NE(page.find("<script>"), std::string::npos);
+  EXPECT_EQ(page.find(" src="), std::string::npos);
   for (const char* id : {"exp-fast", "exp-slow", "exp-broken"})
     EXPECT_NE(page.find(std::string("id=\"") + id + "\""), std::string::npos) << id;
   for (const char* claim : {"accuracy", "pnm", "stall", "overshoot"})
@@ -363,11 +389,33 @@ TEST_F(ClaimsFileTest, PageHoldsEveryExperimentTheClaimsAndTheComparison) {
   EXPECT_NE(page.find("<code>absent.toml</code>"), std::string::npos);  // said plainly
   EXPECT_NE(page.find("the twin diverged"), std::string::npos);
   EXPECT_NE(page.find("runs/fast/trace.csv"), std::string::npos);
-  // Time response, valve, phase plane, zoomed phase plane, error, pressures for each run.
+  // Time response, valve, s(t), phase plane, zoomed phase plane, error, pressures for each
+  // run (a sliding mode law), and the two overlays of all laws on the move.
   std::size_t plots = 0;
   for (std::size_t at = page.find("<svg"); at != std::string::npos; at = page.find("<svg", at + 1))
     ++plots;
-  EXPECT_EQ(plots, 2u * 6u);
+  EXPECT_EQ(plots, 2u * 7u + 2u);
+  // Every figure downloads: an SVG data link and a PNG link per plot.
+  std::size_t svg_links = 0, png_links = 0;
+  for (std::size_t at = page.find("class=\"svg\" download="); at != std::string::npos;
+       at = page.find("class=\"svg\" download=", at + 1))
+    ++svg_links;
+  for (std::size_t at = page.find("class=\"png\""); at != std::string::npos;
+       at = page.find("class=\"png\"", at + 1))
+    ++png_links;
+  EXPECT_EQ(svg_links, plots);
+  EXPECT_EQ(png_links, plots);
+  EXPECT_NE(page.find("href=\"data:image/svg+xml;charset=utf-8,%3Csvg "
+                      "xmlns=%22http%3A//www.w3.org/2000/svg%22"),
+            std::string::npos);
+  // The final error in um beside the counts: slow ends 3 counts = 30 um off.
+  EXPECT_NE(page.find("<th>final error [um]</th><th>1 count [um]</th>"), std::string::npos);
+  EXPECT_NE(
+      page.find("<td class=\"num\">3</td><td class=\"num\">30.0</td><td class=\"num\">10</td>"),
+      std::string::npos);
+  EXPECT_NE(page.find("partly reproduces"), std::string::npos);
+  EXPECT_NE(page.find("1 of 2 configurations hold"), std::string::npos);
+  EXPECT_NE(page.find("All laws on"), std::string::npos);
   // Each plot is well formed XML on its own.
   for (std::size_t at = page.find("<svg"); at != std::string::npos;
        at = page.find("<svg", at + 1)) {
@@ -378,6 +426,233 @@ TEST_F(ClaimsFileTest, PageHoldsEveryExperimentTheClaimsAndTheComparison) {
   EXPECT_NE(page.find("Phase plane near the target"), std::string::npos);
   EXPECT_NE(page.find("Chamber pressures"), std::string::npos);
   EXPECT_NE(page.find("Error near the target"), std::string::npos);
+}
+
+// The series of `plot` whose label starts with `prefix`, or nullptr.
+const Series* series_of(const Plot& plot, const std::string& prefix) {
+  for (const auto& s : plot.series)
+    if (s.label.rfind(prefix, 0) == 0) return &s;
+  return nullptr;
+}
+
+const Plot* plot_of(const std::vector<Plot>& plots, const std::string& id) {
+  for (const auto& p : plots)
+    if (p.id == id) return &p;
+  return nullptr;
+}
+
+TEST(ExperimentPlots, PhasePlanesDrawTheSlidingLinesSwitchingAtEkAndTheLayers) {
+  const auto smc = fw::control::smc_preset<float>(fw::control::SmcConfig::fig9_10);
+  const Experiment e = synthetic_experiment("fig9_10", 0, 0.1, 2.5, true);
+  const auto plots = experiment_plots(e.result->trace, 10e-6, smc);
+  const Plot* phase = plot_of(plots, "phase_plane");
+  ASSERT_NE(phase, nullptr);
+  const Series* line = series_of(*phase, "sliding lines s = 0");
+  ASSERT_NE(line, nullptr);
+  EXPECT_TRUE(line->guide);
+  // Each straight piece has the slope -1/lambda of the firmware's surface there: lambda2
+  // beyond e_k, lambda1 within it (the synthetic error runs from 50 mm to 0).
+  const double e_k_mm = smc.surface.e_k_m * 1e3;
+  std::size_t far = 0, near = 0;
+  for (std::size_t i = 0; i + 1 < line->x.size(); ++i) {
+    if (!std::isfinite(line->x[i]) || !std::isfinite(line->x[i + 1])) continue;
+    const double slope = (line->y[i + 1] - line->y[i]) / (line->x[i + 1] - line->x[i]);
+    const double mid_mm = (line->x[i] + line->x[i + 1]) / 2;
+    const bool beyond = std::abs(mid_mm) > e_k_mm;
+    const double lambda_s = beyond ? smc.surface.lambda2_far_s : smc.surface.lambda1_near_s;
+    EXPECT_NEAR(slope, -1.0 / lambda_s, 1e-3) << "piece around e = " << mid_mm << " mm";
+    (beyond ? far : near) += 1;
+  }
+  EXPECT_GE(far, 1u);
+  EXPECT_EQ(near, 1u);
+  EXPECT_NE(series_of(*phase, "switch of lines e = +-e_k"), nullptr);
+  EXPECT_NE(series_of(*phase, "boundary layer s = +-s_k"), nullptr);
+  EXPECT_NE(series_of(*phase, "accel. correction +-s_a"), nullptr);
+  // The guides leave the range to the data: the 170 mm layer does not zoom the plane out.
+  ASSERT_TRUE(phase->x_range.has_value());
+  EXPECT_LT(phase->x_range->second, 60.0);
+  const Plot* zoom = plot_of(plots, "phase_plane_near_target");
+  ASSERT_NE(zoom, nullptr);
+  EXPECT_NE(series_of(*zoom, "sliding lines s = 0"), nullptr);
+  EXPECT_NE(series_of(*zoom, "true (y_d - x"), nullptr);
+  EXPECT_NE(series_of(*zoom, "unit's estimate"), nullptr);
+  // s(t) is the firmware's surface on the unit's e and e'.
+  const Plot* s = plot_of(plots, "sliding_variable");
+  ASSERT_NE(s, nullptr);
+  const Series* s_series = series_of(*s, "s");
+  ASSERT_NE(s_series, nullptr);
+  const auto e_m = e.result->trace.column("e_m");
+  const auto e_dot = e.result->trace.column("e_dot_m_s");
+  for (const std::size_t i : {0u, 60u, 200u}) {
+    const float expected =
+        fw::control::surface(smc.surface, static_cast<float>(e_m[i]), static_cast<float>(e_dot[i]));
+    EXPECT_DOUBLE_EQ(s_series->y[i], 1e3 * static_cast<double>(expected));
+  }
+  // u_law beside u.
+  const Plot* command = plot_of(plots, "valve_command");
+  ASSERT_NE(command, nullptr);
+  EXPECT_NE(series_of(*command, "u_law"), nullptr);
+  EXPECT_NE(series_of(*command, "u (to the valve)"), nullptr);
+  // Drawn on the page.
+  const std::string svg = render_svg(*phase);
+  EXPECT_EQ(xml_problem(svg), "");
+  EXPECT_NE(svg.find("sliding lines s = 0 (lambda2 = 0.05 s, lambda1 = 0.16 s)"),
+            std::string::npos);
+  // A law that is not sliding mode gets no lines and no s(t).
+  const auto pid_plots = experiment_plots(e.result->trace, 10e-6, std::nullopt);
+  EXPECT_EQ(plot_of(pid_plots, "sliding_variable"), nullptr);
+  EXPECT_EQ(series_of(*plot_of(pid_plots, "phase_plane"), "sliding"), nullptr);
+}
+
+// With 1 um counts the run ends 40 counts short: outside a fixed +-25 counts window.
+TEST(ExperimentPlots, ZoomViewsAreCentredOnTheFinalStateAndHoldTheTarget) {
+  Trace trace({"t_s", "x_m", "v_m_s", "y_d_m", "y_d_dot_m_s", "u_law", "u", "e_m", "e_dot_m_s",
+               "pa_pa", "pb_pa"});
+  const double final_error_m = 40e-6;
+  for (int k = 0; k < 500; ++k) {
+    const double t = k * 0.002;
+    const double y_d = 0.15;
+    const double x = y_d - final_error_m - 0.01 * std::exp(-t / 0.05);
+    const double v = 0.2 * std::exp(-t / 0.05);
+    trace.add_row({t, x, v, y_d, 0.0, 0.1, 0.1, y_d - x, -v, 4e5, 3e5});
+  }
+  const auto plots = experiment_plots(trace, 1e-6, std::nullopt);
+  const double final_mm = final_error_m * 1e3;
+  for (const char* id : {"phase_plane_near_target", "error_near_target"}) {
+    const Plot* p = plot_of(plots, id);
+    ASSERT_NE(p, nullptr) << id;
+    const auto range = std::string(id) == "error_near_target" ? p->y_range : p->x_range;
+    ASSERT_TRUE(range.has_value()) << id;
+    EXPECT_LT(range->first, final_mm) << id;
+    EXPECT_GT(range->second, final_mm) << id;
+    EXPECT_LT(range->first, 0.0) << id << ": the target stays in view";
+    EXPECT_NEAR((range->first + range->second) / 2, final_mm, 1e-6) << id;
+    // No wider than needed: the window or the final error plus a margin.
+    EXPECT_LE(range->second - range->first, 2 * 1.1 * final_mm + 1e-6) << id;
+  }
+  const auto r = zoom_range(0.001, 0.25);
+  EXPECT_DOUBLE_EQ(r.first, 0.001 - 0.25);
+  EXPECT_DOUBLE_EQ(r.second, 0.001 + 0.25);
+}
+
+SweepResult synthetic_sweep() {
+  SweepResult sweep;
+  sweep.grid.file = "grid.toml";
+  sweep.grid.axes = {{"step_mm", "grid.toml:3", {"1.0", "20.0"}},
+                     {"axis.payload_kg", "grid.toml:4", {"0.0", "5.0"}},
+                     {"axis.inclination_deg", "grid.toml:5", {"0.0"}}};
+  for (std::size_t i = 0; i < 4; ++i) {
+    SweepPoint point;
+    point.index = i;
+    point.values = {i / 2 ? "20.0" : "1.0", i % 2 ? "5.0" : "0.0", "0.0"};
+    sweep.points.push_back(point);
+    SweepRun run;
+    const bool settled = i != 3;
+    run.metrics = {{"final_error_mm", 0.0},
+                   {"final_error_counts", settled ? 0 : 4},
+                   {"overshoot_mm", 0.1},
+                   {"settling_time_s", settled ? nlohmann::json(0.1 * (i + 1)) : nlohmann::json()},
+                   {"settled", settled}};
+    run.failure = settled ? "" : "final error 4 counts; not settled";
+    sweep.runs.push_back(run);
+  }
+  return sweep;
+}
+
+TEST(HeatMaps, PassRateOverTwoGridKeysWithTheRunsOfEachCell) {
+  const SweepResult sweep = synthetic_sweep();
+  const auto pairs = heat_map_pairs(sweep.grid);
+  // The step against the payload; the single-valued inclination does not vary.
+  ASSERT_EQ(pairs.size(), 1u);
+  EXPECT_EQ(pairs[0], std::make_pair(std::string("step_mm"), std::string("axis.payload_kg")));
+  const auto map = pass_rate_map(sweep, "step_mm", "axis.payload_kg");
+  ASSERT_TRUE(map.has_value());
+  ASSERT_EQ(map->cells.size(), 2u);
+  EXPECT_EQ(map->cells[0][0].passed, 1u);  // payload 0, step 1
+  EXPECT_EQ(map->cells[1][1].passed, 0u);  // payload 5, step 20: the failing point
+  EXPECT_EQ(map->cells[1][1].runs, 1u);
+  EXPECT_FALSE(pass_rate_map(sweep, "step_mm", "no.such_key").has_value());
+  const std::string svg = render_heat_map(*map);
+  EXPECT_EQ(xml_problem(svg), "");
+  EXPECT_NE(svg.find(">100 (1)</text>"), std::string::npos);
+  EXPECT_NE(svg.find(">0 (1)</text>"), std::string::npos);
+}
+
+TEST(RobustnessSection, ShowsHeatMapsAndSettlingOverTheSettledRuns) {
+  ReportData data;
+  data.scenario_dir = "scenarios/x";
+  data.experiments.push_back(synthetic_experiment("fast", 0, 0.1, 2.5, true));
+  SweepSection section;
+  section.name = "grid";
+  section.result = synthetic_sweep();
+  section.summary = sweep_summary(section.result);
+  data.sweeps.push_back(section);
+  const std::string page = render_report_page(data);
+  EXPECT_NE(page.find("<title>Pass rate: step_mm x axis.payload_kg</title>"), std::string::npos);
+  // Settling times 0.1, 0.2, 0.3 s of the 3 runs that settled; one never did.
+  EXPECT_NE(page.find("settling_time_s over the settled runs (1 never settled)</td>"
+                      "<td class=\"num\">0.2</td><td class=\"num\">0.28</td>"
+                      "<td class=\"num\">0.29</td><td class=\"num\">0.3</td>"),
+            std::string::npos);
+  EXPECT_NE(page.find("counts as infinitely slow"), std::string::npos);
+}
+
+TEST_F(ClaimsFileTest, ExperimentsComeInTheThesissOrderWithTheirCaptions) {
+  const std::string text = std::string(kClaims).replace(
+      0, std::string("experiments = [\"fast\", \"slow\", \"absent\"]").size(),
+      "experiments = [\"slow\", \"fast\", \"absent\"]\n[captions]\nslow = \"Fig. 1. The slow "
+      "one & its <caption>.\"\nfast = \"Fig. 2. The fast one.\"\n");
+  ReportData data;
+  data.scenario_dir = "scenarios/x";
+  data.claims = load_claims(write(text));
+  EXPECT_EQ(data.claims->captions.at("slow"), "Fig. 1. The slow one & its <caption>.");
+  data.experiments.push_back(synthetic_experiment("extra", 0, 0.1, 2.5, true));
+  data.experiments.push_back(synthetic_experiment("fast", 0, 0.1, 2.5, true));
+  data.experiments.push_back(synthetic_experiment("slow", 3, 0.7, 1.2, false));
+  const auto order = thesis_order(data);
+  ASSERT_EQ(order.size(), 3u);
+  EXPECT_EQ(order[0]->name, "slow");
+  EXPECT_EQ(order[1]->name, "fast");
+  EXPECT_EQ(order[2]->name, "extra");  // not in the list: after it
+  const std::string page = render_report_page(data);
+  const auto slow = page.find("<h3 id=\"exp-slow\">");
+  const auto fast = page.find("<h3 id=\"exp-fast\">");
+  const auto extra = page.find("<h3 id=\"exp-extra\">");
+  ASSERT_NE(slow, std::string::npos);
+  EXPECT_LT(slow, fast);
+  EXPECT_LT(fast, extra);
+  const auto caption =
+      page.find("<p class=\"caption\">Fig. 1. The slow one &amp; its &lt;caption&gt;.</p>");
+  EXPECT_GT(caption, slow);
+  EXPECT_LT(caption, fast);
+  // A caption for an experiment the list does not name is refused.
+  const std::string m = refusal(std::string(kClaims) + "\n[captions]\nnobody = \"x\"\n");
+  EXPECT_NE(m.find("[captions] nobody"), std::string::npos) << m;
+}
+
+TEST(FigureDownloads, TheSvgLinkHoldsTheStandaloneSvg) {
+  const std::string svg = render_svg(sine_plot());
+  const std::string url = svg_data_url(svg);
+  const std::string head = "data:image/svg+xml;charset=utf-8,";
+  ASSERT_EQ(url.rfind(head, 0), 0u);
+  // Nothing the attribute or the URL would read differently.
+  for (const char c : {'"', '<', '>', '#', '&', '\n'})
+    EXPECT_EQ(url.find(c), std::string::npos) << c;
+  std::string decoded;
+  for (std::size_t i = head.size(); i < url.size(); ++i) {
+    if (url[i] == '%') {
+      decoded += static_cast<char>(std::stoi(url.substr(i + 1, 2), nullptr, 16));
+      i += 2;
+    } else {
+      decoded += url[i];
+    }
+  }
+  EXPECT_EQ(decoded.rfind("<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"plot\"", 0), 0u);
+  EXPECT_EQ(decoded.substr(decoded.find(" class=")), svg.substr(4));
+  const std::string figure = figure_html(svg, "fig9_10-phase_plane", "A caption.");
+  EXPECT_NE(figure.find("download=\"fig9_10-phase_plane.svg\""), std::string::npos);
+  EXPECT_NE(figure.find("data-file=\"fig9_10-phase_plane.png\""), std::string::npos);
+  EXPECT_NE(figure.find("A caption."), std::string::npos);
 }
 
 }  // namespace
