@@ -4,7 +4,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "plant/axis_params.hpp"
 #include "sim/scenario_error.hpp"
+#include "sim/sensor_readout.hpp"
 
 namespace servopneu::sim {
 
@@ -68,6 +70,39 @@ std::string refusal(const std::string& source, const UnitParameters& params) {
   return source + ": the unit refused the [controller] parameters (limits or SSI range)";
 }
 
+// The product law's nominal axis model, as the unit's configuration (until commissioning
+// measures it): the data of the scenario's preset (geometry, moving mass, valve), the
+// payload and the supply the scenario states, the count of its sensor. Never the twin's
+// overridden parameters (friction, another valve): those are what the law must withstand.
+// A model row the scenario sets itself (any value other than the firmware default) stays.
+void fill_nominal_model(const Scenario& scenario, fw::control::ProductSmcParams<float>& law) {
+  plant::AxisParams nominal;
+  if (!plant::axis_preset(scenario.axis.preset, nominal)) return;
+  const fw::control::ProductSmcParams<float> defaults{};
+  const auto fill = [](float& field, float default_value, double value) {
+    if (field == default_value) field = static_cast<float>(value);
+  };
+  auto& m = law.model;
+  const auto& d = defaults.model;
+  fill(m.bore_m, d.bore_m, nominal.cylinder.bore_m);
+  fill(m.rod_m, d.rod_m,
+       nominal.cylinder.kind == plant::CylinderKind::rodless ? 0.0 : nominal.cylinder.rod_m);
+  fill(m.stroke_m, d.stroke_m, nominal.cylinder.stroke_m);
+  fill(m.dead_volume_a_m3, d.dead_volume_a_m3, nominal.cylinder.dead_volume_a_m3);
+  fill(m.dead_volume_b_m3, d.dead_volume_b_m3, nominal.cylinder.dead_volume_b_m3);
+  fill(m.moving_mass_kg, d.moving_mass_kg,
+       nominal.cylinder.moving_mass_kg + scenario.axis.load.payload_kg);
+  fill(m.supply_pa, d.supply_pa, scenario.axis.gas.supply_pressure_pa);
+  fill(m.atmospheric_pa, d.atmospheric_pa, scenario.axis.gas.atmospheric_pressure_pa);
+  fill(m.valve_conductance_m3_per_s_pa, d.valve_conductance_m3_per_s_pa,
+       nominal.valve.proportional.sonic_conductance_max_m3_per_s_pa);
+  fill(m.valve_critical_ratio, d.valve_critical_ratio, nominal.valve.proportional.critical_ratio);
+  fill(m.valve_overlap, d.valve_overlap, nominal.valve.proportional.overlap);
+  fill(m.friction_n, d.friction_n, nominal.friction.coulomb_n);
+  fill(law.endgame.count_m, defaults.endgame.count_m,
+       SensorReadout::resolution_of(scenario.axis.sensor));
+}
+
 }  // namespace
 
 void configure_unit(const Scenario& scenario, SimUnit& unit) {
@@ -81,6 +116,7 @@ void configure_unit(const Scenario& scenario, SimUnit& unit) {
                         " s is not a cycle time the unit accepts (100 to 100000 us)");
   }
   params.motion.kind = firmware_demand_kind(scenario.demand.kind);
+  fill_nominal_model(scenario, params.law.product_smc);
   if (!unit.set_parameters(params)) throw ScenarioError(refusal(scenario.source, params));
   fw::unit::PlcObjects plc = unit.plc();
   plc.profile_velocity_um_s = to_um(scenario.demand.velocity_m_s);

@@ -19,6 +19,7 @@
 #include "firmware/control/fuzzy_pd.hpp"
 #include "firmware/control/nonlinear_pid.hpp"
 #include "firmware/control/pid.hpp"
+#include "firmware/control/product_smc.hpp"
 #include "firmware/control/pva.hpp"
 #include "firmware/control/rbf_compensator.hpp"
 #include "firmware/control/sliding_mode.hpp"
@@ -42,8 +43,9 @@ enum class LawKind : std::uint8_t {
   adaptive_str,
   fuzzy_pd,
   neural_rbf,
+  product_smc,  // the product law (product_smc.hpp)
 };
-inline constexpr std::size_t kLawKindCount = 14;
+inline constexpr std::size_t kLawKindCount = 15;
 
 constexpr bool is_sliding_mode(LawKind k) {
   return static_cast<std::size_t>(k) < kSmcConfigCount;
@@ -67,6 +69,8 @@ constexpr const char* law_name(LawKind k) {
       return "fuzzy_pd";
     case LawKind::neural_rbf:
       return "neural_rbf";
+    case LawKind::product_smc:
+      return "product_smc";
     default:
       return is_sliding_mode(k) ? smc_config_name(smc_config(k)) : "?";
   }
@@ -106,6 +110,7 @@ struct LawParams {
   AdaptiveStrParams<Real> adaptive_str{};
   FuzzyPdParams<Real> fuzzy_pd{};
   RbfParams<Real> neural_rbf{};
+  ProductSmcParams<Real> product_smc{};
 };
 
 template <typename Real>
@@ -123,6 +128,8 @@ constexpr bool valid(const LawParams<Real>& p, LawKind k) {
       return valid(p.fuzzy_pd);
     case LawKind::neural_rbf:
       return valid(p.neural_rbf);
+    case LawKind::product_smc:
+      return valid(p.product_smc);
     default:
       return is_sliding_mode(k) && valid(p.smc[static_cast<std::size_t>(k)]);
   }
@@ -168,6 +175,9 @@ class LawBank {
       case LawKind::neural_rbf:
         rbf_.reset();
         break;
+      case LawKind::product_smc:
+        product_.reset();
+        break;
       default:
         smc_.reset();
         break;
@@ -198,6 +208,9 @@ class LawBank {
       case LawKind::neural_rbf:
         u = run(rbf_, params_.neural_rbf, in);
         break;
+      case LawKind::product_smc:
+        u = run(product_, params_.product_smc, in);
+        break;
       default:
         u = run(smc_, params_.smc[static_cast<std::size_t>(kind_)], in);
         break;
@@ -217,6 +230,7 @@ class LawBank {
   const AdaptiveStr<Real>& adaptive_str() const { return str_; }
   const FuzzyPd<Real>& fuzzy_pd() const { return fuzzy_; }
   const RbfCompensator<Real>& neural_rbf() const { return rbf_; }
+  const ProductSmc<Real>& product_smc() const { return product_; }
 
  private:
   static constexpr bool is_known(LawKind k) { return static_cast<std::size_t>(k) < kLawKindCount; }
@@ -239,6 +253,7 @@ class LawBank {
   AdaptiveStr<Real> str_{};
   FuzzyPd<Real> fuzzy_{};
   RbfCompensator<Real> rbf_{};
+  ProductSmc<Real> product_{};
 };
 
 static_assert(ControlLaw<LawBank<float>, float>);
@@ -249,5 +264,6 @@ static_assert(ControlLaw<Pva<float>, float>);
 static_assert(ControlLaw<AdaptiveStr<float>, float>);
 static_assert(ControlLaw<FuzzyPd<float>, float>);
 static_assert(ControlLaw<RbfCompensator<float>, float>);
+static_assert(ControlLaw<ProductSmc<float>, float>);
 
 }  // namespace servopneu::fw::control

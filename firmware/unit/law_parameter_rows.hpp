@@ -77,8 +77,66 @@
       P("fuzzy_pd.rule" #I "5", "label 0-6", i32, 0, 6, law.fuzzy_pd.rules[I][5]), \
       P("fuzzy_pd.rule" #I "6", "label 0-6", i32, 0, 6, law.fuzzy_pd.rules[I][6])
 
+// The product law (product_smc.hpp): its nominal axis model, schedule, end-game and gains.
+#define SERVOPNEU_PRODUCT_SMC_ROWS(P)                                                              \
+  P("product_smc.model.bore", "m", f32, 0, 1, law.product_smc.model.bore_m),                       \
+      P("product_smc.model.rod", "m, 0 = rodless", f32, 0, 1, law.product_smc.model.rod_m),        \
+      P("product_smc.model.stroke", "m", f32, 0, 10, law.product_smc.model.stroke_m),              \
+      P("product_smc.model.dead_volume_a", "m^3", f32, 0, 1,                                       \
+        law.product_smc.model.dead_volume_a_m3),                                                   \
+      P("product_smc.model.dead_volume_b", "m^3", f32, 0, 1,                                       \
+        law.product_smc.model.dead_volume_b_m3),                                                   \
+      P("product_smc.model.moving_mass", "kg, with the payload", f32, 0, 1e4,                      \
+        law.product_smc.model.moving_mass_kg),                                                     \
+      P("product_smc.model.supply", "Pa absolute", f32, 0, 5e6, law.product_smc.model.supply_pa),  \
+      P("product_smc.model.atmosphere", "Pa", f32, 0, 2e5, law.product_smc.model.atmospheric_pa),  \
+      P("product_smc.model.valve_conductance", "m^3/(s Pa)", f32, 0, 1e-5,                         \
+        law.product_smc.model.valve_conductance_m3_per_s_pa),                                      \
+      P("product_smc.model.valve_critical_ratio", "-", f32, 0, 1,                                  \
+        law.product_smc.model.valve_critical_ratio),                                               \
+      P("product_smc.model.valve_overlap", "fraction of travel", f32, 0, 0.5,                      \
+        law.product_smc.model.valve_overlap),                                                      \
+      P("product_smc.model.polytropic_index", "-", f32, 1, 1.4,                                    \
+        law.product_smc.model.polytropic_index),                                                   \
+      P("product_smc.model.temperature", "K", f32, 200, 400, law.product_smc.model.temperature_k), \
+      P("product_smc.schedule.enabled", "0/1", i32, 0, 1, law.product_smc.schedule.enabled),       \
+      P("product_smc.schedule.bandwidth_ratio", "lambda/w_n", f32, 0, 10,                          \
+        law.product_smc.schedule.bandwidth_ratio),                                                 \
+      P("product_smc.schedule.lambda_min", "1/s", f32, 0, SERVOPNEU_WIDE,                          \
+        law.product_smc.schedule.lambda_min_per_s),                                                \
+      P("product_smc.schedule.lambda_max", "1/s", f32, 0, SERVOPNEU_WIDE,                          \
+        law.product_smc.schedule.lambda_max_per_s),                                                \
+      P("product_smc.schedule.damping_ratio", "-", f32, 0, 10,                                     \
+        law.product_smc.schedule.damping_ratio),                                                   \
+      P("product_smc.endgame.enabled", "0/1", i32, 0, 1, law.product_smc.endgame.enabled),         \
+      P("product_smc.endgame.count", "m", f32, 0, 0.01, law.product_smc.endgame.count_m),          \
+      P("product_smc.endgame.hold_enter", "counts", f32, 0, SERVOPNEU_WIDE,                        \
+        law.product_smc.endgame.hold_enter_counts),                                                \
+      P("product_smc.endgame.hold_exit", "counts", f32, 0, SERVOPNEU_WIDE,                         \
+        law.product_smc.endgame.hold_exit_counts),                                                 \
+      P("product_smc.endgame.accept", "counts", f32, 0, SERVOPNEU_WIDE,                            \
+        law.product_smc.endgame.accept_counts),                                                    \
+      P("product_smc.endgame.accept_time", "s", f32, 0, 100,                                       \
+        law.product_smc.endgame.accept_time_s),                                                    \
+      P("product_smc.endgame.rest_speed", "m/s", f32, 0, 10,                                       \
+        law.product_smc.endgame.rest_speed_m_s),                                                   \
+      P("product_smc.endgame.near_band", "m", f32, 0, 10, law.product_smc.endgame.near_band_m),    \
+      P("product_smc.endgame.creep_rate", "u/s", f32, 0, 1e3,                                      \
+        law.product_smc.endgame.creep_rate_per_s),                                                 \
+      P("product_smc.endgame.creep_max", "u", f32, 0, 1, law.product_smc.endgame.creep_max),       \
+      P("product_smc.feedforward", "0/1", i32, 0, 1, law.product_smc.feedforward),                 \
+      P("product_smc.reaching_gain", "-", f32, 0, SERVOPNEU_WIDE, law.product_smc.reaching_gain),  \
+      P("product_smc.approach_speed", "m/s", f32, 0, 100, law.product_smc.approach_speed_m_s),     \
+      P("product_smc.filter_theta", "0..0.999", f32, 0, 0.999, law.product_smc.filter_theta),      \
+      P("product_smc.overlap_scale", "-", f32, 0, 2, law.product_smc.overlap_scale),               \
+      P("product_smc.overlap_band", "u", f32, 0, 1, law.product_smc.overlap_band),                 \
+      P("product_smc.u_max", "u", f32, 0, 1, law.product_smc.u_max),                               \
+      P("product_smc.model.friction", "N", f32, 0, 1e5, law.product_smc.model.friction_n),         \
+      P("product_smc.friction_speed", "m/s", f32, 0, 10, law.product_smc.friction_speed_m_s),      \
+      P("product_smc.endgame.stop_lead", "s", f32, 0, 1, law.product_smc.endgame.stop_lead_s)
+
 #define SERVOPNEU_LAW_ROWS(P)                                                                     \
-  P("law_kind", "LawKind 0-13 (docs/plc.md)", i32, 0, 13, law_kind), SERVOPNEU_SMC_ROWS(P, 0),    \
+  P("law_kind", "LawKind 0-14 (docs/plc.md)", i32, 0, 14, law_kind), SERVOPNEU_SMC_ROWS(P, 0),    \
       SERVOPNEU_SMC_ROWS(P, 1), SERVOPNEU_SMC_ROWS(P, 2), SERVOPNEU_SMC_ROWS(P, 3),               \
       SERVOPNEU_SMC_ROWS(P, 4), SERVOPNEU_SMC_ROWS(P, 5), SERVOPNEU_SMC_ROWS(P, 6),               \
       SERVOPNEU_SMC_ROWS(P, 7), SERVOPNEU_PID_GAINS_ROWS(P, "pid", law.pid.gains),                \
@@ -149,4 +207,4 @@
       P("neural_rbf.learning_dead_zone", "m/s", f32, 0, SERVOPNEU_WIDE,                           \
         law.neural_rbf.learning_dead_zone_m_s),                                                   \
       P("neural_rbf.weight_max", "u", f32, 0, SERVOPNEU_WIDE, law.neural_rbf.weight_max),         \
-      P("neural_rbf.learn", "0/1", i32, 0, 1, law.neural_rbf.learn)
+      P("neural_rbf.learn", "0/1", i32, 0, 1, law.neural_rbf.learn), SERVOPNEU_PRODUCT_SMC_ROWS(P)

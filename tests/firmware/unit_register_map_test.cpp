@@ -250,7 +250,7 @@ TEST(RegisterMap, LawChoiceAndGainsThroughTheMapDriveTheLawBank) {
   EXPECT_EQ(unit.law().params().pid.gains.ki_per_m_s, 0.0f);
   // The law's own range rules hold: u_min above u_max is refused.
   EXPECT_EQ(write_f32("pid.u_min", 1.0f), ModbusException::illegal_data_value);
-  EXPECT_EQ(write_i32("law_kind", 14), ModbusException::illegal_data_value);
+  EXPECT_EQ(write_i32("law_kind", 15), ModbusException::illegal_data_value);
 
   auto tick = [&] {
     unit.tick(axis);

@@ -1,0 +1,141 @@
+#pragma once
+// The unit's own positioning law (law_name "product_smc"): a sliding mode controller on
+// the Profile Position demand, its gains scheduled from the nominal axis model, with
+// feed-forward, valve-overlap compensation and an end-game that reaches and holds the
+// last count. Every part can be switched off on its own (the ablation in docs/control.md):
+//
+//   y, v, a  = alpha-beta-gamma filter of the position reading (own filter: the law must
+//              not depend on which estimator the unit runs for the other laws)
+//   g        = scheduled_gains(model, y)                        smc_schedule.hpp
+//   s        = e' + clamp(lambda*e, +-v_approach)               sliding line, m/s
+//   u_ff     = (y_d' + jerk_gain*y_d''') / K_v                  feed-forward of the profile
+//   u_smc    = (k_s*s)/K_v + damping_gain*e''                   reaching (linear layer) and
+//                                                               air-spring damping
+//   u        = dead_zone_compensate(u_ff + u_smc + creep)       overlap compensation
+//   hold     : u = 0 on the target count                        smc_endgame.hpp
+//
+// On the line (s = 0) the error decays with the time constant 1/lambda; lambda is
+// bandwidth_ratio times the air-spring frequency at the piston's position, so the law is as
+// stiff as the axis allows there (stiffer near the ends, softer with payload) instead of
+// one tuning for mid-stroke. The clamp of lambda*e bounds the approach speed when the
+// demand jumps (a raw step), so that the piston decelerates along the line instead of
+// being driven into overshoot.
+#include <cmath>
+
+#include "firmware/control/control_input.hpp"
+#include "firmware/control/control_math.hpp"
+#include "firmware/control/pneumatic_axis_model.hpp"
+#include "firmware/control/smc_endgame.hpp"
+#include "firmware/control/smc_schedule.hpp"
+#include "firmware/estimation/alpha_beta_gamma.hpp"
+
+namespace servopneu::fw::control {
+
+template <typename Real = float>
+struct ProductSmcParams {
+  PneumaticAxisModel<Real> model{};
+  ScheduleParams<Real> schedule{};
+  EndgameParams<Real> endgame{};
+  // Off by default: on the quick grid the velocity and friction feed-forward from the
+  // nominal model made the piston overshoot (docs/control.md, ablation).
+  bool feedforward = false;
+  Real friction_speed_m_s = Real(0.01);  // friction feed-forward builds up over this speed
+  Real reaching_gain = Real(1);          // k_s: speed error to speed command, -
+  Real approach_speed_m_s = Real(0.3);   // bound of lambda*e
+  Real filter_theta = Real(0.75);        // alpha-beta-gamma memory (estimation/)
+  Real overlap_scale = Real(2);          // compensation = overlap_scale * model.valve_overlap
+  Real overlap_band = Real(0.002);       // |u| over which the compensation blends in
+  Real u_max = Real(1);
+};
+
+template <typename Real>
+constexpr bool valid(const ProductSmcParams<Real>& p) {
+  return valid(p.model) && valid(p.schedule) && valid(p.endgame) && p.reaching_gain >= Real(0) &&
+         p.reaching_gain < Real(1e3) && p.approach_speed_m_s > Real(0) &&
+         p.approach_speed_m_s < Real(100) && p.filter_theta >= Real(0) &&
+         p.filter_theta <= Real(0.999) && p.overlap_scale >= Real(0) &&
+         p.overlap_scale <= Real(2) && p.overlap_band >= Real(0) && p.overlap_band < Real(1) &&
+         p.u_max > Real(0) && p.u_max <= Real(1) && p.friction_speed_m_s > Real(0) &&
+         p.friction_speed_m_s < Real(10);
+}
+
+template <typename Real = float>
+struct ProductSmcSignals {
+  Real s_m_s = 0;
+  Real lambda_per_s = 0;
+  Real u_ff = 0;
+  Real u_smc = 0;
+  Real creep = 0;
+  bool holding = false;
+};
+
+template <typename Real = float>
+class ProductSmc {
+ public:
+  using Params = ProductSmcParams<Real>;
+
+  ProductSmc() = default;
+  explicit ProductSmc(const Params& p) : params_(p) {}
+
+  Params& params() { return params_; }
+  const Params& params() const { return params_; }
+  const ProductSmcSignals<Real>& signals() const { return sig_; }
+
+  void reset() {
+    primed_ = false;
+    endgame_.reset();
+    sig_ = {};
+  }
+
+  Real update(const ControlInput<Real>& in) {
+    const Params& p = params_;
+    if (!primed_) {
+      filter_.reset(in.y_m);
+      a_d_prev_ = in.y_d_ddot_m_s2;
+      primed_ = true;
+    }
+    estimation::AlphaBetaGammaConfig<Real> fc;
+    fc.theta = p.filter_theta;
+    filter_.configure(fc);
+    const auto x = filter_.update(in.y_m, in.dt_s);
+    const Real e = in.y_d_m - x.y_m;
+    const Real e_dot = in.y_d_dot_m_s - x.v_m_s;
+    const Real e_ddot = in.y_d_ddot_m_s2 - x.a_m_s2;
+    const Real j_d = in.dt_s > Real(0) ? (in.y_d_ddot_m_s2 - a_d_prev_) / in.dt_s : Real(0);
+    a_d_prev_ = in.y_d_ddot_m_s2;
+
+    const ScheduledGains<Real> g = scheduled_gains(p.schedule, p.model, x.y_m);
+    sig_.lambda_per_s = g.lambda_per_s;
+    const Real approach = clamp(g.lambda_per_s * e, -p.approach_speed_m_s, p.approach_speed_m_s);
+    sig_.s_m_s = e_dot + approach;
+    // Friction feed-forward: the seal friction must be built up as a pressure force before
+    // the piston follows the demand (F_c tanh(v_d/v_s)); its rate is a command.
+    const Real th = std::tanh(in.y_d_dot_m_s / p.friction_speed_m_s);
+    const Real friction_rate_n_s =
+        p.model.friction_n * (Real(1) - th * th) * in.y_d_ddot_m_s2 / p.friction_speed_m_s;
+    sig_.u_ff = p.feedforward ? in.y_d_dot_m_s * g.u_per_m_s + j_d * g.u_per_m_s3 +
+                                    friction_rate_n_s * g.u_per_n_s
+                              : Real(0);
+    sig_.u_smc = p.reaching_gain * sig_.s_m_s * g.u_per_m_s + g.u_per_m_s2 * e_ddot;
+
+    const bool demand_at_rest = in.y_d_dot_m_s == Real(0) && in.y_d_ddot_m_s2 == Real(0);
+    endgame_.update(p.endgame, demand_at_rest, in.e_m, x.v_m_s, in.dt_s);
+    sig_.creep = endgame_.creep();
+    sig_.holding = endgame_.holding();
+    if (sig_.holding) return Real(0);
+
+    const Real u = sig_.u_ff + sig_.u_smc + sig_.creep;
+    const Real overlap = p.overlap_scale * p.model.valve_overlap;
+    return valve_command(dead_zone_compensate(u, overlap, p.overlap_band), p.u_max);
+  }
+
+ private:
+  Params params_{};
+  estimation::AlphaBetaGamma<Real> filter_{};
+  Endgame<Real> endgame_{};
+  ProductSmcSignals<Real> sig_{};
+  Real a_d_prev_ = 0;
+  bool primed_ = false;
+};
+
+}  // namespace servopneu::fw::control

@@ -1,0 +1,99 @@
+#pragma once
+// End-game of the product sliding mode law: how the last counts are reached and held.
+// Near the target a closed-centre valve with overlap parks the piston a few counts off:
+// the small command the surface asks for there lies inside the overlap, no air flows, and
+// static friction holds the piston. Two parts remove that:
+// - creep: once the demand is at rest and the error is within near_band, a command that
+//   grows at creep_rate towards the target (beyond the overlap compensation) builds the
+//   force slowly until the piston breaks away, so it breaks away with the least excess
+//   force (the least lurch); it stops growing while the piston already moves towards the
+//   target and restarts from 0 when the error changes sign;
+// - hold: on the target count (|e| <= hold_enter), or within one count and at rest for
+//   accept_time, the valve goes to its closed centre and stays there until the reading
+//   leaves hold_exit: the trapped air and friction hold the piston, and nothing hunts
+//   around the count.
+#include <cmath>
+
+#include "firmware/control/control_math.hpp"
+
+namespace servopneu::fw::control {
+
+template <typename Real = float>
+struct EndgameParams {
+  bool enabled = true;
+  Real count_m = Real(10e-6);  // the position sensor's count (the unit's sensor)
+  Real hold_enter_counts = Real(0.5);
+  Real hold_exit_counts = Real(1.5);
+  Real accept_counts = Real(1);       // within this and at rest for accept_time: hold too
+  Real accept_time_s = Real(50);      // off: one count off never counts as settled
+  Real rest_speed_m_s = Real(0.002);  // |v| below: at rest
+  Real near_band_m = Real(0.001);     // creep only within this error
+  Real creep_rate_per_s = Real(0.02);
+  Real creep_max = Real(0.03);
+  Real stop_lead_s =
+      Real(0.01);  // hold when the reading, run on at this speed for this long, is on the count
+};
+
+template <typename Real>
+constexpr bool valid(const EndgameParams<Real>& p) {
+  return p.count_m > Real(0) && p.count_m < Real(0.01) && p.hold_enter_counts >= Real(0) &&
+         p.hold_enter_counts <= p.accept_counts && p.accept_counts < p.hold_exit_counts &&
+         p.hold_exit_counts < Real(1e4) && p.accept_time_s >= Real(0) &&
+         p.accept_time_s < Real(100) && p.rest_speed_m_s >= Real(0) &&
+         p.rest_speed_m_s < Real(10) && p.near_band_m >= Real(0) && p.near_band_m < Real(10) &&
+         p.creep_rate_per_s >= Real(0) && p.creep_rate_per_s < Real(1e3) &&
+         p.creep_max >= Real(0) && p.creep_max <= Real(1) && p.stop_lead_s >= Real(0) &&
+         p.stop_lead_s < Real(1);
+}
+
+template <typename Real = float>
+class Endgame {
+ public:
+  void reset() {
+    holding_ = false;
+    creep_ = 0;
+    rest_s_ = 0;
+  }
+
+  // demand_at_rest: the profile has ended. e_m from the reading, v_m_s the speed estimate.
+  void update(const EndgameParams<Real>& p, bool demand_at_rest, Real e_m, Real v_m_s, Real dt_s) {
+    if (!p.enabled || !demand_at_rest) {
+      reset();
+      return;
+    }
+    const Real abs_e_counts = std::fabs(e_m) / p.count_m;
+    const bool at_rest = std::fabs(v_m_s) <= p.rest_speed_m_s;
+    rest_s_ = at_rest && abs_e_counts <= p.accept_counts ? rest_s_ + dt_s : Real(0);
+    if (holding_) {
+      if (abs_e_counts > p.hold_exit_counts) holding_ = false;
+    } else {
+      // A piston still running towards the target is caught where it will stop.
+      const Real lead_e = e_m - v_m_s * p.stop_lead_s;
+      const bool will_stop_on_count = std::fabs(lead_e) / p.count_m <= p.hold_enter_counts ||
+                                      (lead_e * e_m < Real(0) && abs_e_counts <= p.accept_counts);
+      if (abs_e_counts <= p.hold_enter_counts || will_stop_on_count || rest_s_ >= p.accept_time_s)
+        holding_ = true;
+    }
+    if (holding_ || std::fabs(e_m) > p.near_band_m) {
+      creep_ = 0;
+      return;
+    }
+    const Real direction = sign(e_m);
+    if (creep_ * direction < Real(0)) creep_ = 0;  // the error changed sign
+    // Once the piston breaks away, the force that freed it is taken back at once: what
+    // is left of it would carry the piston on past the target (the stick-slip lurch).
+    const bool moving_towards = v_m_s * direction > p.rest_speed_m_s;
+    creep_ = moving_towards ? Real(0) : creep_ + direction * p.creep_rate_per_s * dt_s;
+    creep_ = clamp(creep_, -p.creep_max, p.creep_max);
+  }
+
+  bool holding() const { return holding_; }
+  Real creep() const { return creep_; }
+
+ private:
+  bool holding_ = false;
+  Real creep_ = 0;
+  Real rest_s_ = 0;
+};
+
+}  // namespace servopneu::fw::control

@@ -1,0 +1,56 @@
+#pragma once
+// Gains of the product sliding mode law (product_smc.hpp) from the nominal axis model at
+// the piston's position (pneumatic_axis_model.hpp): the surface slope follows the
+// air-spring frequency, the command per m/s follows the valve's speed gain, the damping
+// gain follows both. Scheduling off takes the model at mid-stroke for every position
+// (the fixed-gain design the ablation compares against).
+#include "firmware/control/pneumatic_axis_model.hpp"
+
+namespace servopneu::fw::control {
+
+template <typename Real = float>
+struct ScheduleParams {
+  bool enabled = true;
+  Real bandwidth_ratio = Real(0.1);  // lambda / w_n: slope of the sliding line
+  Real lambda_min_per_s = Real(5);
+  Real lambda_max_per_s = Real(60);
+  Real damping_ratio = Real(0.7);  // of the air spring, set by the acceleration feedback
+};
+
+template <typename Real>
+constexpr bool valid(const ScheduleParams<Real>& p) {
+  return p.bandwidth_ratio > Real(0) && p.bandwidth_ratio < Real(10) &&
+         p.lambda_min_per_s > Real(0) && p.lambda_min_per_s <= p.lambda_max_per_s &&
+         p.lambda_max_per_s < Real(1e4) && p.damping_ratio >= Real(0) && p.damping_ratio < Real(10);
+}
+
+template <typename Real = float>
+struct ScheduledGains {
+  Real lambda_per_s = 0;  // s = e' + lambda*e
+  Real u_per_m_s = 0;     // 1/K_v: command per m/s of speed
+  Real u_per_m_s2 = 0;    // acceleration (damping) feedback, 2 zeta / (w_n K_v)
+  Real u_per_m_s3 = 0;    // jerk feed-forward, M/K_q = 1/(w_n^2 K_v)
+  Real u_per_n_s = 0;     // force-rate feed-forward, 1/K_q
+  Real natural_frequency_rad_s = 0;
+};
+
+template <typename Real>
+ScheduledGains<Real> scheduled_gains(const ScheduleParams<Real>& p,
+                                     const PneumaticAxisModel<Real>& model, Real y_m) {
+  const Real at_m = p.enabled ? y_m : model.stroke_m / Real(2);
+  const AxisOperatingPoint<Real> op = operating_point(model, at_m);
+  ScheduledGains<Real> g;
+  const Real wn = op.natural_frequency_rad_s;
+  Real lambda = p.bandwidth_ratio * wn;
+  lambda = lambda < p.lambda_min_per_s ? p.lambda_min_per_s : lambda;
+  lambda = lambda > p.lambda_max_per_s ? p.lambda_max_per_s : lambda;
+  g.lambda_per_s = lambda;
+  g.natural_frequency_rad_s = wn;
+  g.u_per_m_s = Real(1) / op.velocity_gain_m_s;
+  g.u_per_m_s2 = Real(2) * p.damping_ratio / (wn * op.velocity_gain_m_s);
+  g.u_per_m_s3 = Real(1) / (wn * wn * op.velocity_gain_m_s);
+  g.u_per_n_s = Real(1) / op.force_rate_n_per_s;
+  return g;
+}
+
+}  // namespace servopneu::fw::control

@@ -1,0 +1,180 @@
+// The product sliding mode law (firmware/control/product_smc.hpp) and its parts: the
+// nominal axis model, the gain schedule, the end-game, and its place in the law bank.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "firmware/control/law_bank.hpp"
+#include "firmware/control/pneumatic_axis_model.hpp"
+#include "firmware/control/product_smc.hpp"
+#include "firmware/control/smc_endgame.hpp"
+#include "firmware/control/smc_schedule.hpp"
+
+namespace {
+
+namespace c = servopneu::fw::control;
+using servopneu::fw::ControlInput;
+
+ControlInput<float> at_rest(float y_m, float y_d_m) {
+  ControlInput<float> in;
+  in.y_m = y_m;
+  in.y_d_m = y_d_m;
+  in.e_m = y_d_m - y_m;
+  return in;
+}
+
+TEST(ProductSmcModel, Dsnu25MidStrokeMatchesTheTwinFigures) {
+  // docs/control.md: about 55 rad/s with 1.2 kg at mid-stroke, about 6 m/s per unit command.
+  c::PneumaticAxisModel<float> m;
+  m.moving_mass_kg = 1.2f;
+  const auto op = c::operating_point(m, 0.1f);
+  EXPECT_NEAR(op.natural_frequency_rad_s, 57.0f, 6.0f);
+  EXPECT_NEAR(op.velocity_gain_m_s, 7.0f, 1.5f);
+}
+
+TEST(ProductSmcModel, StifferNearTheEndsSofterWithPayloadStifferWithSupply) {
+  c::PneumaticAxisModel<float> m;
+  const float mid = c::operating_point(m, 0.1f).natural_frequency_rad_s;
+  EXPECT_GT(c::operating_point(m, 0.005f).natural_frequency_rad_s, 1.5f * mid);
+  EXPECT_GT(c::operating_point(m, 0.195f).natural_frequency_rad_s, 1.5f * mid);
+  // Outside the stroke the model is clamped to its ends (a reading past an end stop).
+  EXPECT_EQ(c::operating_point(m, -1.0f).stiffness_n_per_m,
+            c::operating_point(m, 0.0f).stiffness_n_per_m);
+  c::PneumaticAxisModel<float> heavy = m;
+  heavy.moving_mass_kg = 4.0f * m.moving_mass_kg;
+  EXPECT_NEAR(c::operating_point(heavy, 0.1f).natural_frequency_rad_s, mid / 2.0f, 1e-3f * mid);
+  c::PneumaticAxisModel<float> low = m;
+  low.supply_pa = 5.013e5f;
+  EXPECT_LT(c::operating_point(low, 0.1f).stiffness_n_per_m,
+            c::operating_point(m, 0.1f).stiffness_n_per_m);
+}
+
+TEST(ProductSmcModel, ValidRefusesNonsense) {
+  c::PneumaticAxisModel<float> m;
+  EXPECT_TRUE(c::valid(m));
+  auto bad = m;
+  bad.rod_m = bad.bore_m;
+  EXPECT_FALSE(c::valid(bad));
+  bad = m;
+  bad.supply_pa = bad.atmospheric_pa;
+  EXPECT_FALSE(c::valid(bad));
+  bad = m;
+  bad.moving_mass_kg = 0.0f;
+  EXPECT_FALSE(c::valid(bad));
+}
+
+TEST(ProductSmcSchedule, FollowsThePositionOnlyWhenEnabled) {
+  c::PneumaticAxisModel<float> m;
+  m.moving_mass_kg = 5.0f;
+  c::ScheduleParams<float> on;
+  const auto near_end = c::scheduled_gains(on, m, 0.01f);
+  const auto middle = c::scheduled_gains(on, m, 0.1f);
+  EXPECT_GT(near_end.lambda_per_s, 1.3f * middle.lambda_per_s);
+  EXPECT_NEAR(middle.lambda_per_s, on.bandwidth_ratio * middle.natural_frequency_rad_s, 1e-3f);
+  c::ScheduleParams<float> off = on;
+  off.enabled = false;
+  EXPECT_EQ(c::scheduled_gains(off, m, 0.01f).lambda_per_s,
+            c::scheduled_gains(off, m, 0.19f).lambda_per_s);
+  EXPECT_EQ(c::scheduled_gains(off, m, 0.01f).lambda_per_s, middle.lambda_per_s);
+}
+
+TEST(ProductSmcEndgame, HoldsOnTheCountAndLeavesBeyondTheExitBand) {
+  c::EndgameParams<float> p;
+  c::Endgame<float> g;
+  g.update(p, true, 0.0f, 0.0f, 0.002f);
+  EXPECT_TRUE(g.holding());
+  g.update(p, true, 1.4f * p.count_m, 0.0f, 0.002f);  // one count off: still holding
+  EXPECT_TRUE(g.holding());
+  g.update(p, true, 1.6f * p.count_m, 0.0f, 0.002f);
+  EXPECT_FALSE(g.holding());
+  g.update(p, false, 0.0f, 0.0f, 0.002f);  // a moving demand never holds
+  EXPECT_FALSE(g.holding());
+}
+
+TEST(ProductSmcEndgame, CreepGrowsTowardsTheTargetAndIsTakenBackOnBreakaway) {
+  c::EndgameParams<float> p;
+  c::Endgame<float> g;
+  const float e = 5 * p.count_m;
+  for (int i = 0; i < 50; ++i) g.update(p, true, e, 0.0f, 0.002f);
+  EXPECT_NEAR(g.creep(), 50 * 0.002f * p.creep_rate_per_s, 1e-6f);
+  g.update(p, true, e, 2.0f * p.rest_speed_m_s, 0.002f);  // breaks away towards the target
+  EXPECT_EQ(g.creep(), 0.0f);
+  for (int i = 0; i < 10; ++i) g.update(p, true, -e, 0.0f, 0.002f);
+  EXPECT_LT(g.creep(), 0.0f);  // the other side: the other direction
+  for (int i = 0; i < 100000; ++i) g.update(p, true, -e, 0.0f, 0.002f);
+  EXPECT_GE(g.creep(), -p.creep_max);
+  g.update(p, true, 2.0f * p.near_band_m, 0.0f, 0.002f);  // far: no creep
+  EXPECT_EQ(g.creep(), 0.0f);
+}
+
+TEST(ProductSmc, HoldGivesTheClosedCentre) {
+  c::ProductSmc<float> law;
+  EXPECT_EQ(law.update(at_rest(0.1f, 0.1f)), 0.0f);
+  EXPECT_TRUE(law.signals().holding);
+}
+
+TEST(ProductSmc, OverlapIsCompensatedForASmallError) {
+  c::ProductSmc<float> law;
+  // 20 counts short, at rest: the command is beyond the overlap, towards the target.
+  const float u = law.update(at_rest(0.1f, 0.1002f));
+  EXPECT_GT(u, law.params().model.valve_overlap * 0.99f);
+  c::ProductSmc<float> back;
+  EXPECT_LT(back.update(at_rest(0.1f, 0.0998f)), -back.params().model.valve_overlap * 0.99f);
+  c::ProductSmc<float> none;
+  none.params().overlap_scale = 0.0f;
+  none.params().endgame.enabled = false;
+  EXPECT_LT(std::fabs(none.update(at_rest(0.1f, 0.1002f))),
+            0.5f * none.params().model.valve_overlap);
+}
+
+TEST(ProductSmc, FeedForwardGivesTheDemandSpeedThroughTheValveGain) {
+  auto run = [](bool ff) {
+    c::ProductSmc<float> law;
+    law.params().feedforward = ff;
+    law.params().overlap_scale = 0.0f;
+    ControlInput<float> in = at_rest(0.1f, 0.1f);
+    in.y_d_dot_m_s = 0.1f;
+    return law.update(in);
+  };
+  c::ProductSmcParams<float> p;
+  const float kv = c::operating_point(p.model, 0.1f).velocity_gain_m_s;
+  // Without feed-forward the same demand speed is only a speed error of the surface.
+  EXPECT_NEAR(run(true) - run(false), 0.1f / kv, 1e-4f);
+}
+
+TEST(ProductSmc, LawBankRunsItAndRefusesBadParameters) {
+  c::LawBank<float> bank;
+  bank.select(c::LawKind::product_smc);
+  EXPECT_EQ(bank.selected(), c::LawKind::product_smc);
+  c::LawKind k{};
+  ASSERT_TRUE(c::law_from_name("product_smc", k));
+  EXPECT_EQ(k, c::LawKind::product_smc);
+  EXPECT_STREQ(c::law_name(c::LawKind::product_smc), "product_smc");
+  ControlInput<float> in = at_rest(0.1f, 0.1002f);
+  c::ProductSmc<float> alone;
+  EXPECT_EQ(bank.update(in), alone.update(in));
+  bank.params().product_smc.model.moving_mass_kg = -1.0f;
+  EXPECT_EQ(bank.update(in), 0.0f);
+  EXPECT_FALSE(bank.params_ok());
+}
+
+TEST(ProductSmc, BoundedForRandomInputs) {
+  c::ProductSmc<float> law;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> d(-1.0f, 1.0f);
+  for (int i = 0; i < 20000; ++i) {
+    ControlInput<float> in;
+    in.y_m = 0.1f + 0.2f * d(rng);
+    in.y_d_m = 0.1f + 0.2f * d(rng);
+    in.y_d_dot_m_s = 2.0f * d(rng);
+    in.y_d_ddot_m_s2 = 50.0f * d(rng);
+    in.e_m = in.y_d_m - in.y_m;
+    const float u = law.update(in);
+    ASSERT_TRUE(std::isfinite(u));
+    ASSERT_LE(std::fabs(u), law.params().u_max);
+  }
+}
+
+}  // namespace
