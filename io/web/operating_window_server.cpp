@@ -34,7 +34,9 @@ std::int64_t now_ns() {
 
 void reply_json(httplib::Response& res, const json& body, int status = 200) {
   res.status = status;
-  res.set_content(body.dump(), "application/json");
+  // Messages echo what the client sent (a Host, a parameter name): bytes that are not
+  // UTF-8 become U+FFFD instead of an exception (found by tests/fuzz/http_api_fuzz.cpp).
+  res.set_content(body.dump(-1, ' ', false, json::error_handler_t::replace), "application/json");
 }
 
 // Figures a page reports back about itself (tick-to-pixel latency, frames, drops).

@@ -190,6 +190,16 @@ TEST(OperatingWindowGuard, ForeignWritesAreRefusedBeforeTheirBodyIsRead) {
   EXPECT_EQ(reply.rfind("HTTP/1.1 403", 0), 0u) << "reply: '" << reply << "'";
 }
 
+TEST(OperatingWindowGuard, ARefusalEchoingBytesThatAreNotUtf8IsStillARefusal) {
+  WebRig rig;
+  // The refusal names the Host it got; a Host that is not UTF-8 must not turn it into an
+  // internal error (found by the HTTP API fuzzer).
+  const std::string reply = raw_exchange(
+      rig.port(), "GET /api/state HTTP/1.1\r\nHost: \xff\xfe:1\r\nConnection: close\r\n\r\n",
+      2000ms);
+  EXPECT_EQ(reply.rfind("HTTP/1.1 403", 0), 0u) << "reply: '" << reply << "'";
+}
+
 TEST(OperatingWindowGuard, OversizedBodiesAreRefused) {
   WebRig rig;
   auto c = rig.client();
