@@ -8,6 +8,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <string>
 
 namespace servopneu::sim {
 
@@ -27,12 +30,29 @@ void sleep_until_ns(std::int64_t deadline_ns) {
   }
 }
 
-bool ask_for_realtime_priority() {
+bool ask_for_fifo_priority() {
   sched_param param{};
   param.sched_priority = 50;
-  const bool fifo = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param) == 0;
-  const bool locked = mlockall(MCL_CURRENT | MCL_FUTURE) == 0;
-  return fifo && locked;
+  return pthread_setschedparam(pthread_self(), SCHED_FIFO, &param) == 0;
+}
+
+// The stack the tick's calls can reach, touched now so that mlockall locks it resident.
+[[gnu::noinline]] void prefault_stack() {
+  constexpr std::size_t kBytes = 256 * 1024;
+  unsigned char reserve[kBytes];
+  for (std::size_t i = 0; i < kBytes; i += 4096) reserve[i] = 0;
+  // The compiler must believe the bytes are used, or it drops the stores.
+  asm volatile("" : : "r"(reserve) : "memory");
+}
+
+// VmLck of /proc/self/status, in kB (0 where it cannot be read).
+std::uint64_t read_locked_memory_kb() {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.rfind("VmLck:", 0) == 0) return std::strtoull(line.c_str() + 6, nullptr, 10);
+  }
+  return 0;
 }
 
 }  // namespace
@@ -63,8 +83,17 @@ RealtimeTwin::RealtimeTwin(const Scenario& scenario)
 
 RealtimeTwin::~RealtimeTwin() = default;
 
+bool RealtimeTwin::lock_memory() {
+  if (lock_tried_) return memory_locked_;
+  lock_tried_ = true;
+  prefault_stack();
+  memory_locked_ = mlockall(MCL_CURRENT) == 0;
+  return memory_locked_;
+}
+
 void RealtimeTwin::run(const std::atomic<bool>& stop, double duration_s) {
-  realtime_priority_ = ask_for_realtime_priority();
+  const bool fifo = ask_for_fifo_priority();
+  realtime_priority_ = lock_memory() && fifo;
   const double period_s = scenario_.run.period_s;
   const auto period_ns = static_cast<std::int64_t>(std::llround(period_s * 1e9));
   const std::int64_t start_ns = now_ns();
@@ -97,6 +126,7 @@ void RealtimeTwin::run(const std::atomic<bool>& stop, double duration_s) {
       deadline_ns += behind * period_ns;
     }
   }
+  locked_memory_kb_ = read_locked_memory_kb();
 }
 
 RealtimeStats RealtimeTwin::stats() const {
@@ -106,6 +136,7 @@ RealtimeStats RealtimeTwin::stats() const {
   s.jitter_max_us = lateness_max_us_;
   s.exec_max_us = exec_max_us_;
   s.realtime_priority = realtime_priority_;
+  s.locked_memory_kb = locked_memory_kb_;
   auto percentile = [&](double q) {
     const auto wanted = static_cast<std::uint64_t>(std::ceil(q * static_cast<double>(s.ticks)));
     std::uint64_t seen = 0;

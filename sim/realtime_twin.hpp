@@ -26,6 +26,7 @@ struct RealtimeStats {
   double jitter_max_us = 0;
   double exec_max_us = 0;  // the tick's own work (unit + twin + hook)
   bool realtime_priority = false;
+  std::uint64_t locked_memory_kb = 0;  // VmLck of the process at the end of the run
 };
 
 class RealtimeTwin {
@@ -39,9 +40,18 @@ class RealtimeTwin {
   const plant::AxisModel& axis() const { return axis_; }
   void set_tick_hook(TickHook hook) { hook_ = std::move(hook); }
 
+  // Locks the memory the tick works in, so that no tick waits for a page to come back
+  // from swap: a pre-faulted reserve of this thread's stack and everything mapped now (the
+  // code, the heap holding the unit and the twin). Only what is mapped now (MCL_CURRENT,
+  // no MCL_FUTURE): threads started later, the host links' (their stacks, their malloc
+  // arenas of 64 MB each), stay unlocked; locking those as well locked over 1 GB with
+  // eight Modbus clients. Call on the tick thread before the host links start their
+  // threads; false where the host refuses (then run() runs unlocked, as reported).
+  bool lock_memory();
   // Runs the tick loop on the calling thread until `stop` turns true or duration_s of
-  // wall clock have passed (0 = no limit). Asks for SCHED_FIFO and locked memory, and
-  // runs without them (reported in the stats) where the host refuses.
+  // wall clock have passed (0 = no limit). Asks for SCHED_FIFO and, unless lock_memory()
+  // was called, locks memory now; runs without them (reported in the stats) where the
+  // host refuses.
   void run(const std::atomic<bool>& stop, double duration_s);
   // The loop's timing figures; call after run() has returned.
   RealtimeStats stats() const;
@@ -62,6 +72,9 @@ class RealtimeTwin {
   double exec_max_us_ = 0;
   double lateness_max_us_ = 0;
   bool realtime_priority_ = false;
+  bool lock_tried_ = false;
+  bool memory_locked_ = false;
+  std::uint64_t locked_memory_kb_ = 0;
 };
 
 }  // namespace servopneu::sim

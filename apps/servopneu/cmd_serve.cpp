@@ -1,5 +1,6 @@
 // `servopneu serve [SCENARIO.toml] [--modbus-tcp ADDR:PORT] [--serial PATH] ...`: the
 // real-time twin with the positioning unit's PLC link (Modbus TCP and RTU).
+#include <cmath>
 #include <csignal>
 #include <fstream>
 #include <iostream>
@@ -34,6 +35,9 @@ struct ServeOptions {
   std::string serial;
   int serial_baud = 115200;
   int unit_id = 1;
+  int modbus_clients = io::modbus::ModbusServerOptions{}.max_tcp_clients;
+  double modbus_idle_timeout_s =
+      static_cast<double>(io::modbus::ModbusServerOptions{}.tcp_idle_timeout.count()) / 1e3;
   std::string params_file;
   double duration_s = 0;
   std::string stats_json;
@@ -88,6 +92,9 @@ int serve(const ServeOptions& options) {
   modbus.rtu_device = options.serial;
   modbus.rtu_baud = options.serial_baud;
   modbus.unit_id = options.unit_id;
+  modbus.max_tcp_clients = options.modbus_clients;
+  modbus.tcp_idle_timeout =
+      std::chrono::milliseconds(std::llround(options.modbus_idle_timeout_s * 1e3));
 
   std::unique_ptr<sim::RealtimeTwin> twin;
   try {
@@ -100,14 +107,17 @@ int serve(const ServeOptions& options) {
   if (!options.params_file.empty()) {
     store = std::make_unique<io::modbus::FileParameterStore>(options.params_file);
     // A stored set replaces the scenario's; a missing or damaged file keeps the scenario's
-    // and says so (the store never half-reads).
-    if (twin->unit().load_parameters(*store)) {
-      std::cerr << "servopneu: parameters loaded from " << options.params_file << "\n";
-    } else {
-      std::cerr << "servopneu: no valid parameter set in " << options.params_file
-                << ", using the scenario's\n";
+    // and says why (the store never half-reads); a FIFO or unreadable file is bad input.
+    const io::modbus::BootLoad boot = io::modbus::load_at_boot(*store, twin->unit());
+    if (boot.outcome == io::modbus::BootLoad::Outcome::refused) {
+      std::cerr << "servopneu: error: --params " << boot.message << "\n";
+      return kExitBadInput;
     }
+    std::cerr << "servopneu: " << boot.message << "\n";
   }
+  // Before any thread of the host links exists (the gateway's persistence worker is the
+  // first): only what the tick works in gets locked.
+  twin->lock_memory();
   io::modbus::UnitGateway<float> gateway(store.get());
   io::modbus::ModbusServer server(gateway, modbus);
   if (modbus.tcp_enabled || !modbus.rtu_device.empty()) {
@@ -152,6 +162,13 @@ int serve(const ServeOptions& options) {
 
   const sim::RealtimeStats s = twin->stats();
   const auto m = server.stats();
+  // The unit's own view (input registers 100-113, the operating window), beside the host
+  // loop's figures above: docs/plc.md "Two views of the tick's timing".
+  const auto& t = twin->unit().snapshot().timing;
+  const nlohmann::json unit_timing = {{"missed_deadlines", t.missed_deadlines},
+                                      {"max_period_us", t.max_period_us},
+                                      {"max_abs_jitter_us", t.max_abs_jitter_us},
+                                      {"max_exec_us", t.max_exec_us}};
   nlohmann::json figures = {{"ticks", s.ticks},
                             {"missed_deadlines", s.missed_deadlines},
                             {"jitter_p50_us", s.jitter_p50_us},
@@ -160,6 +177,8 @@ int serve(const ServeOptions& options) {
                             {"jitter_max_us", s.jitter_max_us},
                             {"exec_max_us", s.exec_max_us},
                             {"realtime_priority", s.realtime_priority},
+                            {"locked_memory_kb", s.locked_memory_kb},
+                            {"unit", unit_timing},
                             {"modbus_requests", m.requests},
                             {"modbus_exceptions", m.exceptions}};
   std::cerr << "servopneu: stopped: " << figures.dump() << std::endl;
@@ -178,6 +197,16 @@ void add_serve_command(CLI::App& app, int& exit_code) {
                   "scenario file (TOML); default: built-in dsnu25 axis");
   cmd->add_option("--set", options.overrides, "override a key: section.key=value (repeatable)");
   cmd->add_option("--modbus-tcp", options.modbus_tcp, "Modbus TCP ADDRESS:PORT, or off")
+      ->capture_default_str();
+  cmd->add_option("--modbus-clients", options.modbus_clients,
+                  "Modbus TCP connections served at once (a new one from a connected "
+                  "client's address replaces that address's longest-idle one)")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  cmd->add_option("--modbus-idle-timeout", options.modbus_idle_timeout_s,
+                  "close a Modbus TCP connection after this many seconds without a request "
+                  "(0 = never)")
+      ->check(CLI::Range(0.0, 86400.0))
       ->capture_default_str();
   cmd->add_option("--serial", options.serial, "Modbus RTU on this serial device (e.g. a pty)");
   cmd->add_option("--baud", options.serial_baud, "RTU baud rate")->capture_default_str();

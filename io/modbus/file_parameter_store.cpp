@@ -1,10 +1,13 @@
 #include "io/modbus/file_parameter_store.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstring>
 #include <filesystem>
+#include <vector>
 
 namespace servopneu::io::modbus {
 namespace {
@@ -40,11 +43,47 @@ bool write_all(int fd, const std::uint8_t* data, std::size_t size) {
   return true;
 }
 
+const char* file_kind(mode_t mode) {
+  if (S_ISDIR(mode)) return "a directory";
+  if (S_ISFIFO(mode)) return "a FIFO";
+  if (S_ISSOCK(mode)) return "a socket";
+  if (S_ISCHR(mode) || S_ISBLK(mode)) return "a device";
+  return "not a regular file";
+}
+
 }  // namespace
 
+FileParameterStore::LoadError FileParameterStore::last_load_error() const {
+  std::lock_guard lock(status_mutex_);
+  return load_error_;
+}
+
+std::string FileParameterStore::last_load_message() const {
+  std::lock_guard lock(status_mutex_);
+  return load_message_;
+}
+
+bool FileParameterStore::fail_load(LoadError error, std::string message) {
+  std::lock_guard lock(status_mutex_);
+  load_error_ = error;
+  load_message_ = path_ + ": " + std::move(message);
+  return false;
+}
+
 bool FileParameterStore::load(std::uint8_t* buffer, std::size_t capacity, std::size_t& size) {
-  Fd fd(::open(path_.c_str(), O_RDONLY | O_CLOEXEC));
-  if (fd.get() < 0) return false;
+  // O_NONBLOCK: opening a FIFO for reading would otherwise wait for a writer forever.
+  Fd fd(::open(path_.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK | O_NOCTTY));
+  if (fd.get() < 0) {
+    const int err = errno;
+    if (err == ENOENT) return fail_load(LoadError::missing, "no such file");
+    return fail_load(LoadError::read_failed, std::string("cannot open: ") + std::strerror(err));
+  }
+  struct stat st {};
+  if (::fstat(fd.get(), &st) != 0)
+    return fail_load(LoadError::read_failed, std::string("cannot stat: ") + std::strerror(errno));
+  if (!S_ISREG(st.st_mode))
+    return fail_load(LoadError::not_regular,
+                     std::string(file_kind(st.st_mode)) + ", not a regular file");
   size = 0;
   while (true) {
     // Read one byte past capacity to tell "fits" from "too long".
@@ -53,25 +92,35 @@ bool FileParameterStore::load(std::uint8_t* buffer, std::size_t capacity, std::s
     const std::size_t want = size < capacity ? capacity - size : 1;
     const ssize_t n = ::read(fd.get(), dst, want);
     if (n < 0 && errno == EINTR) continue;
-    if (n < 0) return false;
-    if (n == 0) return true;
-    if (size >= capacity) return false;  // longer than any valid blob
+    if (n < 0)
+      return fail_load(LoadError::read_failed, std::string("read: ") + std::strerror(errno));
+    if (n == 0) break;
+    if (size >= capacity)  // longer than any valid blob
+      return fail_load(LoadError::too_long, std::to_string(st.st_size) + " bytes, more than the " +
+                                                std::to_string(capacity) +
+                                                " a parameter set can have");
     size += static_cast<std::size_t>(n);
   }
+  std::lock_guard lock(status_mutex_);
+  load_error_ = LoadError::none;
+  load_message_.clear();
+  return true;
 }
 
 bool FileParameterStore::save(const std::uint8_t* data, std::size_t size) {
-  const std::string tmp = temporary_path();
-  {
-    Fd fd(::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644));
-    if (fd.get() < 0) return false;
-    if (!write_all(fd.get(), data, size) || ::fsync(fd.get()) != 0 || !fd.close_checked()) {
-      ::unlink(tmp.c_str());
-      return false;
-    }
+  std::string name = temporary_prefix() + "XXXXXX";
+  std::vector<char> tmp(name.begin(), name.end());
+  tmp.push_back('\0');
+  // mkstemp creates the file exclusively (O_CREAT | O_EXCL), never through a symlink.
+  Fd fd(::mkostemp(tmp.data(), O_CLOEXEC));
+  if (fd.get() < 0) return false;
+  if (::fchmod(fd.get(), 0644) != 0 || !write_all(fd.get(), data, size) || ::fsync(fd.get()) != 0 ||
+      !fd.close_checked()) {
+    ::unlink(tmp.data());
+    return false;
   }
-  if (::rename(tmp.c_str(), path_.c_str()) != 0) {
-    ::unlink(tmp.c_str());
+  if (::rename(tmp.data(), path_.c_str()) != 0) {
+    ::unlink(tmp.data());
     return false;
   }
   // The rename itself is durable only once the directory entry is on disk.

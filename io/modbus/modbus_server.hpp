@@ -21,7 +21,14 @@ struct ModbusServerOptions {
   bool tcp_enabled = true;
   std::string tcp_address = "127.0.0.1";
   int tcp_port = 1502;
-  int max_tcp_clients = 8;  // further connections are accepted and closed at once
+  // Connections served at once. When all are taken, a new connection from the address of
+  // a connected client replaces that address's longest-idle one (a PLC that reconnects
+  // after a cable pull or a reboot, its old connection half-open); from any other address
+  // it is accepted and closed at once.
+  int max_tcp_clients = 8;
+  // A connection that sends no request for this long is closed (0 = never), so that dead
+  // or forgotten connections do not hold the slots.
+  std::chrono::milliseconds tcp_idle_timeout{60'000};
   // RTU: a serial device path (e.g. /dev/ttyUSB0 or a pty); empty = no RTU.
   std::string rtu_device;
   int rtu_baud = 115200;
@@ -32,6 +39,11 @@ struct ModbusServerOptions {
   // Longest gap inside one frame before it is dropped (a stalled client cannot hold the
   // server longer than this).
   std::chrono::milliseconds byte_timeout{200};
+  // RTU: after a request to another unit, a frame that arrives within this window is taken
+  // for that unit's reply and skipped; once the window has passed in silence the unit is
+  // taken to be absent and the next frame is read as a request again (libmodbus alone
+  // would skip the next frame whenever it comes, losing our next request).
+  std::chrono::milliseconds rtu_other_unit_reply_window{50};
   bool debug = false;  // libmodbus's frame dump on stdout
 };
 
@@ -40,6 +52,8 @@ struct ModbusServerStats {
   std::uint64_t exceptions = 0;
   std::uint64_t tcp_connections = 0;
   std::uint64_t rejected_connections = 0;
+  std::uint64_t idle_closed_connections = 0;
+  std::uint64_t replaced_connections = 0;
 };
 
 class ModbusServer {
@@ -59,8 +73,9 @@ class ModbusServer {
   ModbusServerStats stats() const;
 
  private:
+  struct ClientState;
   void tcp_loop(int listen_fd, void* ctx);
-  void client_loop(void* ctx, int fd);
+  void client_loop(void* ctx, int fd, ClientState& state);
   void rtu_loop(void* ctx);
   // Answers one received frame on `ctx` (a modbus_t*).
   void handle(void* ctx, const std::uint8_t* frame, int length, bool rtu);
@@ -76,6 +91,8 @@ class ModbusServer {
   std::atomic<std::uint64_t> exceptions_{0};
   std::atomic<std::uint64_t> connections_{0};
   std::atomic<std::uint64_t> rejected_{0};
+  std::atomic<std::uint64_t> idle_closed_{0};
+  std::atomic<std::uint64_t> replaced_{0};
 };
 
 }  // namespace servopneu::io::modbus

@@ -41,6 +41,14 @@ std::vector<std::uint8_t> read_file(const std::string& path) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
+// No temporary file of the store is left beside it.
+bool no_temporary_left(const FileParameterStore& store) {
+  const std::string prefix = fs::path(store.temporary_prefix()).filename().string();
+  for (const auto& entry : fs::directory_iterator(fs::path(store.path()).parent_path()))
+    if (entry.path().filename().string().rfind(prefix, 0) == 0) return false;
+  return true;
+}
+
 std::vector<std::uint8_t> blob_of(const UnitParameters<float>& p) {
   std::vector<std::uint8_t> blob(kParameterBlobSize<float>);
   serialize_parameters(p, blob.data(), blob.size());
@@ -58,7 +66,7 @@ TEST(FileParameterStore, SaveThenLoad) {
   ASSERT_TRUE(store.load(buf, sizeof buf, n));
   ASSERT_EQ(n, sizeof data);
   EXPECT_EQ(std::vector<std::uint8_t>(buf, buf + n), std::vector<std::uint8_t>(data, data + 5));
-  EXPECT_FALSE(fs::exists(store.temporary_path()));
+  EXPECT_TRUE(no_temporary_left(store));
   // A file longer than the caller's buffer is refused, not truncated.
   std::uint8_t small[3];
   EXPECT_FALSE(store.load(small, sizeof small, n));
@@ -76,17 +84,16 @@ TEST(FileParameterStore, ACrashMidWriteLeavesTheOldSetIntact) {
   new_set.unit.max_velocity_um_s = 222'222;
   const auto new_blob = blob_of(new_set);
   {
-    std::ofstream tmp(store.temporary_path(), std::ios::binary);
+    std::ofstream tmp(store.temporary_prefix() + "crash1", std::ios::binary);
     tmp.write(reinterpret_cast<const char*>(new_blob.data()),
               static_cast<std::streamsize>(new_blob.size() / 2));
   }
   servopneu::test::UnitBench<> b;
   ASSERT_TRUE(b.unit.load_parameters(store));
   EXPECT_EQ(b.unit.parameters().unit.max_velocity_um_s, 111'111u);
-  // The next save replaces the stale temporary file and the set.
+  // The next save replaces the set (a crashed save's temporary file is never read).
   ASSERT_TRUE(store.save(new_blob.data(), new_blob.size()));
   EXPECT_EQ(read_file(store.path()), new_blob);
-  EXPECT_FALSE(fs::exists(store.temporary_path()));
 }
 
 TEST(FileParameterStore, CorruptedFileRaisesParameterErrorAndKeepsDefaults) {

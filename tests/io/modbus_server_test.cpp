@@ -178,11 +178,27 @@ TEST(ModbusServer, TooManyClientsAreTurnedAway) {
   std::uint16_t r[1];
   ASSERT_EQ(modbus_read_registers(a.get(), 0, 1, r), 1);
   ASSERT_EQ(modbus_read_registers(b.get(), 0, 1, r), 1);
-  Client extra(rig.connect_client());
-  if (extra) {
+  // From an address with no connection yet (one from 127.0.0.1 would replace a or b:
+  // modbus_connection_limits_test.cpp).
+  const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  sockaddr_in local{};
+  local.sin_family = AF_INET;
+  local.sin_addr.s_addr = htonl(0x7f000002);  // 127.0.0.2
+  ASSERT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&local), sizeof local), 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<std::uint16_t>(rig.port()));
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0) {
+    Client extra(modbus_new_tcp("127.0.0.1", rig.port()));
+    modbus_set_socket(extra.get(), fd);
+    modbus_set_response_timeout(extra.get(), 1, 0);
     EXPECT_EQ(modbus_read_registers(extra.get(), 0, 1, r), -1);
+  } else {
+    ::close(fd);
   }
   EXPECT_EQ(modbus_read_registers(a.get(), 0, 1, r), 1);
+  EXPECT_EQ(modbus_read_registers(b.get(), 0, 1, r), 1);
 }
 
 TEST(ModbusServer, WithoutTicksRequestsGetServerBusyAndAreNotApplied) {
@@ -269,22 +285,34 @@ TEST(ModbusServer, RtuOverAPtyPair) {
   EXPECT_EQ(rig.with_unit([](auto& unit, auto&) { return unit.plc().watchdog_ms; }), 250);
   EXPECT_EQ(modbus_read_registers(c.get(), 20, 1, r), -1);
   EXPECT_EQ(errno, EMBXILADD);
-  // Another unit id on the line gets no answer. libmodbus's RTU server then expects that
-  // unit's reply on the bus and discards the next frame as it (modbus-rtu.c,
-  // confirmation_to_ignore); with no unit 8 present the next request is lost once, as on
-  // a real line where unit 8 is missing. The one after is answered.
+  // Another unit id on the line gets no answer, and costs ours nothing: with unit 8
+  // absent the master's next request, after its response timeout, is answered at once.
   modbus_set_slave(c.get(), 8);
   modbus_set_response_timeout(c.get(), 0, 200'000);
   EXPECT_EQ(modbus_read_registers(c.get(), 0, 1, r), -1);
   modbus_set_slave(c.get(), 7);
-  modbus_set_response_timeout(c.get(), 1, 0);  // the server may sit out a torn frame first
+  modbus_set_response_timeout(c.get(), 1, 0);
   std::uint16_t sw_reg = 0;
-  int answered = 0;
-  for (int attempt = 0; attempt < 2 && answered != 1; ++attempt) {
-    modbus_flush(c.get());
-    answered = modbus_read_input_registers(c.get(), 0, 1, &sw_reg);
-  }
-  EXPECT_EQ(answered, 1) << modbus_strerror(errno);
+  ASSERT_EQ(modbus_read_input_registers(c.get(), 0, 1, &sw_reg), 1) << modbus_strerror(errno);
+  EXPECT_EQ(sw_reg & 0x4F, 0x40);
+  // With unit 8 present its reply follows its request on the line: skipped, not taken
+  // for a request, and our next request is answered.
+  const int line = modbus_get_socket(c.get());
+  const auto send_raw = [line](std::vector<std::uint8_t> frame) {
+    std::uint16_t crc = 0xFFFF;
+    for (const std::uint8_t byte : frame) {
+      crc ^= byte;
+      for (int bit = 0; bit < 8; ++bit) crc = (crc & 1) ? (crc >> 1) ^ 0xA001 : crc >> 1;
+    }
+    frame.push_back(static_cast<std::uint8_t>(crc & 0xFF));
+    frame.push_back(static_cast<std::uint8_t>(crc >> 8));
+    return ::write(line, frame.data(), frame.size()) == static_cast<ssize_t>(frame.size());
+  };
+  ASSERT_TRUE(send_raw({8, 0x03, 0x00, 0x00, 0x00, 0x01}));  // the master asks unit 8
+  std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ASSERT_TRUE(send_raw({8, 0x03, 0x02, 0x12, 0x34}));  // unit 8 answers
+  std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ASSERT_EQ(modbus_read_input_registers(c.get(), 0, 1, &sw_reg), 1) << modbus_strerror(errno);
   EXPECT_EQ(sw_reg & 0x4F, 0x40);
 }
 
