@@ -15,7 +15,18 @@
 
 namespace servopneu::sim {
 
-RunResult run_closed_loop(const Scenario& scenario) {
+const std::vector<std::string>& closed_loop_columns() {
+  static const std::vector<std::string> columns{
+      "t_s",       "valve_cmd_v", "spool",      "x_m",       "v_m_s",       "a_m_s2",
+      "pa_pa",     "pb_pa",       "x_meas_m",   "y_d_m",     "y_d_dot_m_s", "y_est_m",
+      "v_est_m_s", "a_est_m_s2",  "e_m",        "e_dot_m_s", "e_ddot_m_s2", "u_law",
+      "u",         "statusword",  "error_code", "friction_n"};
+  return columns;
+}
+
+nlohmann::json run_closed_loop(const Scenario& scenario, TraceSink& trace) {
+  if (trace.columns() != closed_loop_columns())
+    throw std::logic_error("run_closed_loop: the trace needs closed_loop_columns()");
   const auto wall_start = std::chrono::steady_clock::now();
   plant::AxisModel axis(scenario.axis);
   axis.reset_at_rest(scenario.demand.from_m);
@@ -25,14 +36,9 @@ RunResult run_closed_loop(const Scenario& scenario) {
   configure_unit(scenario, *unit);
   VirtualPlc plc(scenario);
 
-  Trace trace({"t_s",       "valve_cmd_v", "spool",      "x_m",       "v_m_s",       "a_m_s2",
-               "pa_pa",     "pb_pa",       "x_meas_m",   "y_d_m",     "y_d_dot_m_s", "y_est_m",
-               "v_est_m_s", "a_est_m_s2",  "e_m",        "e_dot_m_s", "e_ddot_m_s2", "u_law",
-               "u",         "statusword",  "error_code", "friction_n"});
   const double period_s = scenario.run.period_s;
   const double delay_s = std::min(scenario.controller.computation_delay_s, period_s);
   const auto periods = static_cast<std::size_t>(std::llround(scenario.run.duration_s / period_s));
-  trace.reserve_rows(periods);
 
   plant::ActuatorCommand previous = hal.actuator_command();
   for (std::size_t k = 0; k < periods; ++k) {
@@ -84,8 +90,7 @@ RunResult run_closed_loop(const Scenario& scenario) {
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
-  RunResult result{std::move(trace), {}};
-  result.summary = summarize_run(scenario, "closed_loop", result.trace, axis, wall_s);
+  nlohmann::json summary = summarize_run(scenario, "closed_loop", trace, axis, wall_s);
 
   // The move the metrics judge: the last set-point, from the one before it.
   const auto& points = plc.set_points();
@@ -97,20 +102,36 @@ RunResult run_closed_loop(const Scenario& scenario) {
   move.start_s = points.empty() ? 0.0 : points.back().first;
   move.target_m = points.empty() ? scenario.demand.from_m : points.back().second;
   const double air_nl = axis.state().air_from_supply_kg / kNormalAirDensityKgPerM3 * 1e3;
-  result.summary["metrics"] = measure_positioning(result.trace, move, air_nl).to_json();
+  summary["metrics"] = measure_positioning(trace, move, air_nl).to_json();
 
   const auto& snap = unit->snapshot();
-  result.summary["unit"] = {
+  summary["unit"] = {
       {"statusword", snap.statusword},
       {"error_code", static_cast<std::uint16_t>(snap.error_code)},
       {"target_reached", (snap.statusword & (1u << 10)) != 0},
       {"missed_deadlines", snap.timing.missed_deadlines},
   };
+  return summary;
+}
+
+RunResult run_closed_loop(const Scenario& scenario) {
+  RunResult result{Trace(closed_loop_columns()), {}};
+  result.trace.reserve_rows(
+      static_cast<std::size_t>(std::llround(scenario.run.duration_s / scenario.run.period_s)));
+  result.summary = run_closed_loop(scenario, result.trace);
   return result;
+}
+
+const std::vector<std::string>& trace_columns(const Scenario& scenario) {
+  return scenario.closed_loop ? closed_loop_columns() : open_loop_columns();
 }
 
 RunResult run_scenario(const Scenario& scenario) {
   return scenario.closed_loop ? run_closed_loop(scenario) : run_open_loop(scenario);
+}
+
+nlohmann::json run_scenario(const Scenario& scenario, TraceSink& trace) {
+  return scenario.closed_loop ? run_closed_loop(scenario, trace) : run_open_loop(scenario, trace);
 }
 
 }  // namespace servopneu::sim

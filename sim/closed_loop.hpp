@@ -9,8 +9,14 @@
 namespace servopneu::sim {
 
 RunResult run_closed_loop(const Scenario& scenario);
+// The same run with its rows going to `trace` (columns: closed_loop_columns()), which
+// the summary and metrics read back; returns the summary.
+nlohmann::json run_closed_loop(const Scenario& scenario, TraceSink& trace);
+const std::vector<std::string>& closed_loop_columns();
 
 // Open or closed loop, as the scenario says.
 RunResult run_scenario(const Scenario& scenario);
+nlohmann::json run_scenario(const Scenario& scenario, TraceSink& trace);
+const std::vector<std::string>& trace_columns(const Scenario& scenario);
 
 }  // namespace servopneu::sim

@@ -33,15 +33,15 @@ nlohmann::json PositioningMetrics::to_json() const {
           {"max_abs_u", max_abs_u}};
 }
 
-PositioningMetrics measure_positioning(const Trace& trace, const MoveWindow& move,
+PositioningMetrics measure_positioning(const TraceSink& trace, const MoveWindow& move,
                                        double air_consumption_nl, double hold_fraction) {
-  const auto t = trace.column("t_s");
-  const auto x = trace.column("x_m");
-  const auto x_meas = trace.column("x_meas_m");
-  const auto u = trace.column("u");
-  const auto pa = trace.column("pa_pa");
-  const auto pb = trace.column("pb_pa");
-  const std::size_t n = t.size();
+  const std::size_t c_t = trace.column_index("t_s");
+  const std::size_t c_x = trace.column_index("x_m");
+  const std::size_t c_x_meas = trace.column_index("x_meas_m");
+  const std::size_t c_u = trace.column_index("u");
+  const std::size_t c_pa = trace.column_index("pa_pa");
+  const std::size_t c_pb = trace.column_index("pb_pa");
+  const std::size_t n = trace.rows();
   const double nan = std::numeric_limits<double>::quiet_NaN();
 
   PositioningMetrics m;
@@ -49,62 +49,99 @@ PositioningMetrics measure_positioning(const Trace& trace, const MoveWindow& mov
   if (n == 0) return m;
   const double direction = move.target_m >= move.from_m ? 1.0 : -1.0;
   const double distance = std::abs(move.target_m - move.from_m);
+  const std::size_t c_exhaust = direction > 0 ? c_pb : c_pa;
 
-  m.final_error_mm = (move.target_m - x.back()) * 1e3;
-  m.final_error_counts = std::round((move.target_m - x_meas.back()) / move.resolution_m);
-
-  std::size_t first = 0;
-  while (first < n && t[first] < move.start_s) ++first;
-
+  // Pass 1: the move. `first` is the first sample at or after the start; the move ends
+  // at the sample after the last one outside the band (or at the end, unsettled), so
+  // the figures at that sample are kept whenever a sample leaves the band.
+  std::size_t first = n;
+  double t_first = 0, t_last = 0, x_last = 0, x_meas_last = 0;
   double t10 = nan, t90 = nan;
   double furthest_past = 0;
-  std::size_t last_outside = first;
+  std::size_t last_outside = 0;
   bool ever_outside = false;
-  for (std::size_t i = first; i < n; ++i) {
-    const double progress = direction * (x[i] - move.from_m);
-    if (distance > 0 && std::isnan(t10) && progress >= 0.1 * distance) t10 = t[i];
-    if (distance > 0 && std::isnan(t90) && progress >= 0.9 * distance) t90 = t[i];
-    furthest_past = std::max(furthest_past, direction * (x[i] - move.target_m));
-    if (std::abs(move.target_m - x[i]) > move.band_m) {
-      last_outside = i;
-      ever_outside = true;
+  bool after_outside = false;  // the previous sample was outside the band
+  double t_after_last_outside = nan;
+  double min_exhaust = std::numeric_limits<double>::infinity();
+  double min_exhaust_at_settling = min_exhaust;
+  std::size_t i = 0;
+  trace.for_each_row([&](const double* row) {
+    const double t = row[c_t], x = row[c_x];
+    t_last = t;
+    x_last = x;
+    x_meas_last = row[c_x_meas];
+    m.max_abs_u = std::max(m.max_abs_u, std::abs(row[c_u]));
+    if (first == n && !(t < move.start_s)) {
+      first = i;
+      t_first = t;
     }
-  }
+    if (first <= i) {
+      const double progress = direction * (x - move.from_m);
+      if (distance > 0 && std::isnan(t10) && progress >= 0.1 * distance) t10 = t;
+      if (distance > 0 && std::isnan(t90) && progress >= 0.9 * distance) t90 = t;
+      furthest_past = std::max(furthest_past, direction * (x - move.target_m));
+      min_exhaust = std::min(min_exhaust, row[c_exhaust]);
+      if (after_outside) {
+        t_after_last_outside = t;
+        min_exhaust_at_settling = min_exhaust;
+      }
+      after_outside = std::abs(move.target_m - x) > move.band_m;
+      if (after_outside) {
+        last_outside = i;
+        ever_outside = true;
+      }
+    }
+    ++i;
+  });
+
+  m.final_error_mm = (move.target_m - x_last) * 1e3;
+  m.final_error_counts = std::round((move.target_m - x_meas_last) / move.resolution_m);
   m.overshoot_mm = furthest_past * 1e3;
   m.rise_time_s = distance > 0 ? t90 - t10 : 0.0;
   m.settled = !ever_outside || last_outside + 1 < n;
-  m.settling_time_s = !ever_outside ? 0.0 : (m.settled ? t[last_outside + 1] - move.start_s : nan);
+  m.settling_time_s = !ever_outside ? 0.0 : (m.settled ? t_after_last_outside - move.start_s : nan);
 
   // During the move (until settled, or the end): the exhausting chamber is B when moving
   // towards +x (A fills), A when moving towards -x.
-  const std::size_t move_end = m.settled && ever_outside ? last_outside + 1 : n - 1;
-  double min_exhaust = std::numeric_limits<double>::infinity();
-  for (std::size_t i = first; i <= move_end && i < n; ++i)
-    min_exhaust = std::min(min_exhaust, direction > 0 ? pb[i] : pa[i]);
-  m.min_exhaust_pressure_bar = std::isfinite(min_exhaust) ? min_exhaust / 1e5 : nan;
+  const double exhaust = m.settled && ever_outside ? min_exhaust_at_settling : min_exhaust;
+  m.min_exhaust_pressure_bar = std::isfinite(exhaust) ? exhaust / 1e5 : nan;
 
-  const double after_start_s = t.back() - (first < n ? t[first] : t.back());
-  const double hold_start_s = t.back() - hold_fraction * after_start_s;
-  std::size_t hold_first = n - 1;
-  while (hold_first > first && t[hold_first - 1] >= hold_start_s) --hold_first;
-  hold_first = std::min(hold_first, n >= 2 ? n - 2 : 0);
-  double lo = x[hold_first], hi = x[hold_first];
+  // Pass 2: the hold phase, from hold_first to the end. With t increasing, a sample is
+  // in it when it is at or after the start and at or after hold_start_s, and the last
+  // two samples always are.
+  const double after_start_s = t_last - (first < n ? t_first : t_last);
+  const double hold_start_s = t_last - hold_fraction * after_start_s;
+  const std::size_t last_two = n >= 2 ? n - 2 : 0;
+  const bool hold_searched = n - 1 > first;
+  bool in_hold = false;
+  double t_hold_first = 0, lo = 0, hi = 0;
   int reversals = 0;
   int last_side = 0;
-  for (std::size_t i = hold_first; i < n; ++i) {
-    lo = std::min(lo, x[i]);
-    hi = std::max(hi, x[i]);
-    const int side = u[i] > kReversalDeadBand ? 1 : (u[i] < -kReversalDeadBand ? -1 : 0);
-    if (side != 0) {
-      if (last_side != 0 && side != last_side) ++reversals;
-      last_side = side;
+  i = 0;
+  trace.for_each_row([&](const double* row) {
+    if (!in_hold) {
+      in_hold = i >= last_two ||
+                (hold_searched && i >= first && (i >= n - 1 || row[c_t] >= hold_start_s));
+      if (in_hold) {
+        t_hold_first = row[c_t];
+        lo = hi = row[c_x];
+      }
     }
-  }
+    if (in_hold) {
+      lo = std::min(lo, row[c_x]);
+      hi = std::max(hi, row[c_x]);
+      const double u = row[c_u];
+      const int side = u > kReversalDeadBand ? 1 : (u < -kReversalDeadBand ? -1 : 0);
+      if (side != 0) {
+        if (last_side != 0 && side != last_side) ++reversals;
+        last_side = side;
+      }
+    }
+    ++i;
+  });
   m.hold_peak_to_peak_mm = (hi - lo) * 1e3;
-  const double hold_s = t.back() - t[hold_first];
+  const double hold_s = t_last - t_hold_first;
   m.valve_reversals_per_s = hold_s > 0 ? reversals / hold_s : 0.0;
-
-  for (double ui : u) m.max_abs_u = std::max(m.max_abs_u, std::abs(ui));
   return m;
 }
 

@@ -30,9 +30,10 @@ struct PositioningMetrics {
   nlohmann::json to_json() const;
 };
 
-// Columns used: t_s, x_m, x_meas_m, u, pa_pa, pb_pa. The hold phase is the last
-// hold_fraction of the time after the start (at least two samples).
-PositioningMetrics measure_positioning(const Trace& trace, const MoveWindow& move,
+// Columns used: t_s (increasing), x_m, x_meas_m, u, pa_pa, pb_pa. The hold phase is the
+// last hold_fraction of the time after the start (at least two samples). Two passes over
+// the rows, keeping a few running figures: a trace on disk is measured in bounded memory.
+PositioningMetrics measure_positioning(const TraceSink& trace, const MoveWindow& move,
                                        double air_consumption_nl, double hold_fraction = 0.3);
 
 }  // namespace servopneu::sim

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
 
 #include "plant/axis_model.hpp"
 #include "sim/run_summary.hpp"
@@ -10,17 +11,23 @@
 
 namespace servopneu::sim {
 
-RunResult run_open_loop(const Scenario& scenario) {
+const std::vector<std::string>& open_loop_columns() {
+  static const std::vector<std::string> columns{
+      "t_s",   "valve_cmd_v", "spool",    "x_m",        "v_m_s",       "a_m_s2",
+      "pa_pa", "pb_pa",       "x_meas_m", "friction_n", "mdot_a_kg_s", "mdot_b_kg_s"};
+  return columns;
+}
+
+nlohmann::json run_open_loop(const Scenario& scenario, TraceSink& trace) {
+  if (trace.columns() != open_loop_columns())
+    throw std::logic_error("run_open_loop: the trace needs open_loop_columns()");
   const auto wall_start = std::chrono::steady_clock::now();
   plant::AxisModel axis(scenario.axis);
   axis.reset_at_rest(scenario.input.start_position_m);
   SensorReadout sensor(scenario.axis);
 
-  Trace trace({"t_s", "valve_cmd_v", "spool", "x_m", "v_m_s", "a_m_s2", "pa_pa", "pb_pa",
-               "x_meas_m", "friction_n", "mdot_a_kg_s", "mdot_b_kg_s"});
   const double period_s = scenario.run.period_s;
   const auto periods = static_cast<std::size_t>(std::llround(scenario.run.duration_s / period_s));
-  trace.reserve_rows(periods + 1);
 
   auto log = [&](double volts) {
     const auto& s = axis.state();
@@ -43,8 +50,14 @@ RunResult run_open_loop(const Scenario& scenario) {
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
-  RunResult result{std::move(trace), {}};
-  result.summary = summarize_run(scenario, "open_loop", result.trace, axis, wall_s);
+  return summarize_run(scenario, "open_loop", trace, axis, wall_s);
+}
+
+RunResult run_open_loop(const Scenario& scenario) {
+  RunResult result{Trace(open_loop_columns()), {}};
+  result.trace.reserve_rows(
+      static_cast<std::size_t>(std::llround(scenario.run.duration_s / scenario.run.period_s)) + 1);
+  result.summary = run_open_loop(scenario, result.trace);
   return result;
 }
 

@@ -14,5 +14,9 @@ struct RunResult {
 };
 
 RunResult run_open_loop(const Scenario& scenario);
+// The same run with its rows going to `trace` (columns: open_loop_columns()), which the
+// summary reads back; returns the summary.
+nlohmann::json run_open_loop(const Scenario& scenario, TraceSink& trace);
+const std::vector<std::string>& open_loop_columns();
 
 }  // namespace servopneu::sim

@@ -1,11 +1,14 @@
 #include "sim/output_files.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
+
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
+#include <vector>
 
 namespace servopneu::sim {
 
@@ -16,32 +19,53 @@ void ensure_output_dir(const std::string& dir) {
     throw std::runtime_error(dir + ": cannot create the output folder: " + ec.message());
 }
 
-void write_file_atomically(const std::string& path, const std::string& content) {
-  const std::string temporary = path + ".tmp-" + std::to_string(::getpid());
-  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw std::runtime_error(temporary + ": cannot write: " + std::strerror(errno));
+AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
+  std::string pattern = path_ + ".tmp-XXXXXX";
+  std::vector<char> name(pattern.begin(), pattern.end());
+  name.push_back('\0');
+  fd_ = ::mkostemp(name.data(), O_CLOEXEC);
+  if (fd_ < 0) throw std::runtime_error(path_ + ": cannot write: " + std::strerror(errno));
+  temporary_ = name.data();
+  // mkstemp's 0600 would make results private to the writer.
+  [[maybe_unused]] const int mode_rc = ::fchmod(fd_, 0644);
+}
+
+AtomicFile::~AtomicFile() {
+  if (fd_ >= 0) {
+    ::close(fd_);
+    ::unlink(temporary_.c_str());
+  }
+}
+
+void AtomicFile::write(std::string_view data) {
   std::size_t written = 0;
-  while (written < content.size()) {
-    const ssize_t n = ::write(fd, content.data() + written, content.size() - written);
+  while (written < data.size()) {
+    const ssize_t n = ::write(fd_, data.data() + written, data.size() - written);
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      const int err = errno;
-      ::close(fd);
-      ::unlink(temporary.c_str());
-      throw std::runtime_error(temporary + ": write failed: " + std::strerror(err));
-    }
+    if (n <= 0) throw std::runtime_error(temporary_ + ": write failed: " + std::strerror(errno));
     written += static_cast<std::size_t>(n);
   }
+}
+
+void AtomicFile::commit() {
+  const int fd = fd_;
+  fd_ = -1;
   if (::fsync(fd) != 0 || ::close(fd) != 0) {
     const int err = errno;
-    ::unlink(temporary.c_str());
-    throw std::runtime_error(temporary + ": flush failed: " + std::strerror(err));
+    ::unlink(temporary_.c_str());
+    throw std::runtime_error(temporary_ + ": flush failed: " + std::strerror(err));
   }
-  if (::rename(temporary.c_str(), path.c_str()) != 0) {
+  if (::rename(temporary_.c_str(), path_.c_str()) != 0) {
     const int err = errno;
-    ::unlink(temporary.c_str());
-    throw std::runtime_error(path + ": cannot replace: " + std::strerror(err));
+    ::unlink(temporary_.c_str());
+    throw std::runtime_error(path_ + ": cannot replace: " + std::strerror(err));
   }
+}
+
+void write_file_atomically(const std::string& path, const std::string& content) {
+  AtomicFile file(path);
+  file.write(content);
+  file.commit();
 }
 
 }  // namespace servopneu::sim

@@ -13,7 +13,7 @@ namespace servopneu::sim {
 // 65 % RH), density 1.185 kg/m^3, the reference of pneumatic consumption figures.
 inline constexpr double kNormalAirDensityKgPerM3 = 1.185;
 
-nlohmann::json summarize_run(const Scenario& scenario, const char* kind, const Trace& trace,
+nlohmann::json summarize_run(const Scenario& scenario, const char* kind, const TraceSink& trace,
                              const plant::AxisModel& axis, double wall_s);
 
 }  // namespace servopneu::sim

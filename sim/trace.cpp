@@ -5,20 +5,44 @@
 
 namespace servopneu::sim {
 
-void Trace::add_row(std::initializer_list<double> values) {
-  if (values.size() != columns_.size()) throw std::logic_error("trace row has the wrong width");
-  data_.insert(data_.end(), values.begin(), values.end());
-}
-
-void Trace::add_row(const std::vector<double>& values) {
-  if (values.size() != columns_.size()) throw std::logic_error("trace row has the wrong width");
-  data_.insert(data_.end(), values.begin(), values.end());
-}
-
-std::size_t Trace::column_index(const std::string& name) const {
+std::size_t TraceSink::column_index(const std::string& name) const {
   for (std::size_t i = 0; i < columns_.size(); ++i)
     if (columns_[i] == name) return i;
   throw std::out_of_range("trace has no column '" + name + "'");
+}
+
+void TraceSink::add_row(std::initializer_list<double> values) {
+  if (values.size() != columns_.size()) throw std::logic_error("trace row has the wrong width");
+  append_row(values.begin());
+}
+
+void TraceSink::add_row(const std::vector<double>& values) {
+  if (values.size() != columns_.size()) throw std::logic_error("trace row has the wrong width");
+  append_row(values.data());
+}
+
+void append_csv_header(std::string& out, const std::vector<std::string>& columns) {
+  for (std::size_t i = 0; i < columns.size(); ++i) out += (i ? "," : "") + columns[i];
+  out += '\n';
+}
+
+void append_csv_row(std::string& out, const double* values, std::size_t count) {
+  char buffer[32];
+  for (std::size_t c = 0; c < count; ++c) {
+    if (c) out += ',';
+    const auto result = std::to_chars(buffer, buffer + sizeof buffer, values[c]);
+    out.append(buffer, result.ptr);
+  }
+  out += '\n';
+}
+
+void Trace::append_row(const double* values) {
+  data_.insert(data_.end(), values, values + columns().size());
+}
+
+void Trace::for_each_row(const std::function<void(const double* row)>& f) const {
+  const std::size_t width = columns().size();
+  for (std::size_t r = 0; r < rows(); ++r) f(data_.data() + r * width);
 }
 
 std::vector<double> Trace::column(const std::string& name) const {
@@ -31,18 +55,9 @@ std::vector<double> Trace::column(const std::string& name) const {
 std::string Trace::to_csv() const {
   std::string out;
   out.reserve(data_.size() * 12 + 256);
-  for (std::size_t i = 0; i < columns_.size(); ++i) out += (i ? "," : "") + columns_[i];
-  out += '\n';
-  char buffer[32];
-  for (std::size_t r = 0; r < rows(); ++r) {
-    for (std::size_t c = 0; c < columns_.size(); ++c) {
-      if (c) out += ',';
-      // Shortest representation that reads back to the same double.
-      const auto result = std::to_chars(buffer, buffer + sizeof buffer, at(r, c));
-      out.append(buffer, result.ptr);
-    }
-    out += '\n';
-  }
+  append_csv_header(out, columns());
+  const std::size_t width = columns().size();
+  for (std::size_t r = 0; r < rows(); ++r) append_csv_row(out, data_.data() + r * width, width);
   return out;
 }
 

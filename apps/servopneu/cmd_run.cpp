@@ -1,12 +1,16 @@
 // `servopneu run SCENARIO.toml --out DIR [--set key=value ...]`: one run on the twin,
-// writing DIR/trace.csv and DIR/summary.json. Bad input writes nothing.
+// writing DIR/trace.csv and DIR/summary.json. Bad input writes nothing; a failed run
+// leaves earlier results in DIR as they were.
 #include <iostream>
+#include <memory>
 
 #include "apps/servopneu/commands.hpp"
 #include "sim/closed_loop.hpp"
 #include "sim/output_files.hpp"
 #include "sim/scenario.hpp"
 #include "sim/scenario_error.hpp"
+#include "sim/trace_file.hpp"
+#include "sim/unit_setup.hpp"
 
 namespace servopneu::app {
 
@@ -37,11 +41,19 @@ void add_run_command(CLI::App& app, int& exit_code) {
       return;
     }
     try {
-      const sim::RunResult result = sim::run_scenario(scenario);
+      if (scenario.closed_loop) {
+        // Parameters the unit refuses are bad input: found before any output is opened.
+        auto unit = std::make_unique<sim::SimUnit>();
+        sim::configure_unit(scenario, *unit);
+      }
+      // The trace streams to disk as it is made (bounded memory for any duration) and
+      // appears, with the summary, only once the run is complete.
       sim::ensure_output_dir(options.out_dir);
-      sim::write_file_atomically(options.out_dir + "/trace.csv", result.trace.to_csv());
-      sim::write_file_atomically(options.out_dir + "/summary.json", result.summary.dump(2) + "\n");
-      std::cout << "servopneu: " << result.trace.rows() << " samples written to " << options.out_dir
+      sim::TraceFile trace(options.out_dir + "/trace.csv", sim::trace_columns(scenario));
+      const nlohmann::json summary = sim::run_scenario(scenario, trace);
+      trace.commit();
+      sim::write_file_atomically(options.out_dir + "/summary.json", summary.dump(2) + "\n");
+      std::cout << "servopneu: " << trace.rows() << " samples written to " << options.out_dir
                 << "\n";
       exit_code = 0;
     } catch (const sim::ScenarioError& e) {  // parameters the unit itself refuses

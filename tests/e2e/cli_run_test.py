@@ -183,6 +183,28 @@ class RunCommand(unittest.TestCase):
                                 "--set", "controller.smc_fig13.reaching.s_k1=0.5"),
                             "refused the parameters of law smc_fig13")
 
+    def test_a_deeply_nested_file_is_refused_not_a_crash(self):
+        # 60 KB of dotted key, 30,000 levels: toml++ overflowed its stack (SIGSEGV).
+        path = self.scenario("[axis]\n" + "a." * 30000 + "a = 1\n")
+        self.assert_refused(run("run", path, "--out", self.out), path + ":2:", "nesting deeper")
+
+    def test_a_long_run_streams_its_trace_in_bounded_memory(self):
+        # 600 s at 2 ms, 300,001 rows (~75 MB of CSV): held in memory the run peaked at
+        # several times that; streamed, the process stays near its size for a short run.
+        with tempfile.TemporaryFile() as err:
+            child = subprocess.Popen([BINARY, "run", PULSE, "--out", self.out,
+                                      "--set", "run.duration_s=600"],
+                                     stdout=subprocess.DEVNULL, stderr=err)
+            _, status, usage = os.wait4(child.pid, 0)
+            child.returncode = os.waitstatus_to_exitcode(status)
+            err.seek(0)
+            self.assertEqual(child.returncode, 0, err.read())
+        peak_mb = usage.ru_maxrss / 1024
+        self.assertLess(peak_mb, 60, f"peak RSS {peak_mb:.0f} MB")
+        with open(os.path.join(self.out, "trace.csv")) as f:
+            self.assertEqual(sum(1 for _ in f), 300_002)
+        self.assertEqual(sorted(os.listdir(self.out)), ["summary.json", "trace.csv"])
+
     def test_missing_file(self):
         self.assert_refused(run("run", "/nonexistent.toml", "--out", self.out), "cannot read")
 

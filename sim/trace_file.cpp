@@ -1,0 +1,59 @@
+#include "sim/trace_file.hpp"
+
+#include <charconv>
+#include <fstream>
+#include <stdexcept>
+#include <vector>
+
+namespace servopneu::sim {
+
+TraceFile::TraceFile(std::string path, std::vector<std::string> columns)
+    : TraceSink(std::move(columns)), file_(std::move(path)) {
+  buffer_.reserve(kBufferBytes + 4096);
+  append_csv_header(buffer_, this->columns());
+}
+
+void TraceFile::append_row(const double* values) {
+  append_csv_row(buffer_, values, columns().size());
+  ++rows_;
+  if (buffer_.size() >= kBufferBytes) flush();
+}
+
+void TraceFile::flush() const {
+  file_.write(buffer_);
+  buffer_.clear();
+}
+
+void TraceFile::commit() {
+  flush();
+  file_.commit();
+}
+
+void TraceFile::for_each_row(const std::function<void(const double* row)>& f) const {
+  flush();
+  std::ifstream in(file_.temporary_path(), std::ios::binary);
+  const auto fail = [this](const std::string& what) {
+    return std::runtime_error(file_.temporary_path() + ": reading the trace back: " + what);
+  };
+  if (!in) throw fail("cannot open");
+  const std::size_t width = columns().size();
+  std::vector<double> row(width);
+  std::string line;
+  std::getline(in, line);  // the header
+  std::size_t seen = 0;
+  while (std::getline(in, line)) {
+    const char* p = line.data();
+    const char* end = p + line.size();
+    for (std::size_t c = 0; c < width; ++c) {
+      const auto [next, ec] = std::from_chars(p, end, row[c]);
+      if (ec != std::errc() || (c + 1 < width ? next == end || *next != ',' : next != end))
+        throw fail("malformed row " + std::to_string(seen + 1));
+      p = next + 1;
+    }
+    f(row.data());
+    ++seen;
+  }
+  if (seen != rows_) throw fail("expected " + std::to_string(rows_) + " rows");
+}
+
+}  // namespace servopneu::sim
