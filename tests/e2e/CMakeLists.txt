@@ -39,6 +39,9 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/tests/fuzz/run.sh)
   # The fuzzer saturates a core for its 30 s: it never overlaps the tests that run the
 # real-time twin against wall-clock deadlines.
   set_tests_properties(fuzz.register_map PROPERTIES LABELS fuzz TIMEOUT 300 RESOURCE_LOCK realtime)
+  add_test(NAME fuzz.http_api
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/fuzz/run.sh 30 ${CMAKE_BINARY_DIR}/fuzz http_api)
+  set_tests_properties(fuzz.http_api PROPERTIES LABELS fuzz TIMEOUT 300 RESOURCE_LOCK realtime)
 endif()
 # The operating window in headless Chromium (needs web/dist: scripts/build-web.sh).
 find_program(SERVOPNEU_NODE node)
