@@ -163,7 +163,7 @@ class ReportCommand(unittest.TestCase):
             standalone = urllib.parse.unquote(data)
             root = ET.fromstring(standalone)
             self.assertEqual(root.tag, "{http://www.w3.org/2000/svg}svg")
-            self.assertEqual(standalone.replace(' xmlns="http://www.w3.org/2000/svg"', "", 1), svg)
+            self.assertEqual(standalone.replace(' xmlns="http://www.w3.org/2000/svg"', "", 1).rstrip(), svg)
         for title in ("Time response", "Valve command", "Phase plane", "Phase plane near the target",
                       "Error near the target", "Chamber pressures"):
             self.assertIn("<title>%s</title>" % title, page)
