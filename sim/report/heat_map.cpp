@@ -100,7 +100,7 @@ std::vector<std::pair<std::string, std::string>> heat_map_pairs(const Grid& grid
 
 std::string render_heat_map(const HeatMap& map) {
   constexpr double kCellW = 62, kCellH = 30, kLeft = 110, kTop = 62, kBottom = 44, kRight = 12;
-  constexpr double kCharPx = 6.6;  // bold 12 px sans-serif, generously
+  constexpr double kCharPx = 7.4;  // bold 12 px sans-serif, generously
   const double title_w = 16 + kCharPx * static_cast<double>(map.title.size());
   const double w = std::max(
       {300.0, title_w, kLeft + kCellW * static_cast<double>(map.x_values.size()) + kRight});
