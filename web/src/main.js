@@ -176,7 +176,10 @@ function wire() {
   wireTrigger();
   $('record').onclick = async () => {
     const seconds = Number($('record-s').value) || 10;
-    const text = await (await fetch(`api/record?seconds=${seconds}`)).text();
+    const reply = await fetch(`api/record?seconds=${seconds}`);
+    const text = await reply.text();
+    // A refusal (e.g. more seconds than the server keeps) is shown, not saved as a CSV.
+    if (!reply.ok) return say({ ok: false, message: text });
     download('servopneu-record.csv', text);
   };
   $('law-apply').onclick = async () => {
