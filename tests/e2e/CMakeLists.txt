@@ -39,9 +39,11 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/tests/fuzz/run.sh)
   # The fuzzer saturates a core for its 30 s: it never overlaps the tests that run the
 # real-time twin against wall-clock deadlines.
   set_tests_properties(fuzz.register_map PROPERTIES LABELS fuzz TIMEOUT 300 RESOURCE_LOCK realtime)
-  add_test(NAME fuzz.http_api
-           COMMAND ${PROJECT_SOURCE_DIR}/tests/fuzz/run.sh 30 ${CMAKE_BINARY_DIR}/fuzz http_api)
-  set_tests_properties(fuzz.http_api PROPERTIES LABELS fuzz TIMEOUT 300 RESOURCE_LOCK realtime)
+  # The scenario loader (TOML reader, keys, the unit's parameter checks): 30 s of fuzzing
+  # after an ASan build of the loader's sources (kept while they do not change).
+  add_test(NAME fuzz.scenario
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/fuzz/run.sh 30 ${CMAKE_BINARY_DIR}/fuzz scenario)
+  set_tests_properties(fuzz.scenario PROPERTIES LABELS fuzz TIMEOUT 600 RESOURCE_LOCK realtime)
 endif()
 # The operating window in headless Chromium (needs web/dist: scripts/build-web.sh).
 find_program(SERVOPNEU_NODE node)

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds a fuzz target with libFuzzer + ASan + UBSan (Debian clang 14) and runs it for a
 # bounded time. Exits non-zero when the fuzzer finds a crash, a leak or an oracle
-# violation. Usage: tests/fuzz/run.sh [seconds] [build dir] [register_map | http_api]
+# violation. Usage: tests/fuzz/run.sh [seconds] [build dir] [register_map | scenario | http_api]
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
@@ -23,6 +23,28 @@ case "$target" in
     printf '\x05\x06\x00\x00\x00\x06\x05\x06\x00\x00\x00\x07\x05\x06\x00\x00\x00\x0f' > "$corpus/enable"
     printf '\x0a\x10\x00\x02\x00\x02\x04\x07\x27\x0e\x07' > "$corpus/write_target"
     printf '\x0a\x10\x00\x6e\x00\x02\x04\x00\x00\x00\x01' > "$corpus/write_param"
+    ;;
+  scenario)
+    # The scenario loader with what it reads: the sim's key tables, the twin's parameter
+    # checks, the unit setup. Objects are kept while no source or header changed (the
+    # build is the slow part).
+    objdir="$out/scenario-objects"
+    sources=("$root"/sim/{scenario,scenario_keys,plant_keys,controller_keys,run_keys,toml_file,unit_setup}.cpp
+             "$root"/plant/*.cpp "$here/scenario_fuzz.cpp")
+    stamp="$(cat "$0" "${sources[@]}" $(find "$root"/sim "$root"/plant "$root"/firmware -name '*.hpp' | sort) | sha1sum)"
+    if [[ "$(cat "$objdir/stamp" 2>/dev/null)" != "$stamp" ]]; then
+      rm -rf "$objdir" && mkdir -p "$objdir"
+      for src in "${sources[@]}"; do
+        "$cxx" "${flags[@]/-fsanitize=fuzzer,/-fsanitize=fuzzer-no-link,}" \
+          $(pkg-config --cflags tomlplusplus) -c "$src" -o "$objdir/$(basename "${src%.cpp}").o"
+      done
+      echo "$stamp" > "$objdir/stamp"
+    fi
+    objects=("$objdir"/*.o)
+    "$cxx" "${flags[@]}" "${objects[@]}" $(pkg-config --libs tomlplusplus) -o "$out/scenario_fuzz"
+    for f in "$root"/scenarios/*/*.toml; do  # folder in the name: two folders share names
+      cp "$f" "$corpus/$(basename "$(dirname "$f")")_$(basename "$f")"
+    done
     ;;
   http_api)
     # The operating window's guard and API handlers (http_api_fuzz.cpp) on a ticking
@@ -58,7 +80,7 @@ case "$target" in
       > "$corpus/latency"
     printf '%s' "GET /api/state"$'\n'$'Host: attacker.example:8080\n\n' > "$corpus/rebinding"
     ;;
-  *) echo "run.sh: unknown target '$target' (register_map, http_api)" >&2; exit 2 ;;
+  *) echo "run.sh: unknown target '$target' (register_map, scenario, http_api)" >&2; exit 2 ;;
 esac
 "$out/${target}_fuzz" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
   -artifact_prefix="$out/$target-" "$corpus"
