@@ -44,6 +44,9 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/tests/fuzz/run.sh)
   add_test(NAME fuzz.scenario
            COMMAND ${PROJECT_SOURCE_DIR}/tests/fuzz/run.sh 30 ${CMAKE_BINARY_DIR}/fuzz scenario)
   set_tests_properties(fuzz.scenario PROPERTIES LABELS fuzz TIMEOUT 600 RESOURCE_LOCK realtime)
+  add_test(NAME fuzz.http_api
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/fuzz/run.sh 30 ${CMAKE_BINARY_DIR}/fuzz http_api)
+  set_tests_properties(fuzz.http_api PROPERTIES LABELS fuzz TIMEOUT 300 RESOURCE_LOCK realtime)
 endif()
 # The operating window in headless Chromium (needs web/dist: scripts/build-web.sh).
 find_program(SERVOPNEU_NODE node)
