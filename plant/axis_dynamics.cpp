@@ -29,6 +29,7 @@ AxisDynamics::AxisDynamics(const AxisParams& params)
       mass_kg_(params.moving_mass_total_kg()),
       inv_mass_per_kg_(1.0 / params.moving_mass_total_kg()),
       supply_pa_(params.gas.supply_pressure_pa),
+      supply_lost_at_s_(params.gas.supply_lost_at_s),
       atm_pa_(params.gas.atmospheric_pressure_pa) {}
 
 double AxisDynamics::pneumatic_force_n(double pa_pa, double pb_pa) const {
@@ -44,19 +45,19 @@ ValvePathConductances AxisDynamics::conductances(double t_s, double spool) const
 
 template <bool kSlopes>
 inline AxisDynamics::ChamberFlow AxisDynamics::chamber_flow(double c_from_supply,
-                                                            double c_to_exhaust,
-                                                            double p_pa) const {
+                                                            double c_to_exhaust, double p_pa,
+                                                            double supply_pa) const {
   ChamberFlow f;
   double from_supply = 0.0;
   double to_exhaust = 0.0;
   if constexpr (kSlopes) {
-    const auto in = orifice_.mass_flow_with_slopes(c_from_supply, supply_pa_, p_pa);
+    const auto in = orifice_.mass_flow_with_slopes(c_from_supply, supply_pa, p_pa);
     const auto out = orifice_.mass_flow_with_slopes(c_to_exhaust, p_pa, atm_pa_);
     from_supply = in.mdot_kg_s;
     to_exhaust = out.mdot_kg_s;
     f.d_net_in_dp_kg_s_pa = in.d_dp2_kg_s_pa - out.d_dp1_kg_s_pa;
   } else {
-    from_supply = orifice_.mass_flow_kg_s(c_from_supply, supply_pa_, p_pa);
+    from_supply = orifice_.mass_flow_kg_s(c_from_supply, supply_pa, p_pa);
     to_exhaust = orifice_.mass_flow_kg_s(c_to_exhaust, p_pa, atm_pa_);
   }
   f.in_kg_s = std::max(from_supply, 0.0) + std::max(-to_exhaust, 0.0);
@@ -74,8 +75,9 @@ void AxisDynamics::evaluate(double t_s, const StateVector& s, StateVector& ds,
   const double pb = std::max(s[kPb], kPressureFloorPa);
 
   const ValvePathConductances c = conductances(t_s, s[kSpool]);
+  const double supply_pa = t_s >= supply_lost_at_s_ ? atm_pa_ : supply_pa_;
   const auto flows = [&](double c_in, double c_out, double p) {
-    return chamber_flow<kRates>(c_in, c_out, p);
+    return chamber_flow<kRates>(c_in, c_out, p, supply_pa);
   };
   const ChamberFlow flow_a = flows(c.supply_to_a_m3_per_s_pa, c.a_to_exhaust_m3_per_s_pa, pa);
   const ChamberFlow flow_b = flows(c.supply_to_b_m3_per_s_pa, c.b_to_exhaust_m3_per_s_pa, pb);

@@ -88,7 +88,8 @@ class AxisDynamics {
     double d_net_in_dp_kg_s_pa = 0.0;  // only when asked for
   };
   template <bool kSlopes>
-  ChamberFlow chamber_flow(double c_from_supply, double c_to_exhaust, double p_pa) const;
+  ChamberFlow chamber_flow(double c_from_supply, double c_to_exhaust, double p_pa,
+                           double supply_pa) const;
   template <bool kRates>
   void evaluate(double t_s, const StateVector& s, StateVector& ds, DynamicsDiagnostics* diagnostics,
                 StateVector* rates) const;
@@ -105,6 +106,7 @@ class AxisDynamics {
   double mass_kg_;
   double inv_mass_per_kg_;
   double supply_pa_;
+  double supply_lost_at_s_;
   double atm_pa_;
   double u_n_ = 0.0;
   KarnoppPhase karnopp_phase_ = KarnoppPhase::by_velocity;

@@ -2,6 +2,7 @@
 // Parameters of the physics twin, SI units in every name. Defaults and presets come from
 // ../shared/design/plant-reference.md; each carries its source (est. = engineering
 // estimate within published ranges, kept as a default and overridable).
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -61,6 +62,9 @@ struct GasParams {
   // their difference); 0 = mid-pressure (p_supply + p_atm)/2, about 4 bar abs at 6 bar gauge,
   // the operating point of plant-reference.md's stiffness sanity figure.
   double rest_mean_pressure_pa = 0.0;
+  // From this time on the supply line is cut (a burst hose, a closed main valve): the
+  // valve's supply port sees the atmosphere. Infinity = never.
+  double supply_lost_at_s = std::numeric_limits<double>::infinity();
 };
 
 enum class FlowModel { iso6358, nozzle };
@@ -128,6 +132,24 @@ struct IntegratorParams {
 
 enum class PositionSensorKind { incremental, absolute_ssi, fine_incremental };
 
+// A position-sensor fault the twin injects during [at_s, at_s + duration_s).
+enum class SensorFaultKind {
+  none,
+  stuck_line,   // the cable is cut, pull-ups hold the lines high: SSI frames all ones, A/B = 11
+  frozen,       // the reading stays where it was (a loose encoder head)
+  noise_burst,  // Gaussian noise of noise_m RMS on the reading, one draw per period (EMI)
+};
+
+struct SensorFaultParams {
+  SensorFaultKind kind = SensorFaultKind::none;
+  double at_s = 0.0;
+  double duration_s = std::numeric_limits<double>::infinity();
+  double noise_m = 1e-3;
+  bool active_at(double t_s) const {
+    return kind != SensorFaultKind::none && t_s >= at_s && t_s - at_s < duration_s;
+  }
+};
+
 struct SensorParams {
   PositionSensorKind kind = PositionSensorKind::incremental;
   double incremental_resolution_m = 10e-6;   // LINIMIK MSA 320: 0.01 mm per count
@@ -139,6 +161,7 @@ struct SensorParams {
   bool has_pressure_sensors = false;         // 0-10 bar abs, 12 bit
   double pressure_noise_pa = 0.0;            // RMS
   unsigned seed = 1;                         // noise generator seed
+  SensorFaultParams fault;                   // injected by the twin's HAL (sim/twin_hal.hpp)
 };
 
 struct AxisParams {

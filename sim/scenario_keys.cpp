@@ -179,6 +179,7 @@ const std::vector<KeySpec>& scenario_keys() {
     add_plant_keys(all);
     add_run_keys(all);
     add_controller_keys(all);
+    add_fault_keys(all);
     return all;
   }();
   return keys;

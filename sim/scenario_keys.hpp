@@ -102,5 +102,6 @@ KeySpec choice_key(std::string path, std::string help,
 void add_plant_keys(std::vector<KeySpec>& keys);
 void add_run_keys(std::vector<KeySpec>& keys);
 void add_controller_keys(std::vector<KeySpec>& keys);
+void add_fault_keys(std::vector<KeySpec>& keys);
 
 }  // namespace servopneu::sim

@@ -1,6 +1,7 @@
 #include "sim/twin_hal.hpp"
 
 #include <cmath>
+#include <span>
 
 namespace servopneu::sim {
 
@@ -19,7 +20,8 @@ TwinHal::TwinHal(const plant::AxisParams& params)
       ssi_(params.sensor),
       // Each pressure sensor draws its own noise (seeds differ), reproducibly.
       pressure_a_(params.sensor.pressure_noise_pa, params.sensor.seed * 2654435761u + 1u),
-      pressure_b_(params.sensor.pressure_noise_pa, params.sensor.seed * 2654435761u + 2u) {}
+      pressure_b_(params.sensor.pressure_noise_pa, params.sensor.seed * 2654435761u + 2u),
+      burst_engine_(params.sensor.seed * 2654435761u + 3u) {}
 
 void TwinHal::power_up(const plant::AxisModel& axis) {
   const auto& s = axis.state();
@@ -37,8 +39,26 @@ void TwinHal::observe(const plant::AxisModel& axis) {
   time_s_ = s.time_s;
   pa_pa_ = s.pa_pa;
   pb_pa_ = s.pb_pa;
-  if (frozen_) return;
-  const auto samples = axis.substep_positions();
+  const plant::SensorFaultParams& fault = sensor_params_.fault;
+  const bool fault_on = fault.active_at(s.time_s);
+  const bool stuck = fault_on && fault.kind == plant::SensorFaultKind::stuck_line;
+  ssi_.set_fault(stuck ? plant::SsiFault::stuck_line : plant::SsiFault::none);
+  if (stuck) {
+    // Both quadrature lines read high; the decoder judges that edge like any other.
+    constexpr std::uint8_t kLinesHigh = 0b11;
+    decoder_.on_ab(kLinesHigh);
+    return;
+  }
+  if (frozen_ || (fault_on && fault.kind == plant::SensorFaultKind::frozen)) return;
+  std::span<const plant::PositionSample> samples = axis.substep_positions();
+  if (fault_on && fault.kind == plant::SensorFaultKind::noise_burst) {
+    // One disturbance per period on the whole reading, as interference on the sensor
+    // would shift it: the encoder then counts every edge of the jump, all of them legal.
+    const double offset_m = fault.noise_m * burst_normal_(burst_engine_);
+    noisy_samples_.assign(samples.begin(), samples.end());
+    for (auto& sample : noisy_samples_) sample.x_m += offset_m;
+    samples = noisy_samples_;
+  }
   switch (sensor_params_.kind) {
     case plant::PositionSensorKind::incremental:
       incremental_.update(samples);

@@ -4,6 +4,8 @@
 // the firmware's own driver, fed here edge by edge as the board's edge interrupt would.
 #include <cstdint>
 #include <optional>
+#include <random>
+#include <vector>
 
 #include "firmware/drivers/quadrature_decoder.hpp"
 #include "firmware/hal.hpp"
@@ -20,7 +22,8 @@ class TwinHal : public fw::Hal {
   // Power-up at the axis's present position: counters start there (a homed axis).
   void power_up(const plant::AxisModel& axis);
   // After each advance(): the sensors follow the period's trajectory, the decoder counts
-  // its edges, the clock moves to the axis's time.
+  // its edges, the clock moves to the axis's time. The scheduled sensor fault of
+  // SensorParams::fault acts while its window is open.
   void observe(const plant::AxisModel& axis);
 
   // What the firmware last wrote, as the valve sees it.
@@ -57,6 +60,9 @@ class TwinHal : public fw::Hal {
   double pa_pa_ = 0;
   double pb_pa_ = 0;
   bool frozen_ = false;
+  std::mt19937 burst_engine_;
+  std::normal_distribution<double> burst_normal_{0.0, 1.0};
+  std::vector<plant::PositionSample> noisy_samples_;
   std::uint16_t dac_code_ = 32768;  // the closed centre until the firmware writes
   std::uint8_t onoff_mask_ = 0;
 };
