@@ -53,17 +53,20 @@ std::size_t serialize_parameters(const UnitParameters<Real>& params, std::uint8_
 template <typename Real>
 BlobStatus deserialize_parameters(const std::uint8_t* data, std::size_t size,
                                   UnitParameters<Real>& params) {
-  if (size != kParameterBlobSize<Real>) return BlobStatus::too_short;
+  if (size < 8) return BlobStatus::too_short;
   for (std::size_t i = 0; i < 4; ++i) {
     if (data[i] != kBlobMagic[i]) return BlobStatus::bad_magic;
   }
-  const std::uint32_t stored_crc =
-      (std::uint32_t{detail::get_be16(data + size - 4)} << 16) | detail::get_be16(data + size - 2);
-  if (crc32(data, size - 4) != stored_crc) return BlobStatus::bad_crc;
+  // A blob of another layout (an older firmware's, with fewer rows) has another size: it is
+  // named as such, not as a truncated file.
   if (detail::get_be16(data + 4) != kParameterLayoutVersion ||
       detail::get_be16(data + 6) != kParameterCount<Real>) {
     return BlobStatus::bad_version;
   }
+  if (size != kParameterBlobSize<Real>) return BlobStatus::too_short;
+  const std::uint32_t stored_crc =
+      (std::uint32_t{detail::get_be16(data + size - 4)} << 16) | detail::get_be16(data + size - 2);
+  if (crc32(data, size - 4) != stored_crc) return BlobStatus::bad_crc;
   UnitParameters<Real> next = params;
   for (std::size_t k = 0; k < kParameterCount<Real>; ++k) {
     const std::uint16_t regs[2] = {detail::get_be16(data + 8 + 4 * k),

@@ -16,7 +16,10 @@
 
 namespace servopneu::fw::unit {
 
-inline constexpr std::uint16_t kParameterLayoutVersion = 1;
+// Bumped whenever rows are added, removed or reordered: a stored blob of another layout is
+// refused as bad_version (the unit keeps its defaults and says why). 2: product_smc rows and
+// the safe-state ranges of valve_null and safe_valve_command.
+inline constexpr std::uint16_t kParameterLayoutVersion = 2;
 
 // The rows that define the safe state are bounded so that no value a client may write
 // makes it unsafe (docs/plc.md "Who may write what"): the valve's null is a calibration
