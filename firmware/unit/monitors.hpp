@@ -73,6 +73,70 @@ class PositionSensorMonitor {
   DwellTimer frozen_{};
 };
 
+// Position plausibility (0x7305): a reading whose change between ticks implies an
+// acceleration beyond 500 m/s^2 (about 50 g). 6 bar on a 25 mm bore gives 294 N, 245 m/s^2
+// on a 1.2 kg moving mass with nothing holding it back; closed-loop moves of the thesis
+// axes stay far below. Noise on an incremental encoder is counted edge by edge, every edge
+// legal, so the decoder cannot see it; the implied acceleration can (1 mm RMS of noise
+// exceeds the bound in about 4 ticks of 10). One implausible pair of ticks is tolerated
+// (an end-stop contact, a reading that jumped once); a run of them trips: each implausible
+// tick adds kScoreHit, each plausible one takes one off.
+template <typename Real = float>
+class PositionPlausibilityMonitor {
+ public:
+  static constexpr Real kMaxAccelerationM_s2 = Real(500);
+  static constexpr int kScoreHit = 4;
+  static constexpr int kScoreTrip = 8;  // above this: three hits within a few ticks
+
+  void reset() {
+    primed_ = 0;
+    score_ = 0;
+  }
+
+  // elapsed_s: the measured time since the previous tick (a late tick is judged on it).
+  MonitorResult update(bool position_valid, Real position_m, Real elapsed_s, Real resolution_m) {
+    MonitorResult r;
+    if (!position_valid) {
+      reset();
+      return r;
+    }
+    bool implausible = false;
+    if (primed_ == 2 && elapsed_s > Real(0)) {
+      const Real step_m = position_m - previous_m_;
+      // |v_now - v_before| against the largest change the axis can make over the two
+      // intervals, plus the two counts quantization alone can add.
+      const Real dv_m_s = step_m / elapsed_s - previous_step_m_ / previous_elapsed_s_;
+      const Real allowed_m_s =
+          kMaxAccelerationM_s2 * Real(0.5) * (elapsed_s + previous_elapsed_s_) +
+          resolution_m * (Real(1) / elapsed_s + Real(1) / previous_elapsed_s_);
+      implausible = std::fabs(dv_m_s) > allowed_m_s;
+    }
+    if (elapsed_s > Real(0)) {
+      if (primed_ >= 1) {
+        previous_step_m_ = position_m - previous_m_;
+        previous_elapsed_s_ = elapsed_s;
+        primed_ = 2;
+      } else {
+        primed_ = 1;
+      }
+    }
+    previous_m_ = position_m;
+    score_ = implausible ? score_ + kScoreHit : (score_ > 0 ? score_ - 1 : 0);
+    if (score_ > 4 * kScoreTrip) score_ = 4 * kScoreTrip;
+    r.trip = score_ > kScoreTrip;
+    r.warning = implausible;
+    r.cause_present = score_ > 0;
+    return r;
+  }
+
+ private:
+  int primed_ = 0;  // 0 nothing, 1 a position, 2 a position and the step before it
+  int score_ = 0;
+  Real previous_m_ = 0;
+  Real previous_step_m_ = 0;
+  Real previous_elapsed_s_ = 1;
+};
+
 // Following error (0x8611, statusword bit 13): |y_d - y| beyond the window for the timeout.
 template <typename Real = float>
 class FollowingErrorMonitor {

@@ -80,7 +80,10 @@ class PositioningUnit {
         ms_to_us(params_.unit.supply_low_time_ms), elapsed_us);
     const MonitorResult watchdog = watchdog_.update(before == DriveState::operation_enabled,
                                                     ms_to_us(plc_.watchdog_ms), elapsed_us);
-    if (sensor.trip) raise(ErrorCode::position_sensor);
+    const MonitorResult plausibility = plausibility_monitor_.update(
+        reading.position_valid, reading.position_m, static_cast<Real>(elapsed_us) * Real(1e-6),
+        static_cast<Real>(resolution_nm_x32(params_.unit.sensor)) * Real(1e-9 / 32.0));
+    if (sensor.trip || plausibility.trip) raise(ErrorCode::position_sensor);
     if (pressure.trip) raise(ErrorCode::supply_pressure_low);
     if (watchdog.trip) raise(ErrorCode::communication_watchdog);
     if (!estimate_finite) raise(ErrorCode::internal_software);
@@ -88,7 +91,7 @@ class PositioningUnit {
     in.controlword = plc_.controlword;
     in.initialised = estimator_primed_ && !parameter_error_;
     in.fault_detected = new_fault_;
-    in.fault_cause_present = sensor.cause_present || parameter_error_;
+    in.fault_cause_present = sensor.cause_present || plausibility.cause_present || parameter_error_;
     in.fault_reaction_done = !braking_fault_reaction() || demand_.stopped();
     in.quick_stop_done = demand_.stopped();
     in.quick_stop_stays = params_.unit.quick_stop_option == QuickStopOption::ramp_then_stay;
@@ -416,6 +419,7 @@ class PositioningUnit {
   Law law_{};
   TickTimer timer_{};
   PositionSensorMonitor sensor_monitor_{};
+  PositionPlausibilityMonitor<Real> plausibility_monitor_{};
   FollowingErrorMonitor<Real> following_monitor_{};
   SupplyPressureMonitor<Real> pressure_monitor_{};
   CommunicationWatchdog watchdog_{};

@@ -104,6 +104,25 @@ TEST(SensorFaultInjection, ALostSupplyUnderFollowingErrorSupervisionFaultsSafely
   expect_safe_state(f, f.code == 0x3120 ? 0x3120 : 0x8611, 0.1, 1.5);
 }
 
+TEST(SensorFaultInjection, OneMillimetreOfNoiseOnTheIncrementalEncoderFaults) {
+  // Every edge of the noise is a legal quadrature edge: only the plausibility check
+  // (implied acceleration beyond 500 m/s^2, a run of ticks) sees it.
+  expect_safe_state(run_with({"faults.sensor=noise_burst", "faults.at_s=0.3",
+                              "faults.noise_m=0.001", "faults.duration_s=0.2"}),
+                    0x7305, 0.3, 0.3 + 0.05);
+}
+
+TEST(SensorFaultInjection, OneMillimetreOfNoiseOnTheSsiTransducerFaults) {
+  expect_safe_state(run_with({"sensor.kind=absolute_ssi", "faults.sensor=noise_burst",
+                              "faults.at_s=0.3", "faults.noise_m=0.001"}),
+                    0x7305, 0.3, 0.3 + 0.2);
+}
+
+TEST(SensorFaultInjection, TenMicrometresOfNoiseIsNotAFault) {
+  EXPECT_FALSE(
+      run_with({"faults.sensor=noise_burst", "faults.at_s=0.0", "faults.noise_m=10e-6"}).found);
+}
+
 TEST(SensorFaultInjection, AFaultWindowThatClosesBeforeTheMoveLeavesNoFault) {
   // Frozen while the unit holds still: nothing drives, nothing to see.
   EXPECT_FALSE(
