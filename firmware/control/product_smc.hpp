@@ -89,15 +89,18 @@ class ProductSmc {
 
   Real update(const ControlInput<Real>& in) {
     const Params& p = params_;
+    // The middle of the reading's count (smc_endgame.hpp): errors are taken from there.
+    const Real reading_offset_m = p.endgame.reading_offset_counts * p.endgame.count_m;
+    const Real y_m = in.y_m + reading_offset_m;
     if (!primed_) {
-      filter_.reset(in.y_m);
+      filter_.reset(y_m);
       a_d_prev_ = in.y_d_ddot_m_s2;
       primed_ = true;
     }
     estimation::AlphaBetaGammaConfig<Real> fc;
     fc.theta = p.filter_theta;
     filter_.configure(fc);
-    const auto x = filter_.update(in.y_m, in.dt_s);
+    const auto x = filter_.update(y_m, in.dt_s);
     const Real e = in.y_d_m - x.y_m;
     const Real e_dot = in.y_d_dot_m_s - x.v_m_s;
     const Real e_ddot = in.y_d_ddot_m_s2 - x.a_m_s2;
@@ -119,7 +122,7 @@ class ProductSmc {
     sig_.u_smc = p.reaching_gain * sig_.s_m_s * g.u_per_m_s + g.u_per_m_s2 * e_ddot;
 
     const bool demand_at_rest = in.y_d_dot_m_s == Real(0) && in.y_d_ddot_m_s2 == Real(0);
-    endgame_.update(p.endgame, demand_at_rest, in.e_m, x.v_m_s, in.dt_s);
+    endgame_.update(p.endgame, demand_at_rest, in.e_m - reading_offset_m, x.v_m_s, in.dt_s);
     sig_.creep = endgame_.creep();
     sig_.holding = endgame_.holding();
     if (sig_.holding) return Real(0);

@@ -22,8 +22,14 @@ template <typename Real = float>
 struct EndgameParams {
   bool enabled = true;
   Real count_m = Real(10e-6);  // the position sensor's count (the unit's sensor)
+  // Where the piston lies within the count the reading shows, in counts above the
+  // reading: an incremental encoder counts floor(x/count), so the piston is anywhere in
+  // [reading, reading + 1 count) and best taken at its middle (0.5); an absolute encoder
+  // that rounds has its reading in the middle already (0). Without it the law holds one
+  // count above the target as "on the count" while the piston is up to two counts off.
+  Real reading_offset_counts = Real(0.5);
   Real hold_enter_counts = Real(0.5);
-  Real hold_exit_counts = Real(1.5);
+  Real hold_exit_counts = Real(1.2);
   Real accept_counts = Real(1);       // within this and at rest for accept_time: hold too
   Real accept_time_s = Real(50);      // off: one count off never counts as settled
   Real rest_speed_m_s = Real(0.002);  // |v| below: at rest
@@ -36,7 +42,8 @@ struct EndgameParams {
 
 template <typename Real>
 constexpr bool valid(const EndgameParams<Real>& p) {
-  return p.count_m > Real(0) && p.count_m < Real(0.01) && p.hold_enter_counts >= Real(0) &&
+  return p.count_m > Real(0) && p.count_m < Real(0.01) && p.reading_offset_counts >= Real(0) &&
+         p.reading_offset_counts < Real(1) && p.hold_enter_counts >= Real(0) &&
          p.hold_enter_counts <= p.accept_counts && p.accept_counts < p.hold_exit_counts &&
          p.hold_exit_counts < Real(1e4) && p.accept_time_s >= Real(0) &&
          p.accept_time_s < Real(100) && p.rest_speed_m_s >= Real(0) &&
