@@ -29,3 +29,7 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/CMakeLists.txt)
   add_subdirectory(e2e)
 endif()
+# The soak and fault-injection run (label soak, SERVOPNEU_SOAK_SECONDS).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/soak/CMakeLists.txt)
+  add_subdirectory(soak)
+endif()
