@@ -178,17 +178,25 @@ TEST(ScenarioLoader, MissingFileIsAClearError) {
 }
 
 // Every key reads back what it was set to through --set: the table has no write-only or
-// misrouted entry.
+// misrouted entry. A key that acts only with some value of its selector is set together
+// with that selector value (alone it is refused: tests/e2e/cli_usage_test.py).
 TEST_F(ScenarioFile, EveryKeyRoundTripsThroughItsEffectiveValue) {
   const std::string file = write("");
-  const Scenario defaults = load_scenario(file);
-  const auto effective = scenario_to_json(defaults);
   for (const auto& key : scenario_keys()) {
+    std::vector<std::string> sets;
+    if (!key.selector.empty()) {
+      const KeySpec* selector = find_scenario_key(key.selector);
+      ASSERT_NE(selector, nullptr) << key.path;
+      const std::string& acting = key.selector_values.front();
+      sets.push_back(key.selector + "=" +
+                     (selector->type == KeyType::choice ? nlohmann::json(acting).dump() : acting));
+    }
+    const auto effective = scenario_to_json(load_scenario(file, sets));
     const auto dot = key.path.find('.');
     const auto value = effective[key.path.substr(0, dot)][key.path.substr(dot + 1)];
     ASSERT_FALSE(value.is_null()) << key.path;
-    const auto again = scenario_to_json(load_scenario(file, {key.path + "=" + value.dump()}));
-    EXPECT_EQ(again, effective) << key.path;
+    sets.push_back(key.path + "=" + value.dump());
+    EXPECT_EQ(scenario_to_json(load_scenario(file, sets)), effective) << key.path;
   }
 }
 
