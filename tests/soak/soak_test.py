@@ -174,8 +174,18 @@ class Load:
 
     def stream(self):
         try:
-            conn = http.client.HTTPConnection("127.0.0.1", self.server.http_port, timeout=5)
-            conn.request("GET", "/api/stream")
+            # The web server may come up a little after the Modbus port answers.
+            end = time.monotonic() + 5
+            while True:
+                conn = http.client.HTTPConnection("127.0.0.1", self.server.http_port, timeout=5)
+                try:
+                    conn.request("GET", "/api/stream")
+                    break
+                except ConnectionRefusedError:
+                    conn.close()
+                    if time.monotonic() > end:
+                        raise
+                    time.sleep(0.05)
             resp = conn.getresponse()
             if resp.status != 200:
                 self.fail(f"stream: HTTP {resp.status}")
