@@ -40,9 +40,9 @@ struct ProductSmcParams {
   // nominal model made the piston overshoot (docs/control.md, ablation).
   bool feedforward = false;
   Real friction_speed_m_s = Real(0.01);  // friction feed-forward builds up over this speed
-  Real reaching_gain = Real(1);          // k_s: speed error to speed command, -
+  Real reaching_gain = Real(6);          // k_s: speed error to speed command, -
   Real approach_speed_m_s = Real(0.3);   // bound of lambda*e
-  Real filter_theta = Real(0.75);        // alpha-beta-gamma memory (estimation/)
+  Real filter_theta = Real(0.4);         // alpha-beta-gamma memory (estimation/)
   Real overlap_scale = Real(2);          // compensation = overlap_scale * model.valve_overlap
   Real overlap_band = Real(0.002);       // |u| over which the compensation blends in
   Real u_max = Real(1);

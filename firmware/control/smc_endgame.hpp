@@ -34,10 +34,10 @@ struct EndgameParams {
   Real accept_time_s = Real(50);      // off: one count off never counts as settled
   Real rest_speed_m_s = Real(0.002);  // |v| below: at rest
   Real near_band_m = Real(0.001);     // creep only within this error
-  Real creep_rate_per_s = Real(0.02);
+  Real creep_rate_per_s = Real(0.05);
   Real creep_max = Real(0.03);
   Real stop_lead_s =
-      Real(0.01);  // hold when the reading, run on at this speed for this long, is on the count
+      Real(0.02);  // hold when the reading, run on at this speed for this long, is on the count
 };
 
 template <typename Real>

@@ -86,9 +86,9 @@ TEST(ProductSmcEndgame, HoldsOnTheCountAndLeavesBeyondTheExitBand) {
   c::Endgame<float> g;
   g.update(p, true, 0.0f, 0.0f, 0.002f);
   EXPECT_TRUE(g.holding());
-  g.update(p, true, 1.4f * p.count_m, 0.0f, 0.002f);  // one count off: still holding
+  g.update(p, true, 1.1f * p.count_m, 0.0f, 0.002f);  // just over one count: still holding
   EXPECT_TRUE(g.holding());
-  g.update(p, true, 1.6f * p.count_m, 0.0f, 0.002f);
+  g.update(p, true, 1.3f * p.count_m, 0.0f, 0.002f);
   EXPECT_FALSE(g.holding());
   g.update(p, false, 0.0f, 0.0f, 0.002f);  // a moving demand never holds
   EXPECT_FALSE(g.holding());
@@ -121,18 +121,36 @@ TEST(ProductSmc, HoldGivesTheClosedCentre) {
   EXPECT_NE(no_endgame.update(at_rest(0.1f, 0.100004f)), 0.0f);
 }
 
+TEST(ProductSmc, HoldsOnlyOnTheCountsThatLeaveThePistonWithinOneCount) {
+  // An incremental encoder counts floor(x/count): reading the target, or one count below
+  // it, the piston is within one count of the target; reading one count above, it is one
+  // to two counts off. The law holds on the first two and corrects the third, also after
+  // it has held on the target and the piston has crept up by a count.
+  const float count = 10e-6f;
+  const float target = 0.1f;
+  c::ProductSmc<float> below;
+  below.update(at_rest(target - count, target));
+  EXPECT_TRUE(below.signals().holding);
+  c::ProductSmc<float> law;
+  law.update(at_rest(target, target));
+  EXPECT_TRUE(law.signals().holding);
+  const float u = law.update(at_rest(target + count, target));
+  EXPECT_FALSE(law.signals().holding);
+  EXPECT_LT(u, 0.0f);
+}
+
 TEST(ProductSmc, OverlapIsCompensatedForASmallError) {
   c::ProductSmc<float> law;
-  // 5 mm short, at rest: beyond the overlap, towards the target (the surface alone asks
+  // 0.8 mm short, at rest: beyond the overlap, towards the target (the surface alone asks
   // for a command inside it).
-  const float u = law.update(at_rest(0.1f, 0.105f));
+  const float u = law.update(at_rest(0.1f, 0.1008f));
   EXPECT_GT(u, law.params().model.valve_overlap * 0.99f);
   c::ProductSmc<float> back;
-  EXPECT_LT(back.update(at_rest(0.1f, 0.095f)), -back.params().model.valve_overlap * 0.99f);
+  EXPECT_LT(back.update(at_rest(0.1f, 0.0992f)), -back.params().model.valve_overlap * 0.99f);
   c::ProductSmc<float> none;
   none.params().overlap_scale = 0.0f;
   none.params().endgame.enabled = false;
-  EXPECT_LT(std::fabs(none.update(at_rest(0.1f, 0.105f))),
+  EXPECT_LT(std::fabs(none.update(at_rest(0.1f, 0.1008f))),
             none.params().model.valve_overlap);  // inside the overlap: no air flows
 }
 
