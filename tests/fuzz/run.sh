@@ -29,7 +29,8 @@ case "$target" in
     # checks, the unit setup. Objects are kept while no source or header changed (the
     # build is the slow part).
     objdir="$out/scenario-objects"
-    sources=("$root"/sim/{scenario,scenario_keys,plant_keys,controller_keys,run_keys,toml_file,unit_setup}.cpp
+    # Every key table (sim/*_keys.cpp), so that a new section's file is fuzzed as it lands.
+    sources=("$root"/sim/*_keys.cpp "$root"/sim/{scenario,toml_file,unit_setup}.cpp
              "$root"/plant/*.cpp "$here/scenario_fuzz.cpp")
     stamp="$(cat "$0" "${sources[@]}" $(find "$root"/sim "$root"/plant "$root"/firmware -name '*.hpp' | sort) | sha1sum)"
     if [[ "$(cat "$objdir/stamp" 2>/dev/null)" != "$stamp" ]]; then
