@@ -1,6 +1,8 @@
 // The scenario loader: keys, presets, overrides, and the errors a user meets.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <filesystem>
 #include <fstream>
 
@@ -191,9 +193,12 @@ TEST_F(ScenarioFile, EveryKeyRoundTripsThroughItsEffectiveValue) {
       sets.push_back(key.selector + "=" +
                      (selector->type == KeyType::choice ? nlohmann::json(acting).dump() : acting));
     }
-    const auto effective = scenario_to_json(load_scenario(file, sets));
+    auto effective = scenario_to_json(load_scenario(file, sets));
     const auto dot = key.path.find('.');
-    const auto value = effective[key.path.substr(0, dot)][key.path.substr(dot + 1)];
+    auto& value = effective[key.path.substr(0, dot)][key.path.substr(dot + 1)];
+    // null: "not set" (e.g. a fault that lasts to the end of the run); a number in range
+    // must then read back as itself.
+    if (value.is_null() && key.type == KeyType::number) value = std::max(key.min, 0.0) + 1.0;
     ASSERT_FALSE(value.is_null()) << key.path;
     sets.push_back(key.path + "=" + value.dump());
     EXPECT_EQ(scenario_to_json(load_scenario(file, sets)), effective) << key.path;
