@@ -40,7 +40,7 @@ struct ProductSmcParams {
   // nominal model made the piston overshoot (docs/control.md, ablation).
   bool feedforward = false;
   Real friction_speed_m_s = Real(0.01);  // friction feed-forward builds up over this speed
-  Real reaching_gain = Real(6);          // k_s: speed error to speed command, -
+  Real reaching_gain = Real(2);          // k_s: speed error to speed command, -
   Real approach_speed_m_s = Real(0.3);   // bound of lambda*e
   Real filter_theta = Real(0.4);         // alpha-beta-gamma memory (estimation/)
   Real overlap_scale = Real(2);          // compensation = overlap_scale * model.valve_overlap
