@@ -31,6 +31,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 from modbus_test import (CONTROLWORD, ERROR_CODE, STATUSWORD, WATCHDOG,  # noqa: E402
                          Unit, free_port, state_of, words)
 from pymodbus.client import ModbusTcpClient  # noqa: E402
+from pymodbus.exceptions import ConnectionException  # noqa: E402
 
 STATUS_FAULT = 1 << 3
 VALVE_MV = 11                  # input 11: the DAC's output around 5 V, mV (docs/plc.md)
@@ -62,6 +63,35 @@ def rss_kb(pid):
     return 0
 
 
+class MonitorUnit(Unit):
+    """The soak's own connection. It is idle during a phase, so the server may have closed
+    it (--modbus-idle-timeout, 60 s by default, is part of what is soaked); it reconnects
+    once, as a PLC would, and counts it."""
+
+    def __init__(self, client):
+        super().__init__(client)
+        self.reconnects = 0
+
+    def _again(self, call, *args):
+        try:
+            return call(self, *args)
+        except ConnectionException:
+            self.c.close()
+            if not self.c.connect():
+                raise
+            self.reconnects += 1
+            return call(self, *args)
+
+    def input(self, *args):
+        return self._again(Unit.input, *args)
+
+    def holding(self, *args):
+        return self._again(Unit.holding, *args)
+
+    def write(self, *args):
+        return self._again(Unit.write, *args)
+
+
 class Server:
     """One lifetime of `servopneu serve` on fresh loopback ports."""
 
@@ -75,7 +105,7 @@ class Server:
              "--modbus-clients", "16", "--stats-json", stats_file],
             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         self.client = self.connect()
-        self.unit = Unit(self.client)
+        self.unit = MonitorUnit(self.client)
         self.rss_start_kb = rss_kb(self.proc.pid)
 
     def connect(self, timeout_s=10):
@@ -101,6 +131,7 @@ class Server:
         with open(self.stats_file) as f:
             stats = json.load(f)
         stats["rss_start_kb"], stats["rss_end_kb"] = self.rss_start_kb, rss_end
+        stats["monitor_reconnects_after_idle"] = self.unit.reconnects
         return stats
 
     def kill(self):
