@@ -13,6 +13,7 @@
 #include "io/modbus/file_parameter_store.hpp"
 #include "io/modbus/unit_gateway.hpp"
 #include "tests/firmware/unit_test_bench.hpp"
+#include "tests/io/temp_dir.hpp"
 
 namespace {
 
@@ -21,20 +22,7 @@ using servopneu::io::modbus::UnitGateway;
 using namespace servopneu::fw::unit;
 namespace fs = std::filesystem;
 
-class TempDir {
- public:
-  TempDir() {
-    path_ = fs::temp_directory_path() /
-            ("servopneu-store-" + std::to_string(::getpid()) + "-" + std::to_string(counter_++));
-    fs::create_directories(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  std::string file(const char* name) const { return (path_ / name).string(); }
-
- private:
-  static inline int counter_ = 0;
-  fs::path path_;
-};
+using servopneu::test::TempDir;
 
 std::vector<std::uint8_t> read_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

@@ -15,6 +15,7 @@
 #include "io/modbus/file_parameter_store.hpp"
 #include "io/modbus/persistence_worker.hpp"
 #include "tests/firmware/unit_test_bench.hpp"
+#include "tests/io/temp_dir.hpp"
 
 namespace {
 
@@ -26,20 +27,7 @@ using namespace servopneu::fw::unit;
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
-class TempDir {
- public:
-  TempDir() {
-    path_ = fs::temp_directory_path() /
-            ("servopneu-safety-" + std::to_string(::getpid()) + "-" + std::to_string(counter_++));
-    fs::create_directories(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  std::string file(const char* name) const { return (path_ / name).string(); }
-
- private:
-  static inline int counter_ = 0;
-  fs::path path_;
-};
+using servopneu::test::TempDir;
 
 std::string read_text(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
