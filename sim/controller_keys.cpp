@@ -5,7 +5,7 @@
 #include <cstring>
 
 #include "firmware/estimation/estimator.hpp"
-#include "firmware/unit/unit_parameters.hpp"
+#include "firmware/unit/parameters/unit_parameters.hpp"
 #include "sim/scenario_keys.hpp"
 
 namespace servopneu::sim {

@@ -6,8 +6,8 @@
 #include <utility>
 #include <vector>
 
-#include "firmware/unit/plc_objects.hpp"
-#include "firmware/unit/unit_parameters.hpp"
+#include "firmware/unit/plc/plc_objects.hpp"
+#include "firmware/unit/parameters/unit_parameters.hpp"
 #include "plant/axis_params.hpp"
 
 namespace servopneu::sim {

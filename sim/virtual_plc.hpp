@@ -6,7 +6,7 @@
 #include <utility>
 #include <vector>
 
-#include "firmware/unit/plc_objects.hpp"
+#include "firmware/unit/plc/plc_objects.hpp"
 #include "sim/scenario.hpp"
 
 namespace servopneu::sim {

@@ -9,7 +9,7 @@
 #include "firmware/drivers/ssi_reader.hpp"
 #include "firmware/drivers/valve_dac.hpp"
 #include "firmware/hal.hpp"
-#include "firmware/unit/monitors.hpp"
+#include "firmware/unit/supervision/monitors.hpp"
 #include "firmware/unit/unit_config.hpp"
 
 namespace servopneu::fw::unit {

@@ -3,9 +3,9 @@
 // the input registers. Filled at the end of PositioningUnit::tick().
 #include <cstdint>
 
-#include "firmware/unit/cia402.hpp"
-#include "firmware/unit/error_code.hpp"
-#include "firmware/unit/tick_timing.hpp"
+#include "firmware/unit/plc/cia402.hpp"
+#include "firmware/unit/supervision/error_code.hpp"
+#include "firmware/unit/supervision/tick_timing.hpp"
 
 namespace servopneu::fw::unit {
 

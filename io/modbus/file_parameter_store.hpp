@@ -14,8 +14,8 @@
 #include <string>
 #include <utility>
 
-#include "firmware/unit/parameter_blob.hpp"
-#include "firmware/unit/parameter_store.hpp"
+#include "firmware/unit/parameters/parameter_blob.hpp"
+#include "firmware/unit/parameters/parameter_store.hpp"
 
 namespace servopneu::io::modbus {
 

@@ -8,7 +8,7 @@
 #include <mutex>
 #include <thread>
 
-#include "firmware/unit/parameter_store.hpp"
+#include "firmware/unit/parameters/parameter_store.hpp"
 
 namespace servopneu::io::modbus {
 

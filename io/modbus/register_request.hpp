@@ -4,7 +4,7 @@
 #include <array>
 #include <cstdint>
 
-#include "firmware/unit/register_map.hpp"
+#include "firmware/unit/plc/register_map.hpp"
 
 namespace servopneu::io::modbus {
 

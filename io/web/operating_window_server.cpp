@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "firmware/control/law_bank.hpp"
-#include "firmware/unit/cia402.hpp"
+#include "firmware/unit/plc/cia402.hpp"
 #include "io/web/request_guard.hpp"
 #include "io/web/sample_format.hpp"
 #include "io/web/sample_history.hpp"

@@ -4,9 +4,9 @@
 #include <cstdio>
 #include <limits>
 
-#include "firmware/unit/cia402.hpp"
-#include "firmware/unit/parameter_registers.hpp"
-#include "firmware/unit/register_map.hpp"
+#include "firmware/unit/plc/cia402.hpp"
+#include "firmware/unit/parameters/parameter_registers.hpp"
+#include "firmware/unit/plc/register_map.hpp"
 
 namespace servopneu::io::web {
 namespace {

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "firmware/unit/unit_parameters.hpp"
+#include "firmware/unit/parameters/unit_parameters.hpp"
 #include "io/modbus/register_mailbox.hpp"
 
 namespace servopneu::io::web {

@@ -1,6 +1,6 @@
 // Every transition of the CiA 402 power state machine and the statusword decoding of
 // plc-interface.md.
-#include "firmware/unit/cia402.hpp"
+#include "firmware/unit/plc/cia402.hpp"
 
 #include <gtest/gtest.h>
 

@@ -6,8 +6,8 @@
 #include <sstream>
 #include <string>
 
-#include "firmware/unit/register_map.hpp"
-#include "firmware/unit/unit_parameters.hpp"
+#include "firmware/unit/plc/register_map.hpp"
+#include "firmware/unit/parameters/unit_parameters.hpp"
 
 namespace {
 

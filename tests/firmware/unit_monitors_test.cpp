@@ -1,6 +1,6 @@
 // The following-error and supply-pressure monitors on their own, at and around every
 // threshold, for both signs of the error and both orders of the chamber pressures.
-#include "firmware/unit/monitors.hpp"
+#include "firmware/unit/supervision/monitors.hpp"
 
 #include <gtest/gtest.h>
 

@@ -6,8 +6,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "firmware/unit/crc32.hpp"
-#include "firmware/unit/parameter_blob.hpp"
+#include "firmware/unit/parameters/crc32.hpp"
+#include "firmware/unit/parameters/parameter_blob.hpp"
 
 namespace {
 

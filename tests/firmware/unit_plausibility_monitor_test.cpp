@@ -5,7 +5,7 @@
 #include <cmath>
 #include <random>
 
-#include "firmware/unit/monitors.hpp"
+#include "firmware/unit/supervision/monitors.hpp"
 
 namespace {
 

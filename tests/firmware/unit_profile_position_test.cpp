@@ -1,6 +1,6 @@
 // The set-point handshake (bits 4/12), absolute and relative targets, the clamp (bit 11)
 // and single-set-point buffering of Profile Position mode.
-#include "firmware/unit/profile_position.hpp"
+#include "firmware/unit/plc/profile_position.hpp"
 
 #include <gtest/gtest.h>
 

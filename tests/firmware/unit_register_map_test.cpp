@@ -6,7 +6,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "firmware/unit/parameter_blob.hpp"
+#include "firmware/unit/parameters/parameter_blob.hpp"
 #include "tests/firmware/unit_test_bench.hpp"
 
 namespace {

@@ -15,7 +15,7 @@
 #include "firmware/drivers/valve_dac.hpp"
 #include "firmware/hal.hpp"
 #include "firmware/unit/positioning_unit.hpp"
-#include "firmware/unit/register_map.hpp"
+#include "firmware/unit/plc/register_map.hpp"
 
 namespace servopneu::test {
 

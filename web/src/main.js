@@ -114,7 +114,7 @@ function wireStepTest() {
   };
 }
 
-// The stream's `state` column: DriveState in firmware/unit/cia402.hpp's order.
+// The stream's `state` column: DriveState in firmware/unit/plc/cia402.hpp's order.
 const STATE_NAMES = ['Not ready to switch on', 'Switch on disabled', 'Ready to switch on',
   'Switched on', 'Operation enabled', 'Quick stop active', 'Fault reaction active', 'Fault'];
 

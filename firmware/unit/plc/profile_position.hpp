@@ -10,7 +10,7 @@
 #include <algorithm>
 #include <cstdint>
 
-#include "firmware/unit/cia402.hpp"
+#include "firmware/unit/plc/cia402.hpp"
 
 namespace servopneu::fw::unit {
 

@@ -5,9 +5,9 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "firmware/unit/crc32.hpp"
-#include "firmware/unit/parameter_registers.hpp"
-#include "firmware/unit/unit_parameters.hpp"
+#include "firmware/unit/parameters/crc32.hpp"
+#include "firmware/unit/parameters/parameter_registers.hpp"
+#include "firmware/unit/parameters/unit_parameters.hpp"
 
 namespace servopneu::fw::unit {
 

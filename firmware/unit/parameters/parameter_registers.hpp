@@ -4,8 +4,8 @@
 #include <cmath>
 #include <cstdint>
 
-#include "firmware/unit/parameter_table.hpp"
-#include "firmware/unit/register_codec.hpp"
+#include "firmware/unit/parameters/parameter_table.hpp"
+#include "firmware/unit/plc/register_codec.hpp"
 
 namespace servopneu::fw::unit {
 

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstdint>
 
-#include "firmware/unit/dwell_timer.hpp"
+#include "firmware/unit/supervision/dwell_timer.hpp"
 
 namespace servopneu::fw::unit {
 

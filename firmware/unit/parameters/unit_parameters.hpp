@@ -10,8 +10,8 @@
 #include "firmware/drivers/valve_dac.hpp"
 #include "firmware/estimation/estimator.hpp"
 #include "firmware/motion/demand_generator.hpp"
-#include "firmware/unit/law_parameter_rows.hpp"
-#include "firmware/unit/parameter_table.hpp"
+#include "firmware/unit/parameters/law_parameter_rows.hpp"
+#include "firmware/unit/parameters/parameter_table.hpp"
 #include "firmware/unit/unit_config.hpp"
 
 namespace servopneu::fw::unit {
