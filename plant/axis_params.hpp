@@ -1,6 +1,6 @@
 #pragma once
-// Parameters of the physics twin, SI units in every name. Defaults and presets come from
-// ../shared/design/plant-reference.md; each carries its source (est. = engineering
+// Parameters of the physics twin, SI units in every name. Defaults and presets are listed
+// with their sources in docs/twin.md; each carries its source (est. = engineering
 // estimate within published ranges, kept as a default and overridable).
 #include <limits>
 #include <string>
@@ -9,7 +9,7 @@
 
 namespace servopneu::plant {
 
-// Physical constants (plant-reference.md, "State and equations").
+// Physical constants (docs/twin.md, "Defaults and sources").
 inline constexpr double kGasConstantJPerKgK = 287.0;
 inline constexpr double kAirTemperatureK = 293.15;
 inline constexpr double kAtmosphericPressurePa = 1.013e5;
@@ -60,7 +60,7 @@ struct GasParams {
   double temperature_k = kAirTemperatureK;
   // Mean of the two chamber pressures that reset_at_rest() sets (the load is carried by
   // their difference); 0 = mid-pressure (p_supply + p_atm)/2, about 4 bar abs at 6 bar gauge,
-  // the operating point of plant-reference.md's stiffness sanity figure.
+  // the operating point of the stiffness sanity figure (docs/twin.md).
   double rest_mean_pressure_pa = 0.0;
   // From this time on the supply line is cut (a burst hose, a closed main valve): the
   // valve's supply port sees the atmosphere. Infinity = never.
@@ -177,7 +177,7 @@ struct AxisParams {
   double moving_mass_total_kg() const { return cylinder.moving_mass_kg + load.payload_kg; }
 };
 
-// The reference axes of plant-reference.md: "dsnu25", "dnc32", "dgpl25".
+// The reference axes of docs/twin.md: "dsnu25", "dnc32", "dgpl25".
 // Returns false for an unknown name.
 bool axis_preset(const std::string& name, AxisParams& out);
 std::vector<std::string> axis_preset_names();

@@ -1,4 +1,4 @@
-// The reference axes of ../shared/design/plant-reference.md ("Reference axes" table).
+// The reference axes (docs/twin.md, "Reference axes").
 #include "plant/axis_params.hpp"
 
 namespace servopneu::plant {
@@ -33,7 +33,7 @@ AxisParams dgpl25() {
   p.cylinder.dead_volume_a_m3 = 15e-6;
   p.cylinder.dead_volume_b_m3 = 15e-6;
   p.cylinder.moving_mass_kg = 0.6;
-  // Rodless cylinders: friction about 2x the standard-seal figures (plant-reference.md).
+  // Rodless cylinders: friction about 2x the standard-seal figures (docs/twin.md).
   p.friction.static_n *= 2.0;
   p.friction.coulomb_n *= 2.0;
   p.friction.viscous_n_s_per_m *= 2.0;

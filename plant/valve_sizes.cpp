@@ -3,8 +3,8 @@
 namespace servopneu::plant {
 
 namespace {
-// plant-reference.md; C_max from q_n = C * p_1 * phi(r), p_1 = 7.013e5 Pa, r = 6.013/7.013,
-// b = 0.25 (cross-checked there against Abed & Daher 2025's M5 fit, C = 4.5e-9, b = 0.21).
+// Festo MPYE datasheet flows; C_max from q_n = C * p_1 * phi(r), p_1 = 7.013e5 Pa, r = 6.013/7.013,
+// b = 0.25 (cross-checked against Abed & Daher 2025's M5 fit, C = 4.5e-9, b = 0.21).
 constexpr ProportionalValveSize kSizes[] = {
     {"MPYE-5-M5", 100.0, 4.0e-9},      {"MPYE-5-1/8-LF", 350.0, 1.4e-8},
     {"MPYE-5-1/8-HF", 700.0, 2.83e-8}, {"MPYE-5-1/4", 1400.0, 5.7e-8},

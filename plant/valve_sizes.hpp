@@ -1,5 +1,5 @@
 #pragma once
-// The Festo MPYE-5 sizes of plant-reference.md ("Proportional 5/3 closed-centre valve"):
+// The Festo MPYE-5 sizes (docs/twin.md, "Proportional valve sizes"):
 // standard nominal flow (6 -> 5 bar gauge) and the sonic conductance C_max derived from it
 // at b = 0.25.
 #include <span>

@@ -30,7 +30,7 @@ VirtualPlc::VirtualPlc(const Scenario& scenario) {
 }
 
 void VirtualPlc::before_tick(double t_s, std::uint16_t statusword, fw::unit::PlcObjects& plc) {
-  // The enable sequence, stepped on the state the unit reports (plc-interface.md decoding).
+  // The enable sequence, stepped on the state the unit reports (CiA 402 decoding, docs/plc.md).
   if ((statusword & 0x4F) == 0x40) {  // switch on disabled
     plc.controlword = kShutdown;
     return;

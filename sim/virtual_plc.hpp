@@ -1,6 +1,6 @@
 #pragma once
 // The PLC side of a closed-loop experiment: the CiA 402 enable sequence, then each
-// set-point of the scenario with the handshake of plc-interface.md (bit 4 rising edge,
+// set-point of the scenario with the handshake of docs/plc.md (bit 4 rising edge,
 // "change set immediately", bit 4 cleared once acknowledged).
 #include <cstdint>
 #include <utility>

@@ -7,7 +7,7 @@
 
 namespace servopneu::fw::control {
 
-// sign(0) = 0, as control-laws.md requires of the switching law.
+// sign(0) = 0, as the switching law needs (docs/control.md, "Reaching law").
 template <typename Real>
 constexpr Real sign(Real x) {
   return x > Real(0) ? Real(1) : (x < Real(0) ? Real(-1) : Real(0));

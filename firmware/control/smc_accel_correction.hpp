@@ -1,5 +1,5 @@
 #pragma once
-// Acceleration correction of thesis 3 (control-laws.md), the truth table on sign(e''):
+// Acceleration correction of thesis 3 (docs/control.md), the truth table on sign(e''):
 //   |s| >= s_a                 : u_ba = u_b
 //   0 <  s < s_a,  e'' <= 0    : u_ba = u_b
 //   0 <  s < s_a,  e''  > 0    : u_ba = 0

@@ -1,7 +1,7 @@
 #pragma once
 // Named configurations of the sliding mode controller: classical SMC and the
-// combinations of the thesis's figures (control-laws.md, "Combinations used in the
-// experiments"). Numbers are the dsnu25 starting points of docs/control.md; the
+// combinations of the thesis's figures 6-18 (docs/control.md, "Sliding mode family",
+// the preset table). Numbers are the dsnu25 starting points of docs/control.md; the
 // presets differ only in which parts are switched on.
 #include <cstddef>
 #include <cstdint>

@@ -1,5 +1,5 @@
 #pragma once
-// Pulse Number Modified SMC, thesis 1b (control-laws.md). Outside the boundary layer,
+// Pulse Number Modified SMC, thesis 1b (docs/control.md). Outside the boundary layer,
 // time is cut into periods of n(e) samples; in the first sample of every period the
 // command is reversed (the opposite chamber is pressurized for one sample), in the other
 // n(e) - 1 samples the normal law acts. The aim is that the exhausting chamber never

@@ -1,6 +1,6 @@
 #pragma once
-// Reaching laws u_b(s) of the thesis (control-laws.md, "Classical SMC" and "Thesis 2"),
-// literally as written there, thresholds included:
+// Reaching laws u_b(s): the switching law and the thesis's boundary layers (thesis 2, figs.
+// 11-13; docs/control.md "Reaching law"), literally, thresholds included:
 //   switching      : u_b = u_max * sign(s), sign(0) = 0
 //   boundary layer : |s| < s_k : u_max * s / s_k;  otherwise u_max * sign(s)
 //   modified       : |s| < s_k : u0*sign(s) + (u_max - u0) * s / s_k;  otherwise u_max*sign(s)

@@ -1,9 +1,9 @@
 #pragma once
-// Sliding surface of the thesis (control-laws.md, "Classical SMC" and "Thesis 1a").
+// Sliding surface of the thesis (thesis 1a, fig. 5; docs/control.md "Surface").
 //   one line : s = e + lambda * e'
 //   two lines: |e| >  e_k : s = e + lambda2 * e'   (steep line, far from the target)
 //              |e| <= e_k : s = e + lambda1 * e'   (shallow line, near the target)
-// The summary writes e > e_k; |e| is control-laws.md's reading, so that moves in both
+// The thesis writes e > e_k; |e| is this project's reading, so that moves in both
 // directions see the same law. s has the unit of e (metres).
 #include <cmath>
 #include <cstdint>

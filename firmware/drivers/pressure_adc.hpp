@@ -1,6 +1,6 @@
 #pragma once
 // 12-bit chamber pressure ADC code to absolute pascal, 0-10 bar absolute full scale
-// (plant-reference.md): p = code / 4095 * 10e5. A code above 4095 cannot come from a
+// (docs/twin.md "Sensors"): p = code / 4095 * 10e5. A code above 4095 cannot come from a
 // 12-bit converter and is reported invalid (wiring or driver fault).
 #include <cstdint>
 

@@ -1,7 +1,7 @@
 #pragma once
 // 4x quadrature decoder fed one A/B sample at a time (edge interrupt or polled timer),
 // ab = (A << 1) | B. The forward sequence, count rising with x, is
-//   00 -> 10 -> 11 -> 01 -> 00   (the twin's format, plant-reference.md sensors),
+//   00 -> 10 -> 11 -> 01 -> 00   (the twin's format, docs/twin.md "Sensors"),
 // so each sample maps to a phase 0..3 and the phase difference mod 4 is the step:
 // 1 = +1, 3 = -1, 0 = no edge, 2 = both lines changed at once. The last one is illegal
 // (an edge was missed or the lines glitched): the direction is unknown, so the count is

@@ -10,7 +10,7 @@ struct Demand {
   Real a_m_s2 = 0;
 };
 
-// Defaults: a pneumatic axis of the dsnu25 class (plant-reference.md) reaches 0.5 m/s and
+// Defaults: a pneumatic axis of the dsnu25 class (docs/twin.md) reaches 0.5 m/s and
 // tens of m/s^2 open loop; a positioning profile stays well inside that.
 template <typename Real = float>
 struct MotionLimits {

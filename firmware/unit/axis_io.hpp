@@ -14,7 +14,7 @@
 
 namespace servopneu::fw::unit {
 
-// Sensor resolution in 1/32 nm per count (hal.hpp, plant-reference.md sensors):
+// Sensor resolution in 1/32 nm per count (hal.hpp, docs/twin.md "Sensors"):
 // 10 um, 1 um, and 4 um / 1024 = 3.90625 nm = 125/32 nm.
 constexpr std::int64_t resolution_nm_x32(PositionSensorKind kind) {
   switch (kind) {

@@ -20,7 +20,7 @@ struct UnitConfig {
   // position = sensor reading + offset; the default frame has 0 at the retracted end.
   std::int32_t position_offset_nm = 0;
   // Software limits (0x607D). Default: the reference cylinder's 200 mm stroke
-  // (plant-reference.md, DSNU-25-200) minus 5 mm at each end stop.
+  // (docs/twin.md, DSNU-25-200) minus 5 mm at each end stop.
   std::int32_t soft_limit_min_nm = 5'000'000;
   std::int32_t soft_limit_max_nm = 195'000'000;
   // What a profile value of 0 means, and the quick-stop ramp (0x6085). The maxima are

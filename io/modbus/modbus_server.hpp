@@ -17,7 +17,7 @@
 namespace servopneu::io::modbus {
 
 struct ModbusServerOptions {
-  // TCP: plc-interface.md defaults (502 needs privileges). Port 0 = any free port.
+  // TCP: docs/plc.md defaults, 127.0.0.1:1502 (502 needs privileges). Port 0 = any free port.
   bool tcp_enabled = true;
   std::string tcp_address = "127.0.0.1";
   int tcp_port = 1502;

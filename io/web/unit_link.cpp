@@ -23,7 +23,7 @@ constexpr std::uint16_t kHoldingControlword = 0;
 constexpr std::uint16_t kHoldingWatchdog = 16;
 constexpr std::uint16_t kInputStatusword = 0;
 constexpr std::uint16_t kInputPosition = 2;
-// plc-interface.md "State decoding".
+// CiA 402 state decoding (docs/plc.md "State machine").
 constexpr std::uint16_t kStateMask = 0x6F;
 constexpr std::uint16_t kReadyToSwitchOn = 0x21;
 constexpr std::uint16_t kOperationEnabled = 0x27;

@@ -1,5 +1,5 @@
 // The sliding mode family, piece by piece, at and around every threshold of
-// control-laws.md, and the composition of the presets.
+// docs/control.md (the thesis's laws), and the composition of the presets.
 #include <gtest/gtest.h>
 
 #include <cmath>

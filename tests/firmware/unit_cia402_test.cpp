@@ -1,5 +1,5 @@
 // Every transition of the CiA 402 power state machine and the statusword decoding of
-// plc-interface.md.
+// docs/plc.md (IEC 61800-7-201).
 #include "firmware/unit/plc/cia402.hpp"
 
 #include <gtest/gtest.h>
@@ -19,7 +19,7 @@ constexpr std::uint16_t kDisableVoltage = 0x00;
 constexpr std::uint16_t kQuickStop = 0x02;
 constexpr std::uint16_t kFaultReset = 0x80;
 
-// The decoding rules of plc-interface.md, applied to a statusword.
+// The CiA 402 decoding rules (docs/plc.md), applied to a statusword.
 DriveState decode_state(std::uint16_t sw) {
   if ((sw & 0x4F) == 0x00) return DriveState::not_ready_to_switch_on;
   if ((sw & 0x4F) == 0x40) return DriveState::switch_on_disabled;

@@ -1,5 +1,5 @@
 // Closed valve, no leakage: the chambers keep their air, p*V^n stays constant while an
-// external force profile pushes the piston (plant-reference.md, sanity figures).
+// external force profile pushes the piston (docs/twin.md, "Sanity figures").
 #include <gtest/gtest.h>
 
 #include <algorithm>

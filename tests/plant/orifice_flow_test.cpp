@@ -1,4 +1,4 @@
-// Valve flow: ISO 6358 and the thesis's nozzle form (plant-reference.md, "Valve flow").
+// Valve flow: ISO 6358 and the thesis's nozzle form (docs/twin.md, valve flow).
 #include "plant/orifice_flow.hpp"
 
 #include <gtest/gtest.h>
@@ -19,7 +19,7 @@ double hf_conductance() {
 }
 
 TEST(OrificeFlow, ChokedFlowOfTheEighthInchHfValveFromSixBarGauge) {
-  // plant-reference.md sanity figure: about 0.0235 kg/s; must hold within 2 %.
+  // docs/twin.md sanity figure: about 0.0235 kg/s; must hold within 2 %.
   const OrificeFlow iso(OrificeFlowParams{});
   const double mdot = iso.mass_flow_kg_s(hf_conductance(), kSupplyPa, kAtmosphericPressurePa);
   EXPECT_NEAR(mdot, 0.0235, 0.02 * 0.0235);

@@ -1,5 +1,5 @@
 // Open-loop ringing after a small valve pulse against the analytic pneumatic stiffness
-// K = n*(p_a*A_a^2/V_a + p_b*A_b^2/V_b) (plant-reference.md, sanity figures).
+// K = n*(p_a*A_a^2/V_a + p_b*A_b^2/V_b) (docs/twin.md, "Sanity figures").
 // Friction "none" and no valve leakage: the ringing is then the undamped air spring, which the
 // analytic figure describes; with seal friction the piston would stick after a few cycles.
 #include <gtest/gtest.h>
@@ -73,7 +73,7 @@ TEST(PneumaticStiffness, RingingMatchesAnalyticFrequencyPolytropic) {
   const Ringing r = ring(1.0, ThermoModel::polytropic, IntegratorMode::fast);
   ASSERT_GE(r.half_periods, 6);
   EXPECT_NEAR(r.measured_hz, r.analytic_hz, 0.10 * r.analytic_hz);
-  // plant-reference.md: about 8.7 Hz with 1.2 kg at mid-stroke and 4 bar; we ring at 0.1 m.
+  // docs/twin.md: about 8.7 Hz with 1.2 kg at mid-stroke and 4 bar; we ring at 0.1 m.
   EXPECT_GT(r.measured_hz, 6.0);
   EXPECT_LT(r.measured_hz, 12.0);
 }
@@ -95,7 +95,7 @@ TEST(PneumaticStiffness, FrequencyFallsAsTheSquareRootOfTheMass) {
 }
 
 TEST(PneumaticStiffness, SanityFigureAtMidStroke) {
-  // plant-reference.md: dsnu25, 4 bar abs in each chamber, n = 1.2, mid-stroke: K about
+  // docs/twin.md: dsnu25, 4 bar abs in each chamber, n = 1.2, mid-stroke: K about
   // 3.5 kN/m, 8.7 Hz with 1.2 kg.
   const AxisModel model(test::preset("dsnu25"));
   const double x = 0.1, p = 4e5, aa = model.area_a_m2(), ab = model.area_b_m2();

@@ -1,5 +1,5 @@
 // Vertical axis at rest: p_a*A_a - p_b*A_b - p_atm*(A_a - A_b) equals the weight within the
-// friction band (plant-reference.md, sanity figures).
+// friction band (docs/twin.md, "Sanity figures").
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// Proportional 5/3 valve and fast on/off valves (plant-reference.md).
+// Proportional 5/3 valve and fast on/off valves (docs/twin.md).
 #include <gtest/gtest.h>
 
 #include <cmath>

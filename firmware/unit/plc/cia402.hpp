@@ -18,7 +18,7 @@ enum class DriveState : std::uint8_t {
   fault,
 };
 
-// Controlword bits (plc-interface.md).
+// Controlword bits (CiA 402 / IEC 61800-7-201, object 0x6040; docs/plc.md).
 namespace cw {
 inline constexpr std::uint16_t switch_on = 1u << 0;
 inline constexpr std::uint16_t enable_voltage = 1u << 1;
@@ -31,7 +31,7 @@ inline constexpr std::uint16_t fault_reset = 1u << 7;
 inline constexpr std::uint16_t halt = 1u << 8;
 }  // namespace cw
 
-// Statusword bits (plc-interface.md).
+// Statusword bits (CiA 402 / IEC 61800-7-201, object 0x6041; docs/plc.md).
 namespace sw {
 inline constexpr std::uint16_t ready_to_switch_on = 1u << 0;
 inline constexpr std::uint16_t switched_on = 1u << 1;
@@ -68,7 +68,7 @@ constexpr Command decode_command(std::uint16_t controlword) {
   return Command::enable_operation;
 }
 
-// The state bits of the statusword (0-6), exactly as plc-interface.md decodes them.
+// The state bits of the statusword (0-6), exactly as CiA 402 decodes them (docs/plc.md).
 // Bit 4 (valve powered) is set while the unit owns the valve command; bit 5 is clear
 // only in Quick stop active.
 constexpr std::uint16_t state_bits(DriveState state) {

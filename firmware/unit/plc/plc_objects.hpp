@@ -1,5 +1,5 @@
 #pragma once
-// The CiA 402 objects the PLC writes (holding registers 0-16, plc-interface.md), as the
+// The CiA 402 objects the PLC writes (holding registers 0-16, docs/plc.md), as the
 // unit holds them. Defaults are what the unit uses until the PLC writes them.
 #include <cstdint>
 

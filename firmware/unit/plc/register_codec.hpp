@@ -1,6 +1,6 @@
 #pragma once
 // 32-bit values on 16-bit Modbus registers: high word at the lower address
-// (plc-interface.md "Conventions"). float32 is IEEE 754 single, same word order.
+// (docs/plc.md "Conventions"). float32 is IEEE 754 single, same word order.
 // __builtin_bit_cast (GCC, Clang) is what std::bit_cast is built on; <bit> and <cstring>
 // are outside the firmware's header set.
 #include <cstdint>
