@@ -29,6 +29,10 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/CMakeLists.txt)
   add_subdirectory(e2e)
 endif()
+# The documents stand on their own (label docs).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/docs/CMakeLists.txt)
+  add_subdirectory(docs)
+endif()
 # The soak and fault-injection run (label soak, SERVOPNEU_SOAK_SECONDS).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/soak/CMakeLists.txt)
   add_subdirectory(soak)
