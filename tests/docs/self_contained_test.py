@@ -5,7 +5,9 @@ Fails when a tracked file (docs, comments, scenarios, scripts) refers outside th
 repository: to design notes that only existed beside it, to a shared folder, or to an
 absolute path of the machine it was written on. Also fails when a reference of the form
 docs/NAME.md "Heading" (or docs/NAME.md, "Heading") names a doc that does not exist or a
-heading that the doc does not have, so that a pointer into the docs cannot go stale.
+heading that the doc does not have, and when a page of docs/ (or the README) names a
+file of the repository that does not exist (a file that moved), so that a pointer into
+the docs, or from them, cannot go stale.
 
 usage: self_contained_test.py SOURCE_DIR
 """
@@ -25,6 +27,9 @@ FORBIDDEN = [
     ("an absolute path of the development machine", re.compile(r"(?<![\w.])/work/(main|shared)\b")),
 ]
 DOC_REFERENCE = re.compile(r'\bdocs/([A-Za-z0-9_-]+\.md),? "([^"\n]{2,80})"')
+# A repository path as the docs write it: a top-level folder, then a file with an extension.
+REPO_PATH = re.compile(r"(?<![\w./-])((?:firmware|plant|sim|io|apps|tests|targets|scripts|bench|"
+                       r"scenarios|docs|web/src)/[\w./-]*\w\.(?:hpp|cpp|h|py|sh|toml|md|js|json))\b")
 SKIP_DIRS = {".git", "node_modules", "out", "__pycache__"}
 SELF = os.path.join("tests", "docs", "self_contained_test.py")
 
@@ -90,6 +95,13 @@ def main():
                 elif not any(heading.lower() in h for h in doc_headings[doc]):
                     problems.append(f"{rel}:{number}: docs/{doc} has no heading "
                                     f"\"{heading}\"")
+    pages = [f for f in files if (f.startswith("docs/") and f.endswith(".md")) or f == "README.md"]
+    for rel in pages:
+        text = read_text(os.path.join(root, rel)) or ""
+        for number, line in enumerate(text.splitlines(), 1):
+            for m in REPO_PATH.finditer(line):
+                if not os.path.exists(os.path.join(root, m.group(1))):
+                    problems.append(f"{rel}:{number}: names {m.group(1)}, which does not exist")
     for p in problems:
         print(p)
     print(f"{len(files)} files checked, {len(problems)} problem(s)")
