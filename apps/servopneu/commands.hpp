@@ -10,6 +10,8 @@ inline constexpr int kExitBadInput = 2;
 
 void add_run_command(CLI::App& app, int& exit_code);
 void add_keys_command(CLI::App& app, int& exit_code);
+void add_identify_command(CLI::App& app, int& exit_code);
+void add_objects_command(CLI::App& app, int& exit_code);
 void add_serve_command(CLI::App& app, int& exit_code);
 void add_tune_command(CLI::App& app, int& exit_code);
 void add_sweep_command(CLI::App& app, int& exit_code);

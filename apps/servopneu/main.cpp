@@ -29,6 +29,8 @@ int main(int argc, char** argv) {
   int exit_code = 0;
   servopneu::app::add_run_command(app, exit_code);
   servopneu::app::add_keys_command(app, exit_code);
+  servopneu::app::add_identify_command(app, exit_code);
+  servopneu::app::add_objects_command(app, exit_code);
   servopneu::app::add_serve_command(app, exit_code);
   servopneu::app::add_tune_command(app, exit_code);
   servopneu::app::add_sweep_command(app, exit_code);

@@ -3,6 +3,7 @@
 // Each block has room to grow; an object's address is its block's base plus its own
 // offset, so adding an object never moves another. Holding 0-16, holding 100 and input
 // 0-13 / 100-117 are the PLC interface's fixed addresses and never change.
+#include <cstddef>
 #include <cstdint>
 
 namespace servopneu::fw::dictionary {
@@ -47,5 +48,43 @@ inline constexpr AddressBlock kCommissioning{"commissioning", 600, 799};
 constexpr bool contains(const AddressBlock& block, std::uint32_t address) {
   return address >= block.first && address <= block.last;
 }
+
+// Every block of a space in address order, for the consumers that group objects by block
+// (`servopneu objects`, docs/plc.md, the page's editor).
+inline constexpr const AddressBlock* kHoldingBlocks[] = {
+    &holding::kPlcObjects,  &holding::kParameterCommand,
+    &holding::kUnit,        &holding::kEstimator,
+    &holding::kMotion,      &holding::kDrivers,
+    &holding::kLawSelector, &holding::kSmc,
+    &holding::kPid,         &holding::kNonlinearPid,
+    &holding::kPva,         &holding::kAdaptiveStr,
+    &holding::kFuzzyPd,     &holding::kNeuralRbf,
+    &holding::kProductSmc,  &holding::kCommissioning,
+    &holding::kHoming,      &holding::kForceMode,
+    &holding::kRecords};
+inline constexpr const AddressBlock* kInputBlocks[] = {&input::kPlcStatus, &input::kHealth,
+                                                       &input::kSignals, &input::kFaultHistory,
+                                                       &input::kCommissioning};
+
+// The block holding `address` in `space`'s list, or nullptr for an address outside every block.
+template <std::size_t N>
+constexpr const AddressBlock* block_of(const AddressBlock* const (&blocks)[N],
+                                       std::uint32_t address) {
+  for (const AddressBlock* block : blocks)
+    if (contains(*block, address)) return block;
+  return nullptr;
+}
+
+// The blocks of a space do not overlap and are in address order.
+template <std::size_t N>
+constexpr bool blocks_ordered(const AddressBlock* const (&blocks)[N]) {
+  for (std::size_t i = 0; i < N; ++i) {
+    if (blocks[i]->first > blocks[i]->last) return false;
+    if (i > 0 && blocks[i - 1]->last >= blocks[i]->first) return false;
+  }
+  return true;
+}
+static_assert(blocks_ordered(kHoldingBlocks));
+static_assert(blocks_ordered(kInputBlocks));
 
 }  // namespace servopneu::fw::dictionary
