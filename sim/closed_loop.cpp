@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "plant/axis_model.hpp"
+#include "sim/loop_step.hpp"
 #include "sim/metrics.hpp"
 #include "sim/run_summary.hpp"
 #include "sim/sensor_readout.hpp"
@@ -24,6 +25,40 @@ const std::vector<std::string>& closed_loop_columns() {
   return columns;
 }
 
+namespace {
+
+// One row of closed_loop_columns(), after the unit's tick and before the twin moves.
+void add_trace_row(TraceSink& trace, const SimUnit& unit, const TwinHal& hal,
+                   const plant::AxisModel& axis) {
+  const auto& snap = unit.snapshot();
+  const auto& s = axis.state();
+  const auto out = axis.outputs();
+  trace.add_row({s.time_s,
+                 hal.valve_volts(),
+                 s.spool,
+                 s.x_m,
+                 s.v_m_s,
+                 out.acceleration_m_s2,
+                 s.pa_pa,
+                 s.pb_pa,
+                 snap.y_meas_m,
+                 snap.y_d_m,
+                 snap.y_d_dot_m_s,
+                 snap.y_m,
+                 snap.v_m_s,
+                 snap.a_m_s2,
+                 snap.e_m,
+                 snap.e_dot_m_s,
+                 snap.e_ddot_m_s2,
+                 snap.u_law,
+                 snap.u,
+                 static_cast<double>(snap.statusword),
+                 static_cast<double>(static_cast<std::uint16_t>(snap.error_code)),
+                 out.friction_force_n});
+}
+
+}  // namespace
+
 nlohmann::json run_closed_loop(const Scenario& scenario, TraceSink& trace) {
   if (trace.columns() != closed_loop_columns())
     throw std::logic_error("run_closed_loop: the trace needs closed_loop_columns()");
@@ -37,55 +72,17 @@ nlohmann::json run_closed_loop(const Scenario& scenario, TraceSink& trace) {
   VirtualPlc plc(scenario);
 
   const double period_s = scenario.run.period_s;
-  const double delay_s = std::min(scenario.controller.computation_delay_s, period_s);
   const auto periods = static_cast<std::size_t>(std::llround(scenario.run.duration_s / period_s));
+  LoopStep step(*unit, hal, axis, period_s, scenario.controller.computation_delay_s);
 
-  plant::ActuatorCommand previous = hal.actuator_command();
   for (std::size_t k = 0; k < periods; ++k) {
     const double t_s = static_cast<double>(k) * period_s;
-    fw::unit::PlcObjects objects = unit->plc();
-    plc.before_tick(t_s, unit->snapshot().statusword, objects);
-    unit->set_plc(objects);
-    unit->tick(hal);
-
-    const auto& snap = unit->snapshot();
-    const auto& s = axis.state();
-    const auto out = axis.outputs();
-    trace.add_row({s.time_s,
-                   hal.valve_volts(),
-                   s.spool,
-                   s.x_m,
-                   s.v_m_s,
-                   out.acceleration_m_s2,
-                   s.pa_pa,
-                   s.pb_pa,
-                   snap.y_meas_m,
-                   snap.y_d_m,
-                   snap.y_d_dot_m_s,
-                   snap.y_m,
-                   snap.v_m_s,
-                   snap.a_m_s2,
-                   snap.e_m,
-                   snap.e_dot_m_s,
-                   snap.e_ddot_m_s2,
-                   snap.u_law,
-                   snap.u,
-                   static_cast<double>(snap.statusword),
-                   static_cast<double>(static_cast<std::uint16_t>(snap.error_code)),
-                   out.friction_force_n});
-
-    // The new command reaches the valve after the computation delay; until then the
-    // previous one is still held.
-    const plant::ActuatorCommand command = hal.actuator_command();
-    if (delay_s > 0) {
-      axis.advance(delay_s, previous);
-      hal.observe(axis);
-    }
-    if (period_s - delay_s > 0) {
-      axis.advance(period_s - delay_s, command);
-      hal.observe(axis);
-    }
-    previous = command;
+    const auto plc_objects_in = [&](SimUnit& u) {
+      fw::unit::PlcObjects objects = u.plc();
+      plc.before_tick(t_s, u.snapshot().statusword, objects);
+      u.set_plc(objects);
+    };
+    step(plc_objects_in, [&](const SimUnit& u) { add_trace_row(trace, u, hal, axis); });
   }
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

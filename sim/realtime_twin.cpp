@@ -79,6 +79,8 @@ RealtimeTwin::RealtimeTwin(const Scenario& scenario)
   axis_.reset_at_rest(scenario.demand.from_m);
   hal_->power_up(axis_);
   configure_unit(scenario, *unit_);
+  step_ = std::make_unique<LoopStep>(*unit_, *hal_, axis_, scenario.run.period_s,
+                                     scenario.controller.computation_delay_s);
 }
 
 RealtimeTwin::~RealtimeTwin() = default;
@@ -94,8 +96,7 @@ bool RealtimeTwin::lock_memory() {
 void RealtimeTwin::run(const std::atomic<bool>& stop, double duration_s) {
   const bool fifo = ask_for_fifo_priority();
   realtime_priority_ = lock_memory() && fifo;
-  const double period_s = scenario_.run.period_s;
-  const auto period_ns = static_cast<std::int64_t>(std::llround(period_s * 1e9));
+  const auto period_ns = static_cast<std::int64_t>(std::llround(step_->period_s() * 1e9));
   const std::int64_t start_ns = now_ns();
   const std::int64_t end_ns =
       duration_s > 0 ? start_ns + static_cast<std::int64_t>(duration_s * 1e9) : INT64_MAX;
@@ -106,10 +107,11 @@ void RealtimeTwin::run(const std::atomic<bool>& stop, double duration_s) {
     if (woke_ns >= end_ns) break;
     const std::int64_t late_ns = std::max<std::int64_t>(0, woke_ns - deadline_ns);
 
-    unit_->tick(*hal_);
-    if (hook_) hook_(*unit_);
-    axis_.advance(period_s, hal_->actuator_command());
-    hal_->observe(axis_);
+    // The PLC's objects came in through the hook between periods (the Modbus mailbox).
+    (*step_)([](SimUnit&) {},
+             [this](SimUnit& unit) {
+               if (hook_) hook_(unit);
+             });
 
     const double late_us = static_cast<double>(late_ns) / 1e3;
     const auto bin = std::min<std::size_t>(static_cast<std::size_t>(late_us), kHistogramBins - 1);

@@ -1,6 +1,7 @@
 #pragma once
 // The real-time twin: the positioning unit ticks every period of wall clock, on absolute
-// deadlines, with the physics twin advancing in lockstep. The unit's clock is the wall
+// deadlines, with the physics twin advancing in lockstep (sim/loop_step.hpp: the same step,
+// computation delay included, as the offline closed loop). The unit's clock is the wall
 // clock, so the jitter it reports (input registers 100+) is the host's real jitter.
 // Host links (Modbus, the operating window) attach through the tick hook, which runs on
 // the tick thread right after each unit tick and must never block.
@@ -11,6 +12,7 @@
 #include <memory>
 
 #include "plant/axis_model.hpp"
+#include "sim/loop_step.hpp"
 #include "sim/scenario.hpp"
 #include "sim/twin_hal.hpp"
 #include "sim/unit_setup.hpp"
@@ -63,6 +65,7 @@ class RealtimeTwin {
   plant::AxisModel axis_;
   std::unique_ptr<WallClockHal> hal_;
   std::unique_ptr<SimUnit> unit_;
+  std::unique_ptr<LoopStep> step_;  // the same period as the offline closed loop's
   TickHook hook_;
   // Lateness histogram, 1 us bins up to 100 ms (fixed memory: the loop never allocates).
   static constexpr std::size_t kHistogramBins = 100'000;
