@@ -1,0 +1,786 @@
+#pragma once
+// The unit's commissioning routine: a state machine stepped once per control tick on what
+// the HAL delivers (position, chamber pressures when the axis has them, time) that returns
+// the valve command. It runs, in this order and inside the soft limits:
+//   1. movement test at the start position: a slow positive ramp until the piston moves
+//      0.3 mm; the direction of the motion against the command and against the pressure
+//      force tells swapped tubing, a reversed sensor, swapped pressure sensors, a valve that
+//      does not respond, a missing supply (each its own code, and nothing further runs);
+//   2. static identification at mid-stroke: a slow ramp each way to the command where the
+//      piston breaks away, and the pressure force there (pressure sensors);
+//   3. dynamic identification: runs at three speeds each way over the middle of the range
+//      (velocity against command: gain and overlap per direction; with pressures, the steady
+//      force: Coulomb and viscous friction), a full-command burst at mid-stroke (maximum
+//      acceleration and deceleration), and driven responses at three positions (a constant command
+//      from rest: the air-spring natural frequency from the transient after the breakaway; with
+//      pressures the stiffness and the moving mass from the pressure force);
+//   4. the result: the figures and the nominal model with the identified fields replaced.
+// Near the soft limits the speed towards them is held low; leaving them ends the routine
+// with soft_limit. abort() (halt, quick stop, any fault) ends it at once; the command is
+// then the closed centre (0). No heap, no exceptions, bounded work per tick.
+#include <cmath>
+#include <cstdint>
+
+#include "firmware/commissioning/commissioning_result.hpp"
+#include "firmware/commissioning/motion_fits.hpp"
+#include "firmware/control/pneumatic_axis_model.hpp"
+
+namespace servopneu::fw::commissioning {
+
+template <typename Real = float>
+struct CommissioningInput {
+  std::uint32_t time_us = 0;  // the HAL's clock (differences only)
+  Real position_m = 0;
+  bool has_pressures = false;
+  Real pa_pa = 0;  // chamber A (cap side), absolute
+  Real pb_pa = 0;  // chamber B (rod side), absolute
+};
+
+template <typename Real = float>
+struct CommissioningConfig {
+  // The axis as the data sheet gives it: geometry, supply, valve size. Its mass, overlap,
+  // friction and valve conductance are what the routine replaces.
+  control::PneumaticAxisModel<Real> nominal{};
+  Real soft_min_m = Real(0.005);
+  Real soft_max_m = Real(0.195);
+  Real period_s = Real(0.002);
+  Real settle_s = Real(0.3);
+  // Within end_zone_m of a soft limit the speed towards it stays below end_zone_speed_m_s.
+  Real end_zone_m = Real(0.02);
+  Real end_zone_speed_m_s = Real(0.05);
+  Real guard_deceleration_m_s2 = Real(20);  // assumed braking, well below what a valve gives
+  // Movement test: ramp to test_command_max at test_ramp_per_s, done at test_detect_m.
+  Real test_command_max = Real(0.3);
+  Real test_ramp_per_s = Real(0.5);
+  Real test_detect_m = Real(0.3e-3);
+  Real test_hold_s = Real(0.3);
+  Real pressure_change_pa = Real(0.15e5);  // a chamber "responds" beyond this
+  // Static ramp at mid-stroke.
+  Real static_ramp_per_s = Real(0.01);
+  Real static_detect_m = Real(0.05e-3);
+  // Speeds of the three velocity levels (the commands come from the model's K_v).
+  Real velocity_levels_m_s[3] = {Real(0.06), Real(0.12), Real(0.2)};
+  Real brake_command = Real(0.6);
+  // Positioning between tests.
+  Real positioning_speed_m_s = Real(0.04);
+  Real positioning_window_m = Real(1e-3);
+  // Full-command burst at mid-stroke, and the pulse of the free responses.
+  Real burst_command = Real(1.0);
+  Real burst_s = Real(0.01);
+  Real burst_max_travel_m = Real(0.015);
+  // The driven responses: a steady speed, fitted over fit_travel_m or fit_time_s.
+  Real fit_speed_m_s = Real(0.12);
+  Real fit_travel_m = Real(0.015);
+  Real fit_time_s = Real(0.12);
+  Real fit_detect_m = Real(0.3e-3);
+  Real spool_close_s = Real(0.006);
+  Real timeout_s = Real(10);  // any single phase
+};
+
+template <typename Real>
+constexpr bool valid(const CommissioningConfig<Real>& c) {
+  const Real range = c.soft_max_m - c.soft_min_m;
+  return control::valid(c.nominal) && range > Real(0.04) && c.period_s > Real(0) &&
+         c.period_s < Real(0.1) && c.end_zone_m > Real(0) && c.end_zone_m < range / 4 &&
+         c.guard_deceleration_m_s2 > Real(0) && c.test_command_max > Real(0) &&
+         c.test_command_max <= Real(1) && c.test_ramp_per_s > Real(0) &&
+         c.static_ramp_per_s > Real(0) && c.velocity_levels_m_s[0] > Real(0) &&
+         c.velocity_levels_m_s[1] > c.velocity_levels_m_s[0] &&
+         c.velocity_levels_m_s[2] > c.velocity_levels_m_s[1] && c.brake_command > Real(0) &&
+         c.brake_command <= Real(1) && c.burst_command > Real(0) && c.burst_command <= Real(1) &&
+         c.positioning_speed_m_s > Real(0) && c.fit_speed_m_s > Real(0) &&
+         c.fit_travel_m > Real(0) && c.fit_time_s > Real(0) && c.timeout_s > Real(0);
+}
+
+template <typename Real = float>
+class Commissioning {
+ public:
+  using Figures = IdentifiedFigures<Real>;
+  static constexpr int kLevels = Figures::kLevels;
+  static constexpr int kPoints = Figures::kFrequencyPoints;
+
+  // The phases, in order; each one's tick is bounded.
+  enum class Phase : std::uint8_t {
+    idle,
+    settle_start,
+    movement_test,
+    movement_settle,
+    static_ramp,
+    velocity_run,
+    burst,
+    response,
+    finished,
+  };
+
+  // Starts (or restarts) the routine; a refused configuration ends it at once.
+  void start(const CommissioningConfig<Real>& cfg) {
+    cfg_ = cfg;
+    result_ = CommissioningResult<Real>{};
+    result_.model = cfg.nominal;
+    if (!valid(cfg)) return fail(CommissioningError::invalid_config);
+    result_.status = CommissioningStatus::running;
+    history_count_ = 0;
+    first_tick_ = true;
+    time_s_ = 0;
+    enter(Phase::settle_start);
+  }
+
+  // Halt, quick stop, a fault: ends the routine; the next command is the closed centre.
+  void abort() {
+    if (result_.status == CommissioningStatus::running) fail(CommissioningError::aborted);
+  }
+
+  static constexpr Real safe_command() { return Real(0); }
+
+  const CommissioningResult<Real>& result() const { return result_; }
+  CommissioningStatus status() const { return result_.status; }
+  Phase phase() const { return phase_; }
+  // Progress 0..100 % for a display: the phase's share of the routine.
+  int progress_percent() const { return static_cast<int>(phase_) * 100 / 8; }
+
+  // One tick: the reading in, the valve command out (u in [-1, 1]).
+  Real step(const CommissioningInput<Real>& in) {
+    if (result_.status != CommissioningStatus::running) return safe_command();
+    observe(in);
+    if (x_ < cfg_.soft_min_m || x_ > cfg_.soft_max_m) {
+      fail(CommissioningError::soft_limit);
+      return safe_command();
+    }
+    if (phase_time_s_ > cfg_.timeout_s) {
+      fail(CommissioningError::identification_failed);
+      return safe_command();
+    }
+    Real u = 0;
+    switch (phase_) {
+      case Phase::settle_start:
+        u = settle_start();
+        break;
+      case Phase::movement_test:
+        u = movement_test();
+        break;
+      case Phase::movement_settle:
+        u = movement_settle();
+        break;
+      case Phase::static_ramp:
+        u = static_ramp();
+        break;
+      case Phase::velocity_run:
+        u = velocity_run();
+        break;
+      case Phase::burst:
+        u = burst();
+        break;
+      case Phase::response:
+        u = response();
+        break;
+      case Phase::idle:
+      case Phase::finished:
+        break;
+    }
+    if (result_.status != CommissioningStatus::running) return safe_command();
+    return guard_ends(u);
+  }
+
+ private:
+  static constexpr int kHistory = 8;
+
+  // ---- reading and estimates -------------------------------------------------------
+  void observe(const CommissioningInput<Real>& in) {
+    Real dt = cfg_.period_s;
+    if (!first_tick_) {
+      const std::uint32_t dus = in.time_us - last_us_;  // wraps correctly
+      const Real measured = static_cast<Real>(dus) * Real(1e-6);
+      if (measured > Real(0) && measured < cfg_.period_s * 10) dt = measured;
+    }
+    first_tick_ = false;
+    last_us_ = in.time_us;
+    dt_ = dt;
+    time_s_ += dt;
+    phase_time_s_ += dt;
+    x_ = in.position_m;
+    has_p_ = in.has_pressures;
+    pa_ = in.pa_pa;
+    pb_ = in.pb_pa;
+    force_ = has_p_ ? pressure_force_n(pa_, pb_) : Real(0);
+    for (int i = kHistory - 1; i > 0; --i) history_[i] = history_[i - 1];
+    history_[0] = x_;
+    if (history_count_ < kHistory) ++history_count_;
+    // Velocity over 2 ticks, acceleration over 3-tick spaced differences (6 ms).
+    v_ = history_count_ > 2 ? (history_[0] - history_[2]) / (2 * dt) : Real(0);
+    a_ = history_count_ > 6 ? (history_[0] - 2 * history_[3] + history_[6]) / (Real(9) * dt * dt)
+                            : Real(0);
+  }
+
+  Real pressure_force_n(Real pa, Real pb) const {
+    constexpr Real kPi = Real(3.14159265358979);
+    const auto& m = cfg_.nominal;
+    const Real area_a = kPi * m.bore_m * m.bore_m / 4;
+    const Real area_b = m.rod_m > 0 ? area_a - kPi * m.rod_m * m.rod_m / 4 : area_a;
+    return pa * area_a - pb * area_b - m.atmospheric_pa * (area_a - area_b);
+  }
+
+  Real range_m() const { return cfg_.soft_max_m - cfg_.soft_min_m; }
+  Real at_fraction(Real f) const { return cfg_.soft_min_m + f * range_m(); }
+
+  // The command for a steady speed (m/s, signed): the identified line once there is one,
+  // else the model's K_v beyond the breakaway command of the movement test.
+  Real command_for_speed(Real v) const {
+    const Real dir = v >= 0 ? Real(1) : Real(-1);
+    const Real speed = std::fabs(v);
+    if (have_velocity_line_) {
+      const Real gain = dir > 0 ? slope_pos_ : slope_neg_;
+      const Real zero = dir > 0 ? zero_pos_ : zero_neg_;
+      return clamp1(zero + dir * speed / gain);
+    }
+    const Real ov = cfg_.nominal.valve_overlap;
+    const Real kv =
+        control::operating_point(cfg_.nominal, at_fraction(Real(0.5))).velocity_gain_m_s;
+    const Real base =
+        dir > 0 ? (break_pos_ > 0 ? break_pos_ : ov) : (break_neg_ > 0 ? break_neg_ : ov);
+    return clamp1(dir * (base + speed / kv * (1 - ov)));
+  }
+
+  static Real clamp1(Real u) { return u > 1 ? Real(1) : (u < -1 ? Real(-1) : u); }
+
+  // Speed towards a soft limit is held low near it: above end_zone_speed_m_s, once the
+  // way the piston needs to stop (at guard_deceleration_m_s2) reaches into the end zone,
+  // no command drives it on: a brake the phase gives stays, anything else closes the
+  // valve (the air springs stop it; a reversing brake on a 2-tick speed estimate could
+  // chatter on a valve stronger than the data sheet says).
+  Real guard_ends(Real u) const {
+    if (std::fabs(v_) <= cfg_.end_zone_speed_m_s) return u;
+    const Real stop_m = v_ * v_ / (2 * cfg_.guard_deceleration_m_s2);
+    const bool towards_max = v_ > 0 && x_ + stop_m > cfg_.soft_max_m - cfg_.end_zone_m;
+    const bool towards_min = v_ < 0 && x_ - stop_m < cfg_.soft_min_m + cfg_.end_zone_m;
+    if ((towards_max && u > 0) || (towards_min && u < 0)) return 0;
+    return u;
+  }
+
+  void enter(Phase p) {
+    phase_ = p;
+    phase_time_s_ = 0;
+    sub_ = 0;
+    sub_time_s_ = 0;
+  }
+
+  void fail(CommissioningError e) {
+    result_.status = CommissioningStatus::error;
+    result_.error = e;
+    phase_ = Phase::finished;
+  }
+
+  // Sub-steps inside a phase share this: positioning to a target, then settling.
+  // Returns true once the piston has rested settle_s within the window of `target_m`.
+  bool position_to(Real target_m, Real& u) {
+    const Real e = target_m - x_;
+    if (std::fabs(e) > cfg_.positioning_window_m && !positioned_) {
+      rest_s_ = 0;
+      const Real speed = std::fabs(e) < 10 * cfg_.positioning_window_m
+                             ? cfg_.positioning_speed_m_s / 2
+                             : cfg_.positioning_speed_m_s;
+      u = command_for_speed(e > 0 ? speed : -speed);
+      // Close as soon as the remaining way is what the air spring will still carry it.
+      if (e * v_ > 0 && std::fabs(e) < std::fabs(v_) * Real(0.01)) u = 0;
+      return false;
+    }
+    positioned_ = true;
+    u = 0;
+    rest_s_ += dt_;
+    if (std::fabs(target_m - x_) > 4 * cfg_.positioning_window_m) {
+      positioned_ = false;  // drifted or overshot: go again
+      return false;
+    }
+    return rest_s_ >= cfg_.settle_s;
+  }
+
+  void begin_positioning() {
+    positioned_ = false;
+    rest_s_ = 0;
+  }
+
+  // ---- 1. movement test --------------------------------------------------------------
+  Real settle_start() {
+    if (phase_time_s_ < cfg_.settle_s) return 0;
+    const Real margin = cfg_.end_zone_m;
+    if (x_ < cfg_.soft_min_m + margin || x_ > cfg_.soft_max_m - margin) {
+      fail(CommissioningError::start_outside_range);
+      return 0;
+    }
+    x_start_ = x_;
+    f_start_ = force_;
+    pa_start_ = pa_max_ = pa_min_ = pa_;
+    pb_start_ = pb_max_ = pb_min_ = pb_;
+    u_ramp_ = 0;
+    moved_ = false;
+    enter(Phase::movement_test);
+    return 0;
+  }
+
+  void track_pressures() {
+    pa_max_ = std::fmax(pa_max_, pa_);
+    pa_min_ = std::fmin(pa_min_, pa_);
+    pb_max_ = std::fmax(pb_max_, pb_);
+    pb_min_ = std::fmin(pb_min_, pb_);
+  }
+
+  Real movement_test() {
+    track_pressures();
+    const Real dx = x_ - x_start_;
+    result_.figures.movement_test_travel_m =
+        std::fmax(result_.figures.movement_test_travel_m, std::fabs(dx));
+    if (std::fabs(dx) >= cfg_.test_detect_m) {
+      moved_ = true;
+      motion_sign_ = dx > 0 ? 1 : -1;
+      force_change_n_ = force_ - f_start_;
+      break_pos_ = u_ramp_;  // a first breakaway figure, for positioning only
+      enter(Phase::movement_settle);
+      // Against the command, not the motion: with swapped tubing the motion is reversed.
+      return -cfg_.brake_command / 2;
+    }
+    if (u_ramp_ >= cfg_.test_command_max) {
+      sub_time_s_ += dt_;
+      if (sub_time_s_ >= cfg_.test_hold_s) {
+        enter(Phase::movement_settle);
+        return 0;
+      }
+    }
+    u_ramp_ = std::fmin(u_ramp_ + cfg_.test_ramp_per_s * dt_, cfg_.test_command_max);
+    return u_ramp_;
+  }
+
+  Real movement_settle() {
+    track_pressures();
+    result_.figures.movement_test_travel_m =
+        std::fmax(result_.figures.movement_test_travel_m, std::fabs(x_ - x_start_));
+    // One brake tick stopped the motion; the closed valve holds the rest.
+    if (phase_time_s_ < cfg_.settle_s) return 0;
+    const CommissioningError verdict = movement_verdict();
+    if (verdict != CommissioningError::none) {
+      fail(verdict);
+      return 0;
+    }
+    result_.figures.has_pressures = has_p_;
+    begin_positioning();
+    ramp_dir_ = 1;
+    enter(Phase::static_ramp);
+    return 0;
+  }
+
+  CommissioningError movement_verdict() const {
+    if (has_p_) {
+      const Real th = cfg_.pressure_change_pa;
+      const bool rose = pa_max_ - pa_start_ > th || pb_max_ - pb_start_ > th;
+      const bool dropped = pa_start_ - pa_min_ > th || pb_start_ - pb_min_ > th;
+      if (!rose && !dropped)
+        return moved_ ? CommissioningError::supply_missing
+                      : CommissioningError::valve_not_responding;
+      if (!rose) return CommissioningError::supply_missing;
+      if (!moved_) return CommissioningError::axis_blocked;
+      const bool force_forward = force_change_n_ > 0;
+      if (motion_sign_ > 0) {
+        return force_forward ? CommissioningError::none
+                             : CommissioningError::pressure_sensors_swapped;
+      }
+      return force_forward ? CommissioningError::sensor_reversed
+                           : CommissioningError::tubing_swapped;
+    }
+    if (!moved_) return CommissioningError::no_motion;
+    return motion_sign_ > 0 ? CommissioningError::none : CommissioningError::direction_reversed;
+  }
+
+  // ---- 2. static ramp at mid-stroke, both ways -----------------------------------------
+  Real static_ramp() {
+    Real u = 0;
+    if (sub_ == 0) {  // to mid-stroke and rest
+      if (!position_to(at_fraction(Real(0.5)), u)) return u;
+      x_ramp_start_ = x_;
+      u_ramp_ = 0;
+      sub_ = 1;
+      return 0;
+    }
+    if (sub_ == 1) {  // ramp until the piston breaks away
+      if (std::fabs(x_ - x_ramp_start_) >= cfg_.static_detect_m) {
+        Figures& f = result_.figures;
+        if (ramp_dir_ > 0) {
+          f.breakaway_command_positive = u_ramp_;
+          break_pos_ = u_ramp_;
+          force_break_pos_ = force_;
+        } else {
+          f.breakaway_command_negative = -u_ramp_;
+          break_neg_ = u_ramp_;
+          force_break_neg_ = force_;
+        }
+        sub_ = 2;
+        sub_time_s_ = 0;
+        return 0;
+      }
+      u_ramp_ += cfg_.static_ramp_per_s * dt_;
+      if (u_ramp_ > cfg_.test_command_max) {
+        fail(CommissioningError::identification_failed);
+        return 0;
+      }
+      return static_cast<Real>(ramp_dir_) * u_ramp_;
+    }
+    // Closed valve: let it stop, then the other way or on to the velocity runs.
+    sub_time_s_ += dt_;
+    if (sub_time_s_ < cfg_.settle_s) return 0;
+    begin_positioning();
+    if (ramp_dir_ > 0) {
+      ramp_dir_ = -1;
+      enter(Phase::static_ramp);
+    } else {
+      level_ = 0;
+      run_dir_ = 1;
+      enter(Phase::velocity_run);
+    }
+    return 0;
+  }
+
+  // ---- 3a. velocity runs ---------------------------------------------------------------
+  // The middle of the range is measured; the first and last parts are for speeding up and
+  // braking. The + run goes from 15 % to 75 %, the - run back.
+  Real velocity_run() {
+    Real u = 0;
+    const Real dir = static_cast<Real>(run_dir_);
+    const Real start = at_fraction(run_dir_ > 0 ? Real(0.15) : Real(0.85));
+    const Real m_begin = at_fraction(run_dir_ > 0 ? Real(0.35) : Real(0.65));
+    const Real m_end = at_fraction(run_dir_ > 0 ? Real(0.65) : Real(0.35));
+    const Real brake_at = at_fraction(run_dir_ > 0 ? Real(0.75) : Real(0.25));
+    switch (sub_) {
+      case 0:  // to the start and rest
+        if (!position_to(start, u)) return u;
+        run_command_ = command_for_speed(dir * cfg_.velocity_levels_m_s[level_]);
+        x_run_start_ = x_;
+        measured_ = false;
+        sub_ = 1;
+        return run_command_;
+      case 1: {  // driving at the level's command
+        if (dir * (x_ - m_begin) >= 0 && sub_time_s_ == 0) {
+          t_m_begin_ = time_s_;
+          x_m_begin_ = x_;
+          force_sum_ = 0;
+          force_count_ = 0;
+          sub_time_s_ = dt_;
+        } else if (sub_time_s_ > 0) {
+          sub_time_s_ += dt_;
+          force_sum_ += force_;
+          ++force_count_;
+        }
+        if (dir * (x_ - m_end) >= 0 && !measured_) {
+          measured_ = true;
+          const Real v = (x_ - x_m_begin_) / (time_s_ - t_m_begin_);
+          record_level(v,
+                       force_count_ > 0 ? force_sum_ / static_cast<Real>(force_count_) : Real(0));
+        }
+        if (dir * (x_ - brake_at) >= 0) {
+          sub_ = 2;
+          return -dir * cfg_.brake_command;
+        }
+        return run_command_;
+      }
+      default:  // braking to half the speed (the air springs do the rest), then the next run
+        if (dir * v_ > cfg_.velocity_levels_m_s[level_] / 2) return -dir * cfg_.brake_command;
+        if (dir * v_ > 0) return 0;
+        begin_positioning();
+        if (run_dir_ > 0) {
+          run_dir_ = -1;
+        } else {
+          run_dir_ = 1;
+          ++level_;
+        }
+        if (level_ == kLevels) {
+          if (!fit_velocity_lines()) {
+            fail(CommissioningError::identification_failed);
+            return 0;
+          }
+          enter(Phase::burst);
+          return 0;
+        }
+        enter(Phase::velocity_run);
+        return 0;
+    }
+  }
+
+  void record_level(Real v, Real force) {
+    Figures& f = result_.figures;
+    if (run_dir_ > 0) {
+      f.command_positive[level_] = run_command_;
+      f.velocity_positive_m_s[level_] = v;
+      force_pos_[level_] = force;
+    } else {
+      f.command_negative[level_] = run_command_;
+      f.velocity_negative_m_s[level_] = v;
+      force_neg_[level_] = force;
+    }
+  }
+
+  // v = slope (u - zero) per direction; zero is where the line leaves the overlap.
+  static bool line_fit(const Real (&u)[kLevels], const Real (&v)[kLevels], Real& slope,
+                       Real& zero) {
+    LeastSquares<Real, 2> ls;
+    for (int i = 0; i < kLevels; ++i) {
+      const Real row[2] = {Real(1), u[i]};
+      ls.add(row, v[i]);
+    }
+    Real p[2];
+    if (!ls.solve(p) || p[1] == 0) return false;
+    slope = p[1];
+    zero = -p[0] / p[1];
+    return true;
+  }
+
+  bool fit_velocity_lines() {
+    Figures& f = result_.figures;
+    if (!line_fit(f.command_positive, f.velocity_positive_m_s, slope_pos_, zero_pos_) ||
+        !line_fit(f.command_negative, f.velocity_negative_m_s, slope_neg_, zero_neg_) ||
+        !(slope_pos_ > 0) || !(slope_neg_ > 0) || !(zero_pos_ > zero_neg_))
+      return false;
+    have_velocity_line_ = true;
+    f.overlap_positive = zero_pos_;
+    f.overlap_negative = -zero_neg_;
+    f.overlap = (zero_pos_ - zero_neg_) / 2;
+    f.null_offset = (zero_pos_ + zero_neg_) / 2;
+    // The model's K_v is per unit command beyond the overlap rescaled to [0, 1].
+    f.velocity_gain_positive_m_s = slope_pos_ * (1 - f.overlap);
+    f.velocity_gain_negative_m_s = slope_neg_ * (1 - f.overlap);
+    if (has_p_) fit_friction();
+    return true;
+  }
+
+  // Steady runs: F = F_load + F_c sign(v) + c v over the six runs.
+  void fit_friction() {
+    Figures& f = result_.figures;
+    LeastSquares<Real, 3> ls;
+    for (int i = 0; i < kLevels; ++i) {
+      const Real rp[3] = {Real(1), Real(1), f.velocity_positive_m_s[i]};
+      ls.add(rp, force_pos_[i]);
+      const Real rn[3] = {Real(1), Real(-1), f.velocity_negative_m_s[i]};
+      ls.add(rn, force_neg_[i]);
+    }
+    Real p[3];
+    if (!ls.solve(p)) return;
+    f.load_force_n = p[0];
+    f.coulomb_friction_n = p[1];
+    f.viscous_friction_n_s_per_m = p[2];
+  }
+
+  // ---- 3b. full-command burst at mid-stroke --------------------------------------------
+  Real burst() {
+    Real u = 0;
+    Figures& f = result_.figures;
+    switch (sub_) {
+      case 0:
+        if (!position_to(at_fraction(Real(0.4)), u)) return u;
+        x_burst_start_ = x_;
+        sub_ = 1;
+        sub_time_s_ = 0;
+        return cfg_.burst_command;
+      case 1:
+        sub_time_s_ += dt_;
+        f.max_acceleration_m_s2 = std::fmax(f.max_acceleration_m_s2, a_);
+        if (sub_time_s_ < cfg_.burst_s && x_ - x_burst_start_ < cfg_.burst_max_travel_m / 2)
+          return cfg_.burst_command;
+        sub_ = 2;
+        return -cfg_.burst_command;
+      case 2:
+        f.max_deceleration_m_s2 = std::fmax(f.max_deceleration_m_s2, -a_);
+        if (v_ > 0) return -cfg_.burst_command;
+        sub_ = 3;
+        sub_time_s_ = 0;
+        return 0;
+      default:
+        // The deceleration peak can come a tick after the turn (6 ms estimate).
+        f.max_deceleration_m_s2 = std::fmax(f.max_deceleration_m_s2, -a_);
+        sub_time_s_ += dt_;
+        if (sub_time_s_ < cfg_.settle_s) return 0;
+        point_ = 0;
+        begin_positioning();
+        enter(Phase::response);
+        return 0;
+    }
+  }
+
+  // ---- 3c. responses at three positions -----------------------------------------------
+  // From rest a constant command; from the moment the piston slides the driven motion
+  // (with pressures: the mass) until fit_travel_m or fit_time_s; then the valve closes and
+  // the piston coasts on its air springs to a stop (the natural frequency; with pressures
+  // the stiffness). Towards the middle of the range.
+  Real response() {
+    static constexpr Real kFractions[kPoints] = {Real(0.25), Real(0.5), Real(0.75)};
+    const Real dir = kFractions[point_] > Real(0.6) ? Real(-1) : Real(1);
+    const Real centre = at_fraction(kFractions[point_]);
+    Real u = 0;
+    switch (sub_) {
+      case 0:
+        if (!position_to(centre - dir * cfg_.fit_travel_m / 2, u)) return u;
+        pulse_command_ = command_for_speed(dir * cfg_.fit_speed_m_s);
+        x_fit_start_ = x_;
+        driven_.reset();
+        coast_.reset();
+        sub_ = 1;
+        sub_time_s_ = 0;
+        return pulse_command_;
+      case 1:  // past the seals' presliding creep: the fit starts once the piston slides
+        if (std::fabs(x_ - x_fit_start_) < cfg_.fit_detect_m) return pulse_command_;
+        sub_ = 2;
+        sub_time_s_ = 0;
+        [[fallthrough]];
+      case 2:
+        sub_time_s_ += dt_;
+        driven_.add(x_, force_, has_p_, dt_);
+        if (std::fabs(x_ - x_fit_start_) < cfg_.fit_travel_m && sub_time_s_ < cfg_.fit_time_s)
+          return pulse_command_;
+        sub_ = 3;
+        sub_time_s_ = 0;
+        return 0;
+      case 3: {  // coasting; the spool needs a few ms to close
+        sub_time_s_ += dt_;
+        if (sub_time_s_ < cfg_.spool_close_s) return 0;
+        const bool stopped = coast_.samples() > 2 && dir * v_ <= 0;
+        if (!stopped && sub_time_s_ < cfg_.fit_time_s) {
+          coast_.add(x_, force_, has_p_, dt_);
+          return 0;
+        }
+        finish_point(centre);
+        sub_ = 4;
+        sub_time_s_ = 0;
+        return 0;
+      }
+      default:
+        sub_time_s_ += dt_;
+        if (sub_time_s_ < cfg_.settle_s) return 0;
+        ++point_;
+        begin_positioning();
+        if (point_ == kPoints) {
+          finish();
+          return 0;
+        }
+        enter(Phase::response);
+        return 0;
+    }
+  }
+
+  void finish_point(Real position_m) {
+    FrequencyPoint<Real>& p = result_.figures.frequency[point_];
+    p.position_m = position_m;
+    // Without pressures from the driven transient (the coast of a light axis is a few
+    // samples long); with them w_n = sqrt(K/M) once the mass is known (finish()).
+    Real w2 = 0;
+    if (driven_.natural_frequency_squared(w2)) p.natural_frequency_rad_s = std::sqrt(w2);
+    if (has_p_) {
+      Real k = 0;
+      Real m = 0;
+      if (coast_.stiffness_n_per_m(k)) p.stiffness_n_per_m = k;
+      if (driven_.mass_kg(m)) mass_points_[point_] = m;
+    }
+  }
+
+  // ---- 4. the result -----------------------------------------------------------------
+  void finish() {
+    Figures& f = result_.figures;
+    const auto& nominal = cfg_.nominal;
+    // With pressures: the mass of the driven fits, w_n from the measured stiffness.
+    // Without: the mass that makes the model's stiffness ring at the measured frequency.
+    // A point without a fit stays 0 (not identified); so does the mass without any, and
+    // the model keeps the nominal mass.
+    Real sum = 0;
+    int n = 0;
+    for (int i = 0; i < kPoints; ++i) {
+      const FrequencyPoint<Real>& p = f.frequency[i];
+      if (has_p_) {
+        if (mass_points_[i] > 0) {
+          sum += mass_points_[i];
+          ++n;
+        }
+      } else if (p.natural_frequency_rad_s > 0) {
+        const Real k = control::operating_point(nominal, p.position_m).stiffness_n_per_m;
+        sum += k / (p.natural_frequency_rad_s * p.natural_frequency_rad_s);
+        ++n;
+      }
+    }
+    f.moving_mass_kg = n > 0 ? sum / static_cast<Real>(n) : Real(0);
+    f.mass_from_pressures = has_p_ && n > 0;
+    if (has_p_ && n > 0)
+      for (auto& p : f.frequency)
+        if (p.stiffness_n_per_m > 0)
+          p.natural_frequency_rad_s = std::sqrt(p.stiffness_n_per_m / f.moving_mass_kg);
+
+    // Breakaway friction: from the pressures, else the force the ramp built beyond the
+    // overlap: K_q (u_b - u_0)^2 / (2 r) each way (a linear ramp from zero at rate r). That
+    // one counts from the force the piston rested with, which stiction leaves anywhere in
+    // +-F_static: a rough figure (docs/commissioning.md).
+    const auto mid = control::operating_point(nominal, at_fraction(Real(0.5)));
+    if (has_p_) {
+      // F_break = F_load +- F_static: the load cancels in the difference.
+      f.breakaway_friction_n = (force_break_pos_ - force_break_neg_) / 2;
+    } else {
+      const Real ov = f.overlap;
+      const Real kq =
+          (f.velocity_gain_positive_m_s + f.velocity_gain_negative_m_s) / 2 * mid.stiffness_n_per_m;
+      const Real r = cfg_.static_ramp_per_s / (1 - ov);
+      const Real up = std::fmax((break_pos_ - zero_pos_) / (1 - ov), Real(0));
+      const Real un = std::fmax((break_neg_ + zero_neg_) / (1 - ov), Real(0));
+      f.breakaway_friction_n = kq * (up * up + un * un) / (2 * r) / 2;
+    }
+
+    control::PneumaticAxisModel<Real>& m = result_.model;
+    if (f.moving_mass_kg > 0) m.moving_mass_kg = f.moving_mass_kg;
+    m.valve_overlap = f.overlap;
+    m.friction_n = f.coulomb_friction_n > 0 ? f.coulomb_friction_n : f.breakaway_friction_n;
+    // The valve conductance that gives the model the measured velocity gain at mid-stroke.
+    const Real kv = (f.velocity_gain_positive_m_s + f.velocity_gain_negative_m_s) / 2;
+    if (mid.velocity_gain_m_s > 0) m.valve_conductance_m3_per_s_pa *= kv / mid.velocity_gain_m_s;
+    if (!control::valid(m)) return fail(CommissioningError::identification_failed);
+    result_.status = CommissioningStatus::done;
+    phase_ = Phase::finished;
+  }
+
+  CommissioningConfig<Real> cfg_{};
+  CommissioningResult<Real> result_{};
+  Phase phase_ = Phase::idle;
+  int sub_ = 0;
+  Real sub_time_s_ = 0;
+  Real phase_time_s_ = 0;
+  // Reading and estimates.
+  bool first_tick_ = true;
+  std::uint32_t last_us_ = 0;
+  Real dt_ = 0, time_s_ = 0;
+  Real x_ = 0, v_ = 0, a_ = 0;
+  bool has_p_ = false;
+  Real pa_ = 0, pb_ = 0, force_ = 0;
+  Real history_[kHistory] = {};
+  int history_count_ = 0;
+  // Positioning.
+  bool positioned_ = false;
+  Real rest_s_ = 0;
+  // Movement test.
+  Real x_start_ = 0, f_start_ = 0;
+  Real pa_start_ = 0, pa_max_ = 0, pa_min_ = 0, pb_start_ = 0, pb_max_ = 0, pb_min_ = 0;
+  Real u_ramp_ = 0;
+  bool moved_ = false;
+  int motion_sign_ = 0;
+  Real force_change_n_ = 0;
+  // Static ramp.
+  int ramp_dir_ = 1;
+  Real x_ramp_start_ = 0;
+  Real break_pos_ = 0, break_neg_ = 0;  // magnitudes
+  Real force_break_pos_ = 0, force_break_neg_ = 0;
+  // Velocity runs.
+  int level_ = 0, run_dir_ = 1;
+  Real run_command_ = 0, x_run_start_ = 0;
+  Real t_m_begin_ = 0, x_m_begin_ = 0, force_sum_ = 0;
+  int force_count_ = 0;
+  Real force_pos_[kLevels] = {}, force_neg_[kLevels] = {};
+  bool have_velocity_line_ = false;
+  Real slope_pos_ = 0, zero_pos_ = 0, slope_neg_ = 0, zero_neg_ = 0;
+  bool measured_ = false;
+  DrivenFit<Real> driven_;
+  CoastFit<Real> coast_;
+  // Burst and free responses.
+  Real x_burst_start_ = 0;
+  int point_ = 0;
+  Real pulse_command_ = 0, x_fit_start_ = 0;
+  Real mass_points_[kPoints] = {};
+};
+
+}  // namespace servopneu::fw::commissioning
