@@ -2,15 +2,11 @@
 # Compiles every header under firmware/ on its own for the Cortex-M4F (arm-none-eabi-g++,
 # -fno-exceptions -fno-rtti, warnings as errors), and checks that firmware/ includes only
 # firmware/ headers and the freestanding-safe standard headers of the embedded rules.
-# Exit 0: all good; 1: a header failed; 77: no ARM compiler here (ctest: skipped).
+# Exit 0: all good; 1: a header failed or the ARM compiler is missing (never skipped).
 set -uo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 source "$root/targets/cortex-m4/flags.sh"
-if ! command -v "$ARM_CXX" >/dev/null 2>&1; then
-  echo "check-firmware: $ARM_CXX not found (apt-get install gcc-arm-none-eabi"\
-       "libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib); skipped"
-  exit 77
-fi
+require_tools check-firmware "$ARM_CXX"
 allowed='^(cstdint|cstddef|cmath|array|limits|algorithm|concepts|type_traits)$'
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT

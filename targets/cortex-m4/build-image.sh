@@ -3,7 +3,7 @@
 #   OUT/servopneu-m4.elf  the firmware tick replaying the recorded SSI sequence
 # checks that it references no heap and no exception machinery, and prints flash and
 # RAM use. Extra arguments go to the compiler (e.g. -DREPLAY_SILENT_PASSES=0).
-# Exit 77 when arm-none-eabi-g++ is absent (ctest: skipped).
+# Exit 1 naming the tool and its package when the ARM compiler or binutils are missing.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 source "$root/targets/cortex-m4/flags.sh"
@@ -11,10 +11,7 @@ out=${1:?usage: build-image.sh OUT_DIR [extra compiler flags]}
 shift
 name=${IMAGE_NAME:-servopneu-m4}
 main_source=${IMAGE_MAIN:-main_cortex_m4.cpp}  # measure_cortex_m4.cpp: instruction counts
-if ! command -v "$ARM_CXX" >/dev/null 2>&1; then
-  echo "build-image: $ARM_CXX not found; skipped"
-  exit 77
-fi
+require_tools build-image "$ARM_CXX" "$ARM_NM" "$ARM_SIZE"
 mkdir -p "$out"
 here=$root/targets/cortex-m4
 # -fno-math-errno lets sqrtf be the VSQRT instruction; -ffp-contract=off keeps every

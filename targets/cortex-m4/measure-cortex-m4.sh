@@ -7,14 +7,13 @@
 # for divisions, VSQRT and flash wait states).
 # Prints a markdown table; the budget column is the share of a 2 ms tick at 168 MHz
 # (336000 cycles) taking one cycle per instruction.
-# Usage: measure-cortex-m4.sh OUT_DIR. Exit 77 without the ARM compiler or qemu.
+# Usage: measure-cortex-m4.sh OUT_DIR. Exits 1, naming the tool and its package, without
+# the ARM compiler or qemu.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 out=${1:?usage: measure-cortex-m4.sh OUT_DIR}
 source "$root/targets/cortex-m4/flags.sh"
-for tool in "$ARM_CXX" qemu-system-arm; do
-  command -v "$tool" >/dev/null 2>&1 || { echo "measure-cortex-m4: $tool not found; skipped"; exit 77; }
-done
+require_tools measure-cortex-m4 "$ARM_CXX" "$ARM_NM" "$ARM_SIZE" qemu-system-arm
 IMAGE_NAME=measure IMAGE_MAIN=measure_cortex_m4.cpp \
   bash "$root/targets/cortex-m4/build-image.sh" "$out" >/dev/null
 marker=$("$ARM_NM" "$out/measure.elf" | awk '$3 == "replay_marker" {print $1}')

@@ -2,19 +2,14 @@
 # Builds the Cortex-M4 image, runs it under qemu (netduinoplus2: an STM32F405, Cortex-M4F)
 # with semihosting, and compares its per-tick output with the host build of the same
 # replay (HOST_REPLAY, built by CMake as firmware_replay_host).
-# Exit 0: same outputs; 1: they differ or something failed; 77: no ARM compiler or no
-# qemu-system-arm here (ctest: skipped).
+# Exit 0: same outputs; 1: they differ, something failed, or the ARM compiler or
+# qemu-system-arm is missing (named with its package; never skipped).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 out=${1:?usage: run-qemu-replay.sh OUT_DIR HOST_REPLAY}
 host_replay=${2:?usage: run-qemu-replay.sh OUT_DIR HOST_REPLAY}
 source "$root/targets/cortex-m4/flags.sh"
-for tool in "$ARM_CXX" qemu-system-arm; do
-  if ! command -v "$tool" >/dev/null 2>&1; then
-    echo "run-qemu-replay: $tool not found; skipped"
-    exit 77
-  fi
-done
+require_tools run-qemu-replay "$ARM_CXX" "$ARM_NM" "$ARM_SIZE" qemu-system-arm
 mkdir -p "$out"
 bash "$root/targets/cortex-m4/build-image.sh" "$out"
 rm -f "$out/target.txt"
