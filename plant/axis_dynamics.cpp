@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace servopneu::plant {
 
@@ -30,6 +31,7 @@ AxisDynamics::AxisDynamics(const AxisParams& params)
       inv_mass_per_kg_(1.0 / params.moving_mass_total_kg()),
       supply_pa_(params.gas.supply_pressure_pa),
       supply_lost_at_s_(params.gas.supply_lost_at_s),
+      tubing_swapped_(params.wiring.tubing_swapped),
       atm_pa_(params.gas.atmospheric_pressure_pa) {}
 
 double AxisDynamics::pneumatic_force_n(double pa_pa, double pb_pa) const {
@@ -39,8 +41,13 @@ double AxisDynamics::pneumatic_force_n(double pa_pa, double pb_pa) const {
 }
 
 ValvePathConductances AxisDynamics::conductances(double t_s, double spool) const {
-  return actuator_ == ActuatorKind::onoff ? onoff_.conductances(t_s)
-                                          : proportional_.conductances(spool);
+  ValvePathConductances c = actuator_ == ActuatorKind::onoff ? onoff_.conductances(t_s)
+                                                             : proportional_.conductances(spool);
+  if (tubing_swapped_) {  // the valve's A paths feed chamber B and the B paths chamber A
+    std::swap(c.supply_to_a_m3_per_s_pa, c.supply_to_b_m3_per_s_pa);
+    std::swap(c.a_to_exhaust_m3_per_s_pa, c.b_to_exhaust_m3_per_s_pa);
+  }
+  return c;
 }
 
 template <bool kSlopes>

@@ -107,6 +107,7 @@ class AxisDynamics {
   double inv_mass_per_kg_;
   double supply_pa_;
   double supply_lost_at_s_;
+  bool tubing_swapped_;
   double atm_pa_;
   double u_n_ = 0.0;
   KarnoppPhase karnopp_phase_ = KarnoppPhase::by_velocity;

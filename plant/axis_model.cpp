@@ -306,9 +306,13 @@ void AxisModel::advance(double dt_s, const ActuatorCommand& command) {
   substeps_.push_back(PositionSample{state_.time_s, state_.x_m});
   if (!(dt_s > 0.0) || !std::isfinite(dt_s)) return;
   command_ = command;
-  dynamics_.set_proportional_command(ProportionalValve::normalized_command(command.valve_volts));
+  // A disconnected valve sees no command: its spool springs to the centre.
+  dynamics_.set_proportional_command(
+      params_.wiring.valve_disconnected ? 0.0
+                                        : ProportionalValve::normalized_command(command.valve_volts));
   OnOffValves& onoff = dynamics_.onoff_valves();
-  onoff.command(command.onoff_mask, state_.time_s);
+  onoff.command(params_.wiring.valve_disconnected ? std::uint8_t{0} : command.onoff_mask,
+                state_.time_s);
 
   const double t_end_s = state_.time_s + dt_s;
   while (state_.time_s < t_end_s) {

@@ -164,6 +164,14 @@ struct SensorParams {
   SensorFaultParams fault;                   // injected by the twin's HAL (sim/twin_hal.hpp)
 };
 
+// Installation faults: the axis as mis-assembled, each honest physics of the wrong
+// assembly (what the unit's movement test must find), never a change of the parts.
+struct WiringFaultParams {
+  bool tubing_swapped = false;      // valve ports 2 and 4 go to chambers B and A
+  bool valve_disconnected = false;  // no command reaches the valve: its spool stays centred
+  bool sensor_reversed = false;     // the position sensor counts the wrong way
+};
+
 struct AxisParams {
   std::string preset = "dsnu25";
   CylinderParams cylinder;
@@ -173,6 +181,7 @@ struct AxisParams {
   FrictionParams friction;
   IntegratorParams integrator;
   SensorParams sensor;
+  WiringFaultParams wiring;
 
   double moving_mass_total_kg() const { return cylinder.moving_mass_kg + load.payload_kg; }
 };

@@ -1,5 +1,6 @@
 // Scenario keys of the [faults] table: a position-sensor fault or a supply loss the twin
-// injects at a set time, to see the unit's fault reaction (docs/plc.md "Faults").
+// injects at a set time, to see the unit's fault reaction (docs/plc.md "Faults"), and the
+// installation (wiring) faults the commissioning's movement test finds.
 #include <limits>
 
 #include "sim/scenario_keys.hpp"
@@ -42,6 +43,17 @@ void add_fault_keys(std::vector<KeySpec>& keys) {
                                                         : nlohmann::json(t);
   };
   keys.push_back(supply);
+  // Installation faults, present from the start: what the commissioning's movement test
+  // must find (servopneu identify).
+  keys.push_back(bool_key("faults.tubing_swapped",
+                          "the tubes on valve ports 2 and 4 are swapped (chambers A and B)",
+                          [](Scenario& s) -> bool& { return s.axis.wiring.tubing_swapped; }));
+  keys.push_back(bool_key("faults.valve_disconnected",
+                          "the valve's cable is off: no command reaches it, its spool stays centred",
+                          [](Scenario& s) -> bool& { return s.axis.wiring.valve_disconnected; }));
+  keys.push_back(bool_key("faults.sensor_reversed",
+                          "the position sensor counts the wrong way (A/B lines swapped)",
+                          [](Scenario& s) -> bool& { return s.axis.wiring.sensor_reversed; }));
   only_with(keys, "faults.sensor", {"stuck_line", "frozen", "noise_burst"},
             {"faults.at_s", "faults.duration_s"});
   only_with(keys, "faults.sensor", {"noise_burst"}, {"faults.noise_m"});

@@ -21,10 +21,12 @@ TwinHal::TwinHal(const plant::AxisParams& params)
       // Each pressure sensor draws its own noise (seeds differ), reproducibly.
       pressure_a_(params.sensor.pressure_noise_pa, params.sensor.seed * 2654435761u + 1u),
       pressure_b_(params.sensor.pressure_noise_pa, params.sensor.seed * 2654435761u + 2u),
+      sensor_reversed_(params.wiring.sensor_reversed),
       burst_engine_(params.sensor.seed * 2654435761u + 3u) {}
 
 void TwinHal::power_up(const plant::AxisModel& axis) {
   const auto& s = axis.state();
+  power_up_x_m_ = s.x_m;
   incremental_.reset(s.x_m);
   fine_.reset(s.x_m);
   ssi_.reset(s.time_s, s.x_m);
@@ -57,6 +59,13 @@ void TwinHal::observe(const plant::AxisModel& axis) {
     const double offset_m = fault.noise_m * burst_normal_(burst_engine_);
     noisy_samples_.assign(samples.begin(), samples.end());
     for (auto& sample : noisy_samples_) sample.x_m += offset_m;
+    samples = noisy_samples_;
+  }
+  if (sensor_reversed_) {
+    // Counting the wrong way (A/B swapped, transducer mounted reversed): the reading moves
+    // opposite to the piston from where the sensor was powered up.
+    if (samples.data() != noisy_samples_.data()) noisy_samples_.assign(samples.begin(), samples.end());
+    for (auto& sample : noisy_samples_) sample.x_m = 2 * power_up_x_m_ - sample.x_m;
     samples = noisy_samples_;
   }
   switch (sensor_params_.kind) {

@@ -56,6 +56,8 @@ class TwinHal : public fw::Hal {
   plant::PressureSensor pressure_a_;
   plant::PressureSensor pressure_b_;
   fw::drivers::QuadratureDecoder decoder_;
+  bool sensor_reversed_ = false;  // wiring fault: the reading mirrors about power-up
+  double power_up_x_m_ = 0;
   double time_s_ = 0;
   double pa_pa_ = 0;
   double pb_pa_ = 0;

@@ -73,6 +73,7 @@ struct CommissioningConfig {
   Real fit_travel_m = Real(0.015);
   Real fit_time_s = Real(0.12);
   Real fit_detect_m = Real(0.3e-3);
+  Real fit_start_fraction = Real(0.5);
   Real spool_close_s = Real(0.006);
   Real timeout_s = Real(10);  // any single phase
 };
@@ -572,19 +573,28 @@ class Commissioning {
       case 0:
         if (!position_to(at_fraction(Real(0.4)), u)) return u;
         x_burst_start_ = x_;
+        driven_.reset();
         sub_ = 1;
         sub_time_s_ = 0;
         return cfg_.burst_command;
       case 1:
         sub_time_s_ += dt_;
         f.max_acceleration_m_s2 = std::fmax(f.max_acceleration_m_s2, a_);
+        burst_sample();
         if (sub_time_s_ < cfg_.burst_s && x_ - x_burst_start_ < cfg_.burst_max_travel_m / 2)
           return cfg_.burst_command;
         sub_ = 2;
         return -cfg_.burst_command;
       case 2:
         f.max_deceleration_m_s2 = std::fmax(f.max_deceleration_m_s2, -a_);
-        if (v_ > 0) return -cfg_.burst_command;
+        if (v_ > 0) {
+          burst_sample();
+          return -cfg_.burst_command;
+        }
+        if (has_p_) {
+          Real m = 0;
+          if (driven_.mass_kg(m)) burst_mass_kg_ = m;
+        }
         sub_ = 3;
         sub_time_s_ = 0;
         return 0;
@@ -598,6 +608,12 @@ class Commissioning {
         enter(Phase::response);
         return 0;
     }
+  }
+
+  // The burst's strong acceleration and braking, with the pressure force: the mass (one
+  // direction of motion, so the Coulomb friction is a constant of the fit).
+  void burst_sample() {
+    if (has_p_ && x_ - x_burst_start_ >= cfg_.fit_detect_m) driven_.add(x_, force_, true, dt_);
   }
 
   // ---- 3c. responses at three positions -----------------------------------------------
@@ -617,11 +633,17 @@ class Commissioning {
         x_fit_start_ = x_;
         driven_.reset();
         coast_.reset();
+        coast_pa_sum_ = coast_pb_sum_ = coast_x_sum_ = 0;
         sub_ = 1;
         sub_time_s_ = 0;
         return pulse_command_;
-      case 1:  // past the seals' presliding creep: the fit starts once the piston slides
-        if (std::fabs(x_ - x_fit_start_) < cfg_.fit_detect_m) return pulse_command_;
+      case 1:
+        // Past the seals' presliding creep and their Stribeck region, where the bristles'
+        // damping would read as extra mass: the fit starts once the piston slides at
+        // fit_start_fraction of the speed.
+        if (std::fabs(x_ - x_fit_start_) < cfg_.fit_detect_m ||
+            dir * v_ < cfg_.fit_start_fraction * cfg_.fit_speed_m_s)
+          return pulse_command_;
         sub_ = 2;
         sub_time_s_ = 0;
         [[fallthrough]];
@@ -639,6 +661,9 @@ class Commissioning {
         const bool stopped = coast_.samples() > 2 && dir * v_ <= 0;
         if (!stopped && sub_time_s_ < cfg_.fit_time_s) {
           coast_.add(x_, force_, has_p_, dt_);
+          coast_pa_sum_ += pa_;
+          coast_pb_sum_ += pb_;
+          coast_x_sum_ += x_;
           return 0;
         }
         finish_point(centre);
@@ -669,10 +694,28 @@ class Commissioning {
     if (driven_.natural_frequency_squared(w2)) p.natural_frequency_rad_s = std::sqrt(w2);
     if (has_p_) {
       Real k = 0;
-      Real m = 0;
-      if (coast_.stiffness_n_per_m(k)) p.stiffness_n_per_m = k;
-      if (driven_.mass_kg(m)) mass_points_[point_] = m;
+      if (coast_.stiffness_n_per_m(k)) p.stiffness_n_per_m = k * mid_pressure_ratio();
     }
+  }
+
+  // The air spring K = n (p_a A_a^2/V_a + p_b A_b^2/V_b) was measured at the coast's
+  // pressures; the model states it with both chambers at mid-pressure. This ratio brings
+  // the measurement there (the data sheet's geometry, the coast's mean position).
+  Real mid_pressure_ratio() const {
+    const int n = coast_.samples();
+    if (n == 0) return 1;
+    constexpr Real kPi = Real(3.14159265358979);
+    const auto& m = cfg_.nominal;
+    const Real x = coast_x_sum_ / static_cast<Real>(n);
+    const Real area_a = kPi * m.bore_m * m.bore_m / 4;
+    const Real area_b = m.rod_m > 0 ? area_a - kPi * m.rod_m * m.rod_m / 4 : area_a;
+    const Real sa = area_a * area_a / (m.dead_volume_a_m3 + area_a * x);
+    const Real sb = area_b * area_b / (m.dead_volume_b_m3 + area_b * (m.stroke_m - x));
+    const Real pa = coast_pa_sum_ / static_cast<Real>(n);
+    const Real pb = coast_pb_sum_ / static_cast<Real>(n);
+    const Real mean_pa = (m.supply_pa + m.atmospheric_pa) / 2;
+    const Real measured = pa * sa + pb * sb;
+    return measured > 0 ? mean_pa * (sa + sb) / measured : Real(1);
   }
 
   // ---- 4. the result -----------------------------------------------------------------
@@ -688,8 +731,8 @@ class Commissioning {
     for (int i = 0; i < kPoints; ++i) {
       const FrequencyPoint<Real>& p = f.frequency[i];
       if (has_p_) {
-        if (mass_points_[i] > 0) {
-          sum += mass_points_[i];
+        if (i == 0 && burst_mass_kg_ > 0) {
+          sum += burst_mass_kg_;
           ++n;
         }
       } else if (p.natural_frequency_rad_s > 0) {
@@ -780,7 +823,8 @@ class Commissioning {
   Real x_burst_start_ = 0;
   int point_ = 0;
   Real pulse_command_ = 0, x_fit_start_ = 0;
-  Real mass_points_[kPoints] = {};
+  Real burst_mass_kg_ = 0;
+  Real coast_pa_sum_ = 0, coast_pb_sum_ = 0, coast_x_sum_ = 0;
 };
 
 }  // namespace servopneu::fw::commissioning

@@ -1,0 +1,298 @@
+#include "sim/identify_run.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <stdexcept>
+
+#include "firmware/unit/axis_io.hpp"
+#include "plant/axis_model.hpp"
+#include "sim/twin_hal.hpp"
+
+namespace servopneu::sim {
+
+namespace {
+
+using Model = fw::control::PneumaticAxisModel<IdentifyReal>;
+
+constexpr double kMaxDurationS = 120.0;
+
+fw::PositionSensorKind firmware_sensor(plant::PositionSensorKind kind) {
+  switch (kind) {
+    case plant::PositionSensorKind::incremental:
+      return fw::PositionSensorKind::incremental;
+    case plant::PositionSensorKind::absolute_ssi:
+      return fw::PositionSensorKind::absolute_ssi;
+    case plant::PositionSensorKind::fine_incremental:
+      return fw::PositionSensorKind::fine_incremental;
+  }
+  return fw::PositionSensorKind::incremental;
+}
+
+// Geometry and gas of an axis as the model describes them.
+Model geometry_model(const plant::AxisParams& axis) {
+  Model m;
+  m.bore_m = axis.cylinder.bore_m;
+  m.rod_m = axis.cylinder.kind == plant::CylinderKind::rodless ? 0.0 : axis.cylinder.rod_m;
+  m.stroke_m = axis.cylinder.stroke_m;
+  m.dead_volume_a_m3 = axis.cylinder.dead_volume_a_m3;
+  m.dead_volume_b_m3 = axis.cylinder.dead_volume_b_m3;
+  m.supply_pa = axis.gas.supply_pressure_pa;
+  m.atmospheric_pa = axis.gas.atmospheric_pressure_pa;
+  m.valve_critical_ratio = axis.valve.proportional.critical_ratio;
+  m.valve_conductance_m3_per_s_pa = axis.valve.proportional.sonic_conductance_max_m3_per_s_pa;
+  m.temperature_k = axis.gas.temperature_k;
+  return m;
+}
+
+// The twin's true model: its own parameters where the data sheet has only nominal ones.
+Model true_model(const Scenario& scenario) {
+  const plant::AxisParams& a = scenario.axis;
+  Model m = geometry_model(a);
+  m.moving_mass_kg = a.moving_mass_total_kg();
+  m.valve_overlap = a.valve.proportional.overlap;
+  m.friction_n = a.friction.coulomb_n;
+  m.polytropic_index = a.gas.model == plant::ThermoModel::isothermal ? 1.0 : a.gas.alpha;
+  return m;
+}
+
+// The twin's own steady speed per command, from its true velocity over the middle of the
+// range while the routine holds a run's command: the slope the velocity runs should find,
+// beside the linearized model's K_v (which assumes both chambers at mid-pressure).
+class SteadySpeedTruth {
+ public:
+  void add(double command, double v_m_s) {
+    auto& [sum, n] = runs_[command];
+    sum += v_m_s;
+    ++n;
+  }
+  // Slope of v against u for one direction, rescaled like the model's K_v; 0 without data.
+  double gain(int direction, double overlap) const {
+    double su = 0, sv = 0, suu = 0, suv = 0;
+    int n = 0;
+    for (const auto& [u, acc] : runs_) {
+      if (acc.second < 20 || u * direction <= 0) continue;
+      const double v = acc.first / acc.second;
+      su += u;
+      sv += v;
+      suu += u * u;
+      suv += u * v;
+      ++n;
+    }
+    const double det = n * suu - su * su;
+    if (n < 2 || det == 0) return 0;
+    return (n * suv - su * sv) / det * (1 - overlap);
+  }
+
+ private:
+  std::map<double, std::pair<double, int>> runs_;
+};
+
+nlohmann::json compare(double identified, double truth) {
+  nlohmann::json j{{"identified", identified}, {"true", truth}};
+  j["relative_error"] = truth != 0 ? nlohmann::json((identified - truth) / std::fabs(truth))
+                                   : nlohmann::json(nullptr);
+  return j;
+}
+
+nlohmann::json figures_json(const Scenario& scenario, const CommissioningResult& r,
+                            const SteadySpeedTruth& steady) {
+  const auto& f = r.figures;
+  std::vector<double> positions;
+  for (const auto& p : f.frequency) positions.push_back(p.position_m);
+  const nlohmann::json truth = true_axis_values(scenario, positions);
+  nlohmann::json j;
+  j["has_pressure_sensors"] = f.has_pressures;
+  j["movement_test_travel_m"] = f.movement_test_travel_m;
+  j["moving_mass_kg"] = compare(f.moving_mass_kg, truth["moving_mass_kg"]);
+  j["moving_mass_kg"]["from"] = f.mass_from_pressures ? "pressure force" : "natural frequency";
+  j["valve_overlap"] = compare(f.overlap, truth["valve_overlap"]);
+  j["valve_overlap_positive"] = compare(f.overlap_positive, truth["valve_overlap"]);
+  j["valve_overlap_negative"] = compare(f.overlap_negative, truth["valve_overlap"]);
+  // The twin's valve closes at 5 V exactly: its true null offset is 0 (no relative error).
+  j["valve_null_offset"] = compare(f.null_offset, 0.0);
+  j["breakaway_command_positive"] = f.breakaway_command_positive;
+  j["breakaway_command_negative"] = f.breakaway_command_negative;
+  j["breakaway_friction_n"] = compare(f.breakaway_friction_n, truth["static_friction_n"]);
+  if (f.has_pressures) {
+    j["coulomb_friction_n"] = compare(f.coulomb_friction_n, truth["coulomb_friction_n"]);
+    j["viscous_friction_n_s_per_m"] =
+        compare(f.viscous_friction_n_s_per_m, truth["viscous_friction_n_s_per_m"]);
+    j["load_force_n"] = f.load_force_n;
+  }
+  const double kv_true = truth["velocity_gain_m_s"];
+  j["velocity_gain_positive_m_s"] = compare(f.velocity_gain_positive_m_s, kv_true);
+  j["velocity_gain_negative_m_s"] = compare(f.velocity_gain_negative_m_s, kv_true);
+  j["velocity_gain_m_s"] =
+      compare((f.velocity_gain_positive_m_s + f.velocity_gain_negative_m_s) / 2, kv_true);
+  const double ov_true = truth["valve_overlap"];
+  j["velocity_gain_positive_m_s"]["twin_steady"] = steady.gain(1, ov_true);
+  j["velocity_gain_negative_m_s"]["twin_steady"] = steady.gain(-1, ov_true);
+  j["velocity_gain_m_s"]["twin_steady"] = (steady.gain(1, ov_true) + steady.gain(-1, ov_true)) / 2;
+  nlohmann::json levels = nlohmann::json::array();
+  for (int i = 0; i < Commissioning::kLevels; ++i) {
+    levels.push_back(
+        {{"command", f.command_positive[i]}, {"velocity_m_s", f.velocity_positive_m_s[i]}});
+    levels.push_back(
+        {{"command", f.command_negative[i]}, {"velocity_m_s", f.velocity_negative_m_s[i]}});
+  }
+  j["velocity_levels"] = levels;
+  j["max_acceleration_m_s2"] = f.max_acceleration_m_s2;
+  j["max_deceleration_m_s2"] = f.max_deceleration_m_s2;
+  nlohmann::json points = nlohmann::json::array();
+  for (std::size_t i = 0; i < positions.size(); ++i) {
+    nlohmann::json p =
+        compare(f.frequency[i].natural_frequency_rad_s, truth["natural_frequency_rad_s"][i]);
+    p["position_m"] = positions[i];
+    if (f.has_pressures)
+      p["stiffness_n_per_m"] =
+          compare(f.frequency[i].stiffness_n_per_m, truth["stiffness_n_per_m"][i]);
+    points.push_back(p);
+  }
+  j["natural_frequency"] = points;
+  return j;
+}
+
+nlohmann::json model_json(const Model& m) {
+  return {{"moving_mass_kg", m.moving_mass_kg},
+          {"valve_overlap", m.valve_overlap},
+          {"friction_n", m.friction_n},
+          {"valve_conductance_m3_per_s_pa", m.valve_conductance_m3_per_s_pa},
+          {"bore_m", m.bore_m},
+          {"rod_m", m.rod_m},
+          {"stroke_m", m.stroke_m},
+          {"dead_volume_a_m3", m.dead_volume_a_m3},
+          {"dead_volume_b_m3", m.dead_volume_b_m3},
+          {"supply_pa", m.supply_pa}};
+}
+
+}  // namespace
+
+fw::commissioning::CommissioningConfig<IdentifyReal> commissioning_config(
+    const Scenario& scenario) {
+  fw::commissioning::CommissioningConfig<IdentifyReal> cfg;
+  plant::AxisParams datasheet;
+  if (!plant::axis_preset(scenario.axis.preset, datasheet)) datasheet = scenario.axis;
+  datasheet.gas.supply_pressure_pa = scenario.axis.gas.supply_pressure_pa;
+  datasheet.gas.atmospheric_pressure_pa = scenario.axis.gas.atmospheric_pressure_pa;
+  cfg.nominal = geometry_model(datasheet);  // mass, overlap, friction: firmware defaults
+  const auto& unit = scenario.controller.unit.unit;
+  cfg.soft_min_m = unit.soft_limit_min_nm * 1e-9;
+  cfg.soft_max_m = unit.soft_limit_max_nm * 1e-9;
+  cfg.period_s = scenario.run.period_s;
+  return cfg;
+}
+
+const std::vector<std::string>& identify_columns() {
+  static const std::vector<std::string> columns{"t_s",   "u",      "valve_cmd_v", "x_m",
+                                                "v_m_s", "pa_pa",  "pb_pa",       "x_meas_m",
+                                                "phase", "status", "error_code"};
+  return columns;
+}
+
+nlohmann::json true_axis_values(const Scenario& scenario,
+                                const std::vector<double>& frequency_positions_m) {
+  const Model m = true_model(scenario);
+  const auto& friction = scenario.axis.friction;
+  nlohmann::json j{{"moving_mass_kg", m.moving_mass_kg},
+                   {"valve_overlap", m.valve_overlap},
+                   {"static_friction_n", friction.static_n},
+                   {"coulomb_friction_n", friction.coulomb_n},
+                   {"viscous_friction_n_s_per_m", friction.viscous_n_s_per_m}};
+  const auto& unit = scenario.controller.unit.unit;
+  const double mid_m = (unit.soft_limit_min_nm + unit.soft_limit_max_nm) * 0.5e-9;
+  j["velocity_gain_m_s"] = fw::control::operating_point(m, mid_m).velocity_gain_m_s;
+  nlohmann::json wn = nlohmann::json::array();
+  nlohmann::json k = nlohmann::json::array();
+  for (double x : frequency_positions_m) {
+    const auto op = fw::control::operating_point(m, x);
+    wn.push_back(op.natural_frequency_rad_s);
+    k.push_back(op.stiffness_n_per_m);
+  }
+  j["natural_frequency_rad_s"] = wn;
+  j["stiffness_n_per_m"] = k;
+  return j;
+}
+
+IdentifyOutcome run_identify(const Scenario& scenario, TraceSink& trace) {
+  if (trace.columns() != identify_columns())
+    throw std::logic_error("run_identify: the trace needs identify_columns()");
+  plant::AxisModel axis(scenario.axis);
+  axis.reset_at_rest(scenario.demand.from_m);
+  TwinHal hal(scenario.axis);
+  hal.power_up(axis);
+  // The unit's own sensor and valve I/O: the same drivers, the same calibration.
+  const UnitParameters& params = scenario.controller.unit;
+  fw::unit::UnitConfig<IdentifyReal> io_cfg;
+  io_cfg.sensor = firmware_sensor(scenario.axis.sensor.kind);
+  io_cfg.position_offset_nm = params.unit.position_offset_nm;
+  fw::drivers::ValveDacConfig<IdentifyReal> dac;
+  dac.null_v = params.valve.null_v;
+  dac.gain = params.valve.gain;
+  dac.u_limit = params.valve.u_limit;
+  fw::unit::AxisIo<IdentifyReal> io;
+  io.configure(dac, params.ssi);
+
+  Commissioning routine;
+  const auto cfg = commissioning_config(scenario);
+  routine.start(cfg);
+
+  const double period_s = scenario.run.period_s;
+  const double delay_s = std::min(scenario.controller.computation_delay_s, period_s);
+  const double duration_s = std::min(std::max(scenario.run.duration_s, period_s), kMaxDurationS);
+  const auto periods = static_cast<std::size_t>(std::llround(duration_s / period_s));
+  plant::ActuatorCommand previous = hal.actuator_command();
+  SteadySpeedTruth steady;
+  const double zone_lo_m = cfg.soft_min_m + 0.35 * (cfg.soft_max_m - cfg.soft_min_m);
+  const double zone_hi_m = cfg.soft_min_m + 0.65 * (cfg.soft_max_m - cfg.soft_min_m);
+  for (std::size_t k = 0; k < periods; ++k) {
+    const auto reading = io.read(hal, io_cfg);
+    fw::commissioning::CommissioningInput<IdentifyReal> in;
+    in.time_us = hal.micros();
+    in.position_m = reading.position_m;
+    in.has_pressures = reading.has_pressures;
+    in.pa_pa = reading.pa_pa;
+    in.pb_pa = reading.pb_pa;
+    const double u = routine.step(in);
+    io.write_valve(hal, u);
+
+    const auto& s = axis.state();
+    if (routine.phase() == Commissioning::Phase::velocity_run && s.x_m > zone_lo_m &&
+        s.x_m < zone_hi_m && std::fabs(u) < 0.5)
+      steady.add(u, s.v_m_s);
+    trace.add_row({s.time_s, u, hal.valve_volts(), s.x_m, s.v_m_s, s.pa_pa, s.pb_pa,
+                   reading.position_m, static_cast<double>(routine.phase()),
+                   static_cast<double>(routine.status()),
+                   static_cast<double>(routine.result().error)});
+    if (routine.status() != fw::commissioning::CommissioningStatus::running) break;
+
+    // As in the closed loop: the new command reaches the valve after the computation delay.
+    const plant::ActuatorCommand command = hal.actuator_command();
+    if (delay_s > 0) {
+      axis.advance(delay_s, previous);
+      hal.observe(axis);
+    }
+    if (period_s - delay_s > 0) {
+      axis.advance(period_s - delay_s, command);
+      hal.observe(axis);
+    }
+    previous = command;
+  }
+  if (routine.status() == fw::commissioning::CommissioningStatus::running) routine.abort();
+
+  IdentifyOutcome out;
+  out.result = routine.result();
+  const auto& r = out.result;
+  nlohmann::json j;
+  j["scenario"] = scenario.source;
+  j["status"] = r.status == fw::commissioning::CommissioningStatus::done ? "done" : "error";
+  j["error_code"] = static_cast<std::uint16_t>(r.error);
+  j["error_text"] = fw::commissioning::error_text(r.error);
+  j["duration_s"] = axis.state().time_s;
+  j["figures"] = figures_json(scenario, r, steady);
+  if (r.status == fw::commissioning::CommissioningStatus::done) j["model"] = model_json(r.model);
+  out.identified = j;
+  return out;
+}
+
+}  // namespace servopneu::sim

@@ -1,0 +1,145 @@
+// The commissioning routine on the twin (servopneu identify): each installation fault of
+// the [faults] table gives its own code with the piston moved less than 2 mm, the presets
+// are identified within the tolerances docs/commissioning.md states (the errors measured
+// are printed), and the piston never leaves the unit's soft limits.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "sim/identify_run.hpp"
+#include "sim/scenario.hpp"
+#include "sim/trace.hpp"
+
+namespace servopneu::sim {
+namespace {
+
+using fw::commissioning::CommissioningError;
+using fw::commissioning::CommissioningStatus;
+
+std::string scenario_path(const std::string& name) {
+  return std::string(SERVOPNEU_SOURCE_DIR) + "/scenarios/commissioning/" + name + ".toml";
+}
+
+struct Identified {
+  IdentifyOutcome out;
+  double max_excursion_m = 0;  // of the true piston from its start
+  double min_x_m = 0, max_x_m = 0;
+  double soft_min_m = 0, soft_max_m = 0;
+};
+
+Identified identify(const std::string& name, const std::vector<std::string>& overrides = {}) {
+  const Scenario scenario = load_scenario(scenario_path(name), overrides);
+  Trace trace(identify_columns());
+  Identified r;
+  r.out = run_identify(scenario, trace);
+  const auto x = trace.column("x_m");
+  r.min_x_m = r.max_x_m = x.front();
+  for (const double xi : x) {
+    r.max_excursion_m = std::fmax(r.max_excursion_m, std::fabs(xi - x.front()));
+    r.min_x_m = std::fmin(r.min_x_m, xi);
+    r.max_x_m = std::fmax(r.max_x_m, xi);
+  }
+  const auto cfg = commissioning_config(scenario);
+  r.soft_min_m = cfg.soft_min_m;
+  r.soft_max_m = cfg.soft_max_m;
+  return r;
+}
+
+struct FaultCase {
+  const char* scenario;
+  const char* set;
+  CommissioningError expected;
+};
+
+TEST(IdentifyOnTwin, EachInstallationFaultHasItsOwnCodeWithin2mm) {
+  const FaultCase cases[] = {
+      {"dsnu25_pressure", "faults.tubing_swapped=true", CommissioningError::tubing_swapped},
+      {"dsnu25_pressure", "faults.sensor_reversed=true", CommissioningError::sensor_reversed},
+      {"dsnu25_pressure", "faults.valve_disconnected=true",
+       CommissioningError::valve_not_responding},
+      {"dsnu25_pressure", "faults.supply_loss_at_s=0", CommissioningError::supply_missing},
+      {"dsnu25_no_pressure", "faults.tubing_swapped=true", CommissioningError::direction_reversed},
+      {"dsnu25_no_pressure", "faults.sensor_reversed=true", CommissioningError::direction_reversed},
+      {"dsnu25_no_pressure", "faults.valve_disconnected=true", CommissioningError::no_motion},
+      {"dnc32_pressure", "faults.tubing_swapped=true", CommissioningError::tubing_swapped},
+      {"dnc32_pressure", "faults.sensor_reversed=true", CommissioningError::sensor_reversed},
+      {"dnc32_no_pressure", "faults.valve_disconnected=true", CommissioningError::no_motion},
+  };
+  for (const FaultCase& c : cases) {
+    const Identified r = identify(c.scenario, {c.set});
+    const auto& res = r.out.result;
+    EXPECT_EQ(res.status, CommissioningStatus::error) << c.scenario << " " << c.set;
+    EXPECT_EQ(res.error, c.expected)
+        << c.scenario << " " << c.set << ": " << fw::commissioning::error_text(res.error);
+    EXPECT_LT(r.max_excursion_m, 2e-3) << c.scenario << " " << c.set;
+    std::printf("%-18s %-32s -> %2d, moved %.2f mm\n", c.scenario, c.set,
+                static_cast<int>(res.error), r.max_excursion_m * 1e3);
+  }
+}
+
+double error_of(const nlohmann::json& figure) {
+  return figure["relative_error"].is_null() ? 1e9
+                                            : std::fabs(figure["relative_error"].get<double>());
+}
+
+struct Tolerances {
+  double overlap = 0.1;
+  double velocity_gain_twin_steady = 0.05;  // against the twin's own steady speed per command
+  double natural_frequency = 0.1;
+  double mass = 0.5;
+  double coulomb = 0.1;
+  double viscous = 0.1;
+  double breakaway = 0.2;
+};
+
+void expect_identified(const std::string& name, const Tolerances& tol) {
+  const Identified r = identify(name);
+  const auto& res = r.out.result;
+  ASSERT_EQ(res.status, CommissioningStatus::done)
+      << name << ": " << fw::commissioning::error_text(res.error);
+  const nlohmann::json& f = r.out.identified["figures"];
+  std::printf("%s: mass %+.1f %%, overlap %+.1f %%, K_v %+.1f %% (model) %+.1f %% (twin steady)",
+              name.c_str(), f["moving_mass_kg"]["relative_error"].get<double>() * 100,
+              f["valve_overlap"]["relative_error"].get<double>() * 100,
+              f["velocity_gain_m_s"]["relative_error"].get<double>() * 100,
+              (f["velocity_gain_m_s"]["identified"].get<double>() /
+                   f["velocity_gain_m_s"]["twin_steady"].get<double>() -
+               1) *
+                  100);
+  for (const auto& p : f["natural_frequency"])
+    std::printf(", w_n(%.0f mm) %+.1f %%", p["position_m"].get<double>() * 1e3,
+                p["relative_error"].get<double>() * 100);
+  if (f["has_pressure_sensors"].get<bool>())
+    std::printf(", Coulomb %+.1f %%, viscous %+.1f %%, breakaway %+.1f %%",
+                f["coulomb_friction_n"]["relative_error"].get<double>() * 100,
+                f["viscous_friction_n_s_per_m"]["relative_error"].get<double>() * 100,
+                f["breakaway_friction_n"]["relative_error"].get<double>() * 100);
+  std::printf("\n");
+  EXPECT_LT(error_of(f["valve_overlap"]), tol.overlap) << name;
+  const double kv = f["velocity_gain_m_s"]["identified"];
+  const double kv_twin = f["velocity_gain_m_s"]["twin_steady"];
+  EXPECT_LT(std::fabs(kv / kv_twin - 1), tol.velocity_gain_twin_steady) << name;
+  for (const auto& p : f["natural_frequency"])
+    EXPECT_LT(error_of(p), tol.natural_frequency) << name << " at " << p["position_m"];
+  EXPECT_LT(error_of(f["moving_mass_kg"]), tol.mass) << name;
+  if (f["has_pressure_sensors"].get<bool>()) {
+    EXPECT_LT(error_of(f["coulomb_friction_n"]), tol.coulomb) << name;
+    EXPECT_LT(error_of(f["viscous_friction_n_s_per_m"]), tol.viscous) << name;
+    EXPECT_LT(error_of(f["breakaway_friction_n"]), tol.breakaway) << name;
+  }
+  EXPECT_GE(r.min_x_m, r.soft_min_m) << name;
+  EXPECT_LE(r.max_x_m, r.soft_max_m) << name;
+}
+
+TEST(IdentifyOnTwin, Dsnu25WithPressureSensors) {
+  expect_identified("dsnu25_pressure", {});
+}
+TEST(IdentifyOnTwin, Dnc32WithPressureSensors) {
+  expect_identified("dnc32_pressure", {});
+}
+
+}  // namespace
+}  // namespace servopneu::sim
