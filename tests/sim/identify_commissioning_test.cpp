@@ -89,7 +89,7 @@ struct Tolerances {
   double overlap = 0.1;
   double velocity_gain_twin_steady = 0.05;  // against the twin's own steady speed per command
   double natural_frequency = 0.1;
-  double mass = 0.5;
+  double mass = 0.1;
   double coulomb = 0.1;
   double viscous = 0.1;
   double breakaway = 0.2;
