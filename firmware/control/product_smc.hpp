@@ -40,12 +40,17 @@ struct ProductSmcParams {
   // nominal model made the piston overshoot (docs/control.md, ablation).
   bool feedforward = false;
   Real friction_speed_m_s = Real(0.01);  // friction feed-forward builds up over this speed
-  Real reaching_gain = Real(2);          // k_s: speed error to speed command, -
+  Real reaching_gain = Real(8);          // k_s: speed error to speed command, -
   Real approach_speed_m_s = Real(0.3);   // bound of lambda*e
   Real filter_theta = Real(0.4);         // alpha-beta-gamma memory (estimation/)
   Real overlap_scale = Real(2);          // compensation = overlap_scale * model.valve_overlap
   Real overlap_band = Real(0.002);       // |u| over which the compensation blends in
   Real u_max = Real(1);
+  // Bound of the speed loop's gain by the air-spring frequency: k_s*w_n <= this (0: no
+  // bound). A light payload raises w_n to where the valve's spool and the 2 ms tick add
+  // too much lag for a stiff speed loop (it rings at w_n and runs away), a heavy one
+  // leaves w_n low where a stiffer loop is what breaks the friction in time.
+  Real reaching_bandwidth_rad_s = Real(300);
 };
 
 template <typename Real>
@@ -56,7 +61,8 @@ constexpr bool valid(const ProductSmcParams<Real>& p) {
          p.filter_theta <= Real(0.999) && p.overlap_scale >= Real(0) &&
          p.overlap_scale <= Real(2) && p.overlap_band >= Real(0) && p.overlap_band < Real(1) &&
          p.u_max > Real(0) && p.u_max <= Real(1) && p.friction_speed_m_s > Real(0) &&
-         p.friction_speed_m_s < Real(10);
+         p.friction_speed_m_s < Real(10) && p.reaching_bandwidth_rad_s >= Real(0) &&
+         p.reaching_bandwidth_rad_s < Real(1e5);
 }
 
 template <typename Real = float>
@@ -119,7 +125,11 @@ class ProductSmc {
     sig_.u_ff = p.feedforward ? in.y_d_dot_m_s * g.u_per_m_s + j_d * g.u_per_m_s3 +
                                     friction_rate_n_s * g.u_per_n_s
                               : Real(0);
-    sig_.u_smc = p.reaching_gain * sig_.s_m_s * g.u_per_m_s + g.u_per_m_s2 * e_ddot;
+    Real k_s = p.reaching_gain;
+    if (p.reaching_bandwidth_rad_s > Real(0) &&
+        k_s * g.natural_frequency_rad_s > p.reaching_bandwidth_rad_s)
+      k_s = p.reaching_bandwidth_rad_s / g.natural_frequency_rad_s;
+    sig_.u_smc = k_s * sig_.s_m_s * g.u_per_m_s + g.u_per_m_s2 * e_ddot;
 
     const bool demand_at_rest = in.y_d_dot_m_s == Real(0) && in.y_d_ddot_m_s2 == Real(0);
     endgame_.update(p.endgame, demand_at_rest, in.e_m - reading_offset_m, x.v_m_s, in.dt_s);

@@ -169,13 +169,41 @@ TEST(ProductSmc, FeedForwardGivesTheDemandSpeedThroughTheValveGain) {
   EXPECT_NEAR(run(true) - run(false), 0.1f / kv, 1e-4f);
 }
 
+TEST(ProductSmc, ReachingGainIsBoundedByTheAirSpringFrequency) {
+  // The same speed error on a light axis (w_n high: the bound acts) and a heavy one (w_n
+  // low: the full k_s): the reaching command is k_s*s/K_v with k_s*w_n <= the bound.
+  auto reaching = [](float mass_kg, float bandwidth_rad_s) {
+    c::ProductSmc<float> law;
+    law.params().model.moving_mass_kg = mass_kg;
+    law.params().reaching_bandwidth_rad_s = bandwidth_rad_s;
+    ControlInput<float> in = at_rest(0.1f, 0.1f);
+    in.y_d_dot_m_s = 0.1f;
+    law.update(in);
+    return law.signals().u_smc;
+  };
+  c::ProductSmcParams<float> p;
+  p.model.moving_mass_kg = 0.2f;
+  const auto light = c::operating_point(p.model, 0.1f);
+  ASSERT_GT(p.reaching_gain * light.natural_frequency_rad_s, 300.0f);
+  // (1e-3 relative: the law takes K_v at the middle of the reading's count, not at 0.1 m.)
+  const float bounded = 300.0f / light.natural_frequency_rad_s * 0.1f / light.velocity_gain_m_s;
+  EXPECT_NEAR(reaching(0.2f, 300.0f), bounded, 1e-3f * bounded);
+  const float full_light = p.reaching_gain * 0.1f / light.velocity_gain_m_s;
+  EXPECT_NEAR(reaching(0.2f, 0.0f), full_light, 1e-3f * full_light);
+  p.model.moving_mass_kg = 10.0f;
+  const auto heavy = c::operating_point(p.model, 0.1f);
+  ASSERT_LT(p.reaching_gain * heavy.natural_frequency_rad_s, 300.0f);
+  const float full_heavy = p.reaching_gain * 0.1f / heavy.velocity_gain_m_s;
+  EXPECT_NEAR(reaching(10.0f, 300.0f), full_heavy, 1e-3f * full_heavy);
+}
+
 TEST(ProductSmc, LawBankRunsItAndRefusesBadParameters) {
   c::LawBank<float> bank;
   bank.select(c::LawKind::product_smc);
   EXPECT_EQ(bank.selected(), c::LawKind::product_smc);
-  c::LawKind k{};
+  c::LawChoice k{};
   ASSERT_TRUE(c::law_from_name("product_smc", k));
-  EXPECT_EQ(k, c::LawKind::product_smc);
+  EXPECT_EQ(k.kind, c::LawKind::product_smc);
   EXPECT_STREQ(c::law_name(c::LawKind::product_smc), "product_smc");
   ControlInput<float> in = at_rest(0.1f, 0.105f);
   c::ProductSmc<float> alone;
