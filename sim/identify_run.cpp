@@ -289,7 +289,11 @@ IdentifyOutcome run_identify(const Scenario& scenario, TraceSink& trace) {
   j["error_code"] = static_cast<std::uint16_t>(r.error);
   j["error_text"] = fw::commissioning::error_text(r.error);
   j["duration_s"] = axis.state().time_s;
-  j["figures"] = figures_json(scenario, r, steady);
+  // Figures only from a finished routine: a stopped one has measured nothing further.
+  if (r.status == fw::commissioning::CommissioningStatus::done)
+    j["figures"] = figures_json(scenario, r, steady);
+  else
+    j["figures"] = {{"movement_test_travel_m", r.figures.movement_test_travel_m}};
   if (r.status == fw::commissioning::CommissioningStatus::done) j["model"] = model_json(r.model);
   out.identified = j;
   return out;

@@ -35,10 +35,13 @@ void add_identify_command(CLI::App& app, int& exit_code) {
     sim::Scenario scenario;
     try {
       scenario = sim::load_scenario(options.scenario, options.overrides);
-      if (!fw::commissioning::valid(sim::commissioning_config(scenario)))
-        throw sim::ScenarioError(options.scenario +
-                                 ": the commissioning refuses this axis (soft limits closer "
-                                 "than 40 mm, or a data-sheet model out of range)");
+      const auto cfg = sim::commissioning_config(scenario);
+      if (!fw::commissioning::valid(cfg))
+        throw sim::ScenarioError(
+            options.scenario + ": the commissioning refuses this axis: controller.soft_limit_min " +
+            "to controller.soft_limit_max span " +
+            std::to_string((cfg.soft_max_m - cfg.soft_min_m) * 1e3) +
+            " mm (at least 40 mm needed), or the preset's data-sheet model is out of range");
     } catch (const sim::ScenarioError& e) {
       std::cerr << "servopneu: error: " << e.what() << "\n";
       exit_code = kExitBadInput;

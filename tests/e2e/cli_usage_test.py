@@ -12,7 +12,7 @@ import unittest
 
 BINARY = sys.argv[1]
 SOURCE = sys.argv[2]
-COMMANDS = ["run", "keys", "serve", "tune", "sweep", "report"]
+COMMANDS = ["run", "keys", "identify", "serve", "tune", "sweep", "report"]
 
 
 def run(*args):
