@@ -6,6 +6,8 @@ project(servopneu VERSION 0.1.0 LANGUAGES C CXX)
 #   plant/     the physics twin, knows nothing of firmware/
 #   sim/       joins firmware and plant: scenarios, closed loop, experiments
 #   io/        host links (Modbus, web); apps/ the command line on top.
+# Each layer compiles against an include root holding only what it may use
+# (cmake/layers.cmake), so a forbidden include fails the build.
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
@@ -26,6 +28,8 @@ target_compile_options(servopneu_warnings INTERFACE -Wall -Wextra -Wpedantic -Ws
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   target_compile_options(servopneu_warnings INTERFACE -Wno-restrict)
 endif()
+
+include(cmake/layers.cmake)
 
 add_subdirectory(firmware)
 add_subdirectory(plant)

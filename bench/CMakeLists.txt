@@ -15,5 +15,7 @@ foreach(source ${bench_sources})
   if(NOT TARGET ${layer})
     continue()
   endif()
+  # Benches see the whole tree (bench/ may time targets/cortex-m4's workloads).
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE ${layer} benchmark::benchmark servopneu_warnings)
 endforeach()

@@ -7,7 +7,7 @@ if(NOT SERVOPNEU_SIM_SOURCES)
   return()
 endif()
 add_library(servopneu_sim STATIC ${SERVOPNEU_SIM_SOURCES})
-target_include_directories(servopneu_sim PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(servopneu_sim PUBLIC ${SERVOPNEU_ROOT_sim})
 target_link_libraries(servopneu_sim PUBLIC servopneu::plant servopneu::firmware PkgConfig::TOMLPP
                                            nlohmann_json::nlohmann_json
                                     PRIVATE servopneu_warnings)

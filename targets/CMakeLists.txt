@@ -8,6 +8,7 @@
 option(SERVOPNEU_FIRMWARE_TARGET "Run the Cortex-M4 cross-build checks (label firmware_target)" ON)
 
 add_executable(firmware_replay_host ${CMAKE_CURRENT_LIST_DIR}/cortex-m4/host_replay.cpp)
+target_include_directories(firmware_replay_host PRIVATE ${SERVOPNEU_ROOT_targets})
 target_link_libraries(firmware_replay_host PRIVATE servopneu::firmware servopneu_warnings)
 # Same rounding as the image: no fused multiply-add on either side.
 target_compile_options(firmware_replay_host PRIVATE -ffp-contract=off)

@@ -4,6 +4,8 @@ function(servopneu_add_test_dir dir target)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_test.cpp)
   if(sources AND TARGET ${ARGV2})
     add_executable(${target} ${sources})
+    # Tests see the whole tree (their own helpers under tests/ included).
+    target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR})
     target_link_libraries(${target} PRIVATE ${ARGN} GTest::gtest_main servopneu_warnings)
     gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${dir})
   endif()
@@ -25,6 +27,8 @@ if(TARGET servopneu::modbus)
                                            nlohmann_json::nlohmann_json)
   endif()
 endif()
+# The layers' include roots keep out what a layer may not include (label layering).
+add_subdirectory(layering)
 # End-to-end tests (CLI, Modbus clients, browser) register themselves here.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/CMakeLists.txt)
   add_subdirectory(e2e)

@@ -9,7 +9,7 @@ add_library(servopneu_modbus STATIC
   pdu.cpp
   persistence_worker.cpp
   register_mailbox.cpp)
-target_include_directories(servopneu_modbus PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(servopneu_modbus PUBLIC ${SERVOPNEU_ROOT_io})
 target_link_libraries(servopneu_modbus PUBLIC servopneu::firmware PkgConfig::LIBMODBUS Threads::Threads
                                        PRIVATE servopneu_warnings)
 add_library(servopneu::modbus ALIAS servopneu_modbus)

@@ -16,7 +16,7 @@ add_library(servopneu_web STATIC
   sample_format.cpp
   sample_history.cpp
   unit_link.cpp)
-target_include_directories(servopneu_web PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(servopneu_web PUBLIC ${SERVOPNEU_ROOT_io})
 # The built page (scripts/build-web.sh) in the source tree: `serve` finds it without options.
 target_compile_definitions(servopneu_web PRIVATE
                            SERVOPNEU_WEB_DIST_DIR="${PROJECT_SOURCE_DIR}/web/dist")
