@@ -1,7 +1,6 @@
 // Scenario keys of a closed-loop run: [controller] (the unit's law, estimator and every
 // parameter of its parameter table, the one the PLC registers use) and [demand] (what the
 // virtual PLC asks for).
-#include <cctype>
 #include <cstring>
 
 #include "firmware/estimation/estimator.hpp"
@@ -12,35 +11,22 @@ namespace servopneu::sim {
 
 namespace {
 
-// Table rows that scenarios spell as names or take from another section.
+// Objects that scenarios spell as names or take from another section: the law and the
+// sliding mode configuration are controller.law ("smc_fig9_10"), the sensor is
+// sensor.kind, the estimator controller.estimator, the demand's shape demand.kind.
 bool spelled_elsewhere(const char* name) {
-  for (const char* other : {"sensor_kind", "estimator_kind", "demand_kind", "law_kind"})
+  for (const char* other :
+       {"sensor_kind", "estimator_kind", "demand_kind", "law_kind", "smc.configuration"})
     if (std::strcmp(name, other) == 0) return true;
   return false;
 }
 
-// The unit's table numbers the sliding mode configurations ("smc2.pulse.enabled", as the
-// registers do); scenarios name them by their figure ("smc_fig9_10.pulse.enabled").
-std::string scenario_name(const char* row_name) {
-  const std::string name = row_name;
-  std::size_t digits_end = 3;
-  while (digits_end < name.size() && std::isdigit(static_cast<unsigned char>(name[digits_end])))
-    ++digits_end;
-  if (name.starts_with("smc") && digits_end > 3 && digits_end < name.size() &&
-      name[digits_end] == '.') {
-    const auto index = std::stoul(name.substr(3, digits_end - 3));
-    return fw::control::law_name(static_cast<fw::control::LawKind>(index)) +
-           name.substr(digits_end);
-  }
-  return name;
-}
-
 KeySpec parameter_key(const fw::unit::ParamDescriptor<UnitParameters>& row) {
   KeySpec k;
-  k.path = "controller." + scenario_name(row.name);
+  k.path = std::string("controller.") + row.name;
   k.type = row.type == fw::unit::ParamType::i32 ? KeyType::integer : KeyType::number;
   k.unit = row.unit;
-  k.help = "unit parameter (PLC register map, docs/plc.md)";
+  k.help = std::string(row.doc) + " (holding " + std::to_string(row.address) + ", docs/plc.md)";
   k.min = row.min;
   k.max = row.max;
   const auto set = row.set;
@@ -81,15 +67,32 @@ KeySpec estimator_key() {
       });
 }
 
+// controller.law names the law, and a sliding mode law by its thesis figure: choosing
+// "smc_fig9_10" selects the smc law, its configuration and that configuration's preset,
+// which the controller.smc.* keys of the scenario then override (keys apply in table order).
 KeySpec law_key() {
-  std::vector<std::pair<std::string, fw::control::LawKind>> names;
-  for (std::size_t i = 0; i < fw::control::kLawKindCount; ++i) {
-    const auto kind = static_cast<fw::control::LawKind>(i);
-    names.emplace_back(fw::control::law_name(kind), kind);
-  }
-  return choice_key<fw::control::LawKind>(
-      "controller.law", "control law (docs/control.md); sliding mode laws by thesis figure", names,
-      [](Scenario& s) -> fw::control::LawKind& { return s.controller.unit.law_kind; });
+  namespace c = fw::control;
+  KeySpec k;
+  k.path = "controller.law";
+  k.type = KeyType::choice;
+  k.help = "control law (docs/control.md); sliding mode laws by thesis figure";
+  for (std::size_t i = 0; i < c::kLawChoiceCount; ++i)
+    k.choices.push_back(c::choice_name(c::law_choice(i)));
+  k.apply = [](Scenario& s, const KeyValue& v) {
+    c::LawChoice choice;
+    if (!c::law_from_name(v.text.c_str(), choice)) return;
+    auto& unit = s.controller.unit;
+    unit.law_kind = choice.kind;
+    if (choice.kind == c::LawKind::smc) {
+      unit.law.smc_configuration = choice.smc;
+      unit.law.smc = c::smc_preset<float>(choice.smc);
+    }
+  };
+  k.read = [](const Scenario& s) -> nlohmann::json {
+    const auto& unit = s.controller.unit;
+    return c::choice_name({unit.law_kind, unit.law.smc_configuration});
+  };
+  return k;
 }
 
 }  // namespace

@@ -133,8 +133,8 @@ KeyValue convert(const KeySpec& key, const toml::node& node, const std::string& 
   throw ScenarioError(message + " (servopneu keys lists them all)");
 }
 
-// Dotted keys and sub-tables ([controller] smc_fig9_10.pulse.enabled = 0) flatten to
-// one path, "controller.smc_fig9_10.pulse.enabled".
+// Dotted keys and sub-tables ([controller] smc.pulse.enabled = 0) flatten to
+// one path, "controller.smc.pulse.enabled".
 void collect_table(const std::string& file, const std::string& prefix, const toml::table& table,
                    std::map<std::string, Pending>& out) {
   for (const auto& [name, value] : table) {

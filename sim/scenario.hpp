@@ -41,8 +41,6 @@ struct DemandSpec {
 using UnitParameters = fw::unit::UnitParameters<float>;
 
 struct ControllerSpec {
-  fw::control::LawKind law = fw::control::LawKind::smc_fig17_18;
-  fw::control::LawParams<float> law_params;
   UnitParameters unit;                   // estimator, demand, limits, monitors
   double computation_delay_s = 0;        // from reading the sensors to the valve command
   double position_window_m = 10e-6;      // target reached tolerance (0x6067)

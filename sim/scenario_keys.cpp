@@ -205,7 +205,7 @@ std::vector<std::string> closest_scenario_keys(const std::string& path, std::siz
 nlohmann::json scenario_to_json(const Scenario& scenario) {
   nlohmann::json out = nlohmann::json::object();
   for (const auto& k : scenario_keys()) {
-    // Grouped by section only; deeper dots stay in the key ("smc_fig9_10.pulse.enabled").
+    // Grouped by section only; deeper dots stay in the key ("smc.pulse.enabled").
     const auto dot = k.path.find('.');
     out[k.path.substr(0, dot)][k.path.substr(dot + 1)] = k.read(scenario);
   }

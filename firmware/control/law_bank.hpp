@@ -7,8 +7,8 @@
 // - update() refuses to run a law whose parameters fail valid(): it returns 0 (the
 //   closed centre) and params_ok() turns false, so that a bad edit cannot reach the
 //   valve; non-finite inputs also give 0 without touching any state.
-// - The sliding mode configurations share one controller instance; each has its own
-//   parameter set in LawParams::smc, initialized from smc_presets.hpp.
+// - The sliding mode controller has one parameter set (LawParams::smc); selecting a
+//   configuration (smc_presets.hpp) writes its preset there (the smc.configuration object).
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -27,16 +27,11 @@
 
 namespace servopneu::fw::control {
 
-// The first kSmcConfigCount values mirror SmcConfig, in the same order.
+// Which law runs. The sliding mode controller is one law whose configuration (a thesis
+// figure, smc_presets.hpp) is a parameter of its own (LawParams::smc_configuration), so the
+// law and the surface or reaching kind cannot contradict each other.
 enum class LawKind : std::uint8_t {
-  smc_classical,
-  smc_fig6_7,
-  smc_fig9_10,
-  smc_fig11,
-  smc_fig12,
-  smc_fig13,
-  smc_fig14_15,
-  smc_fig17_18,
+  smc,
   pid,
   nonlinear_pid,
   pva,
@@ -45,18 +40,12 @@ enum class LawKind : std::uint8_t {
   neural_rbf,
   product_smc,  // the product law (product_smc.hpp)
 };
-inline constexpr std::size_t kLawKindCount = 15;
-
-constexpr bool is_sliding_mode(LawKind k) {
-  return static_cast<std::size_t>(k) < kSmcConfigCount;
-}
-
-constexpr SmcConfig smc_config(LawKind k) {
-  return is_sliding_mode(k) ? static_cast<SmcConfig>(k) : SmcConfig::classical;
-}
+inline constexpr std::size_t kLawKindCount = 8;
 
 constexpr const char* law_name(LawKind k) {
   switch (k) {
+    case LawKind::smc:
+      return "smc";
     case LawKind::pid:
       return "pid";
     case LawKind::nonlinear_pid:
@@ -71,22 +60,39 @@ constexpr const char* law_name(LawKind k) {
       return "neural_rbf";
     case LawKind::product_smc:
       return "product_smc";
-    default:
-      return is_sliding_mode(k) ? smc_config_name(smc_config(k)) : "?";
   }
+  return "?";
 }
 
-// Parses a law_name(); false for an unknown name (for host-side configuration).
-constexpr bool law_from_name(const char* name, LawKind& out) {
-  for (std::size_t i = 0; i < kLawKindCount; ++i) {
-    const char* a = law_name(static_cast<LawKind>(i));
+// What a scenario or the page names a law by: a sliding mode configuration by its figure
+// ("smc_fig9_10" = smc with that configuration and its preset), every other law by its name.
+struct LawChoice {
+  LawKind kind = LawKind::smc;
+  SmcConfig smc = SmcConfig::fig17_18;  // meaningful for kind smc only
+};
+inline constexpr std::size_t kLawChoiceCount = kSmcConfigCount + kLawKindCount - 1;
+
+// Choice i: the sliding mode configurations first (in SmcConfig order), then the other laws.
+constexpr LawChoice law_choice(std::size_t i) {
+  if (i < kSmcConfigCount) return {LawKind::smc, static_cast<SmcConfig>(i)};
+  return {static_cast<LawKind>(i - kSmcConfigCount + 1), SmcConfig::fig17_18};
+}
+
+constexpr const char* choice_name(LawChoice c) {
+  return c.kind == LawKind::smc ? smc_config_name(c.smc) : law_name(c.kind);
+}
+
+// Parses a choice_name(); false for an unknown name (for host-side configuration).
+constexpr bool law_from_name(const char* name, LawChoice& out) {
+  for (std::size_t i = 0; i < kLawChoiceCount; ++i) {
+    const char* a = choice_name(law_choice(i));
     const char* b = name;
     while (*a != '\0' && *a == *b) {
       ++a;
       ++b;
     }
     if (*a == '\0' && *b == '\0') {
-      out = static_cast<LawKind>(i);
+      out = law_choice(i);
       return true;
     }
   }
@@ -94,16 +100,11 @@ constexpr bool law_from_name(const char* name, LawKind& out) {
 }
 
 template <typename Real = float>
-constexpr std::array<SlidingModeParams<Real>, kSmcConfigCount> all_smc_presets() {
-  std::array<SlidingModeParams<Real>, kSmcConfigCount> a{};
-  for (std::size_t i = 0; i < kSmcConfigCount; ++i)
-    a[i] = smc_preset<Real>(static_cast<SmcConfig>(i));
-  return a;
-}
-
-template <typename Real = float>
 struct LawParams {
-  std::array<SlidingModeParams<Real>, kSmcConfigCount> smc = all_smc_presets<Real>();
+  // The sliding mode configuration last selected, and the parameters (its preset, then
+  // whatever was written after it).
+  SmcConfig smc_configuration = SmcConfig::fig17_18;
+  SlidingModeParams<Real> smc = smc_preset<Real>(SmcConfig::fig17_18);
   PidParams<Real> pid{};
   NonlinearPidParams<Real> nonlinear_pid{};
   PvaParams<Real> pva{};
@@ -130,9 +131,10 @@ constexpr bool valid(const LawParams<Real>& p, LawKind k) {
       return valid(p.neural_rbf);
     case LawKind::product_smc:
       return valid(p.product_smc);
-    default:
-      return is_sliding_mode(k) && valid(p.smc[static_cast<std::size_t>(k)]);
+    case LawKind::smc:
+      return static_cast<std::size_t>(p.smc_configuration) < kSmcConfigCount && valid(p.smc);
   }
+  return false;
 }
 
 template <typename Real>
@@ -178,7 +180,7 @@ class LawBank {
       case LawKind::product_smc:
         product_.reset();
         break;
-      default:
+      case LawKind::smc:
         smc_.reset();
         break;
     }
@@ -211,8 +213,8 @@ class LawBank {
       case LawKind::product_smc:
         u = run(product_, params_.product_smc, in);
         break;
-      default:
-        u = run(smc_, params_.smc[static_cast<std::size_t>(kind_)], in);
+      case LawKind::smc:
+        u = run(smc_, params_.smc, in);
         break;
     }
     return valve_command(u);
@@ -244,7 +246,7 @@ class LawBank {
   }
 
   LawParams<Real> params_{};
-  LawKind kind_ = LawKind::smc_fig17_18;
+  LawKind kind_ = LawKind::smc;
   bool params_ok_ = true;
   SlidingModeController<Real> smc_{};
   Pid<Real> pid_{};

@@ -72,8 +72,22 @@ inline const char* blob_problem(fw::unit::BlobStatus status) {
       return "another parameter layout version";
     case fw::unit::BlobStatus::bad_value:
       return "a value outside its allowed range";
+    case fw::unit::BlobStatus::unknown_object:
+      return "a record of an address this unit has no parameter object at";
   }
   return "invalid";
+}
+
+// A blob of another layout: which one, and what to do. Layout 2 stored the values in the
+// order of the old holding map (110 + 2k); the objects have other addresses since layout 3,
+// so its values are not guessed into the new ones.
+inline std::string version_problem(std::uint16_t layout) {
+  return "parameter layout " + std::to_string(layout) + ", this unit reads layout " +
+         std::to_string(fw::unit::kParameterLayoutVersion) +
+         (layout == 2 ? " (layout 2 was saved before the parameters moved to their blocks "
+                        "at 1000+, docs/plc.md): set the parameters again and save (holding "
+                        "100 = 1), or delete the file to start from the defaults"
+                      : ": delete the file or save a new set (holding 100 = 1)");
 }
 }  // namespace detail
 
@@ -107,6 +121,8 @@ BootLoad load_at_boot(FileParameterStore& store, Unit& unit) {
   if (unit.load_parameter_blob(bytes, size))
     return {BootLoad::Outcome::loaded, "parameters loaded from " + path};
   std::string why = detail::blob_problem(status);
+  if (status == fw::unit::BlobStatus::bad_version)
+    why = detail::version_problem(fw::unit::blob_layout(bytes, size));
   if (status == fw::unit::BlobStatus::too_short)
     why += " (" + std::to_string(size) + " bytes, a parameter set has " +
            std::to_string(kBlobSize) + ")";

@@ -43,7 +43,13 @@ CommandResult done(std::string message) {
 }
 
 std::uint16_t row_address(std::size_t row) {
-  return static_cast<std::uint16_t>(fw::unit::regs::kHoldingParamBase + 2 * row);
+  return kTable<float>[row].address;
+}
+
+// Rows first..last have adjacent addresses (one request can carry them): true within a
+// block, false across the gaps between blocks (docs/plc.md "Address blocks").
+bool rows_adjacent(std::size_t first, std::size_t last) {
+  return std::size_t{row_address(last)} - row_address(first) == 2 * (last - first);
 }
 
 int find_row(const std::string& name) {
@@ -320,13 +326,17 @@ CommandResult UnitLink::halt(bool on) {
 
 bool UnitLink::read_parameters(std::vector<ParameterValue>& out, std::string* error) {
   std::uint16_t regs[2 * kRows];
-  constexpr std::size_t kChunk = 124;  // even, <= 125 per read
-  for (std::size_t at = 0; at < 2 * kRows; at += kChunk) {
-    const auto count = static_cast<std::uint16_t>(std::min(kChunk, 2 * kRows - at));
-    if (!read_holding(static_cast<std::uint16_t>(fw::unit::regs::kHoldingParamBase + at), count,
-                      regs + at, error)) {
+  constexpr std::size_t kChunkRows = 62;  // 124 registers, <= 125 per read
+  for (std::size_t first = 0; first < kRows;) {
+    // One read per run of adjacent objects (the gaps between blocks answer 02).
+    std::size_t last = first;
+    while (last + 1 < kRows && last + 1 - first < kChunkRows && rows_adjacent(first, last + 1))
+      ++last;
+    if (!read_holding(row_address(first), static_cast<std::uint16_t>(2 * (last - first + 1)),
+                      regs + 2 * first, error)) {
       return false;
     }
+    first = last + 1;
   }
   out.clear();
   for (std::size_t k = 0; k < kRows; ++k) {
@@ -362,8 +372,9 @@ CommandResult UnitLink::write_parameters(
   }
   // One request (<= 123 registers) so the unit checks the rows as one set.
   const std::size_t span = hi - lo + 1;
-  if (2 * span > fw::unit::regs::kMaxWriteCount) {
-    return fail("rows too far apart for one write (at most 61 rows from first to last)");
+  if (2 * span > fw::unit::regs::kMaxWriteCount || !rows_adjacent(lo, hi)) {
+    return fail(
+        "parameters too far apart for one write (adjacent objects of one block, at most 61)");
   }
   std::uint16_t regs[fw::unit::regs::kMaxWriteCount];
   std::string error;

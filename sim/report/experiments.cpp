@@ -131,14 +131,16 @@ const nlohmann::json* metrics_of(const Experiment& experiment) {
 std::optional<fw::control::SlidingModeParams<float>> smc_of(const Experiment& experiment) {
   if (!experiment.scenario.closed_loop) return std::nullopt;
   const auto& unit = experiment.scenario.controller.unit;
-  if (!fw::control::is_sliding_mode(unit.law_kind)) return std::nullopt;
-  return unit.law.smc[static_cast<std::size_t>(unit.law_kind)];
+  if (unit.law_kind != fw::control::LawKind::smc) return std::nullopt;
+  return unit.law.smc;
 }
 
 std::vector<std::pair<std::string, nlohmann::json>> law_parameters(const Experiment& experiment) {
   std::vector<std::pair<std::string, nlohmann::json>> out;
   if (!experiment.scenario.closed_loop) return out;
-  const std::string prefix = law_of(experiment) + ".";
+  // The law's parameter block: smc.* for every sliding mode configuration.
+  const std::string prefix =
+      std::string(fw::control::law_name(experiment.scenario.controller.unit.law_kind)) + ".";
   const auto parameters = scenario_to_json(experiment.scenario);
   if (!parameters.contains("controller")) return out;
   for (const auto& [key, value] : parameters["controller"].items())

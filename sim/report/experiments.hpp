@@ -44,8 +44,8 @@ const nlohmann::json* metrics_of(const Experiment& experiment);
 // The sliding mode design the experiment's unit runs (lines, layers), if its law is one.
 std::optional<fw::control::SlidingModeParams<float>> smc_of(const Experiment& experiment);
 
-// The law's effective parameters as summary.json records them ("smc_fig9_10.surface.e_k" =
-// 0.0005): the controller keys that start with the law's name.
+// The law's effective parameters as summary.json records them ("smc.surface.e_k" = 0.0005
+// under smc_fig9_10): the controller keys of the law's parameter block.
 std::vector<std::pair<std::string, nlohmann::json>> law_parameters(const Experiment& experiment);
 
 }  // namespace servopneu::sim::report

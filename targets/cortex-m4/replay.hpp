@@ -33,7 +33,7 @@ struct Row {
 
 // What one tick runs; the replay uses the defaults, the benchmarks vary them.
 struct TickConfig {
-  fw::control::LawKind law = fw::control::LawKind::smc_fig17_18;
+  fw::control::LawKind law = fw::control::LawKind::smc;
   bool with_law = true;  // false: u = 0, to measure the tick around the law
   fw::estimation::EstimatorKind estimator = fw::estimation::EstimatorKind::kalman;
   fw::motion::DemandKind demand = fw::motion::DemandKind::scurve;

@@ -180,7 +180,7 @@ class RunCommand(unittest.TestCase):
     def test_parameters_the_unit_refuses_are_bad_input(self):
         scenario = os.path.join(SOURCE, "scenarios", "thesis", "fig13.toml")
         self.assert_refused(run("run", scenario, "--out", self.out,
-                                "--set", "controller.smc_fig13.reaching.s_k1=0.5"),
+                                "--set", "controller.smc.reaching.s_k1=0.5"),
                             "refused the parameters of law smc_fig13")
 
     def test_a_deeply_nested_file_is_refused_not_a_crash(self):

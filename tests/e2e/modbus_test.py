@@ -212,22 +212,22 @@ class ServeTcp(unittest.TestCase):
     def test_parameters_are_refused_while_enabled(self):
         u = self.unit
         u.enable()
-        r = self.client.write_registers(110, [0, 1], slave=1)
+        r = self.client.write_registers(1000, [0, 1], slave=1)  # sensor_kind
         self.assertTrue(r.isError())
         self.assertEqual(r.exception_code, 3)
 
     def test_safe_state_rows_and_cycle_time_are_bounded(self):
-        # docs/plc.md "Who may write what": rows 8 safe_valve_command (126), 16 cycle_time
-        # (142), 32 valve_null (174); the unit is in Switch on disabled, so writable.
+        # docs/plc.md "Who may write what": safe_valve_command (1016), cycle_time (1032),
+        # valve_null (1400); the unit is in Switch on disabled, so writable.
         def f32(value):
             hi, lo = struct.unpack(">HH", struct.pack(">f", value))
             return [hi, lo]
-        for address, value in ((174, f32(0.0)), (126, f32(1.0)), (142, words(100000))):
+        for address, value in ((1400, f32(0.0)), (1016, f32(1.0)), (1032, words(100000))):
             r = self.client.write_registers(address, value, slave=1)
             self.assertTrue(r.isError(), f"holding {address} = {value} was accepted")
             self.assertEqual(r.exception_code, 3)
-        self.assertFalse(self.client.write_registers(142, words(2000), slave=1).isError())
-        self.assertFalse(self.client.write_registers(174, f32(4.9), slave=1).isError())
+        self.assertFalse(self.client.write_registers(1032, words(2000), slave=1).isError())
+        self.assertFalse(self.client.write_registers(1400, f32(4.9), slave=1).isError())
         # Input 11: the DAC's real output around 5 V, the 0.1 V offset of that null.
         time.sleep(0.05)
         raw = self.unit.input(11)[0]
@@ -266,12 +266,12 @@ class ServeRtu(unittest.TestCase):
                 self.assertLess(abs(u.position_nm() - 100_000_000), 20_000)
                 r = client.read_holding_registers(5000, 1, slave=1)
                 self.assertEqual(r.exception_code, 2)
-                # A broadcast (unit id 0) changes no parameter: valve_null (row 32, holding
-                # 174) stays 5 V. Nobody answers a broadcast, so pymodbus reports no reply.
-                before = client.read_holding_registers(174, 2, slave=1).registers
-                client.write_registers(174, [0x409C, 0xCCCD], slave=0)  # 4.9 V, float32
+                # A broadcast (unit id 0) changes no parameter: valve_null (holding
+                # 1400) stays 5 V. Nobody answers a broadcast, so pymodbus reports no reply.
+                before = client.read_holding_registers(1400, 2, slave=1).registers
+                client.write_registers(1400, [0x409C, 0xCCCD], slave=0)  # 4.9 V, float32
                 time.sleep(0.2)
-                self.assertEqual(client.read_holding_registers(174, 2, slave=1).registers, before)
+                self.assertEqual(client.read_holding_registers(1400, 2, slave=1).registers, before)
                 client.close()
             finally:
                 serve.send_signal(signal.SIGTERM)

@@ -264,7 +264,7 @@ try {
   await page.selectOption('#law', '7');
   check((await act('#law-apply')) === 'written', 'law choice written after disable');
   check((await page.inputValue('#law')) === '7', 'law smc_fig17_18 chosen after disable');
-  const row = 'smc7.reaching.u_max';
+  const row = 'smc.reaching.u_max';
   const input = `#params input[data-name="${row}"]`;
   await page.waitForSelector(input);
   await page.fill(input, '0.5');

@@ -21,6 +21,17 @@ c::LawKind kind(std::size_t i) {
   return static_cast<c::LawKind>(i);
 }
 
+// A bank running law choice i (a sliding mode configuration with its preset, or a law).
+template <typename Real>
+void select_choice(c::LawBank<Real>& bank, std::size_t i) {
+  const c::LawChoice choice = c::law_choice(i);
+  if (choice.kind == c::LawKind::smc) {
+    bank.params().smc_configuration = choice.smc;
+    bank.params().smc = c::smc_preset<Real>(choice.smc);
+  }
+  bank.select(choice.kind);
+}
+
 // Drive a bank and a standalone law through the same closed loop; they must agree.
 template <typename Law>
 void expect_same_as_standalone(c::LawKind k, Law law) {
@@ -40,8 +51,7 @@ void expect_same_as_standalone(c::LawKind k, Law law) {
 
 TEST(ControlLawBank, DispatchEqualsStandaloneLaws) {
   const c::LawParams<double> p;
-  for (std::size_t i = 0; i < c::kSmcConfigCount; ++i)
-    expect_same_as_standalone(kind(i), c::SlidingModeController<double>(p.smc[i]));
+  expect_same_as_standalone(c::LawKind::smc, c::SlidingModeController<double>(p.smc));
   expect_same_as_standalone(c::LawKind::pid, c::Pid<double>(p.pid));
   expect_same_as_standalone(c::LawKind::nonlinear_pid, c::NonlinearPid<double>(p.nonlinear_pid));
   expect_same_as_standalone(c::LawKind::pva, c::Pva<double>(p.pva));
@@ -50,51 +60,58 @@ TEST(ControlLawBank, DispatchEqualsStandaloneLaws) {
   expect_same_as_standalone(c::LawKind::neural_rbf, c::RbfCompensator<double>(p.neural_rbf));
 }
 
-TEST(ControlLawBank, SmcKindsCarryTheirFigurePresets) {
+TEST(ControlLawBank, TheSmcBlockStartsAsTheFig17_18Preset) {
   const c::LawParams<float> p;
-  for (std::size_t i = 0; i < c::kSmcConfigCount; ++i) {
-    const auto preset = c::smc_preset<float>(static_cast<c::SmcConfig>(i));
-    EXPECT_EQ(p.smc[i].reaching.kind, preset.reaching.kind);
-    EXPECT_EQ(p.smc[i].surface.kind, preset.surface.kind);
-    EXPECT_EQ(p.smc[i].accel.enabled, preset.accel.enabled);
-    EXPECT_EQ(p.smc[i].pulse.enabled, preset.pulse.enabled);
-    EXPECT_TRUE(c::is_sliding_mode(kind(i)));
-  }
-  EXPECT_FALSE(c::is_sliding_mode(c::LawKind::pid));
-  EXPECT_EQ(c::smc_config(c::LawKind::smc_fig13), c::SmcConfig::fig13);
+  const auto preset = c::smc_preset<float>(c::SmcConfig::fig17_18);
+  EXPECT_EQ(p.smc_configuration, c::SmcConfig::fig17_18);
+  EXPECT_EQ(p.smc.reaching.kind, preset.reaching.kind);
+  EXPECT_EQ(p.smc.surface.kind, preset.surface.kind);
+  EXPECT_EQ(p.smc.accel.enabled, preset.accel.enabled);
+  EXPECT_EQ(p.smc.pulse.enabled, preset.pulse.enabled);
 }
 
 TEST(ControlLawBank, SelectAndNames) {
   c::LawBank<float> bank;
-  EXPECT_EQ(bank.selected(), c::LawKind::smc_fig17_18);
+  EXPECT_EQ(bank.selected(), c::LawKind::smc);
   for (std::size_t i = 0; i < c::kLawKindCount; ++i) {
     bank.select(kind(i));
     EXPECT_EQ(bank.selected(), kind(i));
-    c::LawKind parsed{};
-    ASSERT_TRUE(c::law_from_name(c::law_name(kind(i)), parsed)) << c::law_name(kind(i));
-    EXPECT_EQ(parsed, kind(i));
     for (std::size_t j = 0; j < i; ++j) EXPECT_STRNE(c::law_name(kind(i)), c::law_name(kind(j)));
   }
-  c::LawKind out = c::LawKind::pid;
+  // Every choice's name parses back to it; sliding mode choices name their figure.
+  for (std::size_t i = 0; i < c::kLawChoiceCount; ++i) {
+    const c::LawChoice choice = c::law_choice(i);
+    c::LawChoice parsed{};
+    ASSERT_TRUE(c::law_from_name(c::choice_name(choice), parsed)) << c::choice_name(choice);
+    EXPECT_EQ(parsed.kind, choice.kind);
+    if (choice.kind == c::LawKind::smc) {
+      EXPECT_EQ(parsed.smc, choice.smc);
+    }
+    for (std::size_t j = 0; j < i; ++j)
+      EXPECT_STRNE(c::choice_name(choice), c::choice_name(c::law_choice(j)));
+  }
+  c::LawChoice fig13{};
+  ASSERT_TRUE(c::law_from_name("smc_fig13", fig13));
+  EXPECT_EQ(fig13.kind, c::LawKind::smc);
+  EXPECT_EQ(fig13.smc, c::SmcConfig::fig13);
+  c::LawChoice out{c::LawKind::pid, c::SmcConfig::classical};
   EXPECT_FALSE(c::law_from_name("smc_fig", out));
   EXPECT_FALSE(c::law_from_name("pidx", out));
-  EXPECT_EQ(out, c::LawKind::pid);
+  EXPECT_FALSE(c::law_from_name("smc", out));  // a configuration is named by its figure
+  EXPECT_EQ(out.kind, c::LawKind::pid);
   bank.select(static_cast<c::LawKind>(200));  // unknown: ignored
   EXPECT_EQ(bank.selected(), kind(c::kLawKindCount - 1));
 }
 
 TEST(ControlLawBank, ParameterEditTakesEffectNextTick) {
   c::LawBank<double> bank;
-  bank.select(c::LawKind::smc_classical);
+  select_choice(bank, static_cast<std::size_t>(c::SmcConfig::classical));
   ControlInput<double> in;
   in.e_m = 0.01;
   const double um = c::ReachingParams<double>{}.u_max;
   EXPECT_EQ(bank.update(in), um);
-  bank.params().smc[0].reaching.u_max = 0.4;
+  bank.params().smc.reaching.u_max = 0.4;
   EXPECT_EQ(bank.update(in), 0.4);
-  // The other configurations keep their own parameters.
-  bank.select(c::LawKind::smc_fig6_7);
-  EXPECT_EQ(bank.update(in), um);
 }
 
 TEST(ControlLawBank, InvalidParametersAreRefusedAtTheValve) {
@@ -171,10 +188,11 @@ bool selected_state_finite(const c::LawBank<float>& bank) {
       return f(bank.fuzzy_pd().integral());
     case c::LawKind::neural_rbf:
       return all_finite(bank.neural_rbf().weights()) && f(bank.neural_rbf().last_network_output());
-    default:
+    case c::LawKind::smc:
       // Sliding mode: no state beyond the pulse counter; a non-finite input is not run.
-      return !c::is_sliding_mode(bank.selected()) ||
-             (f(bank.sliding_mode().signals().s_m) && f(bank.sliding_mode().signals().u_ba));
+      return f(bank.sliding_mode().signals().s_m) && f(bank.sliding_mode().signals().u_ba);
+    default:
+      return true;
   }
 }
 
@@ -208,11 +226,11 @@ TEST(ControlLawBank, EveryLawSettlesOnTheTestPlant) {
   // Not the physics twin: a sanity check that every default law closes a stable loop on
   // a velocity-lag-plus-integrator plant and ends near a 40 mm step's target. The
   // switching laws chatter by design: they must stay near the target, reversing the valve.
-  for (std::size_t i = 0; i < c::kLawKindCount; ++i) {
+  for (std::size_t i = 0; i < c::kLawChoiceCount; ++i) {
     c::LawBank<double> bank;
-    bank.select(kind(i));
-    const bool switching = c::is_sliding_mode(kind(i)) &&
-                           bank.params().smc[i].reaching.kind == c::ReachingKind::switching;
+    select_choice(bank, i);
+    const bool switching = bank.selected() == c::LawKind::smc &&
+                           bank.params().smc.reaching.kind == c::ReachingKind::switching;
     TestPlant plant = TestPlant::dsnu25_like();
     plant.y_m = 0.06;
     double worst_late_error = 0.0;
@@ -225,11 +243,12 @@ TEST(ControlLawBank, EveryLawSettlesOnTheTestPlant) {
       if (k >= 2500 && u * u_prev < 0.0) ++reversals;
       u_prev = u;
     }
+    const char* name = c::choice_name(c::law_choice(i));
     if (switching) {
-      EXPECT_LT(worst_late_error, 0.01) << c::law_name(kind(i));
-      EXPECT_GT(reversals, 50) << c::law_name(kind(i));
+      EXPECT_LT(worst_late_error, 0.01) << name;
+      EXPECT_GT(reversals, 50) << name;
     } else {
-      EXPECT_LT(worst_late_error, 0.001) << c::law_name(kind(i));
+      EXPECT_LT(worst_late_error, 0.001) << name;
     }
   }
 }

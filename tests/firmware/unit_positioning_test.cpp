@@ -332,7 +332,7 @@ TEST(PositioningUnit, WatchdogQuickStopsThenFaults) {
 TEST(PositioningUnit, ParameterWritesRefusedWhileEnabled) {
   UnitBench<> b;
   ASSERT_TRUE(b.enable());
-  const std::uint16_t addr = regs::kHoldingParamBase + 2 * 4;  // max_velocity
+  const std::uint16_t addr = parameter_named("max_velocity")->address;
   std::uint16_t before[2];
   ASSERT_EQ(read_holding(b.unit, addr, 2, before), ModbusException::none);
   EXPECT_EQ(b.write32(addr, 100'000), ModbusException::illegal_data_value);

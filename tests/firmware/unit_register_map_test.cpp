@@ -14,14 +14,16 @@ namespace {
 using servopneu::test::UnitBench;
 using namespace servopneu::fw::unit;
 
-constexpr std::uint16_t kParamEnd = kHoldingParamEnd<float>;
+namespace blocks = servopneu::fw::dictionary::holding;
+
+// One past the last parameter object's registers.
+constexpr std::uint16_t kParamEnd = kParameterTable<float>.back().address + 2;
+// The longest run of adjacent objects
+// (the fuzzy rule table: 136 registers), where the largest Modbus quantities fit.
+constexpr std::uint16_t kLongRun = blocks::kFuzzyPd.first;
 
 std::uint16_t param_addr(const char* name) {
-  for (std::size_t k = 0; k < kParameterCount<float>; ++k) {
-    if (std::strcmp(kParameterTable<float>[k].name, name) == 0) {
-      return static_cast<std::uint16_t>(regs::kHoldingParamBase + 2 * k);
-    }
-  }
+  if (const auto* d = parameter_named(name)) return d->address;
   ADD_FAILURE() << "no parameter " << name;
   return 0;
 }
@@ -57,9 +59,13 @@ TEST(RegisterMap, IllegalAddresses) {
   EXPECT_EQ(write_holding(b.unit, 16, 2, v), ModbusException::illegal_data_address);
   EXPECT_EQ(b.unit.plc().watchdog_ms, 0);  // nothing of the failed write applied
   // Every mapped read succeeds.
-  const auto rows =
-      static_cast<std::uint16_t>(std::min<std::size_t>(125, 2 * kParameterCount<float>));
-  EXPECT_EQ(read_holding(b.unit, regs::kHoldingParamBase, rows, r), ModbusException::none);
+  EXPECT_EQ(read_holding(b.unit, kLongRun, 125, r), ModbusException::none);
+  // The gaps between and inside the blocks are not mapped.
+  EXPECT_EQ(read_holding(b.unit, 110, 2, r), ModbusException::illegal_data_address);  // old map
+  EXPECT_EQ(read_holding(b.unit, 999, 1, r), ModbusException::illegal_data_address);
+  EXPECT_EQ(read_holding(b.unit, 1000, 2, r), ModbusException::none);
+  EXPECT_EQ(read_holding(b.unit, 1404, 1, r), ModbusException::illegal_data_address);  // drivers
+  EXPECT_EQ(read_holding(b.unit, 1498, 4, r), ModbusException::illegal_data_address);  // runs on
   EXPECT_EQ(read_input(b.unit, 0, 14, r), ModbusException::none);
   EXPECT_EQ(read_input(b.unit, 100, 18, r), ModbusException::none);
 }
@@ -68,10 +74,8 @@ TEST(RegisterMap, IllegalQuantities) {
   UnitBench<> b;
   std::uint16_t r[130] = {};
   EXPECT_EQ(read_holding(b.unit, 0, 0, r), ModbusException::illegal_data_value);
-  EXPECT_EQ(read_holding(b.unit, regs::kHoldingParamBase, 126, r),
-            ModbusException::illegal_data_value);
-  EXPECT_EQ(write_holding(b.unit, regs::kHoldingParamBase, 124, r),
-            ModbusException::illegal_data_value);
+  EXPECT_EQ(read_holding(b.unit, kLongRun, 126, r), ModbusException::illegal_data_value);
+  EXPECT_EQ(write_holding(b.unit, kLongRun, 124, r), ModbusException::illegal_data_value);
   EXPECT_EQ(read_input(b.unit, 0, 0, r), ModbusException::illegal_data_value);
   EXPECT_EQ(read_input(b.unit, 0, 126, r), ModbusException::illegal_data_value);
 }
@@ -79,16 +83,15 @@ TEST(RegisterMap, IllegalQuantities) {
 TEST(RegisterMap, TheLargestQuantitiesModbusAllowsAreServed) {
   // Modbus V1.1b3: up to 125 registers per read, 123 per write (6.3, 6.12).
   UnitBench<> b;
-  ASSERT_GE(kHoldingParamEnd<float> - regs::kHoldingParamBase, 125);
+  ASSERT_GE(2 * std::size(servopneu::fw::control::kFuzzyPdRows<float>), 125u);
   std::uint16_t r[125] = {};
-  ASSERT_EQ(read_holding(b.unit, regs::kHoldingParamBase, 125, r), ModbusException::none);
+  ASSERT_EQ(read_holding(b.unit, kLongRun, 125, r), ModbusException::none);
   // Rewriting 123 registers with what they hold is valid and leaves them as they were.
-  EXPECT_EQ(write_holding(b.unit, regs::kHoldingParamBase, 123, r), ModbusException::none);
+  EXPECT_EQ(write_holding(b.unit, kLongRun, 123, r), ModbusException::none);
   std::uint16_t again[125] = {};
-  ASSERT_EQ(read_holding(b.unit, regs::kHoldingParamBase, 125, again), ModbusException::none);
+  ASSERT_EQ(read_holding(b.unit, kLongRun, 125, again), ModbusException::none);
   EXPECT_TRUE(std::equal(r, r + 125, again));
-  EXPECT_EQ(write_holding(b.unit, regs::kHoldingParamBase, 124, r),
-            ModbusException::illegal_data_value);
+  EXPECT_EQ(write_holding(b.unit, kLongRun, 124, r), ModbusException::illegal_data_value);
 }
 
 TEST(RegisterMap, IllegalValuesChangeNothing) {
@@ -250,7 +253,8 @@ TEST(RegisterMap, LawChoiceAndGainsThroughTheMapDriveTheLawBank) {
   EXPECT_EQ(unit.law().params().pid.gains.ki_per_m_s, 0.0f);
   // The law's own range rules hold: u_min above u_max is refused.
   EXPECT_EQ(write_f32("pid.u_min", 1.0f), ModbusException::illegal_data_value);
-  EXPECT_EQ(write_i32("law_kind", 15), ModbusException::illegal_data_value);
+  EXPECT_EQ(write_i32("law_kind", static_cast<int>(servopneu::fw::control::kLawKindCount)),
+            ModbusException::illegal_data_value);
 
   auto tick = [&] {
     unit.tick(axis);
@@ -276,8 +280,8 @@ TEST(RegisterMap, LawChoiceAndGainsThroughTheMapDriveTheLawBank) {
 }
 
 TEST(RegisterMap, TableCoversEveryLawAndFitsTheAddressSpace) {
-  EXPECT_GT(kParameterCount<float>, 400u);
-  EXPECT_LT(kHoldingParamEnd<float>, 2000u);
+  EXPECT_GT(kParameterCount<float>, 200u);
+  EXPECT_LE(kParamEnd, blocks::kProductSmc.last + 1);
   // Names are unique: the documentation and tools address rows by name.
   for (std::size_t i = 0; i < kParameterCount<float>; ++i) {
     for (std::size_t j = i + 1; j < kParameterCount<float>; ++j) {

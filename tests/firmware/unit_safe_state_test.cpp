@@ -15,7 +15,7 @@ using namespace servopneu::fw::unit;
 std::uint16_t param_addr(const char* name) {
   for (std::size_t k = 0; k < kParameterCount<float>; ++k) {
     if (std::strcmp(kParameterTable<float>[k].name, name) == 0) {
-      return static_cast<std::uint16_t>(regs::kHoldingParamBase + 2 * k);
+      return kParameterTable<float>[k].address;
     }
   }
   ADD_FAILURE() << "no parameter " << name;

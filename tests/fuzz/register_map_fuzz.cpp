@@ -31,7 +31,20 @@ void check(bool ok) {
   if (!ok) __builtin_trap();
 }
 
-// Every holding register, in address order (0-16, 100, 110..).
+// The parameter object whose two registers include `addr`, or -1: a linear walk of the
+// dictionary's addresses, not the map's own lookup.
+int parameter_of(std::uint32_t addr) {
+  for (std::size_t k = 0; k < kParameterCount<float>; ++k) {
+    const std::uint32_t first = kParameterTable<float>[k].address;
+    if (addr >= first && addr < first + 2) return static_cast<int>(k);
+  }
+  return -1;
+}
+
+// One past the last parameter object.
+constexpr std::uint32_t kParamEnd = kParameterTable<float>.back().address + 2u;
+
+// Every holding register, in address order (0-16, 100, then each parameter object).
 std::vector<std::uint16_t> holding_image(Unit& unit) {
   std::vector<std::uint16_t> image;
   std::uint16_t r[125];
@@ -39,11 +52,9 @@ std::vector<std::uint16_t> holding_image(Unit& unit) {
   image.insert(image.end(), r, r + 17);
   check(read_holding(unit, 100, 1, r) == ModbusException::none);
   image.push_back(r[0]);
-  for (std::uint32_t a = regs::kHoldingParamBase; a < kHoldingParamEnd<float>; a += 100) {
-    const auto n =
-        static_cast<std::uint16_t>(std::min<std::uint32_t>(100, kHoldingParamEnd<float> - a));
-    check(read_holding(unit, static_cast<std::uint16_t>(a), n, r) == ModbusException::none);
-    image.insert(image.end(), r, r + n);
+  for (const auto& d : kParameterTable<float>) {
+    check(read_holding(unit, d.address, 2, r) == ModbusException::none);
+    image.insert(image.end(), r, r + 2);
   }
   return image;
 }
@@ -51,7 +62,8 @@ std::vector<std::uint16_t> holding_image(Unit& unit) {
 std::size_t image_index(std::uint32_t addr) {
   if (addr < 17) return addr;
   if (addr == 100) return 17;
-  return 18 + (addr - regs::kHoldingParamBase);
+  const int k = parameter_of(addr);
+  return 18 + 2 * static_cast<std::size_t>(k) + (addr - kParameterTable<float>[k].address);
 }
 
 // The Modbus limits per request (V1.1b3 6.3, 6.4, 6.12), written out rather than taken
@@ -59,11 +71,11 @@ std::size_t image_index(std::uint32_t addr) {
 constexpr std::uint32_t kMaxRead = 125;
 constexpr std::uint32_t kMaxWrite = 123;
 
-// The documented maps (docs/plc.md): holding 0-16, 100 and two per parameter from 110;
+// The documented maps (docs/plc.md): holding 0-16, 100 and two per parameter object;
 // input 0-13 or 100-117, one block per request.
 bool holding_mapped(std::uint32_t addr, std::uint32_t count) {
   for (std::uint32_t a = addr; a < addr + count; ++a) {
-    const bool mapped = a < 17 || a == 100 || (a >= 110 && a < kHoldingParamEnd<float>);
+    const bool mapped = a < 17 || a == 100 || parameter_of(a) >= 0;
     if (!mapped) return false;
   }
   return true;
@@ -196,13 +208,14 @@ void exercise_limits() {
     }
     exercise(unit, axis, pdu.data(), pdu.size());
   };
-  const std::uint32_t end = kHoldingParamEnd<float>;
+  const std::uint32_t end = kParamEnd;
+  const std::uint32_t base = kParameterTable<float>[0].address;
   for (const std::uint32_t count : {kMaxWrite - 1, kMaxWrite, kMaxWrite + 1}) {
-    request(0x10, regs::kHoldingParamBase, count);
+    request(0x10, base, count);
     request(0x10, end - count, count);
   }
   for (const std::uint32_t count : {kMaxRead - 1, kMaxRead, kMaxRead + 1}) {
-    request(0x03, regs::kHoldingParamBase, count);
+    request(0x03, base, count);
     request(0x03, end - count, count);
   }
   for (const std::uint32_t count : {1u, 16u, 17u, 18u}) request(0x10, 0, count);
@@ -211,7 +224,7 @@ void exercise_limits() {
   request(0x03, end - 1, 2);
   request(0x06, end, 0);
   request(0x06, 17, 0);
-  request(0x06, 110 - 1, 0);
+  request(0x06, base - 1, 0);
 }
 
 }  // namespace

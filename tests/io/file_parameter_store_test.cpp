@@ -127,8 +127,7 @@ TEST(UnitGateway, SaveAndLoadThroughRegister100) {
     }
     return false;
   };
-  const std::uint16_t vmax = regs::kHoldingParamBase + 2 * 4;  // max_velocity row
-  ASSERT_STREQ(kParameterTable<float>[4].name, "max_velocity");
+  const std::uint16_t vmax = parameter_named("max_velocity")->address;
   ASSERT_EQ(b.write32(vmax, 123'000), ModbusException::none);
   ASSERT_EQ(b.write(regs::kHoldingParamCommand, {1}), ModbusException::none);
   EXPECT_EQ(b.unit.parameter_command_status(), param_status::pending | 1);

@@ -169,3 +169,30 @@ TEST(ParameterFileSafety, BootNamesACrcMismatchAndAMissingFile) {
 }
 
 }  // namespace
+
+namespace {
+
+// A file saved before the parameters moved to their blocks (layout 2: values in the order
+// of holding 110 + 2k) is refused with a message that names its layout and what to do.
+TEST(ParameterFileSafety, ALayout2FileIsRefusedNamingItsLayout) {
+  TempDir dir;
+  FileParameterStore store(dir.file("params.bin"));
+  std::vector<std::uint8_t> old(4 + 2 + 2 + 4 * 446 + 4, 0);
+  for (std::size_t i = 0; i < 4; ++i) old[i] = kBlobMagic[i];
+  detail::put_be16(old.data() + 4, 2);
+  detail::put_be16(old.data() + 6, 446);
+  const std::uint32_t crc = crc32(old.data(), old.size() - 4);
+  detail::put_be16(old.data() + old.size() - 4, static_cast<std::uint16_t>(crc >> 16));
+  detail::put_be16(old.data() + old.size() - 2, static_cast<std::uint16_t>(crc));
+  write_bytes(store.path(), old);
+  servopneu::test::UnitBench<> b;
+  const auto before = b.unit.parameters().unit.max_velocity_um_s;
+  const BootLoad boot = load_at_boot(store, b.unit);
+  EXPECT_EQ(boot.outcome, BootLoad::Outcome::damaged);
+  EXPECT_NE(boot.message.find("parameter layout 2"), std::string::npos) << boot.message;
+  EXPECT_NE(boot.message.find("layout 3"), std::string::npos) << boot.message;
+  EXPECT_NE(boot.message.find("save"), std::string::npos) << boot.message;
+  EXPECT_EQ(b.unit.parameters().unit.max_velocity_um_s, before);
+}
+
+}  // namespace

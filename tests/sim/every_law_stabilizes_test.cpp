@@ -20,13 +20,16 @@ using fw::control::LawKind;
 class EveryLaw : public ::testing::TestWithParam<std::size_t> {};
 
 TEST_P(EveryLaw, StabilizesTheDsnu25OnA50mmStep) {
-  const auto law = static_cast<LawKind>(GetParam());
-  std::vector<std::string> overrides{std::string("controller.law=") + fw::control::law_name(law),
-                                     "axis.payload_kg=1",
-                                     "demand.from_mm=100",
-                                     "demand.to_mm=150",
-                                     "demand.at_s=0.1",
-                                     "run.duration_s=1.5"};
+  // Every law, and the sliding mode law in every configuration (thesis figure).
+  const fw::control::LawChoice choice = fw::control::law_choice(GetParam());
+  const LawKind law = choice.kind;
+  std::vector<std::string> overrides{
+      std::string("controller.law=") + fw::control::choice_name(choice),
+      "axis.payload_kg=1",
+      "demand.from_mm=100",
+      "demand.to_mm=150",
+      "demand.at_s=0.1",
+      "run.duration_s=1.5"};
   if (law == LawKind::adaptive_str) {
     // With its compiled-in defaults the self-tuning regulator does not stabilize this axis
     // (docs/control.md); the axis-specific tuning of scenarios/thesis/adaptive.toml does.
@@ -48,17 +51,18 @@ TEST_P(EveryLaw, StabilizesTheDsnu25OnA50mmStep) {
   EXPECT_LT(*std::max_element(x.begin(), x.end()), 0.199) << "touched the rod-end stop";
   // Switching laws chatter by design (the thesis's reason for boundary layers): a bounded
   // limit cycle around the target is their stability; every other law comes to rest.
-  const bool switching = law == LawKind::smc_classical || law == LawKind::smc_fig6_7;
+  const bool switching = law == LawKind::smc && (choice.smc == fw::control::SmcConfig::classical ||
+                                                 choice.smc == fw::control::SmcConfig::fig6_7);
   const double hold_bound_mm = switching ? 10.0 : 1.0;
   EXPECT_LT(m["hold_peak_to_peak_mm"].get<double>(), hold_bound_mm);
   EXPECT_LT(std::abs(m["final_error_mm"].get<double>()), switching ? 15.0 : 5.0);
 }
 
 INSTANTIATE_TEST_SUITE_P(AllLaws, EveryLaw,
-                         ::testing::Range<std::size_t>(0, fw::control::kLawKindCount),
+                         ::testing::Range<std::size_t>(0, fw::control::kLawChoiceCount),
                          [](const ::testing::TestParamInfo<std::size_t>& param_info) {
                            return std::string(
-                               fw::control::law_name(static_cast<LawKind>(param_info.param)));
+                               fw::control::choice_name(fw::control::law_choice(param_info.param)));
                          });
 
 }  // namespace

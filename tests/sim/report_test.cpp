@@ -294,7 +294,7 @@ Experiment synthetic_experiment(const std::string& name, double final_counts, do
   e.path = name + ".toml";
   e.scenario.closed_loop = true;
   // A sliding mode law, whatever the unit's default, so the page draws its lines.
-  e.scenario.controller.unit.law_kind = fw::control::LawKind::smc_fig17_18;
+  e.scenario.controller.unit.law_kind = fw::control::LawKind::smc;
   Trace trace({"t_s", "x_m", "v_m_s", "x_meas_m", "y_d_m", "y_d_dot_m_s", "u_law", "u", "e_m",
                "e_dot_m_s", "pa_pa", "pb_pa"});
   for (int k = 0; k < 500; ++k) {

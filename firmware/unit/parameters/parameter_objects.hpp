@@ -5,7 +5,6 @@
 
 #include "firmware/dictionary/object.hpp"
 #include "firmware/unit/parameters/unit_parameters.hpp"
-#include "firmware/unit/plc/register_access.hpp"
 
 namespace servopneu::fw::unit {
 
@@ -15,7 +14,7 @@ dictionary::ObjectInfo parameter_object(std::size_t k) {
   const auto& row = kParameterTable<Real>[k];
   return dictionary::ObjectInfo{
       dictionary::RegisterSpace::holding,
-      static_cast<std::uint16_t>(regs::kHoldingParamBase + 2 * k),
+      row.address,
       row.name,
       row.type == ParamType::f32 ? dictionary::ObjectType::f32 : dictionary::ObjectType::i32,
       row.unit,
@@ -23,7 +22,7 @@ dictionary::ObjectInfo parameter_object(std::size_t k) {
       row.min,
       row.max,
       row.get(defaults),
-      ""};
+      row.doc};
 }
 
 }  // namespace servopneu::fw::unit

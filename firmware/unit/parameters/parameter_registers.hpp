@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdint>
 
-#include "firmware/unit/parameters/parameter_table.hpp"
+#include "firmware/unit/parameters/unit_parameters.hpp"
 #include "firmware/unit/plc/register_codec.hpp"
 
 namespace servopneu::fw::unit {

@@ -1,34 +1,41 @@
 #pragma once
-// Everything the PLC or the host may configure while the unit is not enabled, and the
-// table that maps it to holding registers 110 + 2k (docs/plc.md). The order of the table
-// is the register layout: append, never reorder, and bump kParameterLayoutVersion when a
-// row changes meaning (the persistence blob carries it).
+// Everything the PLC or the host may configure while the unit is not enabled, and its
+// parameter objects: each struct's rows (declared beside the struct, e.g.
+// firmware/estimation/estimator_objects.hpp) lifted to their block's base
+// (firmware/dictionary/address_blocks.hpp) into one address-sorted table. The register
+// map, the persistence blob, the scenario keys, the page and docs/plc.md walk it. An
+// object's address is permanent: a new one is a row appended at the end of its block.
 #include <cstdint>
 
+#include "firmware/control/adaptive_str_objects.hpp"
+#include "firmware/control/fuzzy_pd_objects.hpp"
 #include "firmware/control/law_bank.hpp"
-#include "firmware/drivers/ssi_reader.hpp"
-#include "firmware/drivers/valve_dac.hpp"
-#include "firmware/estimation/estimator.hpp"
-#include "firmware/motion/demand_generator.hpp"
-#include "firmware/unit/parameters/law_parameter_rows.hpp"
-#include "firmware/unit/parameters/parameter_table.hpp"
+#include "firmware/control/nonlinear_pid_objects.hpp"
+#include "firmware/control/pid_objects.hpp"
+#include "firmware/control/product_smc_objects.hpp"
+#include "firmware/control/pva_objects.hpp"
+#include "firmware/control/rbf_objects.hpp"
+#include "firmware/control/smc_objects.hpp"
+#include "firmware/dictionary/address_blocks.hpp"
+#include "firmware/dictionary/parameter_table.hpp"
+#include "firmware/drivers/driver_objects.hpp"
+#include "firmware/estimation/estimator_objects.hpp"
+#include "firmware/motion/demand_objects.hpp"
 #include "firmware/unit/unit_config.hpp"
+#include "firmware/unit/unit_config_objects.hpp"
 
 namespace servopneu::fw::unit {
 
-// Bumped whenever rows are added, removed or reordered: a stored blob of another layout is
-// refused as bad_version (the unit keeps its defaults and says why). 2: product_smc rows and
-// the safe-state ranges of valve_null and safe_valve_command.
-inline constexpr std::uint16_t kParameterLayoutVersion = 2;
+using dictionary::ParamDescriptor;
+using dictionary::ParamType;
+using dictionary::value_in_range;
+using drivers::kValveNullMaxV;
+using drivers::kValveNullMinV;
 
-// The rows that define the safe state are bounded so that no value a client may write
-// makes it unsafe (docs/plc.md "Who may write what"): the valve's null is a calibration
-// within 0.25 V of the nominal 5 V closed centre (a proportional valve's tolerance is
-// about 0.1 V), and the safe command may bias the spool by 1/16 of its travel at most
-// (a slow drift, never a drive into an end stop). Both bounds are exact in float32.
-inline constexpr double kValveNullMinV = 4.75;
-inline constexpr double kValveNullMaxV = 5.25;
-inline constexpr double kSafeValveCommandMax = 0.0625;
+// The persisted blob's layout (parameter_blob.hpp, input 114). 3: address-keyed records
+// (a blob of an older set loads with the defaults of the objects it lacks). 2 was a
+// row-ordered image of holding 110 + 2k, refused with a message.
+inline constexpr std::uint16_t kParameterLayoutVersion = 3;
 
 template <typename Real = float>
 struct UnitParameters {
@@ -40,69 +47,98 @@ struct UnitParameters {
   drivers::ValveDacConfig<Real> valve{};
   drivers::SsiConfig ssi{};
   // The control law: which one runs, and every law's parameters (LawBank).
-  control::LawKind law_kind = control::LawKind::smc_fig17_18;
+  control::LawKind law_kind = control::LawKind::smc;
   control::LawParams<Real> law{};
 };
 
+// The law selector block (holding 1500-): which law runs.
 template <typename Real>
-inline constexpr ParamDescriptor<UnitParameters<Real>> kParameterTable[] = {
-#define P(NAME, UNIT_TEXT, TYPE, LO, HI, FIELD) \
-  SERVOPNEU_PARAM(UnitParameters<Real>, NAME, UNIT_TEXT, TYPE, LO, HI, FIELD)
-    // the unit
-    P("sensor_kind", "0 incr, 1 ssi, 2 fine", i32, 0, 2, unit.sensor),
-    P("position_offset", "nm", i32, -2e9, 2e9, unit.position_offset_nm),
-    P("soft_limit_min", "nm", i32, -2e9, 2e9, unit.soft_limit_min_nm),
-    P("soft_limit_max", "nm", i32, -2e9, 2e9, unit.soft_limit_max_nm),
-    P("max_velocity", "um/s", i32, 1, 5e6, unit.max_velocity_um_s),
-    P("max_acceleration", "um/s^2", i32, 1, 1e9, unit.max_acceleration_um_s2),
-    P("quick_stop_deceleration", "um/s^2", i32, 1, 1e9, unit.quick_stop_deceleration_um_s2),
-    P("valve_limit", "1 = full spool", f32, 0.01, 1, unit.valve_limit),
-    P("safe_valve_command", "0 = closed centre", f32, -kSafeValveCommandMax, kSafeValveCommandMax,
-      unit.safe_valve_command),
-    P("quick_stop_option", "2 or 6 (0x605A)", i32, 2, 6, unit.quick_stop_option),
-    P("illegal_transitions_max", "count", i32, 0, 1e6, unit.illegal_transitions_max),
-    P("ssi_bad_frames_max", "consecutive frames", i32, 0, 1000, unit.ssi_bad_frames_max),
-    P("frozen_time", "ms, 0 = off", i32, 0, 60000, unit.frozen_time_ms),
-    P("frozen_valve_threshold", "|u|", f32, 0.05, 1, unit.frozen_valve_threshold),
-    P("supply_min_pressure", "Pa absolute", i32, 0, 1e6, unit.supply_min_pa),
-    P("supply_low_time", "ms, 0 = off", i32, 0, 60000, unit.supply_low_time_ms),
-    P("cycle_time", "us, the host's tick only", i32, 100, 100000, unit.cycle_us),
-    P("deadline_tolerance", "us", i32, 0, 100000, unit.deadline_tolerance_us),
-    // the estimator (firmware/estimation/)
-    P("estimator_kind", "0 bd, 1 levant, 2 abg, 3 kalman", i32, 0, 3, estimator.kind),
-    P("levant_lipschitz", "m/s^3", f32, 1e-3, 1e7, estimator.levant.lipschitz_m_s3),
-    P("levant_lambda0", "-", f32, 0.01, 100, estimator.levant.lambda0),
-    P("levant_lambda1", "-", f32, 0.01, 100, estimator.levant.lambda1),
-    P("levant_lambda2", "-", f32, 0.01, 100, estimator.levant.lambda2),
-    P("abg_theta", "0..0.999", f32, 0, 0.999, estimator.alpha_beta_gamma.theta),
-    P("kalman_jerk_psd", "m^2/s^5", f32, 1e-6, 1e9, estimator.kalman.jerk_psd_m2_s5),
-    P("kalman_quantum", "m", f32, 1e-10, 1e-2, estimator.kalman.quantum_m),
-    P("kalman_initial_v_std", "m/s", f32, 1e-6, 100, estimator.kalman.initial_v_std_m_s),
-    P("kalman_initial_a_std", "m/s^2", f32, 1e-6, 1e4, estimator.kalman.initial_a_std_m_s2),
-    // the demand generator (firmware/motion/)
-    P("demand_kind", "0 step, 1 trapezoid, 2 scurve, 3 sine", i32, 0, 3, motion.kind),
-    P("demand_jerk_max", "m/s^3", f32, 1e-3, 1e6, motion.limits.j_max_m_s3),
-    P("sine_amplitude", "m", f32, 0, 1, motion.sine.amplitude_m),
-    P("sine_frequency", "Hz", f32, 1e-3, 100, motion.sine.frequency_hz),
-    // valve DAC calibration and SSI plausibility (firmware/drivers/)
-    P("valve_null", "V", f32, kValveNullMinV, kValveNullMaxV, valve.null_v),
-    P("valve_gain", "-", f32, 0.1, 2, valve.gain),
-    P("ssi_min_count", "count", i32, 0, 16777215, ssi.min_count),
-    P("ssi_max_count", "count", i32, 0, 16777215, ssi.max_count),
-    P("ssi_max_jump", "count/tick", i32, 1, 16777215, ssi.max_jump_counts_per_tick),
-    // the control laws (firmware/control/)
-    SERVOPNEU_LAW_ROWS(P),
-#undef P
+inline constexpr dictionary::Row<UnitParameters<Real>> kLawSelectorRows[] = {
+    SERVOPNEU_ROW(UnitParameters<Real>, 0, "law_kind",
+                  "0 smc, 1 pid, 2 nonlinear_pid, 3 pva, 4 adaptive_str, 5 fuzzy_pd, "
+                  "6 neural_rbf, 7 product_smc",
+                  i32, 0, control::kLawKindCount - 1, law_kind,
+                  "the control law the unit runs (smc: as smc.configuration)"),
 };
 
+namespace parts {
+// Where each struct of rows sits in UnitParameters.
+#define SERVOPNEU_PART(NAME, PATH)              \
+  struct NAME {                                 \
+    static auto& of(auto& p) { return p PATH; } \
+  }
+SERVOPNEU_PART(Self, );
+SERVOPNEU_PART(Unit, .unit);
+SERVOPNEU_PART(Estimator, .estimator);
+SERVOPNEU_PART(Motion, .motion);
+SERVOPNEU_PART(Valve, .valve);
+SERVOPNEU_PART(Ssi, .ssi);
+SERVOPNEU_PART(Law, .law);
+SERVOPNEU_PART(Pid, .law.pid);
+SERVOPNEU_PART(NonlinearPid, .law.nonlinear_pid);
+SERVOPNEU_PART(Pva, .law.pva);
+SERVOPNEU_PART(AdaptiveStr, .law.adaptive_str);
+SERVOPNEU_PART(FuzzyPd, .law.fuzzy_pd);
+SERVOPNEU_PART(NeuralRbf, .law.neural_rbf);
+SERVOPNEU_PART(ProductSmc, .law.product_smc);
+#undef SERVOPNEU_PART
+}  // namespace parts
+
 template <typename Real>
-inline constexpr std::size_t kParameterCount = sizeof(kParameterTable<Real>) /
-                                               sizeof(kParameterTable<Real>[0]);
+inline constexpr auto kParameterTable = [] {
+  using P = UnitParameters<Real>;
+  namespace b = dictionary::holding;
+  using dictionary::block_rows;
+  return dictionary::concat(
+      block_rows<P, parts::Unit, kUnitConfigRows<Real>>(b::kUnit),
+      block_rows<P, parts::Estimator, estimation::kEstimatorRows<Real>>(b::kEstimator),
+      block_rows<P, parts::Motion, motion::kDemandRows<Real>>(b::kMotion),
+      block_rows<P, parts::Valve, drivers::kValveDacRows<Real>>(b::kDrivers),
+      block_rows<P, parts::Ssi, drivers::kSsiRows>(b::kDrivers),
+      block_rows<P, parts::Self, kLawSelectorRows<Real>>(b::kLawSelector),
+      block_rows<P, parts::Law, control::kSmcRows<Real>>(b::kSmc),
+      block_rows<P, parts::Pid, control::kPidRows<Real>>(b::kPid),
+      block_rows<P, parts::NonlinearPid, control::kNonlinearPidRows<Real>>(b::kNonlinearPid),
+      block_rows<P, parts::Pva, control::kPvaRows<Real>>(b::kPva),
+      block_rows<P, parts::AdaptiveStr, control::kAdaptiveStrRows<Real>>(b::kAdaptiveStr),
+      block_rows<P, parts::FuzzyPd, control::kFuzzyPdRows<Real>>(b::kFuzzyPd),
+      block_rows<P, parts::NeuralRbf, control::kRbfRows<Real>>(b::kNeuralRbf),
+      block_rows<P, parts::ProductSmc, control::kProductSmcRows<Real>>(b::kProductSmc));
+}();
+
+template <typename Real>
+inline constexpr std::size_t kParameterCount = kParameterTable<Real>.size();
+
+static_assert(dictionary::addresses_valid(kParameterTable<float>, dictionary::kHoldingBlocks),
+              "parameter objects must be address-sorted, apart, and inside their blocks");
+
+// The object whose first register is `address`, or nullptr.
+template <typename Real = float>
+constexpr const ParamDescriptor<UnitParameters<Real>>* parameter_at(std::uint32_t address) {
+  const int k = dictionary::find_by_address(kParameterTable<Real>, address);
+  return k >= 0 && kParameterTable<Real>[k].address == address ? &kParameterTable<Real>[k]
+                                                               : nullptr;
+}
+
+// The object named `name`, or nullptr (for host-side configuration and tests).
+template <typename Real = float>
+constexpr const ParamDescriptor<UnitParameters<Real>>* parameter_named(const char* name) {
+  for (const auto& d : kParameterTable<Real>) {
+    const char* a = d.name;
+    const char* b = name;
+    while (*a != '\0' && *a == *b) {
+      ++a;
+      ++b;
+    }
+    if (*a == '\0' && *b == '\0') return &d;
+  }
+  return nullptr;
+}
 
 // Range of every row plus the rules that span rows.
 template <typename Real>
 bool parameters_valid(const UnitParameters<Real>& p) {
-  if (!all_in_range(kParameterTable<Real>, p)) return false;
+  if (!dictionary::all_in_range(kParameterTable<Real>, p)) return false;
   const auto qs = p.unit.quick_stop_option;
   if (qs != QuickStopOption::ramp_then_switch_on_disabled &&
       qs != QuickStopOption::ramp_then_stay) {

@@ -1,6 +1,7 @@
 #pragma once
 // The Modbus register map (docs/plc.md: holding 0-16 and input 0-13 of the PLC interface,
-// and the project's extensions: holding 100 and 110.., input 100..), as pure
+// and the project's extensions: holding 100, the parameter objects' blocks from 1000,
+// input 100..), as pure
 // functions over a unit. Both the Modbus server and the operating window call these, so
 // the range checks exist once. Every function returns a Modbus exception code; a write is
 // all or nothing: it is decoded into copies, checked as a whole, then committed.
@@ -23,46 +24,44 @@
 
 namespace servopneu::fw::unit {
 
-template <typename Real>
-inline constexpr std::uint16_t kHoldingParamEnd =
-    static_cast<std::uint16_t>(regs::kHoldingParamBase + 2 * kParameterCount<Real>);
-
 namespace detail {
 
-// The holding map as one image: [0, 17) PLC objects, [17] command, then 2 per parameter.
-template <typename Real>
-inline constexpr std::size_t kHoldingImageSize =
-    regs::kHoldingPlcCount + 1 + 2 * kParameterCount<Real>;
+// What a holding address is: one of the PLC objects 0-16, the parameter command 100, a
+// word of a parameter object (found by a binary search of the address-sorted table), or
+// nothing (exception 02: the gaps between objects and blocks are not mapped).
+enum class HoldingKind : std::uint8_t { none, plc, command, parameter };
+struct HoldingSlot {
+  HoldingKind kind = HoldingKind::none;
+  std::uint16_t index = 0;  // PLC register, or parameter object
+  std::uint16_t word = 0;   // of the parameter object's two registers
+};
 
-// Image index of a holding address, or -1 when the address is not mapped.
 template <typename Real>
-constexpr int holding_index(std::uint32_t addr) {
-  if (addr < regs::kHoldingPlcCount) return static_cast<int>(addr);
-  if (addr == regs::kHoldingParamCommand) return regs::kHoldingPlcCount;
-  if (addr >= regs::kHoldingParamBase && addr < kHoldingParamEnd<Real>) {
-    return static_cast<int>(regs::kHoldingPlcCount + 1 + (addr - regs::kHoldingParamBase));
+constexpr HoldingSlot holding_slot(std::uint32_t addr) {
+  if (addr < regs::kHoldingPlcCount) {
+    return {HoldingKind::plc, static_cast<std::uint16_t>(addr), 0};
   }
-  return -1;
+  if (addr == regs::kHoldingParamCommand) return {HoldingKind::command, 0, 0};
+  const int k = dictionary::find_by_address(kParameterTable<Real>, addr);
+  if (k < 0) return {};
+  return {HoldingKind::parameter, static_cast<std::uint16_t>(k),
+          static_cast<std::uint16_t>(addr - kParameterTable<Real>[k].address)};
 }
 
 template <typename Real>
 bool holding_range_mapped(std::uint32_t addr, std::uint32_t count) {
   for (std::uint32_t a = addr; a < addr + count; ++a) {
-    if (holding_index<Real>(a) < 0) return false;
+    if (holding_slot<Real>(a).kind == HoldingKind::none) return false;
   }
   return true;
 }
 
-template <RegisterUnit Unit>
-void encode_holding(const Unit& unit, std::uint16_t* image) {
-  using Real = typename Unit::real_type;
-  encode_plc(unit.plc(), image);
-  image[regs::kHoldingPlcCount] = unit.parameter_command_status();
-  for (std::size_t k = 0; k < kParameterCount<Real>; ++k) {
-    encode_parameter(kParameterTable<Real>[k], unit.parameters(),
-                     image + regs::kHoldingPlcCount + 1 + 2 * k);
-  }
-}
+// A parameter object a write touches: its two registers, current value overlaid with
+// the words written.
+struct TouchedParameter {
+  std::uint16_t index;
+  std::uint16_t regs[2];
+};
 
 }  // namespace detail
 
@@ -73,12 +72,26 @@ ModbusException read_holding(Unit& unit, std::uint16_t addr, std::uint16_t count
   if (count == 0 || count > regs::kMaxReadCount) return ModbusException::illegal_data_value;
   if (!detail::holding_range_mapped<Real>(addr, count))
     return ModbusException::illegal_data_address;
-  std::uint16_t image[detail::kHoldingImageSize<Real>];
-  detail::encode_holding(unit, image);
+  std::uint16_t plc_image[regs::kHoldingPlcCount];
+  detail::encode_plc(unit.plc(), plc_image);
   for (std::uint32_t i = 0; i < count; ++i) {
-    const int index = detail::holding_index<Real>(addr + i);
-    if (index < 0) return ModbusException::illegal_data_address;  // checked above already
-    out[i] = image[index];
+    const detail::HoldingSlot slot = detail::holding_slot<Real>(addr + i);
+    switch (slot.kind) {
+      case detail::HoldingKind::plc:
+        out[i] = plc_image[slot.index];
+        break;
+      case detail::HoldingKind::command:
+        out[i] = unit.parameter_command_status();
+        break;
+      case detail::HoldingKind::parameter: {
+        std::uint16_t value[2];
+        encode_parameter(kParameterTable<Real>[slot.index], unit.parameters(), value);
+        out[i] = value[slot.word];
+        break;
+      }
+      case detail::HoldingKind::none:
+        return ModbusException::illegal_data_address;  // checked above already
+    }
   }
   if (feeds_watchdog(origin)) unit.note_valid_request();
   return ModbusException::none;
@@ -92,38 +105,65 @@ ModbusException write_holding(Unit& unit, std::uint16_t addr, std::uint16_t coun
   if (count == 0 || count > regs::kMaxWriteCount) return ModbusException::illegal_data_value;
   if (!detail::holding_range_mapped<Real>(addr, count))
     return ModbusException::illegal_data_address;
-  std::uint16_t image[detail::kHoldingImageSize<Real>];
-  detail::encode_holding(unit, image);
+  std::uint16_t plc_image[regs::kHoldingPlcCount];
+  detail::encode_plc(unit.plc(), plc_image);
   bool plc_touched = false;
-  bool params_touched = false;
   bool command_touched = false;
+  std::uint16_t command_raw = 0;
+  // A write of n registers touches at most n / 2 + 1 parameter objects.
+  detail::TouchedParameter touched[regs::kMaxWriteCount / 2 + 1];
+  std::size_t touched_count = 0;
   for (std::uint32_t i = 0; i < count; ++i) {
-    const int index = detail::holding_index<Real>(addr + i);
-    if (index < 0) return ModbusException::illegal_data_address;  // checked above already
-    image[index] = values[i];
-    plc_touched |= index < regs::kHoldingPlcCount;
-    command_touched |= index == regs::kHoldingPlcCount;
-    params_touched |= index > regs::kHoldingPlcCount;
+    const detail::HoldingSlot slot = detail::holding_slot<Real>(addr + i);
+    switch (slot.kind) {
+      case detail::HoldingKind::plc:
+        plc_image[slot.index] = values[i];
+        plc_touched = true;
+        break;
+      case detail::HoldingKind::command:
+        command_raw = values[i];
+        command_touched = true;
+        break;
+      case detail::HoldingKind::parameter:
+        if (touched_count == 0 || touched[touched_count - 1].index != slot.index) {
+          auto& t = touched[touched_count++];
+          t.index = slot.index;
+          encode_parameter(kParameterTable<Real>[slot.index], unit.parameters(), t.regs);
+        }
+        touched[touched_count - 1].regs[slot.word] = values[i];
+        break;
+      case detail::HoldingKind::none:
+        return ModbusException::illegal_data_address;  // checked above already
+    }
   }
+  const bool params_touched = touched_count > 0;
   if ((params_touched || command_touched) &&
       (!unit.parameters_writable() || origin == RequestOrigin::plc_broadcast)) {
     return ModbusException::illegal_data_value;
   }
   PlcObjects plc = unit.plc();
-  if (plc_touched && !detail::decode_plc(image, plc)) return ModbusException::illegal_data_value;
+  if (plc_touched && !detail::decode_plc(plc_image, plc)) {
+    return ModbusException::illegal_data_value;
+  }
   ParameterCommand command = ParameterCommand::none;
   if (command_touched) {
-    const std::uint16_t raw = image[regs::kHoldingPlcCount];
-    if (raw > static_cast<std::uint16_t>(ParameterCommand::factory_defaults)) {
+    if (command_raw > static_cast<std::uint16_t>(ParameterCommand::factory_defaults)) {
       return ModbusException::illegal_data_value;
     }
-    command = static_cast<ParameterCommand>(raw);
+    command = static_cast<ParameterCommand>(command_raw);
   }
   UnitParameters<Real> params = unit.parameters();
   if (params_touched) {
-    for (std::size_t k = 0; k < kParameterCount<Real>; ++k) {
-      if (!decode_parameter(kParameterTable<Real>[k], image + regs::kHoldingPlcCount + 1 + 2 * k,
-                            params)) {
+    // A selector (smc.configuration) writes its preset first, so that the values written
+    // with it override the preset.
+    for (std::size_t t = 0; t < touched_count; ++t) {
+      const auto& d = kParameterTable<Real>[touched[t].index];
+      if (d.apply_preset == nullptr) continue;
+      if (!decode_parameter(d, touched[t].regs, params)) return ModbusException::illegal_data_value;
+      d.apply_preset(params, d.get(params));
+    }
+    for (std::size_t t = 0; t < touched_count; ++t) {
+      if (!decode_parameter(kParameterTable<Real>[touched[t].index], touched[t].regs, params)) {
         return ModbusException::illegal_data_value;
       }
     }
