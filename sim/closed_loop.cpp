@@ -12,16 +12,20 @@
 #include "sim/sensor_readout.hpp"
 #include "sim/twin_hal.hpp"
 #include "sim/unit_setup.hpp"
+#include "sim/unit_signals.hpp"
 #include "sim/virtual_plc.hpp"
 
 namespace servopneu::sim {
 
 const std::vector<std::string>& closed_loop_columns() {
-  static const std::vector<std::string> columns{
-      "t_s",       "valve_cmd_v", "spool",      "x_m",       "v_m_s",       "a_m_s2",
-      "pa_pa",     "pb_pa",       "x_meas_m",   "y_d_m",     "y_d_dot_m_s", "y_est_m",
-      "v_est_m_s", "a_est_m_s2",  "e_m",        "e_dot_m_s", "e_ddot_m_s2", "u_law",
-      "u",         "statusword",  "error_code", "friction_n"};
+  // The twin's columns, the unit's signals (sim/unit_signals.hpp), then the twin's friction.
+  static const std::vector<std::string> columns = [] {
+    std::vector<std::string> c{"t_s",   "valve_cmd_v", "spool", "x_m",
+                               "v_m_s", "a_m_s2",      "pa_pa", "pb_pa"};
+    append_unit_signal_columns(c);
+    c.emplace_back("friction_n");
+    return c;
+  }();
   return columns;
 }
 
@@ -33,28 +37,11 @@ void add_trace_row(TraceSink& trace, const SimUnit& unit, const TwinHal& hal,
   const auto& snap = unit.snapshot();
   const auto& s = axis.state();
   const auto out = axis.outputs();
-  trace.add_row({s.time_s,
-                 hal.valve_volts(),
-                 s.spool,
-                 s.x_m,
-                 s.v_m_s,
-                 out.acceleration_m_s2,
-                 s.pa_pa,
-                 s.pb_pa,
-                 snap.y_meas_m,
-                 snap.y_d_m,
-                 snap.y_d_dot_m_s,
-                 snap.y_m,
-                 snap.v_m_s,
-                 snap.a_m_s2,
-                 snap.e_m,
-                 snap.e_dot_m_s,
-                 snap.e_ddot_m_s2,
-                 snap.u_law,
-                 snap.u,
-                 static_cast<double>(snap.statusword),
-                 static_cast<double>(static_cast<std::uint16_t>(snap.error_code)),
-                 out.friction_force_n});
+  std::vector<double> row{s.time_s, hal.valve_volts(), s.spool, s.x_m,
+                          s.v_m_s,  out.acceleration_m_s2, s.pa_pa, s.pb_pa};
+  append_unit_signals(snap, row);
+  row.push_back(out.friction_force_n);
+  trace.add_row(row);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 
 #include "firmware/dictionary/address_blocks.hpp"
 #include "firmware/unit/parameters/parameter_objects.hpp"
+#include "sim/plc_object_docs.hpp"
 
 namespace servopneu::sim {
 
@@ -94,6 +95,10 @@ void write_object_table(std::ostream& out, const std::vector<dict::ObjectInfo>& 
 
 const std::vector<ObjectSection>& object_sections() {
   static const std::vector<ObjectSection> sections = {
+      {"plc_objects", "PLC objects (holding)", &write_plc_objects},
+      {"input_objects", "Input objects (status, health, signals, fault history)",
+       &write_input_objects},
+      {"error_codes", "Error codes (0x603F)", &write_error_codes},
       {"parameters", "Parameter objects (holding), by block", &write_parameters},
   };
   return sections;

@@ -1,8 +1,13 @@
 #pragma once
-// The positioning unit: one object that runs the whole 2 ms tick in a fixed order
-//   1 read sensors (drivers)      2 estimate          3 monitors + CiA 402 state machine
-//   4 demand (Profile Position)   5 control law       6 limits, NaN guard, safe state
-//   7 write the DAC               8 snapshot (every signal of the tick, for the trace)
+// The positioning unit: one object that runs the whole 2 ms tick as seven stages in a
+// fixed order (tick() below):
+//   sense      the tick's time, position sensor and pressures (drivers)
+//   estimate   position, velocity and acceleration
+//   supervise  the monitors, then the CiA 402 state machine
+//   plan       the Profile Position demand, following error and exact stop against it
+//   control    the law, NaN guard and valve limits
+//   actuate    the safe state, then the DAC
+//   publish    the snapshot (every signal of the tick, for registers, trace and page)
 // and holds the PLC objects and parameters that the register map reads and writes.
 // Fixed-size state, no heap, no exceptions: the same object runs offline, in the
 // real-time twin and on a board.
@@ -14,17 +19,18 @@
 #include "firmware/control/law_bank.hpp"
 #include "firmware/hal.hpp"
 #include "firmware/unit/axis_io.hpp"
-#include "firmware/unit/plc/cia402.hpp"
 #include "firmware/unit/demand_channel.hpp"
-#include "firmware/unit/supervision/error_code.hpp"
-#include "firmware/unit/supervision/monitors.hpp"
 #include "firmware/unit/parameters/parameter_blob.hpp"
 #include "firmware/unit/parameters/parameter_store.hpp"
+#include "firmware/unit/parameters/unit_parameters.hpp"
+#include "firmware/unit/plc/cia402.hpp"
 #include "firmware/unit/plc/plc_objects.hpp"
 #include "firmware/unit/plc/profile_position.hpp"
 #include "firmware/unit/plc/register_map.hpp"
+#include "firmware/unit/supervision/error_code.hpp"
+#include "firmware/unit/supervision/fault_history.hpp"
+#include "firmware/unit/supervision/monitors.hpp"
 #include "firmware/unit/supervision/tick_timing.hpp"
-#include "firmware/unit/parameters/unit_parameters.hpp"
 #include "firmware/unit/unit_snapshot.hpp"
 
 namespace servopneu::fw::unit {
@@ -39,150 +45,22 @@ class PositioningUnit {
   PositioningUnit() { apply_parameters(UnitParameters<Real>{}); }
 
   // ---- the tick ---------------------------------------------------------------------------
+  // Seven stages in a fixed order; each reads what the ones before it left in the snapshot
+  // and in the tick's context, so the order is the data path of one tick.
   void tick(Hal& hal) {
-    const std::uint32_t elapsed_us =
-        timer_.start(hal.micros(), params_.unit.cycle_us, params_.unit.deadline_tolerance_us);
-    const Real dt_s = static_cast<Real>(params_.unit.cycle_us) * Real(1e-6);
-    s_.cycle += 1;
-    s_.time_us = hal.micros();
-
-    // 1 sensors
-    const AxisReading<Real> reading = io_.read(hal, params_.unit);
-    s_.has_pressures = reading.has_pressures;
-    s_.pa_pa = reading.pa_pa;
-    s_.pb_pa = reading.pb_pa;
-    if (reading.position_valid) s_.y_meas_m = reading.position_m;
-
-    // 2 estimate (in every state, so that it is settled when the loop closes)
-    if (!estimator_primed_ && reading.position_valid) {
-      estimator_.reset(s_.y_meas_m);
-      sensor_monitor_.rebase(reading.monitor);
-      estimator_primed_ = true;
-    }
-    const auto est = estimator_.update(s_.y_meas_m, dt_s);
-    const bool estimate_finite = finite(est.y_m) && finite(est.v_m_s) && finite(est.a_m_s2);
-    s_.y_m = estimate_finite ? est.y_m : s_.y_meas_m;
-    s_.v_m_s = estimate_finite ? est.v_m_s : Real(0);
-    s_.a_m_s2 = estimate_finite ? est.a_m_s2 : Real(0);
-    // A NaN must not survive in the estimator's state either.
-    if (!estimate_finite) estimator_.reset(s_.y_meas_m);
-
-    // 3 monitors, then the state machine
-    const DriveState before = sm_.state();
-    const bool running = controller_active(before) || braking_fault_reaction();
-    const MonitorResult sensor = sensor_monitor_.update(
-        reading.monitor, running && std::fabs(s_.u) >= params_.unit.frozen_valve_threshold,
-        elapsed_us,
-        {params_.unit.illegal_transitions_max, params_.unit.ssi_bad_frames_max,
-         ms_to_us(params_.unit.frozen_time_ms)});
-    const MonitorResult pressure = pressure_monitor_.update(
-        running, reading.has_pressures, reading.pa_pa, reading.pb_pa, params_.unit.supply_min_pa,
-        ms_to_us(params_.unit.supply_low_time_ms), elapsed_us);
-    const MonitorResult watchdog = watchdog_.update(before == DriveState::operation_enabled,
-                                                    ms_to_us(plc_.watchdog_ms), elapsed_us);
-    const MonitorResult plausibility = plausibility_monitor_.update(
-        reading.position_valid, reading.position_m, static_cast<Real>(elapsed_us) * Real(1e-6),
-        static_cast<Real>(resolution_nm_x32(params_.unit.sensor)) * Real(1e-9 / 32.0));
-    if (sensor.trip || plausibility.trip) raise(ErrorCode::position_sensor);
-    if (pressure.trip) raise(ErrorCode::supply_pressure_low);
-    if (watchdog.trip) raise(ErrorCode::communication_watchdog);
-    if (!estimate_finite) raise(ErrorCode::internal_software);
-    typename Cia402StateMachine::Inputs in;
-    in.controlword = plc_.controlword;
-    in.initialised = estimator_primed_ && !parameter_error_;
-    in.fault_detected = new_fault_;
-    in.fault_cause_present = sensor.cause_present || plausibility.cause_present || parameter_error_;
-    in.fault_reaction_done = !braking_fault_reaction() || demand_.stopped();
-    in.quick_stop_done = demand_.stopped();
-    in.quick_stop_stays = params_.unit.quick_stop_option == QuickStopOption::ramp_then_stay;
-    const DriveState state = sm_.step(in);
-    new_fault_ = false;
-    on_transition(before, state);
-
-    // 4 demand
-    const bool halted = (plc_.controlword & cw::halt) != 0;
-    bool move_done = false;
-    if (state == DriveState::operation_enabled) {
-      const bool changed = pp_.step(plc_.controlword, move_request(), limits(), demand_.arrived());
-      if (halted) {
-        if (!was_halted_) demand_.brake(max_deceleration());
-      } else if (changed || was_halted_) {
-        start_move(pp_.active());
-      }
-      move_done = !halted && demand_.arrived() && !pp_.has_buffered();
-    }
-    was_halted_ = halted && state == DriveState::operation_enabled;
-    if (controller_active(state) || braking_fault_reaction()) {
-      demand_.update(dt_s);
-    } else {
-      demand_.hold(s_.y_m);
-    }
-    const auto d = demand_.demand();
-    s_.y_d_m = d.y_m;
-    s_.y_d_dot_m_s = d.v_m_s;
-    s_.y_d_ddot_m_s2 = d.a_m_s2;
-    s_.e_m = d.y_m - s_.y_m;
-    s_.e_dot_m_s = d.v_m_s - s_.v_m_s;
-    s_.e_ddot_m_s2 = d.a_m_s2 - s_.a_m_s2;
-
-    // following error and exact stop, against this tick's demand
-    const MonitorResult following =
-        following_monitor_.update(controller_active(state), s_.e_m, plc_.following_error_window_nm,
-                                  ms_to_us(plc_.following_error_timeout_ms), elapsed_us);
-    if (following.trip) {
-      following_error_latched_ = true;
-      raise(ErrorCode::following_error);
-    }
-    const Real target_m = nm_to_m(pp_.active().target_nm);
-    const bool in_window =
-        std::fabs(target_m - s_.y_m) * Real(1e9) <= static_cast<Real>(plc_.position_window_nm);
-    const bool reached = window_timer_.update(move_done && in_window, elapsed_us,
-                                              ms_to_us(plc_.position_window_time_ms));
-    target_reached_ =
-        state == DriveState::operation_enabled && (halted ? demand_.stopped() : reached);
-
-    // 5 control law
-    Real u = params_.unit.safe_valve_command;
-    s_.u_law = 0;
-    if (new_fault_) sm_.enter_fault_reaction();
-    if (controller_active(sm_.state()) || braking_fault_reaction()) {
-      const ControlInput<Real> ci = control_input(dt_s, reading);
-      s_.u_law = law_.update(ci);
-      // 6 limits and NaN guard
-      if (!finite(s_.u_law) || !finite(s_.e_m) || !finite(s_.e_dot_m_s) ||
-          !finite(s_.e_ddot_m_s2)) {
-        raise(ErrorCode::internal_software);
-        sm_.enter_fault_reaction();
-      } else {
-        const Real lim = params_.unit.valve_limit;
-        u = s_.u_law > lim ? lim : (s_.u_law < -lim ? -lim : s_.u_law);
-      }
-    }
-    // 6 safe state: any state that does not run the controller gets the safe command,
-    // including a fault raised in this very tick.
-    if (!(controller_active(sm_.state()) || braking_fault_reaction())) {
-      u = params_.unit.safe_valve_command;
-    }
-    new_fault_ = false;
-
-    // 7 output
-    s_.u = u;
-    s_.dac_code = io_.write_valve(hal, u);
-    s_.valve_mv = io_.valve_millivolts(s_.dac_code);
-
-    // 8 snapshot
-    s_.state = sm_.state();
-    s_.error_code = error_code_;
-    s_.statusword = statusword(sensor.warning || pressure.warning || following.warning);
-    s_.position_nm = m_to_nm(s_.y_m);
-    s_.velocity_um_s = m_to_nm(s_.v_m_s / Real(1000));
-    s_.following_error_nm = m_to_nm(s_.e_m);
-    s_.target_nm = pp_.active().target_nm;
-    timer_.finish(hal.micros());
-    s_.timing = timer_.timing();
+    TickContext t;
+    sense(hal, t);
+    estimate(t);
+    supervise(t);
+    plan(t);
+    control(t);
+    actuate(hal, t);
+    publish(hal, t);
   }
 
   const UnitSnapshot<Real>& snapshot() const { return s_; }
+  // Every latched fault, newest first (input fault_history block); a fault reset keeps it.
+  const FaultHistory& fault_history() const { return faults_; }
   DriveState state() const { return sm_.state(); }
   // The law object, for its own signals (terms, surface) in a trace, and for tests.
   Law& law() { return law_; }
@@ -280,6 +158,179 @@ class PositioningUnit {
   static constexpr std::size_t kBlobSize = kParameterBlobSize<Real>;
 
  private:
+  // What one tick's stages hand to each other; it lives for one tick only.
+  struct TickContext {
+    std::uint32_t elapsed_us = 0;
+    Real dt_s = 0;
+    AxisReading<Real> reading{};
+    bool estimate_finite = true;
+    bool monitor_warning = false;  // statusword bit 7
+    DriveState state = DriveState::not_ready_to_switch_on;
+    bool halted = false;
+    bool move_done = false;
+    Real u = 0;  // valve command for the DAC
+  };
+
+  // 1 sense: the tick's time, the position sensor and the chamber pressures.
+  void sense(Hal& hal, TickContext& t) {
+    t.elapsed_us =
+        timer_.start(hal.micros(), params_.unit.cycle_us, params_.unit.deadline_tolerance_us);
+    t.dt_s = static_cast<Real>(params_.unit.cycle_us) * Real(1e-6);
+    s_.cycle += 1;
+    s_.time_us = hal.micros();
+    // Unsigned difference: the count since power-up survives micros() wrapping (71 min).
+    uptime_us_ += s_.time_us - last_time_us_;
+    last_time_us_ = s_.time_us;
+    t.reading = io_.read(hal, params_.unit);
+    s_.has_pressures = t.reading.has_pressures;
+    s_.pa_meas_pa = t.reading.pa_pa;
+    s_.pb_meas_pa = t.reading.pb_pa;
+    if (t.reading.position_valid) s_.x_meas_m = t.reading.position_m;
+  }
+
+  // 2 estimate, in every state, so that it is settled when the loop closes.
+  void estimate(TickContext& t) {
+    if (!estimator_primed_ && t.reading.position_valid) {
+      estimator_.reset(s_.x_meas_m);
+      sensor_monitor_.rebase(t.reading.monitor);
+      estimator_primed_ = true;
+    }
+    const auto est = estimator_.update(s_.x_meas_m, t.dt_s);
+    t.estimate_finite = finite(est.y_m) && finite(est.v_m_s) && finite(est.a_m_s2);
+    s_.y_est_m = t.estimate_finite ? est.y_m : s_.x_meas_m;
+    s_.v_est_m_s = t.estimate_finite ? est.v_m_s : Real(0);
+    s_.a_est_m_s2 = t.estimate_finite ? est.a_m_s2 : Real(0);
+    // A NaN must not survive in the estimator's state either.
+    if (!t.estimate_finite) estimator_.reset(s_.x_meas_m);
+  }
+
+  // 3 supervise: the monitors, then the CiA 402 state machine on their verdict.
+  void supervise(TickContext& t) {
+    const AxisReading<Real>& reading = t.reading;
+    const std::uint32_t elapsed_us = t.elapsed_us;
+    const DriveState before = sm_.state();
+    const bool running = controller_active(before) || braking_fault_reaction();
+    const MonitorResult sensor = sensor_monitor_.update(
+        reading.monitor, running && std::fabs(s_.u) >= params_.unit.frozen_valve_threshold,
+        elapsed_us,
+        {params_.unit.illegal_transitions_max, params_.unit.ssi_bad_frames_max,
+         ms_to_us(params_.unit.frozen_time_ms)});
+    const MonitorResult pressure = pressure_monitor_.update(
+        running, reading.has_pressures, reading.pa_pa, reading.pb_pa, params_.unit.supply_min_pa,
+        ms_to_us(params_.unit.supply_low_time_ms), elapsed_us);
+    const MonitorResult watchdog = watchdog_.update(before == DriveState::operation_enabled,
+                                                    ms_to_us(plc_.watchdog_ms), elapsed_us);
+    const MonitorResult plausibility = plausibility_monitor_.update(
+        reading.position_valid, reading.position_m, static_cast<Real>(elapsed_us) * Real(1e-6),
+        static_cast<Real>(resolution_nm_x32(params_.unit.sensor)) * Real(1e-9 / 32.0));
+    if (sensor.trip || plausibility.trip) raise(ErrorCode::position_sensor);
+    if (pressure.trip) raise(ErrorCode::supply_pressure_low);
+    if (watchdog.trip) raise(ErrorCode::communication_watchdog);
+    if (!t.estimate_finite) raise(ErrorCode::internal_software);
+    t.monitor_warning = sensor.warning || pressure.warning;
+    typename Cia402StateMachine::Inputs in;
+    in.controlword = plc_.controlword;
+    in.initialised = estimator_primed_ && !parameter_error_;
+    in.fault_detected = new_fault_;
+    in.fault_cause_present = sensor.cause_present || plausibility.cause_present || parameter_error_;
+    in.fault_reaction_done = !braking_fault_reaction() || demand_.stopped();
+    in.quick_stop_done = demand_.stopped();
+    in.quick_stop_stays = params_.unit.quick_stop_option == QuickStopOption::ramp_then_stay;
+    t.state = sm_.step(in);
+    new_fault_ = false;
+    on_transition(before, t.state);
+  }
+
+  // 4 plan: the Profile Position demand for this tick, then what is judged against it
+  // (the following error and the exact stop need this tick's demand, so they run here).
+  void plan(TickContext& t) {
+    const DriveState state = t.state;
+    t.halted = (plc_.controlword & cw::halt) != 0;
+    if (state == DriveState::operation_enabled) {
+      const bool changed = pp_.step(plc_.controlword, move_request(), limits(), demand_.arrived());
+      if (t.halted) {
+        if (!was_halted_) demand_.brake(max_deceleration());
+      } else if (changed || was_halted_) {
+        start_move(pp_.active());
+      }
+      t.move_done = !t.halted && demand_.arrived() && !pp_.has_buffered();
+    }
+    was_halted_ = t.halted && state == DriveState::operation_enabled;
+    if (controller_active(state) || braking_fault_reaction()) {
+      demand_.update(t.dt_s);
+    } else {
+      demand_.hold(s_.y_est_m);
+    }
+    const auto d = demand_.demand();
+    s_.y_d_m = d.y_m;
+    s_.y_d_dot_m_s = d.v_m_s;
+    s_.y_d_ddot_m_s2 = d.a_m_s2;
+    s_.e_m = d.y_m - s_.y_est_m;
+    s_.e_dot_m_s = d.v_m_s - s_.v_est_m_s;
+    s_.e_ddot_m_s2 = d.a_m_s2 - s_.a_est_m_s2;
+
+    const MonitorResult following =
+        following_monitor_.update(controller_active(state), s_.e_m, plc_.following_error_window_nm,
+                                  ms_to_us(plc_.following_error_timeout_ms), t.elapsed_us);
+    if (following.trip) {
+      following_error_latched_ = true;
+      raise(ErrorCode::following_error);
+    }
+    t.monitor_warning = t.monitor_warning || following.warning;
+    const Real target_m = nm_to_m(pp_.active().target_nm);
+    const bool in_window =
+        std::fabs(target_m - s_.y_est_m) * Real(1e9) <= static_cast<Real>(plc_.position_window_nm);
+    const bool reached = window_timer_.update(t.move_done && in_window, t.elapsed_us,
+                                              ms_to_us(plc_.position_window_time_ms));
+    target_reached_ =
+        state == DriveState::operation_enabled && (t.halted ? demand_.stopped() : reached);
+  }
+
+  // 5 control: the law, guarded against NaN and limited to the valve range.
+  void control(TickContext& t) {
+    t.u = params_.unit.safe_valve_command;
+    s_.u_law = 0;
+    if (new_fault_) sm_.enter_fault_reaction();
+    if (controller_active(sm_.state()) || braking_fault_reaction()) {
+      const ControlInput<Real> ci = control_input(t.dt_s, t.reading);
+      s_.u_law = law_.update(ci);
+      if (!finite(s_.u_law) || !finite(s_.e_m) || !finite(s_.e_dot_m_s) ||
+          !finite(s_.e_ddot_m_s2)) {
+        raise(ErrorCode::internal_software);
+        sm_.enter_fault_reaction();
+      } else {
+        const Real lim = params_.unit.valve_limit;
+        t.u = s_.u_law > lim ? lim : (s_.u_law < -lim ? -lim : s_.u_law);
+      }
+    }
+  }
+
+  // 6 actuate: the safe state wins (any state that does not run the controller gets the
+  // safe command, including a fault raised in this very tick), then the DAC.
+  void actuate(Hal& hal, TickContext& t) {
+    if (!(controller_active(sm_.state()) || braking_fault_reaction())) {
+      t.u = params_.unit.safe_valve_command;
+    }
+    new_fault_ = false;
+    s_.u = t.u;
+    s_.dac_code = io_.write_valve(hal, t.u);
+    s_.valve_mv = io_.valve_millivolts(s_.dac_code);
+  }
+
+  // 7 publish: the PLC's view of the tick (statusword, integer position objects) and the
+  // tick's timing, completing the snapshot the registers, trace and page read.
+  void publish(Hal& hal, const TickContext& t) {
+    s_.state = sm_.state();
+    s_.error_code = error_code_;
+    s_.statusword = statusword(t.monitor_warning);
+    s_.position_nm = m_to_nm(s_.y_est_m);
+    s_.velocity_um_s = m_to_nm(s_.v_est_m_s / Real(1000));
+    s_.following_error_nm = m_to_nm(s_.e_m);
+    s_.target_nm = pp_.active().target_nm;
+    timer_.finish(hal.micros());
+    s_.timing = timer_.timing();
+  }
+
   static bool finite(Real x) { return std::isfinite(x); }
   static Real nm_to_m(std::int32_t nm) { return static_cast<Real>(nm) * Real(1e-9); }
   static std::int32_t m_to_nm(Real m) {
@@ -316,6 +367,7 @@ class PositioningUnit {
     error_code_ = code;
     reaction_ = reaction_for(code);
     new_fault_ = true;
+    faults_.record(code, s_.cycle, static_cast<std::uint32_t>(uptime_us_ / 1000));
   }
 
   bool braking_fault_reaction() const {
@@ -327,9 +379,9 @@ class PositioningUnit {
     if (from == to) return;
     if (to == DriveState::operation_enabled) {
       // Hold the present position; a fresh law sees no stale integrator.
-      const std::int32_t here = m_to_nm(s_.y_m);
+      const std::int32_t here = m_to_nm(s_.y_est_m);
       pp_.hold(here, plc_.controlword);
-      demand_.hold(s_.y_m);
+      demand_.hold(s_.y_est_m);
       law_.reset();
       following_monitor_.reset();
       window_timer_.reset();
@@ -384,9 +436,9 @@ class PositioningUnit {
     ci.y_d_m = s_.y_d_m;
     ci.y_d_dot_m_s = s_.y_d_dot_m_s;
     ci.y_d_ddot_m_s2 = s_.y_d_ddot_m_s2;
-    ci.y_m = s_.y_m;
-    ci.v_m_s = s_.v_m_s;
-    ci.a_m_s2 = s_.a_m_s2;
+    ci.y_m = s_.y_est_m;
+    ci.v_m_s = s_.v_est_m_s;
+    ci.a_m_s2 = s_.a_est_m_s2;
     ci.e_m = s_.e_m;
     ci.e_dot_m_s = s_.e_dot_m_s;
     ci.e_ddot_m_s2 = s_.e_ddot_m_s2;
@@ -424,6 +476,9 @@ class PositioningUnit {
   SupplyPressureMonitor<Real> pressure_monitor_{};
   CommunicationWatchdog watchdog_{};
   DwellTimer window_timer_{};
+  FaultHistory faults_{};
+  std::uint64_t uptime_us_ = 0;  // since power-up (the first tick's micros())
+  std::uint32_t last_time_us_ = 0;
   std::uint32_t tick_period_us_ = UnitConfig<Real>{}.cycle_us;
   ErrorCode error_code_ = ErrorCode::none;
   FaultReaction reaction_ = FaultReaction::immediate_safe_state;

@@ -166,6 +166,7 @@ struct OperatingWindowServer::Impl {
   void command(const httplib::Request& req, httplib::Response& res);
   void state(httplib::Response& res);
   void parameters_get(httplib::Response& res);
+  void faults(httplib::Response& res);
   void parameters_post(const httplib::Request& req, httplib::Response& res);
   void record(const httplib::Request& req, httplib::Response& res);
   void stats(httplib::Response& res);
@@ -355,6 +356,25 @@ void OperatingWindowServer::Impl::command(const httplib::Request& req, httplib::
   reply_json(res, {{"ok", r.ok}, {"message", r.message}, {"seq", seq}}, r.ok ? 200 : 409);
 }
 
+// The unit's fault history (input fault_history block) with each code's text.
+void OperatingWindowServer::Impl::faults(httplib::Response& res) {
+  std::vector<FaultEntry> entries;
+  std::uint32_t count = 0;
+  std::string error;
+  if (!link.read_fault_history(entries, count, &error)) {
+    reply_json(res, {{"error", error}}, 503);
+    return;
+  }
+  json out = json::array();
+  for (const FaultEntry& e : entries) {
+    out.push_back({{"code", e.code},
+                   {"text", error_code_text(static_cast<fw::unit::ErrorCode>(e.code))},
+                   {"cycle", e.cycle},
+                   {"time_ms", e.time_ms}});
+  }
+  reply_json(res, {{"count", count}, {"faults", out}});
+}
+
 void OperatingWindowServer::Impl::parameters_get(httplib::Response& res) {
   std::vector<ParameterValue> rows;
   std::string error;
@@ -485,6 +505,7 @@ void OperatingWindowServer::Impl::routes() {
   api = {
       {"GET", "/api/stream", [this](const auto& q, auto& r) { stream(q, r); }},
       {"GET", "/api/state", [this](const auto&, auto& r) { state(r); }},
+      {"GET", "/api/faults", [this](const auto&, auto& r) { faults(r); }},
       {"GET", "/api/clock",
        [](const auto&, auto& r) {
          reply_json(r, {{"now_ns", now_ns()}});

@@ -115,24 +115,7 @@ const char* drive_state_name(fw::unit::DriveState state) {
 }
 
 const char* error_code_text(fw::unit::ErrorCode code) {
-  using fw::unit::ErrorCode;
-  switch (code) {
-    case ErrorCode::none:
-      return "no error";
-    case ErrorCode::supply_pressure_low:
-      return "supply pressure too low";
-    case ErrorCode::parameter_error:
-      return "parameter error (stored set invalid)";
-    case ErrorCode::internal_software:
-      return "internal software (NaN or infinity in the loop)";
-    case ErrorCode::position_sensor:
-      return "position sensor fault";
-    case ErrorCode::communication_watchdog:
-      return "communication watchdog";
-    case ErrorCode::following_error:
-      return "following error";
-  }
-  return "unknown error code";
+  return fw::unit::error_text(code);  // the error-code dictionary (error_code.hpp)
 }
 
 bool UnitLink::read_holding(std::uint16_t address, std::uint16_t count, std::uint16_t* out,
@@ -322,6 +305,29 @@ CommandResult UnitLink::halt(bool on) {
   controlword = on ? (controlword | cw::halt) : (controlword & ~cw::halt);
   if (!write_controlword(controlword, &error)) return fail("halt: " + error);
   return done(on ? "halted" : "halt released");
+}
+
+bool UnitLink::read_fault_history(std::vector<FaultEntry>& out, std::uint32_t& count,
+                                  std::string* error) {
+  using fw::unit::FaultHistory;
+  constexpr auto kRegisters = static_cast<std::uint16_t>(
+      fw::unit::kFaultEntriesOffset + FaultHistory::kCapacity * fw::unit::kFaultEntryRegisters);
+  std::uint16_t regs[kRegisters] = {};
+  constexpr std::uint16_t base = fw::dictionary::input::kFaultHistory.first;
+  if (!read_input(base, kRegisters, regs, error)) return false;
+  count = fw::unit::get_u32(regs);
+  out.clear();
+  const std::size_t filled = std::min<std::size_t>(count, FaultHistory::kCapacity);
+  // Entry k's fields are objects 1 + 3k (code), + 1 (cycle), + 2 (time_ms) of the block.
+  const auto field = [&](std::size_t k, std::size_t f) {
+    const auto o = fw::unit::fault_history_object(1 + k * 3 + f);
+    return fw::unit::detail::get_object(o.type, regs + (o.address - base));
+  };
+  for (std::size_t k = 0; k < filled; ++k) {
+    out.push_back({static_cast<std::uint16_t>(field(k, 0)), static_cast<std::uint32_t>(field(k, 1)),
+                   static_cast<std::uint32_t>(field(k, 2))});
+  }
+  return true;
 }
 
 bool UnitLink::read_parameters(std::vector<ParameterValue>& out, std::string* error) {

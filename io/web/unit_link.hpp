@@ -27,6 +27,13 @@ struct ParameterValue {
   double value = 0;
 };
 
+// One entry of the unit's fault history (input fault_history block, docs/plc.md).
+struct FaultEntry {
+  std::uint16_t code = 0;
+  std::uint32_t cycle = 0;
+  std::uint32_t time_ms = 0;  // since the unit's power-up
+};
+
 class UnitLink {
  public:
   explicit UnitLink(modbus::RegisterMailbox& mailbox) : mailbox_(mailbox) {}
@@ -46,6 +53,9 @@ class UnitLink {
   bool locked_out(std::string* error);
 
   bool read_parameters(std::vector<ParameterValue>& out, std::string* error);
+  // The fault history, newest first (only the filled entries); `count` is every fault the
+  // unit latched since power-up. A read of input registers, which feeds no watchdog.
+  bool read_fault_history(std::vector<FaultEntry>& out, std::uint32_t& count, std::string* error);
   // Writes the named rows as one set (one request, so the unit checks them together).
   CommandResult write_parameters(const std::vector<std::pair<std::string, double>>& values);
   // Holding 100 = 1: the unit's present set to its store (`serve --params FILE`); waits

@@ -142,7 +142,7 @@ try {
     `valve axis ticks ${valveTicks.join(' ')}`);
   const pressure = await page.evaluate(() => {
     const s = window.__ow.stream;
-    return { pa: s.value(s.latest(), 'pa_pa'), title: document.querySelector('#plot-pressure .u-title').textContent };
+    return { pa: s.value(s.latest(), 'pa_meas_pa'), title: document.querySelector('#plot-pressure .u-title').textContent };
   });
   check(pressure.pa > 1e5 && pressure.title === 'Chamber pressures',
     `the built-in axis has pressure sensors: p_A ${(pressure.pa * 1e-5).toFixed(2)} bar abs plotted`);
@@ -293,6 +293,10 @@ try {
   await page.click('#fault-reset');
   await waitState('Switch on disabled');
   check((await page.textContent('#fault')) === 'none', 'fault reset from the page');
+  // The fault history keeps it after the reset (input registers 400-, read by the page).
+  await page.waitForFunction(() => document.querySelector('#fault-history').textContent.includes('0x8611'));
+  const history = await page.textContent('#fault-history');
+  check(history.includes('following error'), `fault history after the reset: ${history.slice(0, 80)}`);
   await page.fill('#params input[data-name="valve_limit"]', '1');
   check((await act('#params button[data-apply="valve_limit"]')) === 'written', 'valve_limit written');
 
@@ -306,7 +310,7 @@ try {
   const csv = await page.evaluate(async () => (await fetch('api/record?seconds=1')).text());
   const lines = csv.trim().split('\n');
   const cycles = lines.slice(1).map((l) => Number(l.split(',')[1]));
-  check(lines[0].startsWith('time_s,cycle,y_d_m') && cycles.length === 500 &&
+  check(lines[0].startsWith('time_s,cycle,x_meas_m,y_d_m') && cycles.length === 500 &&
     cycles.every((c, i) => i === 0 || c === cycles[i - 1] + 1),
     `recording: ${cycles.length} consecutive ticks in the last second`);
   const shot = path.join(outDir, 'web_test.png');

@@ -264,7 +264,7 @@ TEST(PositioningUnit, SupplyPressureTooLow) {
   ASSERT_TRUE(b.enable());
   b.run_ms(1000);
   EXPECT_FALSE(b.status(sw::fault));
-  EXPECT_NEAR(b.unit.snapshot().pa_pa, 4e5, 300);
+  EXPECT_NEAR(b.unit.snapshot().pa_meas_pa, 4e5, 300);
   b.axis.pa_pa = 1.2e5;
   b.axis.pb_pa = 1.1e5;
   b.run_ms(400);
@@ -391,8 +391,8 @@ TEST(PositioningUnit, SnapshotCarriesEverySignalAndCounts) {
   EXPECT_GT(s.cycle, 50u);
   EXPECT_GT(s.y_d_m, 0.1f);
   EXPECT_GT(s.y_d_dot_m_s, 0.0f);
-  EXPECT_NEAR(s.e_m, s.y_d_m - s.y_m, 1e-7);
-  EXPECT_NEAR(s.e_dot_m_s, s.y_d_dot_m_s - s.v_m_s, 1e-6);
+  EXPECT_NEAR(s.e_m, s.y_d_m - s.y_est_m, 1e-7);
+  EXPECT_NEAR(s.e_dot_m_s, s.y_d_dot_m_s - s.v_est_m_s, 1e-6);
   EXPECT_GT(s.u, 0.0f);
   EXPECT_EQ(s.timing.last_period_us, 2000u);
   EXPECT_EQ(s.timing.missed_deadlines, 0u);

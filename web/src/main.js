@@ -1,6 +1,7 @@
 // The operating window: live plots, the unit's state, commands and parameters.
 import './style.css';
 import { download, getJson, postJson } from './api.js';
+import { FaultPanel } from './faults.js';
 import { metricsHtml, stepMetrics, countOf } from './metrics.js';
 import { ParameterEditor } from './params.js';
 import { Plots } from './plots.js';
@@ -24,6 +25,8 @@ function say(result) {
 
 const params = new ParameterEditor(say);
 figures.params = params;
+const faultPanel = new FaultPanel($('fault-history'), $('fault-count'));
+figures.faults = faultPanel;
 
 async function command(body, velocityMmS = Number($('velocity').value) || 0) {
   const r = await postJson('api/command', { velocity_mm_s: velocityMmS, ...body });
@@ -40,8 +43,8 @@ function frame() {
     plots.render();
     figures.render_ms = (figures.render_ms || 0) * 0.9 + (performance.now() - t0) * 0.1;
     const row = stream.latest();
-    $('position').textContent = mm(stream.value(row, 'y_meas_m'));
-    $('position').dataset.m = stream.value(row, 'y_meas_m');
+    $('position').textContent = mm(stream.value(row, 'x_meas_m'));
+    $('position').dataset.m = stream.value(row, 'x_meas_m');
     $('target').textContent = mm(stream.value(row, 'target_nm') * 1e-9);
     $('ferror').textContent = (stream.value(row, 'following_error_nm') * 1e-3).toFixed(1) + ' µm';
     // Tick to pixel: the newest sample's publish time against now, on the server's clock.
@@ -198,6 +201,8 @@ async function main() {
   });
   requestAnimationFrame(frame);
   setInterval(pollState, 200);
+  setInterval(() => faultPanel.refresh(), 1000);
+  faultPanel.refresh();
   setInterval(reportFigures, 1000);
   setInterval(async () => (clockOffsetMs = await serverClockOffsetMs(4)), 30000);
   pollState();

@@ -14,7 +14,7 @@ export function countOf(sensorKind) {
 // count. Null when the recording holds no move.
 export function stepMetrics(rows, col, countM) {
   if (rows.length < 2) return null;
-  const t = (r) => r[col.time_s], y = (r) => r[col.y_meas_m];
+  const t = (r) => r[col.time_s], y = (r) => r[col.x_meas_m];
   const target = rows[rows.length - 1][col.target_nm] * 1e-9;
   const y0 = y(rows[0]);
   const distance = target - y0;

@@ -40,8 +40,8 @@ export class Plots {
     this.defs = [
       { id: 'plot-position', title: 'Position', unit: 'mm', series: [
         { label: 'demand y_d', col: 'y_d_m', k: 1e3, color: '#999' },
-        { label: 'estimate y', col: 'y_m', k: 1e3, color: '#1f6fd1' },
-        { label: 'measured', col: 'y_meas_m', k: 1e3, color: '#e08a00' }] },
+        { label: 'estimate y', col: 'y_est_m', k: 1e3, color: '#1f6fd1' },
+        { label: 'measured', col: 'x_meas_m', k: 1e3, color: '#e08a00' }] },
       { id: 'plot-ferror', title: 'Following error y_d - y', unit: 'µm', series: [
         { label: 'following error', col: 'following_error_nm', k: 1e-3, color: '#2c3e50' }] },
       { id: 'plot-valve', title: 'Valve command', unit: 'u', range: [-1.05, 1.05],
@@ -49,8 +49,8 @@ export class Plots {
           { label: 'u (to the DAC)', col: 'u', k: 1, color: '#c0392b' },
           { label: 'u_law', col: 'u_law', k: 1, color: '#8e44ad' }] },
       { id: 'plot-pressure', title: 'Chamber pressures', unit: 'bar abs', series: [
-        { label: 'p_A', col: 'pa_pa', k: 1e-5, color: '#16a085', pressure: true },
-        { label: 'p_B', col: 'pb_pa', k: 1e-5, color: '#d35400', pressure: true }] },
+        { label: 'p_A', col: 'pa_meas_pa', k: 1e-5, color: '#16a085', pressure: true },
+        { label: 'p_B', col: 'pb_meas_pa', k: 1e-5, color: '#d35400', pressure: true }] },
     ];
     this.plots = this.defs.map((d) => timePlot(document.getElementById(d.id), d));
     this.pressurePlot = this.plots[this.defs.findIndex((d) => d.id === 'plot-pressure')];
@@ -88,7 +88,7 @@ export class Plots {
       }
       this.plots[i].setData(data);
     });
-    const pa = shown[shown.length - 1][s.index.pa_pa];
+    const pa = shown[shown.length - 1][s.index.pa_meas_pa];
     this.pressurePlot.root.querySelector('.u-title').textContent = pa < 0
       ? 'Chamber pressures: this axis has no pressure sensors (sensor.pressure_sensors = false)'
       : 'Chamber pressures';

@@ -3,12 +3,12 @@
 // and `post` samples after it as they arrive.
 
 export const TRIGGER_SIGNALS = [
-  { col: 'y_meas_m', label: 'position (mm)', k: 1e3 },
+  { col: 'x_meas_m', label: 'position (mm)', k: 1e3 },
   { col: 'following_error_nm', label: 'following error (µm)', k: 1e-3 },
   { col: 'u', label: 'valve u (-1..1)', k: 1 },
-  { col: 'v_m_s', label: 'velocity (mm/s)', k: 1e3 },
-  { col: 'pa_pa', label: 'p_A (bar abs)', k: 1e-5 },
-  { col: 'pb_pa', label: 'p_B (bar abs)', k: 1e-5 },
+  { col: 'v_est_m_s', label: 'velocity (mm/s)', k: 1e3 },
+  { col: 'pa_meas_pa', label: 'p_A (bar abs)', k: 1e-5 },
+  { col: 'pb_meas_pa', label: 'p_B (bar abs)', k: 1e-5 },
   { col: 'state', label: 'state (any change)', k: 1, change: true },
 ];
 

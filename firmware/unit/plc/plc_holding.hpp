@@ -1,43 +1,29 @@
 #pragma once
-// The PLC objects of holding registers 0-16 (docs/plc.md) <-> their register image.
+// The PLC objects of holding registers 0-16 (docs/plc.md) <-> their register image, walked
+// from kPlcObjects: each row's address, type and range, nothing by hand.
 #include <cstdint>
 
+#include "firmware/dictionary/object.hpp"
+#include "firmware/unit/plc/object_codec.hpp"
 #include "firmware/unit/plc/plc_objects.hpp"
-#include "firmware/unit/plc/register_codec.hpp"
 
 namespace servopneu::fw::unit::detail {
 
+// `r` is the image of holding 0.. (index = address).
 inline void encode_plc(const PlcObjects& p, std::uint16_t* r) {
-  r[0] = p.controlword;
-  r[1] = static_cast<std::uint16_t>(p.mode_of_operation);
-  put_i32(r + 2, p.target_position_nm);
-  put_u32(r + 4, p.profile_velocity_um_s);
-  put_u32(r + 6, p.profile_acceleration_um_s2);
-  put_u32(r + 8, p.profile_deceleration_um_s2);
-  put_u32(r + 10, p.position_window_nm);
-  r[12] = p.position_window_time_ms;
-  put_u32(r + 13, p.following_error_window_nm);
-  r[15] = p.following_error_timeout_ms;
-  r[16] = p.watchdog_ms;
+  for (const PlcObjectRow& row : kPlcObjects) {
+    put_object(row.object.type, row.get(p), r + row.object.address);
+  }
 }
 
+// False when a value is outside its object's range (the write is then refused with 03).
 inline bool decode_plc(const std::uint16_t* r, PlcObjects& p) {
-  p.controlword = r[0];
-  p.mode_of_operation = static_cast<std::int16_t>(r[1]);
-  p.target_position_nm = get_i32(r + 2);
-  p.profile_velocity_um_s = get_u32(r + 4);
-  p.profile_acceleration_um_s2 = get_u32(r + 6);
-  p.profile_deceleration_um_s2 = get_u32(r + 8);
-  p.position_window_nm = get_u32(r + 10);
-  p.position_window_time_ms = r[12];
-  p.following_error_window_nm = get_u32(r + 13);
-  p.following_error_timeout_ms = r[15];
-  p.watchdog_ms = r[16];
-  // Profile values above int32 would overflow the unit's signed arithmetic.
-  constexpr std::uint32_t kMax = 0x7FFFFFFFu;
-  return p.mode_of_operation == kModeProfilePosition && p.profile_velocity_um_s <= kMax &&
-         p.profile_acceleration_um_s2 <= kMax && p.profile_deceleration_um_s2 <= kMax &&
-         p.position_window_nm <= kMax && p.following_error_window_nm <= kMax;
+  for (const PlcObjectRow& row : kPlcObjects) {
+    const double v = get_object(row.object.type, r + row.object.address);
+    if (!(v >= row.object.min && v <= row.object.max)) return false;
+    row.set(p, v);
+  }
+  return true;
 }
 
 }  // namespace servopneu::fw::unit::detail

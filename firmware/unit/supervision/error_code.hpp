@@ -1,7 +1,10 @@
 #pragma once
-// CiA 402 error codes (object 0x603F) the unit reports, docs/plc.md "Faults and the safe
-// state". internal_software is the project's extension for a NaN/inf caught inside
-// the control loop (CiA 301 class 0x61xx, "internal software").
+// The CiA 402 error codes (object 0x603F) the unit reports, as a dictionary: code, name,
+// the text the page and the docs show, and how the unit leaves Operation enabled on it
+// (docs/plc.md "Faults and the safe state"). internal_software is the project's extension
+// for a NaN/inf caught inside the control loop (CiA 301 class 0x61xx, "internal
+// software"). A new code is one enumerator and one row of kErrorCodes.
+#include <cstddef>
 #include <cstdint>
 
 namespace servopneu::fw::unit {
@@ -19,12 +22,71 @@ enum class ErrorCode : std::uint16_t {
 // How the unit leaves Operation enabled on a fault. Most faults mean the loop can no
 // longer be trusted (sensor, NaN, runaway), so the valve goes to its safe command in the
 // same tick. A lost PLC link leaves sensor and controller healthy: the unit brakes on
-// the quick-stop ramp first (docs/plc.md: the watchdog's quick stop, then fault).
+// the quick-stop ramp first (CiA 402 fault reaction "quick stop, then fault").
 enum class FaultReaction : std::uint8_t { immediate_safe_state, quick_stop_then_safe_state };
 
+constexpr const char* reaction_name(FaultReaction reaction) {
+  return reaction == FaultReaction::quick_stop_then_safe_state ? "quick stop, then safe state"
+                                                               : "safe state in the same tick";
+}
+
+struct ErrorInfo {
+  ErrorCode code;
+  const char* name;  // the enumerator's name
+  const char* text;  // what the page shows
+  FaultReaction reaction;
+  const char* cause;  // what trips it (docs/plc.md "Faults and the safe state")
+  const char* reset;  // what clears it
+};
+
+inline constexpr ErrorInfo kErrorCodes[] = {
+    {ErrorCode::none, "none", "no error", FaultReaction::immediate_safe_state, "no fault latched",
+     "-"},
+    {ErrorCode::following_error, "following_error", "following error",
+     FaultReaction::immediate_safe_state,
+     "`|y_d - y|` beyond the following error window (holding 13-14) for its timeout (holding 15)",
+     "bit 7 edge once below the window"},
+    {ErrorCode::position_sensor, "position_sensor", "position sensor fault",
+     FaultReaction::immediate_safe_state,
+     "illegal quadrature transitions, SSI frame errors (no frame, stuck line, alarm bit, out of "
+     "range, implausible jump), a frozen reading while the valve drives hard, an implausible "
+     "reading (a run of ticks whose change implies more than 500 m/s^2: noise the decoder counts "
+     "as legal edges)",
+     "bit 7 edge once the sensor reads good again"},
+    {ErrorCode::communication_watchdog, "communication_watchdog", "communication watchdog",
+     FaultReaction::quick_stop_then_safe_state,
+     "no valid PLC request for holding 16 ms while Operation enabled", "bit 7 edge"},
+    {ErrorCode::supply_pressure_low, "supply_pressure_low", "supply pressure too low",
+     FaultReaction::immediate_safe_state,
+     "with pressure sensors: the higher chamber pressure below the minimum while driving",
+     "bit 7 edge"},
+    {ErrorCode::parameter_error, "parameter_error", "parameter error (stored set invalid)",
+     FaultReaction::immediate_safe_state,
+     "a stored or written parameter set that fails the range checks (no Operation enabled)",
+     "bit 7 edge after a valid set"},
+    {ErrorCode::internal_software, "internal_software",
+     "internal software (NaN or infinity in the loop)", FaultReaction::immediate_safe_state,
+     "NaN or infinity anywhere in the loop; it never reaches the valve", "bit 7 edge"},
+};
+
+inline constexpr std::size_t kErrorCodeCount = sizeof kErrorCodes / sizeof kErrorCodes[0];
+
+// The row of `code`, or nullptr for a code the unit never reports.
+constexpr const ErrorInfo* find_error(ErrorCode code) {
+  for (const ErrorInfo& e : kErrorCodes) {
+    if (e.code == code) return &e;
+  }
+  return nullptr;
+}
+
+constexpr const char* error_text(ErrorCode code) {
+  const ErrorInfo* e = find_error(code);
+  return e != nullptr ? e->text : "unknown error code";
+}
+
 constexpr FaultReaction reaction_for(ErrorCode code) {
-  return code == ErrorCode::communication_watchdog ? FaultReaction::quick_stop_then_safe_state
-                                                   : FaultReaction::immediate_safe_state;
+  const ErrorInfo* e = find_error(code);
+  return e != nullptr ? e->reaction : FaultReaction::immediate_safe_state;
 }
 
 }  // namespace servopneu::fw::unit
