@@ -45,9 +45,6 @@ inline constexpr std::uint16_t failed = 0x0200;   // | command
 namespace regs {
 inline constexpr std::uint16_t kHoldingPlcCount = 17;  // 0..16
 inline constexpr std::uint16_t kHoldingParamCommand = 100;
-inline constexpr std::uint16_t kInputPlcCount = 14;  // 0..13
-inline constexpr std::uint16_t kInputExtBase = 100;
-inline constexpr std::uint16_t kInputExtCount = 18;  // 100..117
 inline constexpr std::uint16_t kMaxReadCount = 125;  // Modbus limits per request
 inline constexpr std::uint16_t kMaxWriteCount = 123;
 }  // namespace regs
