@@ -6,15 +6,6 @@ namespace servopneu::sim {
 
 namespace {
 
-constexpr std::uint16_t kShutdown = 0x06;
-constexpr std::uint16_t kSwitchOn = 0x07;
-constexpr std::uint16_t kEnableOperation = 0x0F;
-constexpr std::uint16_t kNewSetPoint = 1u << 4;
-constexpr std::uint16_t kChangeSetImmediately = 1u << 5;
-constexpr std::uint16_t kSetPointAcknowledge = 1u << 12;
-constexpr std::uint16_t kOperationEnabledMask = 0x6F;
-constexpr std::uint16_t kOperationEnabled = 0x27;
-
 std::int32_t to_nm(double m) {
   return static_cast<std::int32_t>(std::llround(m * 1e9));
 }
@@ -30,34 +21,22 @@ VirtualPlc::VirtualPlc(const Scenario& scenario) {
 }
 
 void VirtualPlc::before_tick(double t_s, std::uint16_t statusword, fw::unit::PlcObjects& plc) {
-  // The enable sequence, stepped on the state the unit reports (CiA 402 decoding, docs/plc.md).
-  if ((statusword & 0x4F) == 0x40) {  // switch on disabled
-    plc.controlword = kShutdown;
+  using fw::unit::MasterProgress;
+  // The enable sequence first, one transition per tick on the state the unit reports.
+  if (master_.enable(statusword, plc) != MasterProgress::done) return;
+  if (master_.awaiting_acknowledge()) {
+    master_.move(statusword, issued_, plc);  // bit 4 drops once bit 12 answers
     return;
   }
-  if ((statusword & kOperationEnabledMask) == 0x21) {  // ready to switch on
-    plc.controlword = kSwitchOn;
-    return;
-  }
-  if ((statusword & kOperationEnabledMask) == 0x23) {  // switched on
-    plc.controlword = kEnableOperation;
-    return;
-  }
-  if ((statusword & kOperationEnabledMask) != kOperationEnabled) return;
-  if (pulse_high_) {
-    // Hold bit 4 until the unit acknowledges, then drop it (handshake step 4).
-    if (statusword & kSetPointAcknowledge) {
-      plc.controlword = kEnableOperation;
-      pulse_high_ = false;
+  if (next_ < set_points_.size() && t_s + 1e-12 >= set_points_[next_].first) {
+    fw::unit::MasterSetPoint set_point;
+    set_point.target_position_nm = to_nm(set_points_[next_].second);
+    master_.move(statusword, set_point, plc);
+    // Issued now, or on a later tick once the last set-point's acknowledge has gone.
+    if (master_.awaiting_acknowledge()) {
+      issued_ = set_point;
+      ++next_;
     }
-    return;
-  }
-  if (next_ < set_points_.size() && t_s + 1e-12 >= set_points_[next_].first &&
-      !(statusword & kSetPointAcknowledge)) {
-    plc.target_position_nm = to_nm(set_points_[next_].second);
-    plc.controlword = kEnableOperation | kNewSetPoint | kChangeSetImmediately;
-    pulse_high_ = true;
-    ++next_;
   }
 }
 

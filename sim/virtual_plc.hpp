@@ -1,11 +1,13 @@
 #pragma once
 // The PLC side of a closed-loop experiment: the CiA 402 enable sequence, then each
 // set-point of the scenario with the handshake of docs/plc.md (bit 4 rising edge,
-// "change set immediately", bit 4 cleared once acknowledged).
+// "change set immediately", bit 4 cleared once acknowledged), both stepped by the CiA 402
+// master the operating window uses as well (firmware/unit/plc/cia402_master.hpp).
 #include <cstdint>
 #include <utility>
 #include <vector>
 
+#include "firmware/unit/plc/cia402_master.hpp"
 #include "firmware/unit/plc/plc_objects.hpp"
 #include "sim/scenario.hpp"
 
@@ -25,7 +27,8 @@ class VirtualPlc {
  private:
   std::vector<std::pair<double, double>> set_points_;  // [t_s, position_m]
   std::size_t next_ = 0;
-  bool pulse_high_ = false;
+  fw::unit::Cia402Master master_;
+  fw::unit::MasterSetPoint issued_;  // the set-point whose acknowledge is awaited
 };
 
 }  // namespace servopneu::sim

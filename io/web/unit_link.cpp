@@ -4,7 +4,10 @@
 #include <cstdio>
 #include <limits>
 
+#include "firmware/dictionary/address_blocks.hpp"
 #include "firmware/unit/plc/cia402.hpp"
+#include "firmware/unit/plc/cia402_master.hpp"
+#include "firmware/unit/plc/plc_holding.hpp"
 #include "firmware/unit/parameters/parameter_registers.hpp"
 #include "firmware/unit/plc/register_map.hpp"
 
@@ -19,17 +22,14 @@ template <typename T>
 constexpr const auto& kTable = fw::unit::kParameterTable<T>;
 constexpr std::size_t kRows = fw::unit::kParameterCount<float>;
 
-constexpr std::uint16_t kHoldingControlword = 0;
-constexpr std::uint16_t kHoldingWatchdog = 16;
+using fw::unit::MasterProgress;
+using fw::unit::PlcObjects;
+// The PLC objects (holding 0-16) as one block: the CiA 402 master steps them and the
+// link writes what a step changed.
+constexpr std::uint16_t kPlcBase = fw::dictionary::holding::kPlcObjects.first;
+constexpr std::uint16_t kPlcCount = fw::unit::regs::kHoldingPlcCount;
 constexpr std::uint16_t kInputStatusword = 0;
 constexpr std::uint16_t kInputPosition = 2;
-// CiA 402 state decoding (docs/plc.md "State machine").
-constexpr std::uint16_t kStateMask = 0x6F;
-constexpr std::uint16_t kReadyToSwitchOn = 0x21;
-constexpr std::uint16_t kOperationEnabled = 0x27;
-constexpr std::uint16_t kEnable =
-    cw::enable_voltage | cw::quick_stop_n | cw::switch_on | cw::enable_operation;  // 0x0F
-constexpr std::uint16_t kShutdown = cw::enable_voltage | cw::quick_stop_n;         // 0x06
 // The page's requests never feed the PLC's communication watchdog (docs/operating-window.md).
 constexpr auto kPage = fw::unit::RequestOrigin::local_page;
 // A state change takes one tick per transition; 50 ticks (100 ms) is ample.
@@ -66,9 +66,9 @@ std::string format_number(double v) {
 }
 
 bool controller_running(std::uint16_t statusword) {
-  const std::uint16_t s = statusword & kStateMask;
-  // Operation enabled, Quick stop active (0x07), Fault reaction active (0x0F, mask 0x4F).
-  return s == kOperationEnabled || s == 0x07 || (statusword & 0x4F) == 0x0F;
+  // Operation enabled, Quick stop active, Fault reaction active: parameters are locked.
+  const fw::unit::DriveState state = fw::unit::decode_drive_state(statusword);
+  return fw::unit::controller_active(state) || state == fw::unit::DriveState::fault_reaction_active;
 }
 
 }  // namespace
@@ -166,26 +166,56 @@ bool UnitLink::write_holding(std::uint16_t address, std::uint16_t count,
   return true;
 }
 
-bool UnitLink::write_controlword(std::uint16_t controlword, std::string* error) {
-  return write_holding(kHoldingControlword, 1, &controlword, error);
+bool UnitLink::read_plc_objects(PlcObjects& plc, std::string* error) {
+  std::uint16_t image[kPlcCount];
+  if (!read_holding(kPlcBase, kPlcCount, image, error)) return false;
+  if (!fw::unit::detail::decode_plc(image, plc)) {
+    if (error) *error = "the unit's PLC objects (holding 0-16) do not decode";
+    return false;
+  }
+  return true;
 }
 
-bool UnitLink::wait_status(std::uint16_t mask, std::uint16_t value, int ticks,
-                           std::uint16_t* last) {
-  // Each read waits for the next tick, so this polls once per tick.
-  for (int i = 0; i < ticks; ++i) {
-    std::uint16_t statusword = 0;
-    if (!read_input(kInputStatusword, 1, &statusword, nullptr)) return false;
-    if (last) *last = statusword;
-    if ((statusword & mask) == value) return true;
+bool UnitLink::write_plc_objects(const PlcObjects& before, const PlcObjects& after,
+                                 std::string* error) {
+  std::uint16_t old_image[kPlcCount];
+  std::uint16_t new_image[kPlcCount];
+  fw::unit::detail::encode_plc(before, old_image);
+  fw::unit::detail::encode_plc(after, new_image);
+  int first = -1, last = -1;
+  for (int i = 0; i < kPlcCount; ++i) {
+    if (old_image[i] == new_image[i]) continue;
+    if (first < 0) first = i;
+    last = i;
   }
-  return false;
+  if (first < 0) return true;
+  // One request: the unit takes the objects of a step (a target with its bit 4) together.
+  return write_holding(static_cast<std::uint16_t>(kPlcBase + first),
+                       static_cast<std::uint16_t>(last - first + 1), new_image + first, error);
+}
+
+template <typename Step>
+bool UnitLink::drive(Step step, PlcObjects& plc, MasterProgress& progress, int& steps,
+                     std::string* error) {
+  if (!read_plc_objects(plc, error)) return false;
+  progress = MasterProgress::busy;
+  // Each read waits for the next tick, so the master steps once per tick.
+  for (steps = 1; steps <= kWaitTicks; ++steps) {
+    std::uint16_t statusword = 0;
+    if (!read_input(kInputStatusword, 1, &statusword, error)) return false;
+    PlcObjects next = plc;
+    progress = step(statusword, next);
+    if (!write_plc_objects(plc, next, error)) return false;
+    plc = next;
+    if (progress != MasterProgress::busy) return true;
+  }
+  return true;  // still busy after kWaitTicks
 }
 
 bool UnitLink::locked_out(std::string* error) {
-  std::uint16_t watchdog_ms = 0;
-  if (!read_holding(kHoldingWatchdog, 1, &watchdog_ms, error)) return false;
-  return watchdog_ms != 0;
+  PlcObjects plc;
+  if (!read_plc_objects(plc, error)) return false;
+  return plc.watchdog_ms != 0;
 }
 
 CommandResult UnitLink::locked_or_failed() {
@@ -201,70 +231,77 @@ CommandResult UnitLink::locked_or_failed() {
 
 CommandResult UnitLink::enable() {
   if (CommandResult r = locked_or_failed(); !r.ok) return r;
-  std::uint16_t statusword = 0;
+  fw::unit::Cia402Master master;
+  PlcObjects plc;
+  MasterProgress progress{};
+  int steps = 0;
   std::string error;
-  if (!read_input(kInputStatusword, 1, &statusword, &error)) return fail(error);
-  if (statusword & sw::fault) return fail("the unit is in Fault: reset the fault first");
-  if ((statusword & kStateMask) == kOperationEnabled) return done("already enabled");
-  if (!write_controlword(kShutdown, &error)) return fail("shutdown (0x06): " + error);
-  if (!wait_status(kStateMask, kReadyToSwitchOn, kWaitTicks, &statusword)) {
-    return fail("the unit did not reach Ready to switch on");
-  }
-  if (!write_controlword(kEnable, &error)) return fail("enable operation (0x0F): " + error);
-  if (!wait_status(kStateMask, kOperationEnabled, kWaitTicks, &statusword)) {
-    return fail("the unit did not reach Operation enabled");
-  }
-  return done("Operation enabled");
+  const auto step = [&](std::uint16_t s, PlcObjects& p) { return master.enable(s, p); };
+  if (!drive(step, plc, progress, steps, &error)) return fail("enable: " + error);
+  if (progress == MasterProgress::refused)
+    return fail("the unit is in Fault: reset the fault first");
+  if (progress == MasterProgress::busy) return fail("the unit did not reach Operation enabled");
+  return done(steps == 1 ? "already enabled" : "Operation enabled");
 }
 
 CommandResult UnitLink::disable() {
   if (CommandResult r = locked_or_failed(); !r.ok) return r;
+  fw::unit::Cia402Master master;
+  PlcObjects plc;
+  MasterProgress progress{};
+  int steps = 0;
   std::string error;
-  if (!write_controlword(kShutdown, &error)) return fail("shutdown (0x06): " + error);
-  std::uint16_t statusword = 0;
-  if (!wait_status(kStateMask, kReadyToSwitchOn, kWaitTicks, &statusword)) {
-    return fail(statusword & sw::fault ? "the unit is in Fault"
-                                       : "the unit did not reach Ready to switch on");
-  }
+  const auto step = [&](std::uint16_t s, PlcObjects& p) { return master.disable(s, p); };
+  if (!drive(step, plc, progress, steps, &error)) return fail("shutdown: " + error);
+  if (progress == MasterProgress::refused) return fail("the unit is in Fault");
+  if (progress == MasterProgress::busy) return fail("the unit did not reach Ready to switch on");
   return done("disabled (Ready to switch on)");
 }
 
 CommandResult UnitLink::fault_reset() {
   if (CommandResult r = locked_or_failed(); !r.ok) return r;
+  fw::unit::Cia402Master master;
+  PlcObjects plc;
+  MasterProgress progress{};
+  int steps = 0;
   std::string error;
-  // The reset is the rising edge of bit 7: clear it first in case it was left set.
-  if (!write_controlword(0, &error) || !write_controlword(cw::fault_reset, &error)) {
-    return fail("fault reset: " + error);
+  const auto step = [&](std::uint16_t s, PlcObjects& p) { return master.fault_reset(s, p); };
+  if (!drive(step, plc, progress, steps, &error)) return fail("fault reset: " + error);
+  if (progress != MasterProgress::done) {
+    PlcObjects released = plc;
+    master.cancel(released);  // bit 7 low again
+    write_plc_objects(plc, released, nullptr);
+    return fail("fault persists: its cause is still present");
   }
-  std::uint16_t statusword = 0;
-  const bool cleared = wait_status(sw::fault, 0, kWaitTicks, &statusword);
-  write_controlword(0, nullptr);
-  if (!cleared) return fail("fault persists: its cause is still present");
   return done("fault reset (Switch on disabled)");
 }
 
 CommandResult UnitLink::set_point(std::int32_t target_nm, bool relative, double velocity_m_s) {
-  std::uint16_t statusword = 0;
-  std::string error;
-  if (!read_input(kInputStatusword, 1, &statusword, &error)) return fail(error);
-  if ((statusword & kStateMask) != kOperationEnabled) return fail("not enabled: enable first");
   if (!(velocity_m_s >= 0) || velocity_m_s * 1e6 > 2147483647.0) {
     return fail("velocity out of range");
   }
+  fw::unit::MasterSetPoint set_point;
+  set_point.target_position_nm = target_nm;
+  set_point.relative = relative;
   const auto velocity_um_s = static_cast<std::uint32_t>(std::llround(velocity_m_s * 1e6));
-  const std::uint16_t mode = relative ? cw::relative : 0;
-  const std::uint16_t base = kEnable | cw::change_set_immediately | mode;
-  // cw, mode of operation, target, profile velocity: one write, bit 4 still clear.
-  std::uint16_t r[6] = {base, static_cast<std::uint16_t>(fw::unit::kModeProfilePosition)};
-  fw::unit::put_i32(r + 2, target_nm);
-  fw::unit::put_u32(r + 4, velocity_um_s);
-  if (!write_holding(0, 6, r, &error)) return fail("set-point: " + error);
-  const std::uint16_t edge = base | cw::new_set_point;
-  if (!write_controlword(edge, &error)) return fail("new set-point: " + error);
-  const bool acknowledged =
-      wait_status(sw::set_point_acknowledge, sw::set_point_acknowledge, kWaitTicks, nullptr);
-  write_controlword(base, nullptr);
-  if (!acknowledged) return fail("set-point not acknowledged by the unit");
+  fw::unit::Cia402Master master;
+  PlcObjects plc;
+  MasterProgress progress{};
+  int steps = 0;
+  std::string error;
+  const auto step = [&](std::uint16_t s, PlcObjects& p) {
+    // The page's speed goes with the target (the same request); the ramps stay the unit's.
+    p.profile_velocity_um_s = velocity_um_s;
+    return master.move(s, set_point, p);
+  };
+  if (!drive(step, plc, progress, steps, &error)) return fail("set-point: " + error);
+  if (progress == MasterProgress::refused) return fail("not enabled: enable first");
+  if (progress == MasterProgress::busy) {
+    PlcObjects released = plc;
+    master.cancel(released);  // bit 4 low again
+    write_plc_objects(plc, released, nullptr);
+    return fail("set-point not acknowledged by the unit");
+  }
   return done("set-point " + format_number(target_nm * 1e-6) + " mm" +
               (relative ? " (relative)" : ""));
 }
@@ -299,11 +336,12 @@ CommandResult UnitLink::jog_stop() {
 
 CommandResult UnitLink::halt(bool on) {
   if (CommandResult r = locked_or_failed(); !r.ok) return r;
-  std::uint16_t controlword = 0;
+  PlcObjects plc;
   std::string error;
-  if (!read_holding(kHoldingControlword, 1, &controlword, &error)) return fail(error);
-  controlword = on ? (controlword | cw::halt) : (controlword & ~cw::halt);
-  if (!write_controlword(controlword, &error)) return fail("halt: " + error);
+  if (!read_plc_objects(plc, &error)) return fail(error);
+  PlcObjects halted = plc;
+  fw::unit::Cia402Master::halt(on, halted);
+  if (!write_plc_objects(plc, halted, &error)) return fail("halt: " + error);
   return done(on ? "halted" : "halt released");
 }
 

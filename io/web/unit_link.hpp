@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "firmware/unit/parameters/unit_parameters.hpp"
+#include "firmware/unit/plc/cia402_master.hpp"
 #include "io/modbus/register_mailbox.hpp"
 
 namespace servopneu::io::web {
@@ -70,9 +71,17 @@ class UnitLink {
                   std::string* error);
   bool write_holding(std::uint16_t address, std::uint16_t count, const std::uint16_t* values,
                      std::string* error);
-  bool write_controlword(std::uint16_t controlword, std::string* error);
-  // Polls the statusword until (sw & mask) == value or about `ticks` ticks passed.
-  bool wait_status(std::uint16_t mask, std::uint16_t value, int ticks, std::uint16_t* last);
+  // The PLC objects (holding 0-16) as the unit holds them.
+  bool read_plc_objects(fw::unit::PlcObjects& plc, std::string* error);
+  // Writes the objects `after` changes from `before`, in one request.
+  bool write_plc_objects(const fw::unit::PlcObjects& before, const fw::unit::PlcObjects& after,
+                         std::string* error);
+  // Steps a command of the CiA 402 master (firmware/unit/plc/cia402_master.hpp) once per
+  // tick on the unit's statusword, writing what each step changes, until it is done or
+  // refused or 50 ticks have passed (progress still busy); false when a request failed.
+  template <typename Step>
+  bool drive(Step step, fw::unit::PlcObjects& plc, fw::unit::MasterProgress& progress,
+             int& steps, std::string* error);
   CommandResult set_point(std::int32_t target_nm, bool relative, double velocity_m_s);
 
   modbus::RegisterMailbox& mailbox_;
