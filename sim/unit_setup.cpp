@@ -63,8 +63,10 @@ std::string refusal(const std::string& source, const UnitParameters& params) {
   }
   for (std::size_t i = 0; i < fw::control::kLawKindCount; ++i) {
     const auto kind = static_cast<fw::control::LawKind>(i);
+    // A sliding mode law by its configuration's name (smc_fig13), as the scenario names it.
+    const char* name = fw::control::choice_name({kind, params.law.smc_configuration});
     if (!fw::control::valid(params.law, kind))
-      return source + ": the unit refused the parameters of law " + fw::control::law_name(kind) +
+      return source + ": the unit refused the parameters of law " + name +
              ": they break the law's own rules (docs/control.md, e.g. s_k1 < s_k2, u0 < u_max)";
   }
   return source + ": the unit refused the [controller] parameters (limits or SSI range)";

@@ -392,6 +392,7 @@ void OperatingWindowServer::Impl::parameters_get(httplib::Response& res) {
                    {"type", d.type == fw::unit::ParamType::i32 ? "i32" : "f32"},
                    {"min", d.min},
                    {"max", d.max},
+                   {"doc", d.doc},
                    {"value", p.value}});
   }
   json laws = json::array();

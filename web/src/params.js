@@ -18,8 +18,10 @@ export class ParameterEditor {
     return this.rows.find((p) => p.name === name);
   }
 
+  // Each law's parameters are its block, named after it (smc.*, pid.*, ...); the sliding
+  // mode block starts with its configuration selector (smc.configuration).
   lawPrefix(kind) {
-    return kind < 8 ? `smc${kind}.` : `${this.laws[kind]}.`;
+    return `${this.laws[kind]}.`;
   }
 
   async load() {
@@ -44,7 +46,7 @@ export class ParameterEditor {
       '<option value="unit">unit, estimator, demand</option></select><table>' +
       // The law's rows without their prefix (the group names the law; the title has it all).
       // Long names break after a dot or an underscore, not inside a word.
-      rows.map((p) => `<tr><td title="${p.name}">${breakable(group === 'law' ? p.name.slice(prefix.length) : p.name)}</td>` +
+      rows.map((p) => `<tr><td title="${p.name} (holding ${p.address}): ${p.doc}">${breakable(group === 'law' ? p.name.slice(prefix.length) : p.name)}</td>` +
         `<td><input data-name="${p.name}" type="text"` +
         ` inputmode="decimal" value="${shownText(p, p.value)}" title="${shownRange(p).text}"></td>` +
         `<td class="unit">${shownUnit(p.unit)}</td>` +
