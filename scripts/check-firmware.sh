@@ -7,7 +7,8 @@ set -uo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 source "$root/targets/cortex-m4/flags.sh"
 require_tools check-firmware "$ARM_CXX"
-allowed='^(cstdint|cstddef|cmath|array|limits|algorithm|concepts|type_traits)$'
+# <utility> is for std::index_sequence (compile-time only, part of the freestanding library).
+allowed='^(cstdint|cstddef|cmath|array|limits|algorithm|concepts|type_traits|utility)$'
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fail=0

@@ -261,9 +261,24 @@ try {
   check(stateTrig.rows === 101 && stateTrig.pre === 50 &&
     /Operation enabled → Ready to switch on/.test(await page.textContent('#trig-status')),
     `state trigger on the disable: ${await page.textContent('#trig-status')}`);
-  await page.selectOption('#law', '7');
+  // The selector lists the law kinds (law_kind); a thesis figure is the configuration of
+  // the one sliding mode block (smc.configuration), which writes that figure's preset.
+  const lawValue = (name) => page.$eval('#law',
+    (select, n) => [...select.options].find((o) => o.text === `${o.value} ${n}`).value, name);
+  const pid = await lawValue('pid');
+  await page.selectOption('#law', pid);
   check((await act('#law-apply')) === 'written', 'law choice written after disable');
-  check((await page.inputValue('#law')) === '7', 'law smc_fig17_18 chosen after disable');
+  check((await page.inputValue('#law')) === pid, 'law pid chosen after disable');
+  await page.waitForSelector('#params input[data-name="pid.kp"]');
+  check(true, 'the editor shows the pid block');
+  const smc = await lawValue('smc');
+  await page.selectOption('#law', smc);
+  check((await act('#law-apply')) === 'written', 'law smc chosen again');
+  const configuration = '#params input[data-name="smc.configuration"]';
+  await page.waitForSelector(configuration);
+  await page.fill(configuration, '7');
+  check((await act('#params button[data-apply="smc.configuration"]')) === 'written',
+    'smc.configuration = 7 (fig17_18) written');
   const row = 'smc.reaching.u_max';
   const input = `#params input[data-name="${row}"]`;
   await page.waitForSelector(input);

@@ -37,9 +37,10 @@ STATUS_FAULT = 1 << 3
 VALVE_MV = 11                  # input 11: the DAC's output around 5 V, mV (docs/plc.md)
 STORE_COMMAND = 100            # holding 100: 1 = save
 UNIT_HEALTH = 100              # input 100-117
-# Rows 4-6 (holding 118-123): max_velocity, max_acceleration, quick_stop_deceleration.
-# Two sets that differ in every row: a torn file would mix them (or fail its CRC).
-PARAM_ROWS_ADDRESS = 118
+# max_velocity, max_acceleration, quick_stop_deceleration: three i32 objects of the unit
+# block (holding 1008-1013, docs/plc.md). Two sets that differ in every object: a torn
+# file would mix them (or fail its CRC).
+PARAM_ROWS_ADDRESS = 1008
 PARAM_SETS = ([300_000, 3_000_000, 10_000_000], [250_000, 2_500_000, 9_000_000])
 WATCHDOG_MS = 100
 
