@@ -33,8 +33,8 @@ struct Row {
 
 // What one tick runs; the replay uses the defaults, the benchmarks vary them.
 struct TickConfig {
-  fw::control::LawKind law = fw::control::LawKind::smc;
-  bool with_law = true;  // false: u = 0, to measure the tick around the law
+  fw::control::LawChoice law{};  // a sliding mode configuration or another law of the bank
+  bool with_law = true;          // false: u = 0, to measure the tick around the law
   fw::estimation::EstimatorKind estimator = fw::estimation::EstimatorKind::kalman;
   fw::motion::DemandKind demand = fw::motion::DemandKind::scurve;
 };
@@ -50,7 +50,11 @@ class ReplayUnit {
     ec.kalman.quantum_m = kUmToM;
     estimator_.configure(ec);
     demand_.configure({cfg.demand, {0.3f, 3.0f, 100.0f}, {0.005f, 2.0f}});
-    laws_.select(cfg.law);
+    fw::control::LawParams<float> params;
+    params.smc_configuration = cfg.law.smc;
+    params.smc = fw::control::smc_preset<float>(cfg.law.smc);
+    laws_ = fw::control::LawBank<float>(params);
+    laws_.select(cfg.law.kind);
   }
 
   Row step(std::uint32_t k, const SsiSample& sample) {
@@ -110,13 +114,14 @@ inline void format(const Row& r, char (&line)[kLineChars]) {
   *p = '\0';
 }
 
-// Runs the whole sequence once per law, handing each formatted line to `sink(const char*)`.
+// Runs the whole sequence once per law choice (every sliding mode configuration, then
+// the other laws), handing each formatted line to `sink(const char*)`.
 template <typename Sink>
 void run(Sink&& sink, std::uint32_t repeat = 1) {
   for (std::uint32_t rep = 0; rep < repeat; ++rep) {
-    for (std::size_t law = 0; law < fw::control::kLawKindCount; ++law) {
+    for (std::size_t law = 0; law < fw::control::kLawChoiceCount; ++law) {
       TickConfig cfg;
-      cfg.law = static_cast<fw::control::LawKind>(law);
+      cfg.law = fw::control::law_choice(law);
       ReplayUnit unit(cfg);
       char line[kLineChars];
       std::uint32_t k = 0;

@@ -7,7 +7,7 @@
 //   est_<kind>   SSI + one estimator
 //   demand_<k>   one demand generator (with the replay's two set-points)
 //   tick_no_law  SSI + estimator + demand + DAC, u = 0
-//   tick_<law>   the full tick with one law of the LawBank
+//   tick_<law>   the full tick with one law choice (each smc configuration, each other law)
 #include <cstddef>
 #include <cstdint>
 
@@ -21,7 +21,7 @@ inline constexpr std::size_t kFirstEstimator = 2;
 inline constexpr std::size_t kFirstDemand = kFirstEstimator + kEstimatorWorkloads;
 inline constexpr std::size_t kTickNoLaw = kFirstDemand + kDemandWorkloads;
 inline constexpr std::size_t kFirstLaw = kTickNoLaw + 1;
-inline constexpr std::size_t kWorkloadCount = kFirstLaw + fw::control::kLawKindCount;
+inline constexpr std::size_t kWorkloadCount = kFirstLaw + fw::control::kLawChoiceCount;
 inline constexpr std::size_t kTicksPerWorkload = sizeof(kReplayInput) / sizeof(kReplayInput[0]);
 
 // Writes the workload's name into out (no allocation; at most 31 characters).
@@ -42,7 +42,7 @@ inline void workload_name(std::size_t w, char (&out)[32]) {
     name = "tick_no_law";
   } else if (w < kWorkloadCount) {
     prefix = "tick_";
-    name = fw::control::law_name(static_cast<fw::control::LawKind>(w - kFirstLaw));
+    name = fw::control::choice_name(fw::control::law_choice(w - kFirstLaw));
   }
   std::size_t i = 0;
   for (const char* p = prefix; *p != '\0' && i < 31; ++p) out[i++] = *p;
@@ -88,7 +88,7 @@ void run_workload(std::size_t w, Sink&& sink) {
   } else if (w < kWorkloadCount) {
     TickConfig cfg;
     cfg.with_law = w != kTickNoLaw;
-    if (cfg.with_law) cfg.law = static_cast<fw::control::LawKind>(w - kFirstLaw);
+    if (cfg.with_law) cfg.law = fw::control::law_choice(w - kFirstLaw);
     ReplayUnit unit(cfg);
     std::uint32_t k = 0;
     for (const SsiSample& s : kReplayInput) sink(static_cast<float>(unit.step(k++, s).dac));
