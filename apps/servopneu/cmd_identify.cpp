@@ -14,23 +14,10 @@
 
 namespace servopneu::app {
 
-namespace {
-
-struct IdentifyOptions {
-  std::string scenario;
-  std::string out_dir;
-  std::vector<std::string> overrides;
-};
-
-}  // namespace
-
 void add_identify_command(CLI::App& app, int& exit_code) {
-  static IdentifyOptions options;
+  static ScenarioRunOptions options;
   auto* cmd = app.add_subcommand("identify", "commission the twin: movement test, identification");
-  cmd->add_option("scenario", options.scenario, "scenario file (TOML)")->required();
-  cmd->add_option("--out", options.out_dir, "output folder for identified.json and trace.csv")
-      ->required();
-  cmd->add_option("--set", options.overrides, "override a key: section.key=value (repeatable)");
+  add_scenario_run_options(cmd, options, "output folder for identified.json and trace.csv");
   cmd->callback([&exit_code] {
     sim::Scenario scenario;
     try {

@@ -14,23 +14,10 @@
 
 namespace servopneu::app {
 
-namespace {
-
-struct RunOptions {
-  std::string scenario;
-  std::string out_dir;
-  std::vector<std::string> overrides;
-};
-
-}  // namespace
-
 void add_run_command(CLI::App& app, int& exit_code) {
-  static RunOptions options;
+  static ScenarioRunOptions options;
   auto* cmd = app.add_subcommand("run", "run one scenario on the twin");
-  cmd->add_option("scenario", options.scenario, "scenario file (TOML)")->required();
-  cmd->add_option("--out", options.out_dir, "output folder for trace.csv and summary.json")
-      ->required();
-  cmd->add_option("--set", options.overrides, "override a key: section.key=value (repeatable)");
+  add_scenario_run_options(cmd, options, "output folder for trace.csv and summary.json");
   cmd->callback([&exit_code] {
     sim::Scenario scenario;
     try {
