@@ -107,6 +107,26 @@ bool FileParameterStore::load(std::uint8_t* buffer, std::size_t capacity, std::s
   return true;
 }
 
+std::size_t FileParameterStore::remove_stale_temporaries() {
+  namespace fs = std::filesystem;
+  const fs::path prefix(temporary_prefix());
+  const std::string name_prefix = prefix.filename().string();
+  fs::path dir = prefix.parent_path();
+  if (dir.empty()) dir = ".";
+  std::error_code ec;
+  std::size_t removed = 0;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.size() != name_prefix.size() + 6 || name.compare(0, name_prefix.size(), name_prefix))
+      continue;
+    // symlink_status: a planted symlink is removed itself, never followed.
+    const fs::file_status st = fs::symlink_status(it->path(), ec);
+    if (ec || fs::is_directory(st)) continue;
+    if (fs::remove(it->path(), ec)) ++removed;
+  }
+  return removed;
+}
+
 bool FileParameterStore::save(const std::uint8_t* data, std::size_t size) {
   std::string name = temporary_prefix() + "XXXXXX";
   std::vector<char> tmp(name.begin(), name.end());

@@ -10,6 +10,7 @@
 // a predictable name is never followed or overwritten.
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
 #include <mutex>
 #include <string>
 #include <utility>
@@ -35,6 +36,10 @@ class FileParameterStore final : public fw::unit::ParameterStore {
   std::string last_load_message() const;
   // Temporary files are named this prefix and six unique characters.
   std::string temporary_prefix() const { return path_ + ".tmp-"; }
+  // Deletes the temporary files that saves interrupted by a crash or a kill left behind
+  // (the prefix and six characters; a directory of that name is left alone). Called at
+  // boot, when no save of this unit can be under way; returns how many were deleted.
+  std::size_t remove_stale_temporaries();
 
  private:
   bool fail_load(LoadError error, std::string message);
@@ -101,6 +106,10 @@ BootLoad load_at_boot(FileParameterStore& store, Unit& unit) {
   std::uint8_t bytes[2 * kBlobSize];
   std::size_t size = 0;
   const std::string& path = store.path();
+  const std::size_t stale = store.remove_stale_temporaries();
+  if (stale > 0)
+    std::fprintf(stderr, "servopneu: %s: deleted %zu temporary file(s) of interrupted saves\n",
+                 path.c_str(), stale);
   const std::string fault =
       ": the current parameters stay in force and the unit is in fault "
       "0x6320 (parameter error) until a valid set is applied";

@@ -74,6 +74,34 @@ TEST(ParameterFileSafety, APlantedTemporarySymlinkIsNeitherFollowedNorOverwritte
   EXPECT_EQ(read_text(store.path()), std::string(blob.begin(), blob.end()));
 }
 
+// A save killed between mkstemp and rename leaves params.bin.tmp-XXXXXX behind; the next
+// boot deletes exactly those (a planted symlink itself, not its target), nothing else.
+TEST(ParameterFileSafety, BootDeletesTheTemporariesOfInterruptedSaves) {
+  TempDir dir;
+  FileParameterStore store(dir.file("params.bin"));
+  const std::string victim = dir.file("victim.txt");
+  { std::ofstream(victim) << "precious"; }
+  { std::ofstream(store.temporary_prefix() + "a1B2c3") << "half a blob"; }
+  { std::ofstream(store.temporary_prefix() + "zzzzzz") << "another"; }
+  fs::create_symlink(victim, store.temporary_prefix() + "s1s2s3");
+  fs::create_directory(store.temporary_prefix() + "dir123");
+  { std::ofstream(store.temporary_prefix() + "toolong7") << "not ours"; }
+  { std::ofstream(dir.file("other.bin.tmp-abcdef")) << "another file's"; }
+  const auto blob = valid_blob();
+  write_bytes(store.path(), blob);
+  servopneu::test::UnitBench<> b;
+  EXPECT_EQ(load_at_boot(store, b.unit).outcome, BootLoad::Outcome::loaded);
+  EXPECT_FALSE(fs::exists(fs::symlink_status(store.temporary_prefix() + "a1B2c3")));
+  EXPECT_FALSE(fs::exists(fs::symlink_status(store.temporary_prefix() + "zzzzzz")));
+  EXPECT_FALSE(fs::exists(fs::symlink_status(store.temporary_prefix() + "s1s2s3")));
+  EXPECT_EQ(read_text(victim), "precious");
+  EXPECT_TRUE(fs::is_directory(store.temporary_prefix() + "dir123"));
+  EXPECT_TRUE(fs::exists(store.temporary_prefix() + "toolong7"));
+  EXPECT_TRUE(fs::exists(dir.file("other.bin.tmp-abcdef")));
+  EXPECT_EQ(read_text(store.path()), std::string(blob.begin(), blob.end()));
+  EXPECT_EQ(store.remove_stale_temporaries(), 0u);
+}
+
 TEST(ParameterFileSafety, AFifoIsRefusedWithoutWaitingForAWriter) {
   TempDir dir;
   FileParameterStore store(dir.file("params.bin"));
