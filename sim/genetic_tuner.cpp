@@ -141,11 +141,18 @@ std::string genetic_check(const std::vector<ParameterBound>& bounds, const Genet
   if (!(o.mutation_sigma >= 0.0)) return "mutation_sigma must be >= 0";
   if (!(o.sbx_eta >= 0.0)) return "sbx_eta must be >= 0";
   if (!(o.blend_alpha >= 0.0)) return "blend_alpha must be >= 0";
+  for (const auto& point : o.initial)
+    if (point.size() != bounds.size())
+      return "an initial point has " + std::to_string(point.size()) + " values for " +
+             std::to_string(bounds.size()) + " parameters";
+  for (const auto& point : o.initial)
+    for (double x : point)
+      if (!std::isfinite(x)) return "an initial point must be finite";
   return {};
 }
 
 GeneticResult genetic_minimize(const std::vector<ParameterBound>& bounds, const CostFunction& cost,
-                               const GeneticOptions& o) {
+                               const GeneticOptions& o, const GenerationCallback& on_generation) {
   if (const std::string why = genetic_check(bounds, o); !why.empty())
     throw std::invalid_argument("genetic_minimize: " + why);
   const unsigned threads =
@@ -161,9 +168,16 @@ GeneticResult genetic_minimize(const std::vector<ParameterBound>& bounds, const 
     for (std::size_t g = 0; g < bounds.size(); ++g)
       ind.genes[g] = bounds[g].min + rng.uniform() * (bounds[g].max - bounds[g].min);
   }
+  for (std::size_t k = 0; k < o.initial.size() && k < pop.size(); ++k)
+    for (std::size_t g = 0; g < bounds.size(); ++g)
+      pop[k].genes[g] = std::clamp(o.initial[k][g], bounds[g].min, bounds[g].max);
+  const auto report = [&](std::size_t gen, double best_cost) {
+    if (on_generation) on_generation({gen, o.generations, best_cost, r.evaluations});
+  };
   evaluate(pop, cost, threads, r.evaluations);
   std::vector<std::size_t> order = ranking(pop);
   record(pop, order[0], r);
+  report(0, pop[order[0]].cost);
 
   for (std::size_t gen = 0; gen < o.generations && pop[order[0]].cost > o.target_cost; ++gen) {
     std::vector<Individual> next;
@@ -182,6 +196,7 @@ GeneticResult genetic_minimize(const std::vector<ParameterBound>& bounds, const 
     evaluate(pop, cost, threads, r.evaluations);
     order = ranking(pop);
     record(pop, order[0], r);
+    report(gen + 1, pop[order[0]].cost);
   }
   r.best = pop[order[0]].genes;
   r.best_cost = pop[order[0]].cost;

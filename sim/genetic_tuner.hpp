@@ -35,7 +35,21 @@ struct GeneticOptions {
   std::uint64_t seed = 1;
   unsigned threads = 1;         // cost evaluations in parallel; 0 = hardware threads
   double target_cost = -1e300;  // stop early once the best cost is <= this
+  // Known points (e.g. the current parameters) that replace the first random individuals
+  // of the initial population, clamped into the bounds. With elitism the result is then
+  // never worse than the best of them. The random draws are the same with or without them.
+  std::vector<std::vector<double>> initial;
 };
+
+// Called after each generation is evaluated: generation 0 is the initial population, the
+// last is `generations` (or earlier when target_cost stops the run).
+struct GenerationReport {
+  std::size_t generation = 0;
+  std::size_t generations = 0;
+  double best_cost = 0.0;
+  std::size_t evaluations = 0;  // so far
+};
+using GenerationCallback = std::function<void(const GenerationReport&)>;
 
 struct GeneticResult {
   std::vector<double> best;  // best parameters found
@@ -52,6 +66,7 @@ std::string genetic_check(const std::vector<ParameterBound>& bounds, const Genet
 
 // Throws std::invalid_argument with genetic_check()'s text when the input is unusable.
 GeneticResult genetic_minimize(const std::vector<ParameterBound>& bounds, const CostFunction& cost,
-                               const GeneticOptions& options = {});
+                               const GeneticOptions& options = {},
+                               const GenerationCallback& on_generation = {});
 
 }  // namespace servopneu::sim

@@ -24,8 +24,6 @@
 
 namespace servopneu::sim {
 
-namespace {
-
 std::string number_text(double x) {
   char buffer[32];
   const auto result = std::to_chars(buffer, buffer + sizeof buffer, x);
@@ -34,6 +32,8 @@ std::string number_text(double x) {
   if (text.find_first_of(".en") == std::string::npos) text += ".0";
   return text;
 }
+
+namespace {
 
 std::string quoted(const std::string& s) {
   std::string out = "\"";

@@ -49,6 +49,10 @@ struct SweepPoint {
 // or bad combination (naming the point's values).
 std::vector<SweepPoint> expand_grid(const Grid& grid);
 
+// A double as TOML value text that reads back to the same double (shortest form, "5.0"
+// rather than "5", which TOML would read as an integer).
+std::string number_text(double x);
+
 // A value as a person reads it: strings without their quotes.
 std::string display_value(const std::string& toml_text);
 

@@ -1,153 +1,189 @@
-// `servopneu tune SCENARIO.toml --param KEY=MIN:MAX ... --out DIR`: genetic tuning of any
-// law's parameters on the closed-loop twin (the thesis's genetic algorithm method), seeded
-// and reproducible. Writes DIR/tuned.toml (the keys to paste into a scenario),
-// DIR/history.csv and DIR/summary.json.
-#include <cmath>
+// `servopneu tune GRID_OR_SCENARIO.toml --param KEY=MIN:MAX ... --out DIR`: genetic tuning
+// of any law's parameters on the closed-loop twin for an operating window: the robust
+// cost over every case of a sweep grid (or the one move of a scenario), seeded and
+// reproducible, parallel, with its progress on stderr. Writes DIR/tuned.toml (a scenario
+// `servopneu run` loads), DIR/tuned_grid.toml (the grid over it, for `servopneu sweep`),
+// DIR/history.csv and DIR/summary.json (docs/experiments.md "Tuning").
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
 #include <iostream>
+#include <memory>
 #include <sstream>
-#include <thread>
 
 #include "apps/servopneu/commands.hpp"
-#include "sim/closed_loop.hpp"
-#include "sim/genetic_tuner.hpp"
+#include "sim/grid_tuner.hpp"
 #include "sim/output_files.hpp"
-#include "sim/scenario.hpp"
 #include "sim/scenario_error.hpp"
-#include "sim/scenario_keys.hpp"
 
 namespace servopneu::app {
 
 namespace {
 
 struct TuneOptions {
-  std::string scenario;
+  std::string cases;
   std::vector<std::string> params;
   std::vector<std::string> overrides;
   std::string out_dir;
+  std::string holdout;
   std::size_t generations = 20;
   std::size_t population = 24;
   std::uint64_t seed = 1;
-  unsigned jobs = 0;
+  unsigned threads = 0;
+  bool progress = false;
+  sim::RobustCostOptions cost;
 };
 
-struct TunedKey {
-  const sim::KeySpec* key;
-  sim::ParameterBound bound;
-};
-
-TunedKey parse_param(const std::string& text) {
-  const std::string where = "--param " + text;
-  const auto eq = text.find('=');
-  const auto colon = text.find(':', eq == std::string::npos ? 0 : eq);
-  if (eq == std::string::npos || colon == std::string::npos)
-    throw sim::ScenarioError(where + ": expected section.key=MIN:MAX");
-  const sim::KeySpec* key = sim::find_scenario_key(text.substr(0, eq));
-  if (!key) throw sim::ScenarioError(where + ": unknown key '" + text.substr(0, eq) + "'");
-  if (key->type != sim::KeyType::number)
-    throw sim::ScenarioError(where + ": only real-valued keys can be tuned; " + key->path + " is " +
-                             key->allowed());
-  TunedKey tuned{key, {}};
-  try {
-    tuned.bound.min = std::stod(text.substr(eq + 1, colon - eq - 1));
-    tuned.bound.max = std::stod(text.substr(colon + 1));
-  } catch (const std::exception&) {
-    throw sim::ScenarioError(where + ": MIN and MAX must be numbers");
-  }
-  if (!(tuned.bound.min < tuned.bound.max) || tuned.bound.min < key->min ||
-      tuned.bound.max > key->max)
-    throw sim::ScenarioError(where + ": need MIN < MAX within the key's range, " + key->allowed());
-  return tuned;
+// A bar redrawn in place on a terminal (or with --progress), one plain line per
+// generation otherwise, so that a log stays readable.
+sim::GenerationCallback generation_progress(bool bar) {
+  const auto start = std::chrono::steady_clock::now();
+  return [bar, start](const sim::GenerationReport& g) {
+    const double elapsed_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    // Generation 0 (the initial population) is one of generations + 1 equal rounds.
+    const double rounds = static_cast<double>(g.generations + 1);
+    const double done = static_cast<double>(g.generation + 1);
+    const double eta_s = elapsed_s / done * (rounds - done);
+    if (bar) {
+      constexpr int kWidth = 30;
+      const int filled = static_cast<int>(kWidth * done / rounds);
+      std::fprintf(stderr, "\rtune [%s%s] generation %zu/%zu  best cost %.4g s  %.0f s left ",
+                   std::string(static_cast<std::size_t>(filled), '#').c_str(),
+                   std::string(static_cast<std::size_t>(kWidth - filled), '.').c_str(),
+                   g.generation, g.generations, g.best_cost, eta_s);
+      if (g.generation == g.generations) std::fputc('\n', stderr);
+    } else {
+      std::fprintf(stderr,
+                   "tune: generation %zu/%zu, best cost %.6g s, %zu candidates, %.1f s, "
+                   "about %.0f s left\n",
+                   g.generation, g.generations, g.best_cost, g.evaluations, elapsed_s, eta_s);
+    }
+    std::fflush(stderr);
+  };
 }
 
-// What the tuner minimizes: the integrated absolute error of the move (mm s), plus
-// penalties that make the thesis's targets binding: overshoot beyond 0.5 mm and a final
-// error of more than one count. A run the unit faulted on is as bad as it gets.
-double move_cost(const sim::RunResult& run) {
-  const auto& m = run.summary["metrics"];
-  const auto t = run.trace.column("t_s");
-  const auto x = run.trace.column("x_m");
-  const auto y_d = run.trace.column("y_d_m");
-  double iae_mm_s = 0;
-  for (std::size_t i = 1; i < t.size(); ++i)
-    iae_mm_s += std::abs(y_d[i] - x[i]) * 1e3 * (t[i] - t[i - 1]);
-  const double overshoot = m["overshoot_mm"].get<double>();
-  const double counts = std::abs(m["final_error_counts"].get<double>());
-  double cost = iae_mm_s + 20.0 * std::max(0.0, overshoot - 0.5) + 0.05 * std::max(0.0, counts - 1);
-  if (run.summary["unit"]["error_code"].get<int>() != 0) cost += 1e6;
-  return std::isfinite(cost) ? cost : 1e9;
+// What summary.json says of one parameter set on one set of cases.
+nlohmann::json figures(const sim::RobustCost& cost, const sim::SweepResult& runs) {
+  nlohmann::json out = cost.to_json();
+  const nlohmann::json sweep = sim::sweep_summary(runs);
+  for (const char* key : {"percentiles", "by_key", "failing"}) out[key] = sweep[key];
+  return out;
 }
 
 int tune(const TuneOptions& options) {
-  sim::Scenario base;
-  std::vector<TunedKey> tuned;
+  sim::TuneCases cases, holdout;
+  std::vector<sim::TunedParameter> parameters;
+  sim::GridTuneOptions tune;
+  tune.ga.generations = options.generations;
+  tune.ga.population = options.population;
+  tune.ga.seed = options.seed;
+  tune.cost = options.cost;
+  tune.jobs = options.threads;
   try {
-    base = sim::load_scenario(options.scenario, options.overrides);
-    for (const auto& p : options.params) tuned.push_back(parse_param(p));
+    cases = sim::load_tune_cases(options.cases, options.overrides);
+    parameters = sim::parse_tuned_parameters(options.params, cases);
+    if (!options.holdout.empty()) {
+      holdout = sim::load_tune_cases(options.holdout, options.overrides);
+      sim::parse_tuned_parameters(options.params, holdout);  // the same checks there
+    }
+    std::vector<sim::ParameterBound> bounds;
+    for (const auto& p : parameters) bounds.push_back(p.bound);
+    std::string why = sim::genetic_check(bounds, tune.ga);
+    if (why.empty()) why = sim::robust_cost_check(tune.cost);
+    if (!why.empty()) throw sim::ScenarioError(why);
   } catch (const sim::ScenarioError& e) {
     std::cerr << "servopneu: error: " << e.what() << "\n";
     return kExitBadInput;
   }
-  if (tuned.empty() || !base.closed_loop) {
-    std::cerr << "servopneu: error: tune needs a closed-loop scenario and at least one --param\n";
-    return kExitBadInput;
+  const unsigned jobs = options.threads ? options.threads : sim::default_jobs();
+  std::cerr << "servopneu: tuning " << parameters.size() << " parameters on " << cases.points.size()
+            << " cases of " << options.cases << ": " << options.generations << " generations x "
+            << options.population << " on " << jobs << " threads\n";
+  const bool bar = options.progress || ::isatty(STDERR_FILENO) == 1;
+  sim::GridTuneResult result;
+  nlohmann::json held_out;
+  try {
+    result = sim::tune_on_cases(cases, parameters, tune, generation_progress(bar));
+    if (!options.holdout.empty()) {
+      sim::SweepResult initial_runs, tuned_runs;
+      const auto initial =
+          sim::cost_on_cases(holdout, parameters, result.initial, tune.cost, jobs, &initial_runs);
+      const auto tuned =
+          sim::cost_on_cases(holdout, parameters, result.ga.best, tune.cost, jobs, &tuned_runs);
+      held_out = {{"file", options.holdout},
+                  {"initial", figures(initial, initial_runs)},
+                  {"tuned", figures(tuned, tuned_runs)}};
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "servopneu: tune failed: " << e.what() << "\n";
+    return kExitRunFailed;
   }
-  auto scenario_for = [&](const std::vector<double>& x) {
-    sim::Scenario s = base;
-    for (std::size_t i = 0; i < tuned.size(); ++i) {
-      sim::KeyValue v;
-      v.number = x[i];
-      tuned[i].key->apply(s, v);
-    }
-    return s;
-  };
-  std::vector<sim::ParameterBound> bounds;
-  for (const auto& t : tuned) bounds.push_back(t.bound);
-  sim::GeneticOptions ga;
-  ga.generations = options.generations;
-  ga.population = options.population;
-  ga.seed = options.seed;
-  ga.threads = options.jobs == 0 ? std::thread::hardware_concurrency() : options.jobs;
-  const auto cost = [&](const std::vector<double>& x) {
-    try {
-      return move_cost(sim::run_closed_loop(scenario_for(x)));
-    } catch (const std::exception&) {
-      return 1e9;  // a parameter set the unit refuses
-    }
-  };
-  const sim::GeneticResult result = sim::genetic_minimize(bounds, cost, ga);
 
-  std::ostringstream toml;
-  toml << "# servopneu tune " << options.scenario << " (seed " << options.seed << ", "
-       << options.generations << " generations x " << options.population << "), cost "
-       << result.best_cost << "\n";
-  std::string section;
-  for (std::size_t i = 0; i < tuned.size(); ++i) {
-    const std::string& path = tuned[i].key->path;
-    const auto dot = path.find('.');
-    if (path.substr(0, dot) != section) {
-      section = path.substr(0, dot);
-      toml << "[" << section << "]\n";
-    }
-    toml.precision(9);
-    toml << path.substr(dot + 1) << " = " << result.best[i] << "\n";
-  }
+  std::ostringstream header;
+  header << "# servopneu tune " << options.cases << " (seed " << options.seed << ", "
+         << options.generations << " generations x " << options.population << "): robust cost "
+         << result.tuned_cost.cost_s << " s (initial " << result.initial_cost.cost_s
+         << " s), pass rate " << result.tuned_cost.passed << "/" << result.tuned_cost.cases
+         << " (initial " << result.initial_cost.passed << "/" << result.initial_cost.cases
+         << ")\n# the base scenario " << cases.grid.base_path
+         << " with the tuned keys written in; comments of the base are not kept.\n";
   std::ostringstream history;
-  history << "generation,best_cost,mean_cost\n";
-  for (std::size_t g = 0; g < result.best_cost_history.size(); ++g)
-    history << g << "," << result.best_cost_history[g] << "," << result.mean_cost_history[g]
-            << "\n";
-  const sim::RunResult best = sim::run_closed_loop(scenario_for(result.best));
-  nlohmann::json summary = {{"best_cost", result.best_cost},
-                            {"evaluations", result.evaluations},
-                            {"metrics", best.summary["metrics"]}};
-  for (std::size_t i = 0; i < tuned.size(); ++i)
-    summary["best"][tuned[i].key->path] = result.best[i];
-  sim::ensure_output_dir(options.out_dir);
-  sim::write_file_atomically(options.out_dir + "/tuned.toml", toml.str());
-  sim::write_file_atomically(options.out_dir + "/history.csv", history.str());
-  sim::write_file_atomically(options.out_dir + "/summary.json", summary.dump(2) + "\n");
-  std::cout << toml.str() << "servopneu: " << result.evaluations
-            << " runs; metrics of the best: " << best.summary["metrics"].dump() << "\n";
+  history << "generation,best_cost_s,mean_cost_s\n";
+  for (std::size_t g = 0; g < result.ga.best_cost_history.size(); ++g)
+    history << g << "," << sim::number_text(result.ga.best_cost_history[g]) << ","
+            << sim::number_text(result.ga.mean_cost_history[g]) << "\n";
+  nlohmann::json summary = {{"cases_file", options.cases},
+                            {"from_grid", cases.from_grid},
+                            {"base", cases.grid.base_path},
+                            {"cases", cases.points.size()},
+                            {"pass_criterion", sim::kPassCriterion},
+                            {"cost_definition", sim::robust_cost_definition(tune.cost)},
+                            {"seed", options.seed},
+                            {"generations", options.generations},
+                            {"population", options.population},
+                            {"threads", jobs},
+                            {"evaluations", result.ga.evaluations},
+                            {"runs", result.runs},
+                            {"wall_s", result.wall_s},
+                            {"initial", figures(result.initial_cost, result.initial_runs)},
+                            {"tuned", figures(result.tuned_cost, result.tuned_runs)}};
+  if (!held_out.is_null()) summary["held_out"] = held_out;
+  for (std::size_t i = 0; i < parameters.size(); ++i)
+    summary["parameters"].push_back({{"key", parameters[i].key->path},
+                                     {"min", parameters[i].bound.min},
+                                     {"max", parameters[i].bound.max},
+                                     {"initial", result.initial[i]},
+                                     {"tuned", result.ga.best[i]}});
+  try {
+    sim::ensure_output_dir(options.out_dir);
+    sim::write_file_atomically(
+        options.out_dir + "/tuned.toml",
+        sim::tuned_scenario_toml(cases, parameters, result.ga.best, header.str()));
+    if (cases.from_grid)
+      sim::write_file_atomically(options.out_dir + "/tuned_grid.toml",
+                                 sim::tuned_grid_toml(cases.grid, "tuned.toml"));
+    sim::write_file_atomically(options.out_dir + "/history.csv", history.str());
+    sim::write_file_atomically(options.out_dir + "/summary.json", summary.dump(2) + "\n");
+  } catch (const std::exception& e) {
+    std::cerr << "servopneu: tune failed: " << e.what() << "\n";
+    return kExitRunFailed;
+  }
+  for (const auto& line : sim::parameter_overrides(parameters, result.ga.best))
+    std::cout << line << "\n";
+  std::printf(
+      "servopneu: %zu runs in %.1f s; robust cost %.4g s -> %.4g s; pass %zu/%zu -> %zu/%zu on "
+      "the cases",
+      result.runs, result.wall_s, result.initial_cost.cost_s, result.tuned_cost.cost_s,
+      result.initial_cost.passed, result.initial_cost.cases, result.tuned_cost.passed,
+      result.tuned_cost.cases);
+  if (!held_out.is_null())
+    std::printf(", %zu/%zu -> %zu/%zu held out", held_out["initial"]["passed"].get<std::size_t>(),
+                held_out["initial"]["cases"].get<std::size_t>(),
+                held_out["tuned"]["passed"].get<std::size_t>(),
+                held_out["tuned"]["cases"].get<std::size_t>());
+  std::printf("; written to %s\n", options.out_dir.c_str());
   return 0;
 }
 
@@ -155,17 +191,33 @@ int tune(const TuneOptions& options) {
 
 void add_tune_command(CLI::App& app, int& exit_code) {
   static TuneOptions options;
-  auto* cmd =
-      app.add_subcommand("tune", "tune a law's parameters with a genetic algorithm on the twin");
-  cmd->add_option("scenario", options.scenario, "closed-loop scenario (TOML)")->required();
+  auto* cmd = app.add_subcommand(
+      "tune", "tune a law's parameters with a genetic algorithm over a grid of cases on the twin");
+  cmd->add_option("cases", options.cases,
+                  "grid file (the cases, docs/experiments.md) or one closed-loop scenario (TOML)")
+      ->required();
   cmd->add_option("--param", options.params, "a key to tune and its bounds: section.key=MIN:MAX")
       ->required();
-  cmd->add_option("--set", options.overrides, "override a key of the scenario");
+  cmd->add_option("--set", options.overrides, "override a key in every case");
   cmd->add_option("--out", options.out_dir, "output folder")->required();
+  cmd->add_option("--holdout", options.holdout,
+                  "a grid (or scenario) the tuned values are judged on too, not tuned on");
   cmd->add_option("--generations", options.generations)->capture_default_str();
   cmd->add_option("--population", options.population)->capture_default_str();
   cmd->add_option("--seed", options.seed)->capture_default_str();
-  cmd->add_option("--jobs", options.jobs, "threads (0 = all cores)");
+  cmd->add_option("--threads,--jobs", options.threads, "threads (default: all cores)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--progress", options.progress,
+                "draw the progress bar even when stderr is not a terminal");
+  cmd->add_option("--quantile", options.cost.quantile_percent,
+                  "the high quantile of the case costs in the robust cost, percent")
+      ->capture_default_str();
+  cmd->add_option("--quantile-weight", options.cost.quantile_weight,
+                  "its weight in the robust cost")
+      ->capture_default_str();
+  cmd->add_option("--fail-weight", options.cost.fail_weight_s,
+                  "seconds added per unit of the failed fraction of cases")
+      ->capture_default_str();
   cmd->callback([&exit_code] { exit_code = tune(options); });
 }
 

@@ -15,6 +15,10 @@ if(TARGET servopneu)
            COMMAND ${SERVOPNEU_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/report_test.py
                    $<TARGET_FILE:servopneu> ${PROJECT_SOURCE_DIR})
   set_tests_properties(e2e.report PROPERTIES LABELS e2e TIMEOUT 300)
+  add_test(NAME e2e.tune
+           COMMAND ${SERVOPNEU_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tune_test.py
+                   $<TARGET_FILE:servopneu> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(e2e.tune PROPERTIES LABELS e2e TIMEOUT 300)
 endif()
 if(TARGET servopneu)
   add_test(NAME e2e.modbus

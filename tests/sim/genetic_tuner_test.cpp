@@ -133,6 +133,38 @@ TEST(ControlGeneticTuner, TargetCostStopsEarly) {
   EXPECT_LT(r.best_cost_history.size(), 1001u);
 }
 
+TEST(ControlGeneticTuner, InitialPointSeedsThePopulation) {
+  // The known point is the optimum: with elitism it stays the best from generation 0 on.
+  s::GeneticOptions o;
+  o.generations = 5;
+  o.population = 6;
+  o.initial = {{1.0, 1.0, 1.0}};
+  const auto r = s::genetic_minimize(box(3, -5.0, 5.0), sphere, o);
+  EXPECT_EQ(r.best_cost_history.front(), 0.0);
+  EXPECT_EQ(r.best, (std::vector<double>{1.0, 1.0, 1.0}));
+  // Outside the bounds it is clamped, never evaluated where the bounds forbid.
+  o.initial = {{9.0, 1.0, 1.0}};
+  const auto clamped = s::genetic_minimize(box(3, -5.0, 5.0), sphere, o);
+  EXPECT_LE(clamped.best_cost_history.front(), 16.0);
+  o.initial = {{1.0}};
+  EXPECT_NE(s::genetic_check(box(3, -5.0, 5.0), o), "");
+}
+
+TEST(ControlGeneticTuner, ReportsEveryGeneration) {
+  s::GeneticOptions o;
+  o.generations = 4;
+  std::vector<s::GenerationReport> seen;
+  const auto r = s::genetic_minimize(box(2, -5.0, 5.0), sphere, o,
+                                     [&](const s::GenerationReport& g) { seen.push_back(g); });
+  ASSERT_EQ(seen.size(), o.generations + 1);
+  for (std::size_t g = 0; g < seen.size(); ++g) {
+    EXPECT_EQ(seen[g].generation, g);
+    EXPECT_EQ(seen[g].generations, o.generations);
+    EXPECT_EQ(seen[g].best_cost, r.best_cost_history[g]);
+  }
+  EXPECT_EQ(seen.back().evaluations, r.evaluations);
+}
+
 TEST(ControlGeneticTuner, RejectsUnusableInput) {
   EXPECT_NE(s::genetic_check({}, {}), "");
   EXPECT_NE(s::genetic_check({{1.0, 0.0}}, {}), "");
