@@ -11,5 +11,6 @@ for scenario in scenarios/open_loop/*.toml; do
 done
 "$bin" report scenarios/thesis --out "$out/report" \
   --sweep scenarios/robustness/default.toml --sweep scenarios/robustness/pid.toml \
-  --sweep scenarios/robustness/smallest_step.toml
+  --sweep scenarios/robustness/smallest_step.toml \
+  --compare scenarios/robustness/report_compare.toml
 echo "demo: open $out/report/index.html in a browser (no server needed)"

@@ -20,6 +20,8 @@ void add_report_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--jobs", options.jobs, "parallel runs (default: all cores)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--sweep", options.grids, "also run this grid and summarize it (repeatable)");
+  cmd->add_option("--compare", options.compare_grid,
+                  "run every law (and the product law's ablations) on this grid, one table");
   cmd->callback([&exit_code] {
     sim::report::PreparedReport report;
     try {
@@ -38,6 +40,10 @@ void add_report_command(CLI::App& app, int& exit_code) {
       if (figures.sweep_runs > 0)
         std::printf("servopneu: %zu sweep runs in %.2f s: %.1f runs/s\n", figures.sweep_runs,
                     figures.sweeps_s, figures.sweep_runs / figures.sweeps_s);
+      if (figures.compare_runs > 0)
+        std::printf("servopneu: every law on one grid: %zu runs in %.2f s: %.1f runs/s\n",
+                    figures.compare_runs, figures.compare_s,
+                    figures.compare_runs / figures.compare_s);
       std::printf("servopneu: report written to %s/index.html in %.2f s\n", options.out_dir.c_str(),
                   figures.total_s);
       exit_code = 0;

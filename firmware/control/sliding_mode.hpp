@@ -2,8 +2,10 @@
 // The sliding mode family as one controller composed by configuration:
 //   s    = surface(e, e')                      (one line / two lines)
 //   u_b  = reaching_law(s)                     (switching / boundary layers)
-//   u_p  = pulse-number modification of u_b    (only outside the boundary layer)
-//   u_ba = acceleration correction of u_p      (inside |s| < s_a, on sign(e''))
+//   u_p  = pulse-number modification of u_b    (only outside the boundary layer, or
+//                                               |s| >= s_p in its outside_s_p variant)
+//   u_ba = acceleration correction of u_p      (inside |s| < s_a, on sign(e''); at rest
+//                                               it passes u_p in its release_at_rest variant)
 // Every figure of the thesis and classical SMC is a SlidingModeParams value
 // (smc_presets.hpp), not a separate copy of the law.
 #include <cmath>
@@ -65,9 +67,10 @@ class SlidingModeController {
     sig_.s_m = surface(p.surface, in.e_m, in.e_dot_m_s);
     sig_.u_b = reaching_law(p.reaching, sig_.s_m);
     sig_.in_boundary_layer = inside_boundary_layer(p.reaching, sig_.s_m);
-    sig_.u_p = pnm_.apply(p.pulse, sig_.u_b, std::fabs(in.e_m), !sig_.in_boundary_layer);
+    sig_.u_p = pnm_.apply(p.pulse, sig_.u_b, std::fabs(in.e_m),
+                          in_pulse_region(p.pulse, sig_.s_m, sig_.in_boundary_layer));
     sig_.pulse = pnm_.pulse_active();
-    sig_.u_ba = accel_correct(p.accel, sig_.s_m, in.e_ddot_m_s2, sig_.u_p);
+    sig_.u_ba = accel_correct(p.accel, sig_.s_m, in.e_ddot_m_s2, sig_.u_p, in.v_m_s);
     return valve_command(sig_.u_ba, p.reaching.u_max);
   }
 

@@ -93,6 +93,20 @@ inline constexpr dictionary::Row<LawParams<Real>> kSmcRows[] = {
                   "pulse amplitude: the command's, or a fixed one"),
     SERVOPNEU_ROW(LawParams<Real>, 68, "smc.pulse.amplitude", "u", f32, 0, 1, smc.pulse.amplitude,
                   "fixed pulse amplitude"),
+    SERVOPNEU_ROW(LawParams<Real>, 70, "smc.accel.variant", "0 literal, 1 release at rest", i32, 0,
+                  1, smc.accel.variant,
+                  "acceleration correction variant: the thesis's table, or its u = 0 regions "
+                  "only while the piston moves"),
+    SERVOPNEU_ROW(LawParams<Real>, 72, "smc.accel.rest_speed", "m/s", f32, 0, 1,
+                  smc.accel.rest_speed_m_s,
+                  "acceleration correction, release at rest: speed below which the piston is "
+                  "at rest"),
+    SERVOPNEU_ROW(LawParams<Real>, 74, "smc.pulse.region", "0 outside the layer, 1 |s| >= s_p", i32,
+                  0, 1, smc.pulse.region,
+                  "pulse-number modification region: outside the boundary layer (thesis), or "
+                  "where |s| >= s_p"),
+    SERVOPNEU_ROW(LawParams<Real>, 76, "smc.pulse.s_p", "m", f32, 0, dictionary::kWide,
+                  smc.pulse.s_p_m, "pulse-number modification: |s| from which it acts"),
 };
 
 }  // namespace servopneu::fw::control

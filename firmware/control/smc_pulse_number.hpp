@@ -7,8 +7,14 @@
 // The summary gives no formula for n(e): here it is a piecewise-linear table |e| -> n,
 // clamped at both ends and rounded to the nearest integer (n >= 2).
 // Interpretations (documented in docs/control.md): n is sampled at the start of each
-// period and held for the whole period; leaving the boundary layer starts a new period
-// (so the first sample outside the layer is a reversed one).
+// period and held for the whole period; leaving the region starts a new period (so the
+// first sample in the region is a reversed one).
+// Where it acts (PulseRegion, the smc.pulse.region object):
+//   outside_boundary_layer  the thesis's region, |s| outside the reaching law's layer.
+//   outside_s_p             |s| >= s_p, a width of its own. Why: the layers found for this
+//                           valve are wide (0.17 m), so on every move of the stroke the
+//                           trajectory stays inside them and the literal PNM never acts;
+//                           this region lets it act with the reaching law unchanged.
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -19,6 +25,11 @@
 namespace servopneu::fw::control {
 
 inline constexpr std::size_t kPulseTableMaxPoints = 8;
+
+enum class PulseRegion : std::uint8_t {
+  outside_boundary_layer,  // the thesis's: only outside the reaching law's layer
+  outside_s_p,             // where |s| >= s_p
+};
 
 enum class PulseAmplitude : std::uint8_t {
   same_as_command,  // the reversed sample has |u_b| (the thesis's default reading)
@@ -34,6 +45,8 @@ struct PulseNumberParams {
   std::array<std::uint16_t, kPulseTableMaxPoints> n{12, 8, 4};
   PulseAmplitude amplitude_kind = PulseAmplitude::same_as_command;
   Real amplitude = Real(1);  // used when amplitude_kind == fixed, (0, 1]
+  PulseRegion region = PulseRegion::outside_boundary_layer;
+  Real s_p_m = Real(0.01);  // outside_s_p: |s| from which the pulses act, (0, 10) m
 };
 
 template <typename Real>
@@ -44,8 +57,19 @@ constexpr bool valid(const PulseNumberParams<Real>& p) {
     if (!(p.abs_e_m[i] >= Real(0) && p.abs_e_m[i] < Real(10)) || p.n[i] < 2) return false;
     if (i > 0 && !(p.abs_e_m[i] > p.abs_e_m[i - 1])) return false;
   }
+  if (p.region != PulseRegion::outside_boundary_layer &&
+      !(p.region == PulseRegion::outside_s_p && p.s_p_m > Real(0) && p.s_p_m < Real(10)))
+    return false;
   return p.amplitude_kind == PulseAmplitude::same_as_command ||
          (p.amplitude > Real(0) && p.amplitude <= Real(1));
+}
+
+// Whether the pulses act this tick: outside the reaching law's layer (the thesis's), or
+// where |s| >= s_p.
+template <typename Real>
+bool in_pulse_region(const PulseNumberParams<Real>& p, Real s_m, bool in_boundary_layer) {
+  if (p.region == PulseRegion::outside_s_p) return std::fabs(s_m) >= p.s_p_m;
+  return !in_boundary_layer;
 }
 
 // n(|e|): piecewise-linear between breakpoints, held constant beyond both ends,
@@ -86,10 +110,10 @@ class PulseNumberModulator {
     pulse_ = false;
   }
 
-  // u_b: the reaching law's command; outside_layer: |s| outside the boundary layer.
-  Real apply(const PulseNumberParams<Real>& p, Real u_b, Real abs_e_m, bool outside_layer) {
+  // u_b: the reaching law's command; in_region: in_pulse_region() this tick.
+  Real apply(const PulseNumberParams<Real>& p, Real u_b, Real abs_e_m, bool in_region) {
     pulse_ = false;
-    if (!p.enabled || !outside_layer) {
+    if (!p.enabled || !in_region) {
       phase_ = 0;
       return u_b;
     }

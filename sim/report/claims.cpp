@@ -178,6 +178,8 @@ const char* verdict_text(Verdict verdict) {
       return "does not reproduce";
     case Verdict::not_judged:
       return "not judged";
+    case Verdict::not_exercised:
+      return "not exercised";
   }
   return "not judged";
 }
@@ -256,16 +258,25 @@ ClaimsFile load_claims(const std::string& path) {
   return file;
 }
 
-ClaimOutcome judge_claim(const Claim& claim, const MetricsLookup& metrics_of) {
+ClaimOutcome judge_claim(const Claim& claim, const MetricsLookup& metrics_of,
+                         const SameTraceLookup& same_trace) {
   ClaimOutcome outcome;
-  bool any_failed = false, any_partial = false, any_unjudged = false;
+  bool any_failed = false, any_partial = false, any_unjudged = false, any_unexercised = false;
   for (std::size_t c = 0; c < claim.checks.size(); ++c) {
     const auto& check = claim.checks[c];
     std::size_t held = 0, failed = 0;
     for (const auto& subject : check.subjects) {
-      SubjectOutcome one{subject, c, std::nullopt, {}};
+      SubjectOutcome one{subject, c, std::nullopt, {}, true};
       one.holds = judge_subject(check, subject, metrics_of, one.evidence);
-      if (!one.holds) {
+      if (compares(check.rule) && same_trace && same_trace(subject, check.baseline)) {
+        // Whatever the figures say, they cannot come from the part the pair switches.
+        one.holds = std::nullopt;
+        one.exercised = false;
+        any_unexercised = true;
+        outcome.evidence.push_back(one.evidence + " (not exercised: " + subject + " and " +
+                                   check.baseline + " ran identical traces)");
+        one.evidence += "; not exercised: the two runs' traces are identical";
+      } else if (!one.holds) {
         any_unjudged = true;
         outcome.evidence.push_back(one.evidence + " (not judged)");
       } else {
@@ -286,10 +297,13 @@ ClaimOutcome judge_claim(const Claim& claim, const MetricsLookup& metrics_of) {
       any_failed = true;
     }
   }
-  outcome.verdict = any_failed     ? Verdict::does_not_reproduce
-                    : any_partial  ? Verdict::partly_reproduces
-                    : any_unjudged ? Verdict::not_judged
-                                   : Verdict::reproduces;
+  // An A/B pair that never exercised its part decides first: what the other checks say
+  // about that configuration is not evidence about the part.
+  outcome.verdict = any_unexercised ? Verdict::not_exercised
+                    : any_failed    ? Verdict::does_not_reproduce
+                    : any_partial   ? Verdict::partly_reproduces
+                    : any_unjudged  ? Verdict::not_judged
+                                    : Verdict::reproduces;
   return outcome;
 }
 

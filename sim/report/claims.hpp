@@ -45,7 +45,16 @@ ClaimsFile load_claims(const std::string& path);
 
 // partly_reproduces: a check made for several configurations (subject = [...]) holds for
 // some of them and fails for others, and no other check fails; the page says which.
-enum class Verdict { reproduces, partly_reproduces, does_not_reproduce, not_judged };
+// not_exercised: an A/B check (a subject_* rule) whose subject and baseline ran byte-identical
+// traces, so the part the pair switches never acted on this move; it decides the claim
+// before any other check (their figures are no evidence about that part).
+enum class Verdict {
+  reproduces,
+  partly_reproduces,
+  does_not_reproduce,
+  not_judged,
+  not_exercised,
+};
 const char* verdict_text(Verdict verdict);
 
 // One subject of one check: holds, fails, or cannot be judged (nullopt), with the numbers.
@@ -54,6 +63,7 @@ struct SubjectOutcome {
   std::size_t check = 0;  // index into Claim::checks
   std::optional<bool> holds;
   std::string evidence;
+  bool exercised = true;  // false: an A/B pair with identical traces (holds is nullopt)
 };
 
 struct ClaimOutcome {
@@ -70,8 +80,14 @@ struct ClaimOutcome {
 using MetricsLookup =
     std::function<const nlohmann::json*(const std::string& name, std::string* why)>;
 
+// Whether two scenarios' runs wrote byte-identical traces (both ran); for the A/B checks.
+using SameTraceLookup = std::function<bool(const std::string& a, const std::string& b)>;
+
 // All checks must hold. A check that cannot be judged (a scenario missing, a metric null
-// where a comparison needs it) leaves the claim not judged unless another check fails.
-ClaimOutcome judge_claim(const Claim& claim, const MetricsLookup& metrics_of);
+// where a comparison needs it) leaves the claim not judged unless another check fails. A
+// comparing check whose subject and baseline have identical traces (same_trace) is not
+// exercised: it is not judged on a difference that cannot come from the part it switches.
+ClaimOutcome judge_claim(const Claim& claim, const MetricsLookup& metrics_of,
+                         const SameTraceLookup& same_trace = {});
 
 }  // namespace servopneu::sim::report

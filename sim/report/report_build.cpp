@@ -1,5 +1,6 @@
 #include "sim/report/report_build.hpp"
 
+#include <cctype>
 #include <chrono>
 #include <filesystem>
 #include <set>
@@ -24,6 +25,15 @@ std::string sweep_folder_name(const std::string& grid_path, std::set<std::string
   return name;
 }
 
+// law_comparison/<row>: the row's label with every character but letters, digits, '-' and
+// '_' made '_' ("product_smc, end-game off" -> "product_smc__end-game_off").
+std::string row_folder_name(const std::string& label) {
+  std::string out = label;
+  for (char& c : out)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
+  return out;
+}
+
 }  // namespace
 
 PreparedReport prepare_report(const ReportOptions& options) {
@@ -39,6 +49,7 @@ PreparedReport prepare_report(const ReportOptions& options) {
     auto points = expand_grid(grid);
     report.grids.emplace_back(std::move(grid), std::move(points));
   }
+  if (!options.compare_grid.empty()) report.compare = prepare_law_comparison(options.compare_grid);
   report.data.jobs = options.jobs ? options.jobs : default_jobs();
   return report;
 }
@@ -72,6 +83,20 @@ ReportFigures build_report(PreparedReport& report, const ReportOptions& options,
   figures.sweeps_s = seconds_since(sweeps_start);
   data.sweeps_wall_s = figures.sweeps_s;
 
+  if (report.compare) {
+    const auto compare_start = std::chrono::steady_clock::now();
+    data.law_comparison = run_law_comparison(std::move(*report.compare), data.jobs,
+                                             progress ? progress("every law") : Progress{});
+    for (const auto& row : data.law_comparison->rows) {
+      write_sweep(options.out_dir + "/law_comparison/" + row_folder_name(row.variant.label),
+                  row.result);
+      figures.compare_runs += row.result.runs.size();
+    }
+    write_file_atomically(options.out_dir + "/law_comparison.csv",
+                          law_comparison_csv(*data.law_comparison));
+    figures.compare_s = seconds_since(compare_start);
+  }
+
   write_file_atomically(options.out_dir + "/comparison.csv", comparison_csv(data));
   write_file_atomically(options.out_dir + "/claims.json", claims_json(data).dump(2) + "\n");
   write_file_atomically(options.out_dir + "/index.html", render_report_page(data));
@@ -90,6 +115,7 @@ nlohmann::json claims_json(const ReportData& data) {
           {{"subject", subject.subject},
            {"check", subject.check},
            {"holds", subject.holds ? nlohmann::json(*subject.holds) : nlohmann::json()},
+           {"exercised", subject.exercised},
            {"evidence", subject.evidence}});
     out.push_back({{"id", claim.id},
                    {"text", claim.text},

@@ -25,6 +25,7 @@ th { background: #f0f0f0; } td.num { text-align: right; font-variant-numeric: ta
 .reproduces, .pass, .holds { background: #dff3df; }
 .does-not-reproduce, .fail, .fails { background: #f8dcdc; }
 .not-judged { background: #f4efd8; } .partly-reproduces { background: #fbe9c6; }
+.not-exercised { background: #e4e8f4; }
 .plots { display: grid; grid-template-columns: repeat(auto-fill, minmax(520px, 1fr)); gap: 12px; }
 figure.fig { margin: 0; } figure.fig svg { display: block; width: 100%; max-width: 760px; height: auto; border: 1px solid #ddd; }
 figure.wide { grid-column: 1 / -1; } figure.wide svg { max-width: 1150px; }
@@ -88,6 +89,8 @@ std::string css_class(Verdict v) {
       return "does-not-reproduce";
     case Verdict::not_judged:
       return "not-judged";
+    case Verdict::not_exercised:
+      return "not-exercised";
   }
   return "not-judged";
 }
@@ -168,8 +171,12 @@ std::string claims_section(const ReportData& data) {
            css_class(outcome.verdict) + "\">" + verdict +
            "</td><td><table class=\"configurations\">";
     for (const auto& subject : outcome.subjects) {
-      const char* state = !subject.holds ? "not-judged" : (*subject.holds ? "holds" : "fails");
-      const char* word = !subject.holds ? "not judged" : (*subject.holds ? "holds" : "fails");
+      const char* state = !subject.exercised ? "not-exercised"
+                          : !subject.holds   ? "not-judged"
+                                             : (*subject.holds ? "holds" : "fails");
+      const char* word = !subject.exercised ? "not exercised"
+                         : !subject.holds   ? "not judged"
+                                            : (*subject.holds ? "holds" : "fails");
       out += "<tr><td><a href=\"#" + anchor(subject.subject) + "\">" + esc(subject.subject) +
              "</a></td><td class=\"" + state + "\">" + word + "</td><td>" + esc(subject.evidence) +
              "</td></tr>";
@@ -541,7 +548,15 @@ std::vector<ClaimOutcome> judge_claims(const ReportData& data) {
     if (!metrics) *why = "open loop, no positioning metrics";
     return metrics;
   };
-  for (const auto& claim : data.claims->claims) outcomes.push_back(judge_claim(claim, lookup));
+  // An A/B pair whose two runs wrote the same trace did not exercise what it switches.
+  const SameTraceLookup same_trace = [&data](const std::string& a, const std::string& b) {
+    const Experiment* x = find(data, a);
+    const Experiment* y = find(data, b);
+    return x && y && x->result && y->result &&
+           x->result->trace.to_csv() == y->result->trace.to_csv();
+  };
+  for (const auto& claim : data.claims->claims)
+    outcomes.push_back(judge_claim(claim, lookup, same_trace));
   return outcomes;
 }
 
@@ -567,10 +582,14 @@ std::string render_report_page(const ReportData& data) {
          "PNG (the links under it).</p>\n";
   out +=
       "<p><a href=\"#claims\">Claims</a> | <a href=\"#comparison\">Comparison</a> | "
-      "<a href=\"#robustness\">Robustness</a> | <a href=\"#experiments\">Experiments</a></p>\n";
+      "<a href=\"#robustness\">Robustness</a> | " +
+      std::string(data.law_comparison ? "<a href=\"#law-comparison\">Every law on one grid</a> | "
+                                      : "") +
+      "<a href=\"#experiments\">Experiments</a></p>\n";
   out += claims_section(data);
   out += comparison_section(order);
   out += robustness_section(data);
+  if (data.law_comparison) out += law_comparison_section(*data.law_comparison);
   out +=
       "<section id=\"experiments\">\n<h2>Experiments</h2>\n<p class=\"note\">In the "
       "thesis's order. Phase planes show the unit's own e and e' (what its sliding "

@@ -11,6 +11,7 @@
 
 #include "sim/report/claims.hpp"
 #include "sim/report/experiments.hpp"
+#include "sim/report/law_comparison.hpp"
 #include "sim/sweep.hpp"
 
 namespace servopneu::sim::report {
@@ -26,6 +27,7 @@ struct ReportData {
   std::vector<Experiment> experiments;
   std::optional<ClaimsFile> claims;  // none if the folder has no claims.toml
   std::vector<SweepSection> sweeps;
+  std::optional<LawComparison> law_comparison;  // every law on one grid (report --compare)
   double experiments_wall_s = 0;
   double sweeps_wall_s = 0;
   unsigned jobs = 1;

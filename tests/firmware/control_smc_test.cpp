@@ -178,32 +178,68 @@ TEST(ControlSmcAccel, TruthTable) {
   p.s_a_m = 0.001f;
   const float ub = 0.7f;
   const float in = 0.0005f;
+  // At rest: the literal table does not look at the speed (its u = 0 regions hold there).
+  constexpr float kAtRest = 0.0f;
   // Outside the layer (|s| >= s_a) u_ba = u_b whatever e'' is.
   for (float edd : {-1.0f, 0.0f, 1.0f}) {
-    EXPECT_EQ(c::accel_correct(p, 0.001f, edd, ub), ub);
-    EXPECT_EQ(c::accel_correct(p, -0.001f, edd, -ub), -ub);
-    EXPECT_EQ(c::accel_correct(p, above(0.001f), edd, ub), ub);
-    EXPECT_EQ(c::accel_correct(p, -above(0.001f), edd, -ub), -ub);
+    EXPECT_EQ(c::accel_correct(p, 0.001f, edd, ub, kAtRest), ub);
+    EXPECT_EQ(c::accel_correct(p, -0.001f, edd, -ub, kAtRest), -ub);
+    EXPECT_EQ(c::accel_correct(p, above(0.001f), edd, ub, kAtRest), ub);
+    EXPECT_EQ(c::accel_correct(p, -above(0.001f), edd, -ub, kAtRest), -ub);
   }
   // 0 < s < s_a
-  EXPECT_EQ(c::accel_correct(p, in, -1.0f, ub), ub);
-  EXPECT_EQ(c::accel_correct(p, in, 0.0f, ub), ub);  // e'' <= 0 includes 0
-  EXPECT_EQ(c::accel_correct(p, in, 1e-6f, ub), 0.0f);
-  EXPECT_EQ(c::accel_correct(p, below(0.001f), 1.0f, ub), 0.0f);
-  EXPECT_EQ(c::accel_correct(p, below(0.001f), -1.0f, ub), ub);
+  EXPECT_EQ(c::accel_correct(p, in, -1.0f, ub, kAtRest), ub);
+  EXPECT_EQ(c::accel_correct(p, in, 0.0f, ub, kAtRest), ub);  // e'' <= 0 includes 0
+  EXPECT_EQ(c::accel_correct(p, in, 1e-6f, ub, kAtRest), 0.0f);
+  EXPECT_EQ(c::accel_correct(p, below(0.001f), 1.0f, ub, kAtRest), 0.0f);
+  EXPECT_EQ(c::accel_correct(p, below(0.001f), -1.0f, ub, kAtRest), ub);
   // s == 0
-  EXPECT_EQ(c::accel_correct(p, 0.0f, -1.0f, ub), 0.0f);
-  EXPECT_EQ(c::accel_correct(p, 0.0f, 1.0f, ub), 0.0f);
+  EXPECT_EQ(c::accel_correct(p, 0.0f, -1.0f, ub, kAtRest), 0.0f);
+  EXPECT_EQ(c::accel_correct(p, 0.0f, 1.0f, ub, kAtRest), 0.0f);
   // -s_a < s < 0
-  EXPECT_EQ(c::accel_correct(p, -in, -1.0f, -ub), 0.0f);
-  EXPECT_EQ(c::accel_correct(p, -in, 0.0f, -ub), 0.0f);
-  EXPECT_EQ(c::accel_correct(p, -in, 1e-6f, -ub), -ub);
-  EXPECT_EQ(c::accel_correct(p, -below(0.001f), 1.0f, -ub), -ub);
-  EXPECT_EQ(c::accel_correct(p, -below(0.001f), -1.0f, -ub), 0.0f);
+  EXPECT_EQ(c::accel_correct(p, -in, -1.0f, -ub, kAtRest), 0.0f);
+  EXPECT_EQ(c::accel_correct(p, -in, 0.0f, -ub, kAtRest), 0.0f);
+  EXPECT_EQ(c::accel_correct(p, -in, 1e-6f, -ub, kAtRest), -ub);
+  EXPECT_EQ(c::accel_correct(p, -below(0.001f), 1.0f, -ub, kAtRest), -ub);
+  EXPECT_EQ(c::accel_correct(p, -below(0.001f), -1.0f, -ub, kAtRest), 0.0f);
   // Disabled: transparent.
   p.enabled = false;
-  EXPECT_EQ(c::accel_correct(p, in, 1.0f, ub), ub);
-  EXPECT_EQ(c::accel_correct(p, 0.0f, 1.0f, ub), ub);
+  EXPECT_EQ(c::accel_correct(p, in, 1.0f, ub, kAtRest), ub);
+  EXPECT_EQ(c::accel_correct(p, 0.0f, 1.0f, ub, kAtRest), ub);
+}
+
+// The release_at_rest variant: the table's u = 0 regions only while the piston moves.
+TEST(ControlSmcAccel, ReleaseAtRestKeepsTheCommandOnlyAtRest) {
+  c::AccelCorrectionParams<float> p;
+  p.enabled = true;
+  p.s_a_m = 0.001f;
+  p.variant = c::AccelCorrectionVariant::release_at_rest;
+  p.rest_speed_m_s = 0.0005f;
+  const float ub = 0.7f, in = 0.0005f;
+  // At rest (and just below the rest speed, either way): u_b in every region of the layer,
+  // the ones where the literal table gives 0 included (the piston parked after an overshoot:
+  // -s_a < s < 0, e'' = 0).
+  for (float v : {0.0f, 0.0004f, -0.0004f}) {
+    EXPECT_EQ(c::accel_correct(p, -in, 0.0f, -ub, v), -ub) << v;
+    EXPECT_EQ(c::accel_correct(p, -in, -1.0f, -ub, v), -ub) << v;
+    EXPECT_EQ(c::accel_correct(p, in, 1.0f, ub, v), ub) << v;
+    EXPECT_EQ(c::accel_correct(p, 0.0f, 0.0f, ub, v), ub) << v;
+  }
+  // Moving (at or above the rest speed, either way): the literal table.
+  c::AccelCorrectionParams<float> literal = p;
+  literal.variant = c::AccelCorrectionVariant::literal;
+  for (float v : {0.0005f, -0.0005f, 0.01f, -0.2f})
+    for (float s : {-0.002f, -in, 0.0f, in, 0.002f})
+      for (float edd : {-1.0f, 0.0f, 1.0f})
+        EXPECT_EQ(c::accel_correct(p, s, edd, ub, v), c::accel_correct(literal, s, edd, ub, v))
+            << "v " << v << " s " << s << " e'' " << edd;
+  // Its rest speed must be positive.
+  EXPECT_TRUE(c::valid(p));
+  p.rest_speed_m_s = 0.0f;
+  EXPECT_FALSE(c::valid(p));
+  p.rest_speed_m_s = 0.0005f;
+  p.variant = static_cast<c::AccelCorrectionVariant>(2);
+  EXPECT_FALSE(c::valid(p));
 }
 
 // ---------------------------------------------------------------- pulse-number modification
@@ -254,6 +290,26 @@ TEST(ControlSmcPulse, Validation) {
   EXPECT_FALSE(c::valid(p));
   p.enabled = false;  // a disabled modification is never refused
   EXPECT_TRUE(c::valid(p));
+}
+
+// Where the pulses act: outside the reaching law's layer (the thesis's region), or, in the
+// outside_s_p variant, wherever |s| >= s_p whatever the layer.
+TEST(ControlSmcPulse, RegionOutsideTheLayerOrFromSp) {
+  auto p = pnm_table();
+  EXPECT_TRUE(c::in_pulse_region(p, 0.5f, false));
+  EXPECT_FALSE(c::in_pulse_region(p, 0.5f, true));  // inside the layer: never, whatever s
+  p.region = c::PulseRegion::outside_s_p;
+  p.s_p_m = 0.01f;
+  EXPECT_TRUE(c::in_pulse_region(p, 0.01f, true));
+  EXPECT_TRUE(c::in_pulse_region(p, -0.02f, true));
+  EXPECT_FALSE(c::in_pulse_region(p, 0.0099f, false));
+  EXPECT_FALSE(c::in_pulse_region(p, -0.0099f, true));
+  EXPECT_TRUE(c::valid(p));
+  p.s_p_m = 0.0f;
+  EXPECT_FALSE(c::valid(p));
+  p.s_p_m = 0.01f;
+  p.region = static_cast<c::PulseRegion>(2);
+  EXPECT_FALSE(c::valid(p));
 }
 
 TEST(ControlSmcPulse, FirstSampleOfEveryPeriodReversed) {

@@ -2,17 +2,22 @@
 // judging, and the page holding every experiment and the claims table.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <optional>
 #include <regex>
 
 #include "firmware/control/smc_presets.hpp"
+#include "firmware/unit/parameters/unit_parameters.hpp"
 #include "sim/report/claims.hpp"
 #include "sim/report/experiment_plots.hpp"
 #include "sim/report/figure_html.hpp"
 #include "sim/report/heat_map.hpp"
+#include "sim/report/law_comparison.hpp"
+#include "sim/report/report_build.hpp"
 #include "sim/report/report_page.hpp"
 #include "sim/report/svg_plot.hpp"
 #include "sim/scenario_error.hpp"
@@ -303,7 +308,9 @@ Experiment synthetic_experiment(const std::string& name, double final_counts, do
     const double x = t < 0.1 ? 0.1 : 0.15 - 0.05 * std::exp(-(t - 0.1) / 0.05);
     const double v = t < 0.1 ? 0.0 : std::exp(-(t - 0.1) / 0.05);
     const double u = std::tanh(100 * (y_d - x));
-    trace.add_row({t, x, v, x, y_d, 0.0, u, u, y_d - x, -v, 4e5, 3e5});
+    // The exhausting chamber as the metric says (so two runs with other metrics have other
+    // traces: an A/B pair of identical traces is "not exercised").
+    trace.add_row({t, x, v, x, y_d, 0.0, u, u, y_d - x, -v, 4e5, (exhaust_bar + 1.0) * 1e5});
   }
   nlohmann::json metrics = {{"final_error_mm", final_counts * 0.01},
                             {"final_error_counts", final_counts},
@@ -355,6 +362,39 @@ TEST_F(ClaimsFileTest, JudgesFromTheMetricsAndSaysWhatIsMissing) {
   data.experiments[0] = synthetic_experiment("fast", 2, 0.9, 2.5, true);
   EXPECT_EQ(judge_claims(data)[0].verdict, Verdict::does_not_reproduce);
   EXPECT_EQ(judge_claims(data)[0].configurations_holding, 0u);
+}
+
+// An A/B pair whose two runs wrote the same trace did not exercise what it switches: the
+// check is "not exercised", whatever the metrics (which cannot differ in a real run); the
+// claims against a limit are judged as before.
+TEST_F(ClaimsFileTest, AnABPairWithIdenticalTracesIsNotExercised) {
+  ReportData data;
+  data.claims = load_claims(write(kClaims));
+  data.experiments.push_back(synthetic_experiment("fast", 0, 0.1, 2.5, true));
+  data.experiments.push_back(synthetic_experiment("slow", 3, 0.7, 1.2, false));
+  EXPECT_EQ(judge_claims(data)[1].verdict, Verdict::reproduces);  // other traces: judged
+  data.experiments[1].result->trace = data.experiments[0].result->trace;
+  const auto outcomes = judge_claims(data);
+  EXPECT_EQ(outcomes[1].verdict, Verdict::not_exercised);
+  ASSERT_EQ(outcomes[1].subjects.size(), 1u);
+  EXPECT_FALSE(outcomes[1].subjects[0].exercised);
+  EXPECT_FALSE(outcomes[1].subjects[0].holds.has_value());
+  EXPECT_NE(outcomes[1].subjects[0].evidence.find("not exercised"), std::string::npos)
+      << outcomes[1].subjects[0].evidence;
+  EXPECT_EQ(outcomes[0].verdict, Verdict::partly_reproduces);  // a limit, not a pair
+  EXPECT_STREQ(verdict_text(Verdict::not_exercised), "not exercised");
+  // Without a trace lookup the pair is judged on its figures.
+  const auto metrics = [&data](const std::string& name, std::string*) -> const nlohmann::json* {
+    for (const auto& e : data.experiments)
+      if (e.name == name) return &e.result->summary["metrics"];
+    return nullptr;
+  };
+  EXPECT_EQ(judge_claim(data.claims->claims[1], metrics).verdict, Verdict::reproduces);
+  // The page and claims.json say so.
+  const std::string page = render_report_page(data);
+  EXPECT_NE(page.find("class=\"not-exercised\">not exercised<"), std::string::npos);
+  EXPECT_EQ(claims_json(data)[1]["verdict"], "not exercised");
+  EXPECT_EQ(claims_json(data)[1]["subjects"][0]["exercised"], false);
 }
 
 TEST_F(ClaimsFileTest, PageHoldsEveryExperimentTheClaimsAndTheComparison) {
@@ -653,6 +693,87 @@ TEST(FigureDownloads, TheSvgLinkHoldsTheStandaloneSvg) {
   EXPECT_NE(figure.find("download=\"fig9_10-phase_plane.svg\""), std::string::npos);
   EXPECT_NE(figure.find("data-file=\"fig9_10-phase_plane.png\""), std::string::npos);
   EXPECT_NE(figure.find("A caption."), std::string::npos);
+}
+
+// ---------------------------------------------------------------- every law on one grid
+class LawComparisonTest : public ClaimsFileTest {
+ protected:
+  // Two short Profile Position moves from the product grids' base: every row runs twice.
+  std::string tiny_grid() {
+    const auto path = (dir_ / "compare.toml").string();
+    std::ofstream(path) << "[sweep]\nbase = \"" SERVOPNEU_SOURCE_DIR
+                           "/scenarios/robustness/base/product_move.toml\"\n[grid]\n"
+                           "step_mm = [-0.5, 2.0]\n\"run.duration_s\" = [0.6]\n";
+    return path;
+  }
+};
+
+// Every law choice of the unit and one ablation row per product law part, each switched
+// from the value the product law runs with on the grid's base.
+TEST_F(LawComparisonTest, HasARowForEveryLawAndEachAblation) {
+  const Grid grid = load_grid(tiny_grid());
+  const auto variants = law_comparison_variants(grid);
+  ASSERT_EQ(variants.size(), fw::control::kLawChoiceCount + product_ablation_parts().size());
+  for (std::size_t i = 0; i < fw::control::kLawChoiceCount; ++i) {
+    EXPECT_EQ(variants[i].law, fw::control::choice_name(fw::control::law_choice(i)));
+    EXPECT_TRUE(variants[i].overrides.empty());
+  }
+  const Scenario base = load_scenario(grid.base_path, {"controller.law=\"product_smc\""});
+  for (std::size_t k = 0; k < product_ablation_parts().size(); ++k) {
+    const auto& part = product_ablation_parts()[k];
+    const auto& row = variants[fw::control::kLawChoiceCount + k];
+    const bool on = fw::unit::parameter_named<float>(part.object)->get(base.controller.unit) != 0;
+    EXPECT_EQ(row.law, "product_smc");
+    ASSERT_EQ(row.overrides.size(), 1u);
+    EXPECT_EQ(row.overrides[0], std::string("controller.") + part.object + (on ? "=0" : "=1"));
+    EXPECT_NE(row.label.find(on ? " off" : " on"), std::string::npos) << row.label;
+  }
+}
+
+// The figures are the runs' own: recomputed here from each row's runs, and the page's and
+// the CSV's rows hold them.
+TEST_F(LawComparisonTest, FiguresAreRecomputedFromTheRunsAndEveryRowIsShown) {
+  const auto comparison = run_law_comparison(prepare_law_comparison(tiny_grid()), 2);
+  ASSERT_EQ(comparison.rows.size(), fw::control::kLawChoiceCount + product_ablation_parts().size());
+  EXPECT_EQ(comparison.points, 2u);
+  const std::string page = law_comparison_section(comparison);
+  const std::string csv = law_comparison_csv(comparison);
+  EXPECT_EQ(xml_problem(page), "");
+  EXPECT_NE(page.find("compare.toml"), std::string::npos);  // it names its grid
+  EXPECT_NE(page.find("docs/control.md"), std::string::npos);
+  std::size_t passes_seen = 0;
+  for (const auto& row : comparison.rows) {
+    const auto& runs = row.result.runs;
+    ASSERT_EQ(runs.size(), 2u) << row.variant.label;
+    std::size_t passed = 0, within = 0;
+    std::vector<double> overshoot, error;
+    for (const auto& run : runs) {
+      ASSERT_FALSE(run.run_error) << row.variant.label << ": " << run.failure;
+      passed += run.failure.empty() ? 1 : 0;
+      within += std::abs(run.metrics["final_error_counts"].get<double>()) <= 1 ? 1 : 0;
+      overshoot.push_back(run.metrics["overshoot_mm"].get<double>());
+      error.push_back(std::abs(run.metrics["final_error_mm"].get<double>()));
+    }
+    passes_seen += passed;
+    EXPECT_EQ(row.figures.passed, passed) << row.variant.label;
+    EXPECT_EQ(row.figures.within_one_count, within) << row.variant.label;
+    // Two samples: p95 lies 95 % of the way from the smaller to the larger.
+    const auto p95 = [](std::vector<double> v) {
+      std::sort(v.begin(), v.end());
+      return v[0] + 0.95 * (v[1] - v[0]);
+    };
+    EXPECT_NEAR(row.figures.overshoot_p95_mm.get<double>(), p95(overshoot), 1e-12);
+    EXPECT_NEAR(row.figures.abs_final_error_p95_mm.get<double>(), p95(error), 1e-12);
+    char cells[160];
+    std::snprintf(cells, sizeof cells,
+                  "<tr><td>%s</td><td>%.1f %%</td><td>%.1f %%</td><td>%.3f</td>",
+                  row.variant.label.c_str(), 50.0 * static_cast<double>(passed),
+                  50.0 * static_cast<double>(within), p95(overshoot));
+    EXPECT_NE(page.find(cells), std::string::npos) << cells;
+    EXPECT_NE(csv.find("\n" + csv_field(row.variant.label) + ","), std::string::npos)
+        << row.variant.label;
+  }
+  EXPECT_GT(passes_seen, 0u);  // the grid is not one where every law fails
 }
 
 }  // namespace

@@ -1,0 +1,219 @@
+#include "sim/report/law_comparison.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "firmware/control/law_bank.hpp"
+#include "firmware/unit/parameters/unit_parameters.hpp"
+#include "sim/scenario_error.hpp"
+
+namespace servopneu::sim::report {
+
+namespace {
+
+std::string number(double x, const char* format) {
+  char buffer[48];
+  std::snprintf(buffer, sizeof buffer, format, x);
+  return buffer;
+}
+
+std::string esc(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+std::string percent(std::size_t part, std::size_t whole) {
+  return whole ? number(100.0 * static_cast<double>(part) / static_cast<double>(whole), "%.1f %%")
+               : std::string("n/a");
+}
+
+double metric(const nlohmann::json& metrics, const char* key) {
+  if (!metrics.is_object() || !metrics.contains(key) || !metrics[key].is_number())
+    return std::nan("");
+  return metrics[key].get<double>();
+}
+
+nlohmann::json p95(const std::vector<double>& samples) {
+  const auto p = percentile(samples, 95.0);
+  return p ? nlohmann::json(*p) : nlohmann::json();
+}
+
+// The effective value of a parameter object on a scenario (its unit's parameters).
+double parameter_value(const Scenario& scenario, const char* object) {
+  const auto* d = fw::unit::parameter_named<float>(object);
+  if (!d) throw ScenarioError(std::string("law comparison: no parameter object '") + object + "'");
+  return d->get(scenario.controller.unit);
+}
+
+}  // namespace
+
+const std::vector<AblationPart>& product_ablation_parts() {
+  static const std::vector<AblationPart> parts = {
+      {"product_smc.schedule.enabled", "gain schedule"},
+      {"product_smc.feedforward", "feed-forward"},
+      {"product_smc.endgame.enabled", "end-game"},
+  };
+  return parts;
+}
+
+std::vector<LawVariant> law_comparison_variants(const Grid& grid) {
+  std::vector<LawVariant> out;
+  for (std::size_t i = 0; i < fw::control::kLawChoiceCount; ++i) {
+    const std::string name = fw::control::choice_name(fw::control::law_choice(i));
+    out.push_back({name, name, {}});
+  }
+  // Which way to switch each part: from what the product law runs on this grid's base.
+  const std::string product = fw::control::law_name(fw::control::LawKind::product_smc);
+  const Scenario base = load_scenario(grid.base_path, {"controller.law=\"" + product + "\""});
+  for (const auto& part : product_ablation_parts()) {
+    const bool on = parameter_value(base, part.object) != 0.0;
+    out.push_back({product + ", " + part.what + (on ? " off" : " on"),
+                   product,
+                   {std::string("controller.") + part.object + "=" + (on ? "0" : "1")}});
+  }
+  return out;
+}
+
+LawFigures law_figures(const SweepResult& result) {
+  LawFigures f;
+  f.runs = result.runs.size();
+  std::vector<double> overshoot_mm, abs_error_mm;
+  for (const auto& run : result.runs) {
+    if (run.failure.empty()) ++f.passed;
+    if (run.run_error) {
+      ++f.run_errors;
+      continue;
+    }
+    const double counts = metric(run.metrics, "final_error_counts");
+    if (std::isfinite(counts) && std::abs(counts) <= 1.0) ++f.within_one_count;
+    overshoot_mm.push_back(metric(run.metrics, "overshoot_mm"));
+    abs_error_mm.push_back(std::abs(metric(run.metrics, "final_error_mm")));
+  }
+  f.overshoot_p95_mm = p95(overshoot_mm);
+  f.abs_final_error_p95_mm = p95(abs_error_mm);
+  return f;
+}
+
+PreparedLawComparison prepare_law_comparison(const std::string& grid_path) {
+  PreparedLawComparison prepared;
+  prepared.grid = load_grid(grid_path);
+  prepared.variants = law_comparison_variants(prepared.grid);
+  for (const auto& variant : prepared.variants) {
+    Grid grid = prepared.grid;
+    grid.law = variant.law;
+    for (const auto& assignment : variant.overrides) {
+      const auto eq = assignment.find('=');
+      grid.axes.push_back({assignment.substr(0, eq),
+                           "law comparison row '" + variant.label + "'",
+                           {assignment.substr(eq + 1)}});
+    }
+    try {
+      prepared.points.push_back(expand_grid(grid));
+    } catch (const ScenarioError& e) {
+      throw ScenarioError("law comparison row '" + variant.label + "': " + e.what());
+    }
+  }
+  return prepared;
+}
+
+LawComparison run_law_comparison(PreparedLawComparison prepared, unsigned jobs,
+                                 const Progress& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  LawComparison out;
+  out.grid_file = prepared.grid.file;
+  out.points = prepared.points.empty() ? 0 : prepared.points.front().size();
+  std::size_t total = 0, done_before = 0;
+  for (const auto& points : prepared.points) total += points.size();
+  for (std::size_t v = 0; v < prepared.variants.size(); ++v) {
+    Grid grid = prepared.grid;
+    grid.law = prepared.variants[v].law;
+    const std::size_t offset = done_before;
+    const Progress row_progress =
+        progress ? Progress([&progress, offset, total](std::size_t done, std::size_t) {
+          progress(offset + done, total);
+        })
+                 : Progress{};
+    done_before += prepared.points[v].size();
+    LawComparisonRow row;
+    row.variant = prepared.variants[v];
+    row.result = run_sweep(grid, std::move(prepared.points[v]), jobs, row_progress);
+    row.figures = law_figures(row.result);
+    out.rows.push_back(std::move(row));
+  }
+  out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+std::string law_comparison_csv(const LawComparison& comparison) {
+  std::string out =
+      "law,controller_law,overrides,runs,passed,pass_rate,within_one_count,"
+      "within_one_count_rate,run_errors,overshoot_p95_mm,abs_final_error_p95_mm\n";
+  for (const auto& row : comparison.rows) {
+    const auto& f = row.figures;
+    std::string overrides;
+    for (const auto& o : row.variant.overrides) overrides += (overrides.empty() ? "" : " ") + o;
+    const double n = static_cast<double>(f.runs);
+    out += csv_field(row.variant.label) + "," + csv_field(row.variant.law) + "," +
+           csv_field(overrides) + "," + std::to_string(f.runs) + "," + std::to_string(f.passed) +
+           "," + csv_value(f.runs ? static_cast<double>(f.passed) / n : 0.0) + "," +
+           std::to_string(f.within_one_count) + "," +
+           csv_value(f.runs ? static_cast<double>(f.within_one_count) / n : 0.0) + "," +
+           std::to_string(f.run_errors) + "," + csv_value(f.overshoot_p95_mm) + "," +
+           csv_value(f.abs_final_error_p95_mm) + "\n";
+  }
+  return out;
+}
+
+std::string law_comparison_section(const LawComparison& comparison) {
+  std::string out = "<section id=\"law-comparison\">\n<h2>Every law on one grid</h2>\n";
+  out += "<p>Grid <code>" + esc(comparison.grid_file) + "</code>";
+  out += ": " + std::to_string(comparison.points) + " points per law, " +
+         std::to_string(comparison.rows.size()) + " rows, " + number(comparison.wall_s, "%.1f") +
+         " s. Every law runs with its own defaults on the same points (the grid's own law is "
+         "replaced by each row's); the product law's ablation rows switch one part from the "
+         "value the product law runs with. Pass: <code>" +
+         esc(kPassCriterion) +
+         "</code>. This is a representative grid that keeps the report short; "
+         "docs/control.md has the figures on the full product grids "
+         "(<code>scenarios/robustness/product.toml</code>, <code>product_long.toml</code>). "
+         "The rows are also in <a href=\"law_comparison.csv\">law_comparison.csv</a>.</p>\n";
+  out +=
+      "<table class=\"law-comparison\">\n<tr><th>law</th><th>pass</th><th>within one "
+      "count</th><th>overshoot p95 (mm)</th><th>|final error| p95 (um)</th><th>run "
+      "errors</th></tr>\n";
+  for (const auto& row : comparison.rows) {
+    const auto& f = row.figures;
+    const auto mm = [](const nlohmann::json& v) {
+      return v.is_number() ? number(v.get<double>(), "%.3f") : std::string("n/a");
+    };
+    const auto um = [](const nlohmann::json& v) {
+      return v.is_number() ? number(v.get<double>() * 1e3, "%.1f") : std::string("n/a");
+    };
+    out += "<tr><td>" + esc(row.variant.label) + "</td><td>" + percent(f.passed, f.runs) +
+           "</td><td>" + percent(f.within_one_count, f.runs) + "</td><td>" +
+           mm(f.overshoot_p95_mm) + "</td><td>" + um(f.abs_final_error_p95_mm) + "</td><td>" +
+           std::to_string(f.run_errors) + "</td></tr>\n";
+  }
+  return out + "</table>\n</section>\n";
+}
+
+}  // namespace servopneu::sim::report
