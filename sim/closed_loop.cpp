@@ -95,6 +95,7 @@ nlohmann::json run_closed_loop(const Scenario& scenario, TraceSink& trace) {
       {"target_reached", (snap.statusword & (1u << 10)) != 0},
       {"missed_deadlines", snap.timing.missed_deadlines},
   };
+  if (scenario.controller.commission) summary["unit"]["commissioned"] = plc.commissioned();
   return summary;
 }
 

@@ -96,7 +96,7 @@ void write_object_table(std::ostream& out, const std::vector<dict::ObjectInfo>& 
 const std::vector<ObjectSection>& object_sections() {
   static const std::vector<ObjectSection> sections = {
       {"plc_objects", "PLC objects (holding)", &write_plc_objects},
-      {"input_objects", "Input objects (status, health, signals, fault history)",
+      {"input_objects", "Input objects (status, health, signals, fault history, commissioning)",
        &write_input_objects},
       {"error_codes", "Error codes (0x603F)", &write_error_codes},
       {"parameters", "Parameter objects (holding), by block", &write_parameters},

@@ -49,6 +49,9 @@ struct ControllerSpec {
   // a scenario sets them, so a run supervises the axis as the firmware does out of the box.
   double following_error_window_m = fw::unit::PlcObjects{}.following_error_window_nm * 1e-9;
   double following_error_timeout_s = fw::unit::PlcObjects{}.following_error_timeout_ms * 1e-3;
+  // The virtual PLC first commissions the unit (mode -1, docs/commissioning.md), then
+  // sends the set-points in Profile Position, their times counted from the routine's end.
+  bool commission = false;
 };
 
 struct Scenario {

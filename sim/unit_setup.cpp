@@ -72,20 +72,26 @@ std::string refusal(const std::string& source, const UnitParameters& params) {
   return source + ": the unit refused the [controller] parameters (limits or SSI range)";
 }
 
-// The product law's nominal axis model, as the unit's configuration (until commissioning
-// measures it): the data of the scenario's preset (geometry, moving mass, valve), the
-// payload and the supply the scenario states, the count of its sensor. Never the twin's
-// overridden parameters (friction, another valve): those are what the law must withstand.
-// A model row the scenario sets itself (any value other than the firmware default) stays.
-void fill_nominal_model(const Scenario& scenario, fw::control::ProductSmcParams<float>& law) {
+// The unit's axis model (the product law schedules on it) as the data sheet gives it, until
+// commissioning measures it: the data of the scenario's preset (geometry, moving mass,
+// valve), the payload and the supply the scenario states; and the product law's count of
+// its sensor. Never the twin's overridden parameters (friction, another valve): those are
+// what the law must withstand. A row the scenario sets itself (any value other than the
+// firmware default) stays, and so does an identified model (axis_model.identified = 1).
+void fill_nominal_model(const Scenario& scenario, UnitParameters& params) {
   plant::AxisParams nominal;
   if (!plant::axis_preset(scenario.axis.preset, nominal)) return;
   const fw::control::ProductSmcParams<float> defaults{};
   const auto fill = [](float& field, float default_value, double value) {
     if (field == default_value) field = static_cast<float>(value);
   };
-  auto& m = law.model;
-  const auto& d = defaults.model;
+  auto& law = params.law.product_smc;
+  fill(law.endgame.count_m, defaults.endgame.count_m,
+       SensorReadout::resolution_of(scenario.axis.sensor));
+  if (params.axis_model.identified != 0) return;
+  auto& m = params.axis_model.model;
+  const fw::unit::AxisModelParams<float> model_defaults{};
+  const auto& d = model_defaults.model;
   fill(m.bore_m, d.bore_m, nominal.cylinder.bore_m);
   fill(m.rod_m, d.rod_m,
        nominal.cylinder.kind == plant::CylinderKind::rodless ? 0.0 : nominal.cylinder.rod_m);
@@ -101,8 +107,6 @@ void fill_nominal_model(const Scenario& scenario, fw::control::ProductSmcParams<
   fill(m.valve_critical_ratio, d.valve_critical_ratio, nominal.valve.proportional.critical_ratio);
   fill(m.valve_overlap, d.valve_overlap, nominal.valve.proportional.overlap);
   fill(m.friction_n, d.friction_n, nominal.friction.coulomb_n);
-  fill(law.endgame.count_m, defaults.endgame.count_m,
-       SensorReadout::resolution_of(scenario.axis.sensor));
 }
 
 }  // namespace
@@ -118,7 +122,7 @@ void configure_unit(const Scenario& scenario, SimUnit& unit) {
                         " s is not a cycle time the unit accepts (100 to 100000 us)");
   }
   params.motion.kind = firmware_demand_kind(scenario.demand.kind);
-  fill_nominal_model(scenario, params.law.product_smc);
+  fill_nominal_model(scenario, params);
   if (!unit.set_parameters(params)) throw ScenarioError(refusal(scenario.source, params));
   fw::unit::PlcObjects plc = unit.plc();
   plc.profile_velocity_um_s = to_um(scenario.demand.velocity_m_s);

@@ -12,7 +12,8 @@ std::int32_t to_nm(double m) {
 
 }  // namespace
 
-VirtualPlc::VirtualPlc(const Scenario& scenario) {
+VirtualPlc::VirtualPlc(const Scenario& scenario)
+    : commissioning_(scenario.controller.commission ? Commissioning::running : Commissioning::off) {
   if (scenario.demand.kind == DemandKind::sequence) {
     set_points_ = scenario.demand.sequence_m;
   } else {
@@ -22,6 +23,18 @@ VirtualPlc::VirtualPlc(const Scenario& scenario) {
 
 void VirtualPlc::before_tick(double t_s, std::uint16_t statusword, fw::unit::PlcObjects& plc) {
   using fw::unit::MasterProgress;
+  if (commissioning_ == Commissioning::running) {
+    const MasterProgress progress = master_.commission(statusword, plc);
+    if (progress == MasterProgress::busy) return;
+    // The result: Profile Position from here (the unit holds the present position), the
+    // scenario's set-point times from now. A failed run leaves the unit as it is (in Fault
+    // for an installation fault): the set-points then find it not enabled.
+    commissioning_ = progress == MasterProgress::done ? Commissioning::done : Commissioning::failed;
+    plc.mode_of_operation = fw::unit::kModeProfilePosition;
+    for (auto& set_point : set_points_) set_point.first += t_s;
+    return;
+  }
+  if (commissioning_ == Commissioning::failed) return;
   // The enable sequence first, one transition per tick on the state the unit reports.
   if (master_.enable(statusword, plc) != MasterProgress::done) return;
   if (master_.awaiting_acknowledge()) {

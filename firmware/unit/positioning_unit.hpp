@@ -9,12 +9,19 @@
 //   actuate    the safe state, then the DAC
 //   publish    the snapshot (every signal of the tick, for registers, trace and page)
 // and holds the PLC objects and parameters that the register map reads and writes.
+// In mode of operation -1 (commissioning, docs/commissioning.md) the commissioning
+// routine drives the valve instead of the law: started by a rising edge of controlword
+// bit 4 in Operation enabled, aborted by halt, quick stop, disable and every fault; its
+// result becomes the axis model.
 // Fixed-size state, no heap, no exceptions: the same object runs offline, in the
 // real-time twin and on a board.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 
+#include "firmware/commissioning/commissioning.hpp"
+#include "firmware/commissioning/commissioning_objects.hpp"
 #include "firmware/control/control_input.hpp"
 #include "firmware/control/law_bank.hpp"
 #include "firmware/hal.hpp"
@@ -61,6 +68,11 @@ class PositioningUnit {
   const UnitSnapshot<Real>& snapshot() const { return s_; }
   // Every latched fault, newest first (input fault_history block); a fault reset keeps it.
   const FaultHistory& fault_history() const { return faults_; }
+  // The commissioning routine's state, phase, progress, error and figures (input 600-).
+  const commissioning::CommissioningReport<Real>& commissioning() const { return report_; }
+  // The movement test's last installation fault, none once a movement test has passed:
+  // while set, entering Operation enabled in any mode but commissioning faults with it.
+  ErrorCode installation_fault() const { return installation_fault_; }
   DriveState state() const { return sm_.state(); }
   // The law object, for its own signals (terms, surface) in a trace, and for tests.
   Law& law() { return law_; }
@@ -227,6 +239,7 @@ class PositioningUnit {
     if (pressure.trip) raise(ErrorCode::supply_pressure_low);
     if (watchdog.trip) raise(ErrorCode::communication_watchdog);
     if (!t.estimate_finite) raise(ErrorCode::internal_software);
+    if (refuse_enable(before)) raise(installation_fault_);
     t.monitor_warning = sensor.warning || pressure.warning;
     typename Cia402StateMachine::Inputs in;
     in.controlword = plc_.controlword;
@@ -246,7 +259,23 @@ class PositioningUnit {
   void plan(TickContext& t) {
     const DriveState state = t.state;
     t.halted = (plc_.controlword & cw::halt) != 0;
-    if (state == DriveState::operation_enabled) {
+    const bool commissioning_mode = plc_.mode_of_operation == kModeCommissioning;
+    if (state == DriveState::operation_enabled && mode_before_ != plc_.mode_of_operation) {
+      // A mode change while enabled: the routine stops, Profile Position starts from here.
+      routine_.abort();
+      if (!commissioning_mode) hold_here();
+    }
+    mode_before_ = plc_.mode_of_operation;
+    const bool start_bit = (plc_.controlword & cw::new_set_point) != 0;
+    if (state == DriveState::operation_enabled && commissioning_mode) {
+      if (t.halted) routine_.abort();
+      if (start_bit && !start_bit_before_ && !t.halted &&
+          routine_.status() != commissioning::CommissioningStatus::running) {
+        routine_.start(commissioning_config());
+      }
+    }
+    start_bit_before_ = start_bit;  // a bit held high while enabling starts nothing
+    if (state == DriveState::operation_enabled && !commissioning_mode) {
       const bool changed = pp_.step(plc_.controlword, move_request(), limits(), demand_.arrived());
       if (t.halted) {
         if (!was_halted_) demand_.brake(max_deceleration());
@@ -256,7 +285,7 @@ class PositioningUnit {
       t.move_done = !t.halted && demand_.arrived() && !pp_.has_buffered();
     }
     was_halted_ = t.halted && state == DriveState::operation_enabled;
-    if (controller_active(state) || braking_fault_reaction()) {
+    if (law_drives(state)) {
       demand_.update(t.dt_s);
     } else {
       demand_.hold(s_.y_est_m);
@@ -269,21 +298,28 @@ class PositioningUnit {
     s_.e_dot_m_s = d.v_m_s - s_.v_est_m_s;
     s_.e_ddot_m_s2 = d.a_m_s2 - s_.a_est_m_s2;
 
-    const MonitorResult following =
-        following_monitor_.update(controller_active(state), s_.e_m, plc_.following_error_window_nm,
-                                  ms_to_us(plc_.following_error_timeout_ms), t.elapsed_us);
+    const MonitorResult following = following_monitor_.update(
+        law_drives(state) && !braking_fault_reaction(), s_.e_m, plc_.following_error_window_nm,
+        ms_to_us(plc_.following_error_timeout_ms), t.elapsed_us);
     if (following.trip) {
       following_error_latched_ = true;
       raise(ErrorCode::following_error);
     }
     t.monitor_warning = t.monitor_warning || following.warning;
     const Real target_m = nm_to_m(pp_.active().target_nm);
-    const bool in_window =
-        std::fabs(target_m - s_.y_est_m) * Real(1e9) <= static_cast<Real>(plc_.position_window_nm);
+    // The window is inclusive. In float the two positions carry their rounding (some
+    // 15 nm each at 0.2 m), which judged a reading exactly one count off as outside the
+    // one-count window for about a quarter of the targets: bit 10 never rose there.
+    const Real rounding_nm = Real(4e9) * std::numeric_limits<Real>::epsilon() *
+                             (std::fabs(target_m) + std::fabs(s_.y_est_m));
+    const bool in_window = std::fabs(target_m - s_.y_est_m) * Real(1e9) <=
+                           static_cast<Real>(plc_.position_window_nm) + rounding_nm;
     const bool reached = window_timer_.update(t.move_done && in_window, t.elapsed_us,
                                               ms_to_us(plc_.position_window_time_ms));
     target_reached_ =
         state == DriveState::operation_enabled && (t.halted ? demand_.stopped() : reached);
+    at_rest_ = rest_timer_.update(std::fabs(s_.v_est_m_s) <= kRestSpeed_m_s, t.elapsed_us,
+                                  ms_to_us(plc_.position_window_time_ms));
   }
 
   // 5 control: the law, guarded against NaN and limited to the valve range.
@@ -291,7 +327,12 @@ class PositioningUnit {
     t.u = params_.unit.safe_valve_command;
     s_.u_law = 0;
     if (new_fault_) sm_.enter_fault_reaction();
-    if (controller_active(sm_.state()) || braking_fault_reaction()) {
+    // Every fault (raised in this tick or standing), disable and quick stop end the routine
+    // before anything could step it.
+    if (new_fault_ || sm_.state() != DriveState::operation_enabled) routine_.abort();
+    if (commissioning_drives(sm_.state())) {
+      t.u = commission_step(t);
+    } else if (law_drives(sm_.state())) {
       const ControlInput<Real> ci = control_input(t.dt_s, t.reading);
       s_.u_law = law_.update(ci);
       if (!finite(s_.u_law) || !finite(s_.e_m) || !finite(s_.e_dot_m_s) ||
@@ -305,10 +346,10 @@ class PositioningUnit {
     }
   }
 
-  // 6 actuate: the safe state wins (any state that does not run the controller gets the
-  // safe command, including a fault raised in this very tick), then the DAC.
+  // 6 actuate: the safe state wins (any state that does not run the controller or the
+  // routine gets the safe command, including a fault raised in this very tick), then the DAC.
   void actuate(Hal& hal, TickContext& t) {
-    if (!(controller_active(sm_.state()) || braking_fault_reaction())) {
+    if (!(law_drives(sm_.state()) || commissioning_drives(sm_.state()))) {
       t.u = params_.unit.safe_valve_command;
     }
     new_fault_ = false;
@@ -320,6 +361,7 @@ class PositioningUnit {
   // 7 publish: the PLC's view of the tick (statusword, integer position objects) and the
   // tick's timing, completing the snapshot the registers, trace and page read.
   void publish(Hal& hal, const TickContext& t) {
+    publish_commissioning();
     s_.state = sm_.state();
     s_.error_code = error_code_;
     s_.statusword = statusword(t.monitor_warning);
@@ -344,6 +386,7 @@ class PositioningUnit {
 
   void apply_parameters(const UnitParameters<Real>& p) {
     params_ = p;
+    params_.law.product_smc.model = p.axis_model.model;
     estimator_.configure(p.estimator);
     estimator_primed_ = false;
     io_.configure(p.valve, p.ssi);
@@ -352,7 +395,7 @@ class PositioningUnit {
                     law.params() = p.law;
                     law.select(p.law_kind);
                   }) {
-      law_.params() = p.law;
+      law_.params() = params_.law;
       law_.select(p.law_kind);
     }
   }
@@ -378,21 +421,14 @@ class PositioningUnit {
   void on_transition(DriveState from, DriveState to) {
     if (from == to) return;
     if (to == DriveState::operation_enabled) {
-      // Hold the present position; a fresh law sees no stale integrator.
-      const std::int32_t here = m_to_nm(s_.y_est_m);
-      pp_.hold(here, plc_.controlword);
-      demand_.hold(s_.y_est_m);
-      law_.reset();
-      following_monitor_.reset();
-      window_timer_.reset();
+      hold_here();
       watchdog_.reset();
       pressure_monitor_.reset();
-      following_error_latched_ = false;
     }
     if (to == DriveState::quick_stop_active) demand_.brake(quick_stop_deceleration());
     if (to == DriveState::fault_reaction_active) {
-      braking_started_ =
-          reaction_ == FaultReaction::quick_stop_then_safe_state && controller_active(from);
+      braking_started_ = reaction_ == FaultReaction::quick_stop_then_safe_state &&
+                         controller_active(from) && plc_.mode_of_operation != kModeCommissioning;
       if (braking_started_) demand_.brake(quick_stop_deceleration());
     }
     if (to == DriveState::fault) braking_started_ = false;
@@ -402,6 +438,138 @@ class PositioningUnit {
       estimator_primed_ = false;  // re-prime: the sensor may have been replaced or re-read
     }
     if (!controller_active(to) && !braking_started_) law_.reset();
+  }
+
+  // Profile Position from the present position; a fresh law sees no stale integrator.
+  void hold_here() {
+    const std::int32_t here = m_to_nm(s_.y_est_m);
+    pp_.hold(here, plc_.controlword);
+    demand_.hold(s_.y_est_m);
+    law_.reset();
+    following_monitor_.reset();
+    window_timer_.reset();
+    following_error_latched_ = false;
+  }
+
+  // ---- commissioning (mode -1) ------------------------------------------------------------
+  // The law drives in Profile Position (and brakes a fault reaction); in commissioning the
+  // routine drives while Operation enabled and nothing does otherwise (safe command).
+  bool law_drives(DriveState state) const {
+    return (controller_active(state) && plc_.mode_of_operation != kModeCommissioning) ||
+           braking_fault_reaction();
+  }
+  bool commissioning_drives(DriveState state) const {
+    return state == DriveState::operation_enabled && plc_.mode_of_operation == kModeCommissioning;
+  }
+
+  // An installation fault stands: the drive may enter (or stay in) Operation enabled only
+  // in commissioning, to run the movement test again.
+  bool refuse_enable(DriveState before) const {
+    if (installation_fault_ == ErrorCode::none) return false;
+    if (plc_.mode_of_operation == kModeCommissioning) return false;
+    const bool enabling =
+        decode_command(plc_.controlword) == Command::enable_operation &&
+        (before == DriveState::switched_on || before == DriveState::quick_stop_active);
+    return enabling || before == DriveState::operation_enabled;
+  }
+
+  commissioning::CommissioningConfig<Real> commissioning_config() const {
+    commissioning::CommissioningConfig<Real> cfg;
+    cfg.nominal = params_.axis_model.model;
+    cfg.soft_min_m = nm_to_m(params_.unit.soft_limit_min_nm);
+    cfg.soft_max_m = nm_to_m(params_.unit.soft_limit_max_nm);
+    cfg.period_s = static_cast<Real>(params_.unit.cycle_us) * Real(1e-6);
+    return cfg;
+  }
+
+  // One tick of the routine on this tick's reading: its command (within valve_limit), and
+  // what its end means: an installation fault latched and raised, a passed movement test
+  // clearing the latch, the identified model written into the axis model.
+  Real commission_step(const TickContext& t) {
+    using commissioning::CommissioningStatus;
+    using Phase = typename commissioning::Commissioning<Real>::Phase;
+    Real u = params_.unit.safe_valve_command;
+    if (routine_.status() == CommissioningStatus::running) {
+      commissioning::CommissioningInput<Real> in;
+      in.time_us = s_.time_us;
+      in.position_m = s_.x_meas_m;
+      in.has_pressures = t.reading.has_pressures;
+      in.pa_pa = t.reading.pa_pa;
+      in.pb_pa = t.reading.pb_pa;
+      const Real cmd = routine_.step(in);
+      const Real lim = params_.unit.valve_limit;
+      if (routine_.status() == CommissioningStatus::running)
+        u = cmd > lim ? lim : (cmd < -lim ? -lim : cmd);
+      if (routine_.phase() > Phase::movement_settle &&
+          routine_.status() != CommissioningStatus::error)
+        installation_fault_ = ErrorCode::none;  // the movement test passed
+      if (routine_.status() == CommissioningStatus::done) adopt_identified_model();
+      const ErrorCode installation = installation_fault_code(routine_.result().error);
+      if (routine_.status() == CommissioningStatus::error && installation != ErrorCode::none) {
+        installation_fault_ = installation;
+        raise(installation);
+        sm_.enter_fault_reaction();
+        u = params_.unit.safe_valve_command;
+      }
+    }
+    return u;
+  }
+
+  // The routine's model replaces the axis model (and the product law's copy) when the set
+  // stays valid; else the run counts as failed.
+  void adopt_identified_model() {
+    UnitParameters<Real> next = params_;
+    next.axis_model.model = routine_.result().model;
+    next.axis_model.identified = 1;
+    if (!parameters_valid(next)) {
+      model_refused_ = true;
+      return;
+    }
+    params_.axis_model = next.axis_model;
+    params_.law.product_smc.model = next.axis_model.model;
+    if constexpr (requires(Law & law) { law.params() = params_.law; }) {
+      law_.params().product_smc.model = next.axis_model.model;
+    }
+  }
+
+  // The report the input registers read: live while running, kept once ended.
+  void publish_commissioning() {
+    using commissioning::CommissioningStatus;
+    const CommissioningStatus status = routine_.status();
+    report_.status = status;
+    report_.error = routine_.result().error;
+    if (status == CommissioningStatus::running) {
+      report_.phase = static_cast<std::uint16_t>(routine_.phase());
+      report_.progress_percent = static_cast<std::uint16_t>(routine_.progress_percent());
+      model_refused_ = false;
+    }
+    if (status == CommissioningStatus::done && model_refused_) {
+      report_.status = CommissioningStatus::error;
+      report_.error = commissioning::CommissioningError::identification_failed;
+    }
+    if (report_.status == CommissioningStatus::done) {
+      report_.phase = static_cast<std::uint16_t>(routine_.phase());
+      report_.progress_percent = 100;
+    }
+    if (status != CommissioningStatus::idle) report_.figures = routine_.result().figures;
+  }
+
+  // Statusword bits 13 (error), 12 (attained) and 10 (target reached) in commissioning,
+  // as CiA 402 defines them for homing.
+  std::uint16_t commissioning_bits() const {
+    using commissioning::CommissioningStatus;
+    switch (report_.status) {
+      case CommissioningStatus::idle:
+        return sw::target_reached;
+      case CommissioningStatus::running:
+        return 0;
+      case CommissioningStatus::done:
+        return sw::set_point_acknowledge | sw::target_reached;
+      case CommissioningStatus::error:
+        return static_cast<std::uint16_t>(sw::following_error |
+                                          (at_rest_ ? sw::target_reached : 0));
+    }
+    return 0;
   }
 
   MoveRequest move_request() const {
@@ -451,6 +619,10 @@ class PositioningUnit {
   std::uint16_t statusword(bool warning) const {
     std::uint16_t word = state_bits(sm_.state()) | sw::remote;
     if (warning) word |= sw::warning;
+    if (plc_.mode_of_operation == kModeCommissioning) {
+      if (sm_.state() == DriveState::operation_enabled) word |= commissioning_bits();
+      return word;
+    }
     if (sm_.state() == DriveState::operation_enabled) {
       if (target_reached_) word |= sw::target_reached;
       if (pp_.limit_active()) word |= sw::internal_limit_active;
@@ -477,6 +649,12 @@ class PositioningUnit {
   CommunicationWatchdog watchdog_{};
   DwellTimer window_timer_{};
   FaultHistory faults_{};
+  commissioning::Commissioning<Real> routine_{};
+  commissioning::CommissioningReport<Real> report_{};
+  DwellTimer rest_timer_{};
+  // Below this speed (for position_window_time) the piston counts as at rest (bit 10 of
+  // an ended routine): about two counts of the 10 um encoder per tick.
+  static constexpr Real kRestSpeed_m_s = Real(0.01);
   std::uint64_t uptime_us_ = 0;  // since power-up (the first tick's micros())
   std::uint32_t last_time_us_ = 0;
   std::uint32_t tick_period_us_ = UnitConfig<Real>{}.cycle_us;
@@ -491,6 +669,11 @@ class PositioningUnit {
   bool was_halted_ = false;
   bool target_reached_ = false;
   bool following_error_latched_ = false;
+  ErrorCode installation_fault_ = ErrorCode::none;
+  std::int16_t mode_before_ = kModeProfilePosition;
+  bool start_bit_before_ = false;
+  bool at_rest_ = false;
+  bool model_refused_ = false;
 };
 
 }  // namespace servopneu::fw::unit

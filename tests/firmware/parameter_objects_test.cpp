@@ -107,7 +107,7 @@ bool parameter_line(const std::string& line) {
   unsigned address = 0;
   in >> space >> address;
   return space == "holding" && address >= dict::holding::kUnit.first &&
-         address < dict::holding::kCommissioning.first;
+         address <= dict::holding::kCommissioning.last;
 }
 
 TEST(ParameterObjects, AddressesMatchTheGoldenList) {

@@ -281,7 +281,7 @@ TEST(RegisterMap, LawChoiceAndGainsThroughTheMapDriveTheLawBank) {
 
 TEST(RegisterMap, TableCoversEveryLawAndFitsTheAddressSpace) {
   EXPECT_GT(kParameterCount<float>, 200u);
-  EXPECT_LE(kParamEnd, blocks::kProductSmc.last + 1);
+  EXPECT_LE(kParamEnd, blocks::kCommissioning.last + 1);
   // Names are unique: the documentation and tools address rows by name.
   for (std::size_t i = 0; i < kParameterCount<float>; ++i) {
     for (std::size_t j = i + 1; j < kParameterCount<float>; ++j) {

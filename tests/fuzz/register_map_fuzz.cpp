@@ -72,8 +72,8 @@ constexpr std::uint32_t kMaxRead = 125;
 constexpr std::uint32_t kMaxWrite = 123;
 
 // The documented maps (docs/plc.md): holding 0-16, 100 and two per parameter object;
-// input 0-13 (PLC status), 100-117 (health), 200-232 (signals) or 400-481 (fault
-// history), one block per request.
+// input 0-13 (PLC status), 100-117 (health), 200-232 (signals), 400-481 (fault
+// history) or 600-679 (commissioning), one block per request.
 bool holding_mapped(std::uint32_t addr, std::uint32_t count) {
   for (std::uint32_t a = addr; a < addr + count; ++a) {
     const bool mapped = a < 17 || a == 100 || parameter_of(a) >= 0;
@@ -84,7 +84,7 @@ bool holding_mapped(std::uint32_t addr, std::uint32_t count) {
 bool input_mapped(std::uint32_t addr, std::uint32_t count) {
   const std::uint32_t end = addr + count;
   return end <= 14 || (addr >= 100 && end <= 118) || (addr >= 200 && end <= 233) ||
-         (addr >= 400 && end <= 482);
+         (addr >= 400 && end <= 482) || (addr >= 600 && end <= 680);
 }
 
 std::uint16_t be16(const std::uint8_t* p) {

@@ -9,6 +9,10 @@
 // of an address the unit has no object at, or a value outside its object's range, refuses
 // the whole blob. Layout 2 (before the object dictionary: row-ordered values of holding
 // 110 + 2k) is refused as bad_version; its addresses mean other objects now.
+//
+// Objects that moved keep loading from a blob saved before they moved: their old address
+// is read as the new one (kMovedObjects). The product law's model rows (holding 2500-2524,
+// 2570) became the unit's axis model (holding 3000-3026) this way.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -40,6 +44,32 @@ enum class BlobStatus : std::uint8_t {
   bad_value,       // a value outside its object's range, or the set fails the cross-rules
   unknown_object,  // a record of an address the unit has no parameter object at
 };
+
+// An object that moved: a record of `from` is the object now at `to`.
+struct MovedObject {
+  std::uint16_t from;
+  std::uint16_t to;
+};
+inline constexpr MovedObject kMovedObjects[] = {
+    {2500, 3000}, {2502, 3002}, {2504, 3004}, {2506, 3006}, {2508, 3008},
+    {2510, 3010}, {2512, 3012}, {2514, 3014}, {2516, 3016}, {2518, 3018},
+    {2520, 3020}, {2522, 3022}, {2524, 3024}, {2570, 3026},
+};
+
+constexpr std::uint16_t current_address(std::uint16_t stored) {
+  for (const MovedObject& m : kMovedObjects)
+    if (m.from == stored) return m.to;
+  return stored;
+}
+
+// Every move lands on an object, from an address no object holds any more.
+constexpr bool moved_objects_valid() {
+  for (const MovedObject& m : kMovedObjects)
+    if (parameter_at<float>(m.to) == nullptr || parameter_at<float>(m.from) != nullptr)
+      return false;
+  return true;
+}
+static_assert(moved_objects_valid(), "kMovedObjects: a move to no object, or from a used address");
 
 namespace detail {
 inline void put_be16(std::uint8_t* p, std::uint16_t v) {
@@ -103,8 +133,9 @@ BlobStatus deserialize_parameters(const std::uint8_t* data, std::size_t size,
   std::array<bool, kParameterCount<Real>> seen{};
   for (std::size_t r = 0; r < records; ++r) {
     const std::uint8_t* record = data + kBlobHeaderSize + kBlobRecordSize * r;
-    const int k = dictionary::find_by_address(kParameterTable<Real>, detail::get_be16(record));
-    if (k < 0 || kParameterTable<Real>[k].address != detail::get_be16(record)) {
+    const std::uint16_t address = current_address(detail::get_be16(record));
+    const int k = dictionary::find_by_address(kParameterTable<Real>, address);
+    if (k < 0 || kParameterTable<Real>[k].address != address) {
       return BlobStatus::unknown_object;
     }
     if (seen[static_cast<std::size_t>(k)]) return BlobStatus::bad_value;  // one record each

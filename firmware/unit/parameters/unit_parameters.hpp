@@ -21,6 +21,7 @@
 #include "firmware/drivers/driver_objects.hpp"
 #include "firmware/estimation/estimator_objects.hpp"
 #include "firmware/motion/demand_objects.hpp"
+#include "firmware/unit/axis_model_objects.hpp"
 #include "firmware/unit/unit_config.hpp"
 #include "firmware/unit/unit_config_objects.hpp"
 
@@ -49,6 +50,9 @@ struct UnitParameters {
   // The control law: which one runs, and every law's parameters (LawBank).
   control::LawKind law_kind = control::LawKind::smc;
   control::LawParams<Real> law{};
+  // The axis as the unit knows it (data sheet, then commissioning); the unit copies its
+  // model into law.product_smc.model, which has no objects of its own.
+  AxisModelParams<Real> axis_model{};
 };
 
 // The law selector block (holding 1500-): which law runs.
@@ -81,6 +85,7 @@ SERVOPNEU_PART(AdaptiveStr, .law.adaptive_str);
 SERVOPNEU_PART(FuzzyPd, .law.fuzzy_pd);
 SERVOPNEU_PART(NeuralRbf, .law.neural_rbf);
 SERVOPNEU_PART(ProductSmc, .law.product_smc);
+SERVOPNEU_PART(AxisModel, .axis_model);
 #undef SERVOPNEU_PART
 }  // namespace parts
 
@@ -103,7 +108,8 @@ inline constexpr auto kParameterTable = [] {
       block_rows<P, parts::AdaptiveStr, control::kAdaptiveStrRows<Real>>(b::kAdaptiveStr),
       block_rows<P, parts::FuzzyPd, control::kFuzzyPdRows<Real>>(b::kFuzzyPd),
       block_rows<P, parts::NeuralRbf, control::kRbfRows<Real>>(b::kNeuralRbf),
-      block_rows<P, parts::ProductSmc, control::kProductSmcRows<Real>>(b::kProductSmc));
+      block_rows<P, parts::ProductSmc, control::kProductSmcRows<Real>>(b::kProductSmc),
+      block_rows<P, parts::AxisModel, kAxisModelRows<Real>>(b::kCommissioning));
 }();
 
 template <typename Real>
@@ -135,6 +141,14 @@ constexpr const ParamDescriptor<UnitParameters<Real>>* parameter_named(const cha
   return nullptr;
 }
 
+// The parameters as the law bank sees them: the product law's model is the axis model.
+template <typename Real>
+control::LawParams<Real> law_with_axis_model(const UnitParameters<Real>& p) {
+  control::LawParams<Real> law = p.law;
+  law.product_smc.model = p.axis_model.model;
+  return law;
+}
+
 // Range of every row plus the rules that span rows.
 template <typename Real>
 bool parameters_valid(const UnitParameters<Real>& p) {
@@ -146,7 +160,7 @@ bool parameters_valid(const UnitParameters<Real>& p) {
   }
   // The laws' own rules (firmware/control/), for every law, selected or not.
   return p.unit.soft_limit_min_nm < p.unit.soft_limit_max_nm && p.ssi.min_count < p.ssi.max_count &&
-         control::valid(p.law);
+         control::valid(law_with_axis_model(p));
 }
 
 }  // namespace servopneu::fw::unit

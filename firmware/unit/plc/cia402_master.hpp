@@ -1,8 +1,8 @@
 #pragma once
 // The PLC's side of CiA 402 (IEC 61800-7-201): what a master writes to drive the unit.
-// "Enable", "move to X", "halt", "quick stop" and "fault reset" become the controlword
-// sequence and the set-point handshake (controlword bit 4 up, statusword bit 12 answers,
-// bit 4 down), stepped once per tick on the statusword the unit reported. Used by the
+// "Enable", "move to X", "halt", "quick stop", "fault reset" and "commission" become the
+// controlword sequence and the set-point handshake (controlword bit 4 up, statusword bit 12
+// answers, bit 4 down), stepped once per tick on the statusword the unit reported. Used by the
 // scenarios' virtual PLC (sim/virtual_plc.cpp) and the operating window's unit link
 // (io/web/unit_link.cpp); docs/plc.md describes the same sequences for a PLC program.
 // Dependency-free, no heap: a PLC-side helper that any host can carry.
@@ -182,14 +182,59 @@ class Cia402Master {
     return MasterProgress::busy;
   }
 
+  // Commissioning (mode -1, docs/commissioning.md): mode -1 written, enabled if needed,
+  // then controlword bit 4 rising (low first if it was left high); the statusword of the
+  // next tick is the started routine's: bits 13/12/10 all clear while it runs, and bit 4
+  // drops again. Done once bit 12 (attained) shows the result valid; refused when bit 13
+  // (error) shows, or the unit leaves Operation enabled (a fault, a disable, a quick stop:
+  // each aborts the routine). commissioning_running() tells a caller that only starts it
+  // (and then watches the commissioning registers) that the routine is under way.
+  MasterProgress commission(std::uint16_t statusword, PlcObjects& plc) {
+    if (plc.mode_of_operation != kModeCommissioning) {
+      plc.mode_of_operation = kModeCommissioning;
+      commission_phase_ = CommissionPhase::idle;
+    }
+    const bool enabled = decode_drive_state(statusword) == DriveState::operation_enabled;
+    const bool attained = (statusword & sw::set_point_acknowledge) != 0;  // bit 12
+    const bool error = (statusword & sw::following_error) != 0;           // bit 13
+    switch (commission_phase_) {
+      case CommissionPhase::idle: {
+        const MasterProgress e = enable(statusword, plc);
+        if (e != MasterProgress::done) return e;
+        plc.controlword = static_cast<std::uint16_t>(cw_command::enable_operation);  // bit 4 low
+        commission_phase_ = CommissionPhase::start;
+        return MasterProgress::busy;
+      }
+      case CommissionPhase::start:
+        if (!enabled) return abandon_commission();
+        plc.controlword = cw_command::enable_operation | cw::new_set_point;  // the edge
+        commission_phase_ = CommissionPhase::started;
+        return MasterProgress::busy;
+      case CommissionPhase::started:
+      case CommissionPhase::running:
+        if (!enabled) return abandon_commission();
+        plc.controlword = cw_command::enable_operation;  // bit 4 down: only its edge counts
+        if (error) return abandon_commission();
+        if (attained) {
+          commission_phase_ = CommissionPhase::idle;
+          return MasterProgress::done;
+        }
+        commission_phase_ = CommissionPhase::running;
+        return MasterProgress::busy;
+    }
+    return MasterProgress::refused;
+  }
+  bool commissioning_running() const { return commission_phase_ == CommissionPhase::running; }
+
   // Gives up a fault reset or a handshake under way (the caller timed out): bit 7 or bit 4
   // low again, so that neither is left high for the next command's edge.
   void cancel(PlcObjects& plc) {
     if (reset_phase_ != ResetPhase::idle) plc.controlword = cw_command::disable_voltage;
-    if (move_phase_ != MovePhase::idle)
+    if (move_phase_ != MovePhase::idle || commission_phase_ != CommissionPhase::idle)
       plc.controlword = static_cast<std::uint16_t>(plc.controlword & ~cw::new_set_point);
     reset_phase_ = ResetPhase::idle;
     move_phase_ = MovePhase::idle;
+    commission_phase_ = CommissionPhase::idle;
   }
 
   // Whether a set-point handshake is under way (bit 4 high, waiting for bit 12).
@@ -198,8 +243,14 @@ class Cia402Master {
  private:
   enum class ResetPhase : std::uint8_t { idle, edge, wait_cleared };
   enum class MovePhase : std::uint8_t { idle, wait_acknowledge };
+  enum class CommissionPhase : std::uint8_t { idle, start, started, running };
+  MasterProgress abandon_commission() {
+    commission_phase_ = CommissionPhase::idle;
+    return MasterProgress::refused;
+  }
   ResetPhase reset_phase_ = ResetPhase::idle;
   MovePhase move_phase_ = MovePhase::idle;
+  CommissionPhase commission_phase_ = CommissionPhase::idle;
 };
 
 }  // namespace servopneu::fw::unit

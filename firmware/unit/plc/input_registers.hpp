@@ -1,13 +1,15 @@
 #pragma once
 // Input registers, walked from the objects that describe them: the PLC's status block
-// (0-13), the unit's health block (100-117), the tick's signals (200-) and the fault
-// history (400-), all read from the tick's snapshot and the unit's fault history
-// (docs/plc.md). The status and health objects that are snapshot signals (statusword,
-// position, ...) are rows of kSignals (unit_snapshot.hpp); the rest are declared here.
+// (0-13), the unit's health block (100-117), the tick's signals (200-), the fault
+// history (400-) and the commissioning report (600-), all read from the tick's snapshot,
+// the unit's fault history and its commissioning report (docs/plc.md). The status and health
+// objects that are snapshot signals (statusword, position, ...) are rows of kSignals
+// (unit_snapshot.hpp); the rest are declared here.
 #include <concepts>
 #include <cstddef>
 #include <cstdint>
 
+#include "firmware/commissioning/commissioning_objects.hpp"
 #include "firmware/dictionary/address_blocks.hpp"
 #include "firmware/dictionary/object.hpp"
 #include "firmware/unit/plc/object_codec.hpp"
@@ -51,7 +53,7 @@ template <typename Real = float>
 inline constexpr InputObjectRow<Real> kInputObjects[] = {
     {detail::input_object(dictionary::input::kPlcStatus, 1, "mode_of_operation_display",
                           dictionary::ObjectType::i16, "", 32767,
-                          "0x6061: the mode in effect (1 = Profile Position)"),
+                          "0x6061: the mode in effect (1 = Profile Position, -1 = commissioning)"),
      [](const UnitSnapshot<Real>&, const PlcObjects& p) { return double(p.mode_of_operation); }},
     {detail::input_object(dictionary::input::kPlcStatus, 9, "pressure_a_mbar",
                           dictionary::ObjectType::u16, "mbar", 65535,
@@ -114,7 +116,7 @@ namespace detail {
 // (a test checks it), so a read is mapped when it lies within one block's used range.
 inline constexpr const dictionary::AddressBlock* kServedInputBlocks[] = {
     &dictionary::input::kPlcStatus, &dictionary::input::kHealth, &dictionary::input::kSignals,
-    &dictionary::input::kFaultHistory};
+    &dictionary::input::kFaultHistory, &dictionary::input::kCommissioning};
 
 // Calls f(object) for every input object, with its value as a callable.
 template <typename Real, typename F>
@@ -122,6 +124,7 @@ constexpr void for_each_input_object(F&& f) {
   for (const auto& row : kSignals<Real>) f(row.object);
   for (const auto& row : kInputObjects<Real>) f(row.object);
   for (std::size_t i = 0; i < kFaultHistoryObjectCount; ++i) f(fault_history_object(i));
+  for (const auto& row : commissioning::kCommissioningObjects<Real>) f(row.object);
 }
 
 // One past the last register any object of `block` uses.
@@ -148,7 +151,9 @@ constexpr bool images_fit() {
 // The registers of `block` from its first address, at most kInputImageMax.
 template <typename Real>
 void encode_input_block(const dictionary::AddressBlock& block, const UnitSnapshot<Real>& s,
-                        const PlcObjects& plc, const FaultHistory& faults, std::uint16_t* image) {
+                        const PlcObjects& plc, const FaultHistory& faults,
+                        const commissioning::CommissioningReport<Real>& report,
+                        std::uint16_t* image) {
   const auto put = [&](const dictionary::ObjectInfo& o, double value) {
     if (dictionary::contains(block, o.address))
       put_object(o.type, value, image + o.address - block.first);
@@ -159,14 +164,22 @@ void encode_input_block(const dictionary::AddressBlock& block, const UnitSnapsho
     for (std::size_t i = 0; i < kFaultHistoryObjectCount; ++i)
       put(fault_history_object(i), fault_history_value(faults, i));
   }
+  if (&block == &dictionary::input::kCommissioning) {
+    for (const auto& row : commissioning::kCommissioningObjects<Real>)
+      put(row.object, row.get(report));
+  }
 }
 
 }  // namespace detail
 
-// What the input map needs besides the register map's unit interface: the fault history.
+// What the input map needs besides the register map's unit interface: the fault history
+// and the commissioning report.
 template <typename U>
 concept InputRegisterUnit = RegisterUnit<U> && requires(const U cu) {
   { cu.fault_history() } -> std::convertible_to<const FaultHistory&>;
+  {
+    cu.commissioning()
+    } -> std::convertible_to<const commissioning::CommissioningReport<typename U::real_type>&>;
 };
 
 template <InputRegisterUnit Unit>
@@ -177,7 +190,8 @@ ModbusException read_input(Unit& unit, std::uint16_t addr, std::uint16_t count, 
       detail::used_end<Real>(*detail::kServedInputBlocks[0]),
       detail::used_end<Real>(*detail::kServedInputBlocks[1]),
       detail::used_end<Real>(*detail::kServedInputBlocks[2]),
-      detail::used_end<Real>(*detail::kServedInputBlocks[3])};
+      detail::used_end<Real>(*detail::kServedInputBlocks[3]),
+      detail::used_end<Real>(*detail::kServedInputBlocks[4])};
   static_assert(sizeof kUsedEnd / sizeof kUsedEnd[0] ==
                 sizeof detail::kServedInputBlocks / sizeof detail::kServedInputBlocks[0]);
   static_assert(detail::images_fit<Real>(), "an input block outgrew kInputImageMax");
@@ -191,7 +205,7 @@ ModbusException read_input(Unit& unit, std::uint16_t addr, std::uint16_t count, 
   if (block == nullptr) return ModbusException::illegal_data_address;
   std::uint16_t image[detail::kInputImageMax] = {};
   detail::encode_input_block<Real>(*block, unit.snapshot(), unit.plc(), unit.fault_history(),
-                                   image);
+                                   unit.commissioning(), image);
   for (std::uint32_t i = 0; i < count; ++i) out[i] = image[addr - block->first + i];
   if (feeds_watchdog(origin)) unit.note_valid_request();
   return ModbusException::none;

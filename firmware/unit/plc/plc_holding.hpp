@@ -21,6 +21,7 @@ inline bool decode_plc(const std::uint16_t* r, PlcObjects& p) {
   for (const PlcObjectRow& row : kPlcObjects) {
     const double v = get_object(row.object.type, r + row.object.address);
     if (!(v >= row.object.min && v <= row.object.max)) return false;
+    if (row.allowed != nullptr && !row.allowed(v)) return false;
     row.set(p, v);
   }
   return true;

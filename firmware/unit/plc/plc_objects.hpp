@@ -12,7 +12,15 @@
 
 namespace servopneu::fw::unit {
 
+// Modes of operation (0x6060): CiA 402's Profile Position, and a manufacturer-specific
+// mode (the standard reserves the negative values for them) that runs the unit's
+// commissioning routine (docs/commissioning.md). Every other value is refused.
 inline constexpr std::int16_t kModeProfilePosition = 1;
+inline constexpr std::int16_t kModeCommissioning = -1;
+
+constexpr bool mode_supported(double mode) {
+  return mode == kModeProfilePosition || mode == kModeCommissioning;
+}
 
 struct PlcObjects {
   std::uint16_t controlword = 0;                          // 0x6040
@@ -29,11 +37,13 @@ struct PlcObjects {
 };
 
 // One PLC object: its description, and its value as a number (exact in a double for every
-// 16- and 32-bit type). `set` takes a value already checked against [min, max].
+// 16- and 32-bit type). `set` takes a value already checked against [min, max] and, for an
+// object whose range has holes, against `allowed`.
 struct PlcObjectRow {
   dictionary::ObjectInfo object;
   double (*get)(const PlcObjects&);
   void (*set)(PlcObjects&, double);
+  bool (*allowed)(double) = nullptr;
 };
 
 namespace detail {
@@ -64,12 +74,12 @@ inline constexpr PlcObjectRow kPlcObjects[] = {
                         "0x6040: the CiA 402 commands and Profile Position bits"),
      [](const PlcObjects& p) { return double(p.controlword); },
      [](PlcObjects& p, double v) { p.controlword = static_cast<std::uint16_t>(v); }},
-    {detail::plc_object(1, "mode_of_operation", dictionary::ObjectType::i16, "",
-                        kModeProfilePosition, kModeProfilePosition,
-                        detail::kPlcDefaults.mode_of_operation,
-                        "0x6060: 1 = Profile Position, the only mode"),
+    {detail::plc_object(1, "mode_of_operation", dictionary::ObjectType::i16, "", kModeCommissioning,
+                        kModeProfilePosition, detail::kPlcDefaults.mode_of_operation,
+                        "0x6060: 1 = Profile Position, -1 = commissioning (0 refused)"),
      [](const PlcObjects& p) { return double(p.mode_of_operation); },
-     [](PlcObjects& p, double v) { p.mode_of_operation = static_cast<std::int16_t>(v); }},
+     [](PlcObjects& p, double v) { p.mode_of_operation = static_cast<std::int16_t>(v); },
+     &mode_supported},
     {detail::plc_object(2, "target_position", dictionary::ObjectType::i32, "nm", -2147483648.0,
                         detail::kMaxI32, detail::kPlcDefaults.target_position_nm,
                         "0x607A: target of the next set-point (absolute, or relative with bit 6)"),

@@ -7,6 +7,8 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "firmware/commissioning/commissioning_result.hpp"
+
 namespace servopneu::fw::unit {
 
 enum class ErrorCode : std::uint16_t {
@@ -17,7 +19,26 @@ enum class ErrorCode : std::uint16_t {
   position_sensor = 0x7305,
   communication_watchdog = 0x8130,
   following_error = 0x8611,
+  // The commissioning movement test's installation faults (manufacturer-specific 0xFF00 +
+  // the routine's own code, firmware/commissioning/commissioning_result.hpp).
+  tubing_swapped = 0xFF01,
+  sensor_reversed = 0xFF02,
+  direction_reversed = 0xFF03,
+  valve_not_responding = 0xFF04,
+  supply_missing = 0xFF05,
+  no_motion = 0xFF06,
+  axis_blocked = 0xFF07,
+  pressure_sensors_swapped = 0xFF08,
 };
+
+// The unit's error code of a movement-test verdict, or none for a routine error that is
+// no installation fault (soft limit, identification failed, aborted, ...).
+constexpr ErrorCode installation_fault_code(commissioning::CommissioningError e) {
+  const auto code = static_cast<std::uint16_t>(e);
+  using commissioning::CommissioningError;
+  const auto last = static_cast<std::uint16_t>(CommissioningError::pressure_sensors_swapped);
+  return code >= 1 && code <= last ? static_cast<ErrorCode>(0xFF00u + code) : ErrorCode::none;
+}
 
 // How the unit leaves Operation enabled on a fault. Most faults mean the loop can no
 // longer be trusted (sensor, NaN, runaway), so the valve goes to its safe command in the
@@ -67,6 +88,20 @@ inline constexpr ErrorInfo kErrorCodes[] = {
     {ErrorCode::internal_software, "internal_software",
      "internal software (NaN or infinity in the loop)", FaultReaction::immediate_safe_state,
      "NaN or infinity anywhere in the loop; it never reaches the valve", "bit 7 edge"},
+#define SERVOPNEU_INSTALLATION_FAULT(NAME)                                                      \
+  {ErrorCode::NAME, #NAME, commissioning::error_text(commissioning::CommissioningError::NAME), \
+   FaultReaction::immediate_safe_state,                                                         \
+   "the commissioning movement test (mode -1); latched: an enable in mode 1 faults again",     \
+   "bit 7 edge; the latch: a movement test passed in mode -1"}
+    SERVOPNEU_INSTALLATION_FAULT(tubing_swapped),
+    SERVOPNEU_INSTALLATION_FAULT(sensor_reversed),
+    SERVOPNEU_INSTALLATION_FAULT(direction_reversed),
+    SERVOPNEU_INSTALLATION_FAULT(valve_not_responding),
+    SERVOPNEU_INSTALLATION_FAULT(supply_missing),
+    SERVOPNEU_INSTALLATION_FAULT(no_motion),
+    SERVOPNEU_INSTALLATION_FAULT(axis_blocked),
+    SERVOPNEU_INSTALLATION_FAULT(pressure_sensors_swapped),
+#undef SERVOPNEU_INSTALLATION_FAULT
 };
 
 inline constexpr std::size_t kErrorCodeCount = sizeof kErrorCodes / sizeof kErrorCodes[0];
