@@ -65,12 +65,11 @@ int serve(const ServeOptions& options) {
   try {
     if (options.scenario.empty()) {
       // A PLC's moves are profiled (CiA 402 profile position): jerk-limited by default.
-      // The law is the sliding mode configuration that held PLC moves, halts and the ends
-      // of the stroke most reliably on the twin (fig. 9/10; fig. 17/18 creeps while halted,
-      // see docs/plc.md). Chamber pressure sensors are fitted, as on the thesis's rig, so a
-      // first look at the operating window shows the pressures (the laws do not read them;
-      // the supply-pressure monitor does).
-      std::vector<std::string> overrides{"demand.kind=jerk_limited", "controller.law=smc_fig9_10",
+      // The law is the unit's default (product_smc, given its nominal model by
+      // configure_unit as every scenario is). Chamber pressure sensors are fitted, as on
+      // the thesis's rig, so a first look at the operating window shows the pressures
+      // (the laws do not read them; the supply-pressure monitor does).
+      std::vector<std::string> overrides{"demand.kind=jerk_limited",
                                          "sensor.pressure_sensors=true"};
       overrides.insert(overrides.end(), options.overrides.begin(), options.overrides.end());
       scenario = sim::default_closed_loop_scenario(overrides);

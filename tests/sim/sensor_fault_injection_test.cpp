@@ -84,9 +84,11 @@ TEST(SensorFaultInjection, AFrozenEncoderFaultsOnceTheValveDrivesHardForTheFroze
 }
 
 TEST(SensorFaultInjection, AFrozenEncoderUnderAGentleLawFaultsAsAFollowingError) {
-  // The default law never commands |u| >= 0.5, so the frozen-reading monitor cannot call
-  // it; the piston runs on to the end stop and the following-error check (20 mm, 500 ms)
-  // takes the unit to the safe state.
+  // The default law (product_smc) never commands |u| >= 0.5: with the reading frozen its
+  // command is bounded by the approach speed (k_s * 0.3 m/s / K_v, |u| 0.11 at most on
+  // this move), so the frozen-reading monitor cannot call it; the piston runs on to the
+  // end stop and the following-error check (20 mm, 500 ms) takes the unit to the safe
+  // state.
   expect_safe_state(run_with({"demand.kind=step", "faults.sensor=frozen", "faults.at_s=0.1"}),
                     0x8611, 0.1 + 0.5 - 0.004, 0.1 + 0.5 + 0.02);
 }

@@ -47,8 +47,10 @@ struct UnitParameters {
   motion::DemandConfig<Real> motion{};
   drivers::ValveDacConfig<Real> valve{};
   drivers::SsiConfig ssi{};
-  // The control law: which one runs, and every law's parameters (LawBank).
-  control::LawKind law_kind = control::LawKind::smc;
+  // The control law: which one runs, and every law's parameters (LawBank). The default
+  // is the unit's own law (docs/control.md "The product law"); the thesis's sliding mode
+  // configurations are chosen by name (controller.law = "smc_fig9_10", ...).
+  control::LawKind law_kind = control::LawKind::product_smc;
   control::LawParams<Real> law{};
   // The axis as the unit knows it (data sheet, then commissioning); the unit copies its
   // model into law.product_smc.model, which has no objects of its own.
