@@ -37,6 +37,12 @@ if(TARGET servopneu)
                    $<TARGET_FILE:servopneu> ${PROJECT_SOURCE_DIR})
   set_tests_properties(e2e.plc_walkthrough PROPERTIES LABELS e2e TIMEOUT 300
                                                       RESOURCE_LOCK realtime)
+  # 100 PLC moves in a row with the default window (tests/e2e/plc_hundred_moves_test.py).
+  add_test(NAME e2e.plc_hundred_moves
+           COMMAND ${SERVOPNEU_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/plc_hundred_moves_test.py
+                   $<TARGET_FILE:servopneu>)
+  set_tests_properties(e2e.plc_hundred_moves PROPERTIES LABELS e2e TIMEOUT 600
+                                                        RESOURCE_LOCK realtime)
 endif()
 if(EXISTS ${PROJECT_SOURCE_DIR}/tests/fuzz/run.sh)
   add_test(NAME fuzz.register_map COMMAND ${PROJECT_SOURCE_DIR}/tests/fuzz/run.sh 30 ${CMAKE_BINARY_DIR}/fuzz)

@@ -7,7 +7,6 @@ usage: modbus_test.py SERVOPNEU_BINARY
 import os
 import shutil
 import signal
-import socket
 import struct
 import subprocess
 import sys
@@ -17,124 +16,27 @@ import unittest
 
 from pymodbus.client import ModbusSerialClient, ModbusTcpClient
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from serve_harness import (CONTROLWORD, ERROR_CODE, FE_TIMEOUT, FE_WINDOW, LIMIT_ACTIVE,  # noqa: E402
+                           MODE, POS_WINDOW, POS_WINDOW_TIME, TARGET_REACHED, WATCHDOG, Serve,
+                           Unit, signed32, state_of, words)
+
 BINARY = sys.argv[1]
-
-# Holding registers 0-16 (docs/plc.md)
-CONTROLWORD, MODE, TARGET, POS_WINDOW, POS_WINDOW_TIME, FE_WINDOW, FE_TIMEOUT, WATCHDOG = 0, 1, 2, 10, 12, 13, 15, 16
-STATUSWORD, POSITION, FOLLOWING_ERROR, ERROR_CODE = 0, 2, 6, 8
-TARGET_REACHED, SETPOINT_ACK, LIMIT_ACTIVE = 1 << 10, 1 << 12, 1 << 11
-
-
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def words(value):
-    value &= 0xFFFFFFFF
-    return [value >> 16, value & 0xFFFF]
-
-
-def signed32(hi, lo):
-    v = (hi << 16) | lo
-    return v - (1 << 32) if v & 0x80000000 else v
-
-
-def state_of(sw):
-    if sw & 0x4F == 0x08:
-        return "fault"
-    if sw & 0x4F == 0x40:
-        return "switch_on_disabled"
-    return {0x21: "ready_to_switch_on", 0x23: "switched_on", 0x27: "operation_enabled",
-            0x07: "quick_stop_active"}.get(sw & 0x6F, "other")
-
-
-class Unit:
-    """A pymodbus client with the PLC's handshakes."""
-
-    def __init__(self, client):
-        self.c = client
-
-    def input(self, address, count=1):
-        r = self.c.read_input_registers(address, count, slave=1)
-        assert not r.isError(), r
-        return r.registers
-
-    def holding(self, address, count=1):
-        r = self.c.read_holding_registers(address, count, slave=1)
-        assert not r.isError(), r
-        return r.registers
-
-    def write(self, address, values):
-        r = self.c.write_registers(address, values, slave=1)
-        assert not r.isError(), (address, values, r)
-
-    def statusword(self):
-        return self.input(STATUSWORD)[0]
-
-    def position_nm(self):
-        return signed32(*self.input(POSITION, 2))
-
-    def reached_position_nm(self, timeout_s=8):
-        """The actual position from the same read that shows target reached (bit 10): the
-        unit's promise is that the two agree, not that the piston stays put afterwards."""
-        end = time.monotonic() + timeout_s
-        while time.monotonic() < end:
-            sw, _, hi, lo = self.input(STATUSWORD, 4)
-            if sw & TARGET_REACHED:
-                return signed32(hi, lo)
-            time.sleep(0.01)
-        raise AssertionError(f"target reached never seen; position {self.position_nm()} nm")
-
-    def wait(self, predicate, timeout_s, what):
-        end = time.monotonic() + timeout_s
-        while time.monotonic() < end:
-            sw = self.statusword()
-            if predicate(sw):
-                return sw
-            time.sleep(0.01)
-        raise AssertionError(f"timed out waiting for {what}; statusword 0x{self.statusword():04x}, "
-                             f"position {self.position_nm()} nm")
-
-    def enable(self):
-        self.write(CONTROLWORD, [0x06])
-        self.wait(lambda sw: state_of(sw) == "ready_to_switch_on", 2, "ready to switch on")
-        self.write(CONTROLWORD, [0x07])
-        self.wait(lambda sw: state_of(sw) == "switched_on", 2, "switched on")
-        self.write(CONTROLWORD, [0x0F])
-        self.wait(lambda sw: state_of(sw) == "operation_enabled", 2, "operation enabled")
-
-    def move(self, target_nm, relative=False, wait_reached=True):
-        self.write(TARGET, words(target_nm))
-        self.write(CONTROLWORD, [0x5F if relative else 0x1F])
-        self.wait(lambda sw: sw & SETPOINT_ACK, 2, "set-point acknowledge")
-        self.write(CONTROLWORD, [0x0F])
-        self.wait(lambda sw: not sw & SETPOINT_ACK, 2, "acknowledge cleared")
-        if wait_reached:
-            return self.wait(lambda sw: sw & TARGET_REACHED, 8, "target reached")
 
 
 class ServeTcp(unittest.TestCase):
     def setUp(self):
-        self.port = free_port()
-        self.proc = subprocess.Popen([BINARY, "serve", "--http", "off",
-                                      "--modbus-tcp", f"127.0.0.1:{self.port}"],
-                                     stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        self.serve = Serve(BINARY).start()
+        self.port = self.serve.port
         self.client = ModbusTcpClient("127.0.0.1", port=self.port, timeout=2)
-        end = time.monotonic() + 10
-        while not self.client.connect():
-            if time.monotonic() > end or self.proc.poll() is not None:
-                raise AssertionError("serve did not come up: " + self.proc.stderr.read())
-            time.sleep(0.05)
+        self.assertTrue(self.client.connect())
         self.unit = Unit(self.client)
         self.unit.wait(lambda sw: state_of(sw) == "switch_on_disabled", 3, "switch on disabled")
 
     def tearDown(self):
         self.client.close()
-        self.proc.send_signal(signal.SIGTERM)
-        _, err = self.proc.communicate(timeout=10)
-        self.assertEqual(self.proc.returncode, 0, err)
+        returncode, err = self.serve.stop()
+        self.assertEqual(returncode, 0, err)
 
     def test_enable_move_and_reach_the_target_within_the_window(self):
         u = self.unit

@@ -8,22 +8,17 @@ usage: plc_walkthrough_test.py SERVOPNEU_BINARY SOURCE_DIR
 """
 import os
 import re
-import signal
-import socket
 import subprocess
 import sys
 import time
 import unittest
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from serve_harness import Serve  # noqa: E402
+
 BINARY = sys.argv[1]
 SOURCE = sys.argv[2]
 SCRIPT = os.path.join(SOURCE, "docs", "examples", "plc_move.sh")
-
-
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 def read_input(port, address, kind="3"):
@@ -36,24 +31,12 @@ def read_input(port, address, kind="3"):
 
 class Walkthrough(unittest.TestCase):
     def setUp(self):
-        self.port = free_port()
-        self.proc = subprocess.Popen([BINARY, "serve", "--http", "off",
-                                      "--modbus-tcp", f"127.0.0.1:{self.port}"],
-                                     stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        end = time.monotonic() + 10
-        while True:
-            try:
-                socket.create_connection(("127.0.0.1", self.port), timeout=1).close()
-                break
-            except OSError:
-                if time.monotonic() > end or self.proc.poll() is not None:
-                    raise AssertionError("serve did not come up: " + self.proc.stderr.read())
-                time.sleep(0.05)
+        self.serve = Serve(BINARY).start()
+        self.port = self.serve.port
 
     def tearDown(self):
-        self.proc.send_signal(signal.SIGTERM)
-        _, err = self.proc.communicate(timeout=10)
-        self.assertEqual(self.proc.returncode, 0, err)
+        returncode, err = self.serve.stop()
+        self.assertEqual(returncode, 0, err)
 
     def move(self, target_mm, velocity_mm_s):
         env = dict(os.environ, HOST="127.0.0.1", PORT=str(self.port), TIMEOUT_S="20")

@@ -28,8 +28,8 @@ import threading
 import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "e2e"))
-from modbus_test import (CONTROLWORD, ERROR_CODE, STATUSWORD, WATCHDOG,  # noqa: E402
-                         Unit, free_port, state_of, words)
+from serve_harness import (CONTROLWORD, ERROR_CODE, STATUSWORD, WATCHDOG,  # noqa: E402
+                           Unit, free_port, state_of, words)
 from pymodbus.client import ModbusTcpClient  # noqa: E402
 from pymodbus.exceptions import ConnectionException  # noqa: E402
 
