@@ -13,4 +13,7 @@ done
   --sweep scenarios/robustness/default.toml --sweep scenarios/robustness/pid.toml \
   --sweep scenarios/robustness/smallest_step.toml \
   --compare scenarios/robustness/report_compare.toml
-echo "demo: open $out/report/index.html in a browser (no server needed)"
+# Commissioning: one identification, and a small campaign of random twins (about a minute).
+"$bin" identify scenarios/commissioning/dsnu25_pressure.toml --out "$out/identify/dsnu25_pressure"
+"$bin" campaign --twins 4 --seed 1 --out "$out/campaign"
+echo "demo: open $out/report/index.html in a browser (no server needed); campaign: $out/campaign/campaign.md"

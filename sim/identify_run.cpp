@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <stdexcept>
 
 #include "firmware/unit/axis_io.hpp"
 #include "plant/axis_model.hpp"
+#include "plant/valve_sizes.hpp"
 #include "sim/twin_hal.hpp"
 
 namespace servopneu::sim {
@@ -56,37 +56,114 @@ Model true_model(const Scenario& scenario) {
   return m;
 }
 
-// The twin's own steady speed per command, from its true velocity over the middle of the
-// range while the routine holds a run's command: the slope the velocity runs should find,
-// beside the linearized model's K_v (which assumes both chambers at mid-pressure).
-class SteadySpeedTruth {
+// The twin with the unit's own sensor and valve drivers (the same calibration as the
+// closed loop), stepped period by period: what the routine meets, and what the host-side
+// truth measurements below drive with perfect knowledge of the state.
+class TwinWithUnitIo {
  public:
-  void add(double command, double v_m_s) {
-    auto& [sum, n] = runs_[command];
-    sum += v_m_s;
-    ++n;
-  }
-  // Slope of v against u for one direction, rescaled like the model's K_v; 0 without data.
-  double gain(int direction, double overlap) const {
-    double su = 0, sv = 0, suu = 0, suv = 0;
-    int n = 0;
-    for (const auto& [u, acc] : runs_) {
-      if (acc.second < 20 || u * direction <= 0) continue;
-      const double v = acc.first / acc.second;
-      su += u;
-      sv += v;
-      suu += u * u;
-      suv += u * v;
-      ++n;
-    }
-    const double det = n * suu - su * su;
-    if (n < 2 || det == 0) return 0;
-    return (n * suv - su * sv) / det * (1 - overlap);
+  TwinWithUnitIo(const Scenario& scenario, double start_m)
+      : scenario_(scenario), axis_(scenario.axis), hal_(scenario.axis) {
+    axis_.reset_at_rest(start_m);
+    hal_.power_up(axis_);
+    const UnitParameters& params = scenario.controller.unit;
+    io_cfg_.sensor = firmware_sensor(scenario.axis.sensor.kind);
+    io_cfg_.position_offset_nm = params.unit.position_offset_nm;
+    fw::drivers::ValveDacConfig<IdentifyReal> dac;
+    dac.null_v = params.valve.null_v;
+    dac.gain = params.valve.gain;
+    dac.u_limit = params.valve.u_limit;
+    io_.configure(dac, params.ssi);
+    previous_ = hal_.actuator_command();
   }
 
+  fw::commissioning::CommissioningInput<IdentifyReal> read() {
+    const auto reading = io_.read(hal_, io_cfg_);
+    fw::commissioning::CommissioningInput<IdentifyReal> in;
+    in.time_us = hal_.micros();
+    in.position_m = reading.position_m;
+    in.has_pressures = reading.has_pressures;
+    in.pa_pa = reading.pa_pa;
+    in.pb_pa = reading.pb_pa;
+    return in;
+  }
+
+  // Sends u and advances one period; as in the closed loop the new command reaches the
+  // valve after the computation delay.
+  void write_and_advance(double u) {
+    io_.write_valve(hal_, u);
+    const double period_s = scenario_.run.period_s;
+    const double delay_s = std::min(scenario_.controller.computation_delay_s, period_s);
+    const plant::ActuatorCommand command = hal_.actuator_command();
+    if (delay_s > 0) {
+      axis_.advance(delay_s, previous_);
+      hal_.observe(axis_);
+    }
+    if (period_s - delay_s > 0) {
+      axis_.advance(period_s - delay_s, command);
+      hal_.observe(axis_);
+    }
+    previous_ = command;
+  }
+
+  const plant::AxisState& state() const { return axis_.state(); }
+  double valve_volts() const { return hal_.valve_volts(); }
+
  private:
-  std::map<double, std::pair<double, int>> runs_;
+  const Scenario& scenario_;
+  plant::AxisModel axis_;
+  TwinHal hal_;
+  fw::unit::UnitConfig<IdentifyReal> io_cfg_;
+  fw::unit::AxisIo<IdentifyReal> io_;
+  plant::ActuatorCommand previous_;
 };
+
+// The twin's own velocity gain at the routine's test speeds, measured host side: each
+// command the velocity runs held, from rest at the run's start (15 % or 85 % of the range)
+// on a fresh twin, its TRUE mean speed between 35 % and 65 % (the stretch the routine
+// times); the slope of speed against command through these points, rescaled like the
+// model's K_v with the twin's true overlap. It is what the twin really delivers per
+// command at those speeds; the linearized model's K_v (both chambers at mid-pressure)
+// is reported beside it. 0 when fewer than two commands reach the stretch.
+double twin_velocity_gain(const Scenario& scenario, const Commissioning::Figures& f, int direction,
+                          double soft_min_m, double soft_max_m) {
+  const auto at = [&](double fraction) {
+    return soft_min_m + fraction * (soft_max_m - soft_min_m);
+  };
+  const double dir = direction;
+  const double start_m = at(direction > 0 ? 0.15 : 0.85);
+  const double begin_m = at(direction > 0 ? 0.35 : 0.65);
+  const double end_m = at(direction > 0 ? 0.65 : 0.35);
+  const double* commands = direction > 0 ? f.command_positive : f.command_negative;
+  double su = 0, sv = 0, suu = 0, suv = 0;
+  int n = 0;
+  for (int level = 0; level < Commissioning::kLevels; ++level) {
+    const double u = commands[level];
+    if (u * dir <= 0) continue;
+    TwinWithUnitIo twin(scenario, start_m);
+    double t_begin = -1, x_begin = 0;
+    const double limit_s = 10.0;
+    for (double t = 0; t < limit_s; t += scenario.run.period_s) {
+      const auto& s = twin.state();
+      if (t_begin < 0 && dir * (s.x_m - begin_m) >= 0) {
+        t_begin = s.time_s;
+        x_begin = s.x_m;
+      }
+      if (t_begin >= 0 && dir * (s.x_m - end_m) >= 0) {
+        const double v = (s.x_m - x_begin) / (s.time_s - t_begin);
+        su += u;
+        sv += v;
+        suu += u * u;
+        suv += u * v;
+        ++n;
+        break;
+      }
+      twin.write_and_advance(u);
+    }
+  }
+  const double det = n * suu - su * su;
+  if (n < 2 || det == 0) return 0;
+  return (n * suv - su * sv) / det * (1 - scenario.axis.valve.proportional.overlap);
+}
 
 nlohmann::json compare(double identified, double truth) {
   nlohmann::json j{{"identified", identified}, {"true", truth}};
@@ -96,7 +173,7 @@ nlohmann::json compare(double identified, double truth) {
 }
 
 nlohmann::json figures_json(const Scenario& scenario, const CommissioningResult& r,
-                            const SteadySpeedTruth& steady) {
+                            double soft_min_m, double soft_max_m) {
   const auto& f = r.figures;
   std::vector<double> positions;
   for (const auto& p : f.frequency) positions.push_back(p.position_m);
@@ -120,15 +197,16 @@ nlohmann::json figures_json(const Scenario& scenario, const CommissioningResult&
         compare(f.viscous_friction_n_s_per_m, truth["viscous_friction_n_s_per_m"]);
     j["load_force_n"] = f.load_force_n;
   }
-  const double kv_true = truth["velocity_gain_m_s"];
-  j["velocity_gain_positive_m_s"] = compare(f.velocity_gain_positive_m_s, kv_true);
-  j["velocity_gain_negative_m_s"] = compare(f.velocity_gain_negative_m_s, kv_true);
-  j["velocity_gain_m_s"] =
-      compare((f.velocity_gain_positive_m_s + f.velocity_gain_negative_m_s) / 2, kv_true);
-  const double ov_true = truth["valve_overlap"];
-  j["velocity_gain_positive_m_s"]["twin_steady"] = steady.gain(1, ov_true);
-  j["velocity_gain_negative_m_s"]["twin_steady"] = steady.gain(-1, ov_true);
-  j["velocity_gain_m_s"]["twin_steady"] = (steady.gain(1, ov_true) + steady.gain(-1, ov_true)) / 2;
+  // Truth: the twin's own speed per command at the test speeds (twin_velocity_gain); the
+  // linearized model's K_v with the true parameters beside it.
+  const double kv_pos = twin_velocity_gain(scenario, f, 1, soft_min_m, soft_max_m);
+  const double kv_neg = twin_velocity_gain(scenario, f, -1, soft_min_m, soft_max_m);
+  const double kv_linear = truth["velocity_gain_linearized_m_s"];
+  j["velocity_gain_positive_m_s"] = compare(f.velocity_gain_positive_m_s, kv_pos);
+  j["velocity_gain_negative_m_s"] = compare(f.velocity_gain_negative_m_s, kv_neg);
+  j["velocity_gain_m_s"] = compare(
+      (f.velocity_gain_positive_m_s + f.velocity_gain_negative_m_s) / 2, (kv_pos + kv_neg) / 2);
+  j["velocity_gain_m_s"]["linearized_model"] = kv_linear;
   nlohmann::json levels = nlohmann::json::array();
   for (int i = 0; i < Commissioning::kLevels; ++i) {
     levels.push_back(
@@ -175,6 +253,9 @@ fw::commissioning::CommissioningConfig<IdentifyReal> commissioning_config(
   if (!plant::axis_preset(scenario.axis.preset, datasheet)) datasheet = scenario.axis;
   datasheet.gas.supply_pressure_pa = scenario.axis.gas.supply_pressure_pa;
   datasheet.gas.atmospheric_pressure_pa = scenario.axis.gas.atmospheric_pressure_pa;
+  // The valve on the nameplate: its size's data-sheet conductance (the twin's own may differ).
+  plant::select_proportional_valve_size(scenario.axis.valve.proportional.size,
+                                        datasheet.valve.proportional);
   cfg.nominal = geometry_model(datasheet);  // mass, overlap, friction: firmware defaults
   const auto& unit = scenario.controller.unit.unit;
   cfg.soft_min_m = unit.soft_limit_min_nm * 1e-9;
@@ -201,7 +282,7 @@ nlohmann::json true_axis_values(const Scenario& scenario,
                    {"viscous_friction_n_s_per_m", friction.viscous_n_s_per_m}};
   const auto& unit = scenario.controller.unit.unit;
   const double mid_m = (unit.soft_limit_min_nm + unit.soft_limit_max_nm) * 0.5e-9;
-  j["velocity_gain_m_s"] = fw::control::operating_point(m, mid_m).velocity_gain_m_s;
+  j["velocity_gain_linearized_m_s"] = fw::control::operating_point(m, mid_m).velocity_gain_m_s;
   nlohmann::json wn = nlohmann::json::array();
   nlohmann::json k = nlohmann::json::array();
   for (double x : frequency_positions_m) {
@@ -217,66 +298,23 @@ nlohmann::json true_axis_values(const Scenario& scenario,
 IdentifyOutcome run_identify(const Scenario& scenario, TraceSink& trace) {
   if (trace.columns() != identify_columns())
     throw std::logic_error("run_identify: the trace needs identify_columns()");
-  plant::AxisModel axis(scenario.axis);
-  axis.reset_at_rest(scenario.demand.from_m);
-  TwinHal hal(scenario.axis);
-  hal.power_up(axis);
-  // The unit's own sensor and valve I/O: the same drivers, the same calibration.
-  const UnitParameters& params = scenario.controller.unit;
-  fw::unit::UnitConfig<IdentifyReal> io_cfg;
-  io_cfg.sensor = firmware_sensor(scenario.axis.sensor.kind);
-  io_cfg.position_offset_nm = params.unit.position_offset_nm;
-  fw::drivers::ValveDacConfig<IdentifyReal> dac;
-  dac.null_v = params.valve.null_v;
-  dac.gain = params.valve.gain;
-  dac.u_limit = params.valve.u_limit;
-  fw::unit::AxisIo<IdentifyReal> io;
-  io.configure(dac, params.ssi);
-
+  TwinWithUnitIo twin(scenario, scenario.demand.from_m);
   Commissioning routine;
   const auto cfg = commissioning_config(scenario);
   routine.start(cfg);
 
   const double period_s = scenario.run.period_s;
-  const double delay_s = std::min(scenario.controller.computation_delay_s, period_s);
   const double duration_s = std::min(std::max(scenario.run.duration_s, period_s), kMaxDurationS);
   const auto periods = static_cast<std::size_t>(std::llround(duration_s / period_s));
-  plant::ActuatorCommand previous = hal.actuator_command();
-  SteadySpeedTruth steady;
-  const double zone_lo_m = cfg.soft_min_m + 0.35 * (cfg.soft_max_m - cfg.soft_min_m);
-  const double zone_hi_m = cfg.soft_min_m + 0.65 * (cfg.soft_max_m - cfg.soft_min_m);
   for (std::size_t k = 0; k < periods; ++k) {
-    const auto reading = io.read(hal, io_cfg);
-    fw::commissioning::CommissioningInput<IdentifyReal> in;
-    in.time_us = hal.micros();
-    in.position_m = reading.position_m;
-    in.has_pressures = reading.has_pressures;
-    in.pa_pa = reading.pa_pa;
-    in.pb_pa = reading.pb_pa;
+    const auto in = twin.read();
     const double u = routine.step(in);
-    io.write_valve(hal, u);
-
-    const auto& s = axis.state();
-    if (routine.phase() == Commissioning::Phase::velocity_run && s.x_m > zone_lo_m &&
-        s.x_m < zone_hi_m && std::fabs(u) < 0.5)
-      steady.add(u, s.v_m_s);
-    trace.add_row({s.time_s, u, hal.valve_volts(), s.x_m, s.v_m_s, s.pa_pa, s.pb_pa,
-                   reading.position_m, static_cast<double>(routine.phase()),
-                   static_cast<double>(routine.status()),
+    const auto& s = twin.state();
+    trace.add_row({s.time_s, u, twin.valve_volts(), s.x_m, s.v_m_s, s.pa_pa, s.pb_pa, in.position_m,
+                   static_cast<double>(routine.phase()), static_cast<double>(routine.status()),
                    static_cast<double>(routine.result().error)});
     if (routine.status() != fw::commissioning::CommissioningStatus::running) break;
-
-    // As in the closed loop: the new command reaches the valve after the computation delay.
-    const plant::ActuatorCommand command = hal.actuator_command();
-    if (delay_s > 0) {
-      axis.advance(delay_s, previous);
-      hal.observe(axis);
-    }
-    if (period_s - delay_s > 0) {
-      axis.advance(period_s - delay_s, command);
-      hal.observe(axis);
-    }
-    previous = command;
+    twin.write_and_advance(u);
   }
   if (routine.status() == fw::commissioning::CommissioningStatus::running) routine.abort();
 
@@ -288,10 +326,10 @@ IdentifyOutcome run_identify(const Scenario& scenario, TraceSink& trace) {
   j["status"] = r.status == fw::commissioning::CommissioningStatus::done ? "done" : "error";
   j["error_code"] = static_cast<std::uint16_t>(r.error);
   j["error_text"] = fw::commissioning::error_text(r.error);
-  j["duration_s"] = axis.state().time_s;
+  j["duration_s"] = twin.state().time_s;
   // Figures only from a finished routine: a stopped one has measured nothing further.
   if (r.status == fw::commissioning::CommissioningStatus::done)
-    j["figures"] = figures_json(scenario, r, steady);
+    j["figures"] = figures_json(scenario, r, cfg.soft_min_m, cfg.soft_max_m);
   else
     j["figures"] = {{"movement_test_travel_m", r.figures.movement_test_travel_m}};
   if (r.status == fw::commissioning::CommissioningStatus::done) j["model"] = model_json(r.model);

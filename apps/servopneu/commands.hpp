@@ -27,6 +27,7 @@ inline void add_scenario_run_options(CLI::App* cmd, ScenarioRunOptions& options,
 void add_run_command(CLI::App& app, int& exit_code);
 void add_keys_command(CLI::App& app, int& exit_code);
 void add_identify_command(CLI::App& app, int& exit_code);
+void add_campaign_command(CLI::App& app, int& exit_code);
 void add_objects_command(CLI::App& app, int& exit_code);
 void add_serve_command(CLI::App& app, int& exit_code);
 void add_tune_command(CLI::App& app, int& exit_code);

@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   servopneu::app::add_run_command(app, exit_code);
   servopneu::app::add_keys_command(app, exit_code);
   servopneu::app::add_identify_command(app, exit_code);
+  servopneu::app::add_campaign_command(app, exit_code);
   servopneu::app::add_objects_command(app, exit_code);
   servopneu::app::add_serve_command(app, exit_code);
   servopneu::app::add_tune_command(app, exit_code);

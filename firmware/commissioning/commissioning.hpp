@@ -54,6 +54,12 @@ struct CommissioningConfig {
   Real test_ramp_per_s = Real(0.5);
   Real test_detect_m = Real(0.3e-3);
   Real test_hold_s = Real(0.3);
+  // Once it moved: the command against the test's (whatever the wiring, that opposes the
+  // motion the test caused) while the reading still moves on faster than this, for at
+  // most test_brake_max_s. A heavy payload breaks away with the force the ramp stored.
+  Real test_brake_command = Real(0.3);
+  Real test_brake_stop_m_s = Real(0.005);
+  Real test_brake_max_s = Real(0.2);
   Real pressure_change_pa = Real(0.15e5);  // a chamber "responds" beyond this
   // Static ramp at mid-stroke.
   Real static_ramp_per_s = Real(0.01);
@@ -85,6 +91,8 @@ constexpr bool valid(const CommissioningConfig<Real>& c) {
          c.period_s < Real(0.1) && c.end_zone_m > Real(0) && c.end_zone_m < range / 4 &&
          c.guard_deceleration_m_s2 > Real(0) && c.test_command_max > Real(0) &&
          c.test_command_max <= Real(1) && c.test_ramp_per_s > Real(0) &&
+         c.test_brake_command >= Real(0) && c.test_brake_command <= Real(1) &&
+         c.test_brake_stop_m_s >= Real(0) && c.test_brake_max_s >= Real(0) &&
          c.static_ramp_per_s > Real(0) && c.velocity_levels_m_s[0] > Real(0) &&
          c.velocity_levels_m_s[1] > c.velocity_levels_m_s[0] &&
          c.velocity_levels_m_s[2] > c.velocity_levels_m_s[1] && c.brake_command > Real(0) &&
@@ -336,7 +344,7 @@ class Commissioning {
       break_pos_ = u_ramp_;  // a first breakaway figure, for positioning only
       enter(Phase::movement_settle);
       // Against the command, not the motion: with swapped tubing the motion is reversed.
-      return -cfg_.brake_command / 2;
+      return -cfg_.test_brake_command;
     }
     if (u_ramp_ >= cfg_.test_command_max) {
       sub_time_s_ += dt_;
@@ -353,7 +361,13 @@ class Commissioning {
     track_pressures();
     result_.figures.movement_test_travel_m =
         std::fmax(result_.figures.movement_test_travel_m, std::fabs(x_ - x_start_));
-    // One brake tick stopped the motion; the closed valve holds the rest.
+    // The brake against the test command until the reading stops, then the closed valve.
+    if (sub_ == 0) {
+      if (moved_ && static_cast<Real>(motion_sign_) * v_ > cfg_.test_brake_stop_m_s &&
+          phase_time_s_ < cfg_.test_brake_max_s)
+        return -cfg_.test_brake_command;
+      sub_ = 1;
+    }
     if (phase_time_s_ < cfg_.settle_s) return 0;
     const CommissioningError verdict = movement_verdict();
     if (verdict != CommissioningError::none) {

@@ -87,7 +87,7 @@ double error_of(const nlohmann::json& figure) {
 
 struct Tolerances {
   double overlap = 0.1;
-  double velocity_gain_twin_steady = 0.05;  // against the twin's own steady speed per command
+  double velocity_gain = 0.05;  // against the twin's own speed per command at the test speeds
   double natural_frequency = 0.1;
   double mass = 0.1;
   double coulomb = 0.1;
@@ -101,14 +101,15 @@ void expect_identified(const std::string& name, const Tolerances& tol) {
   ASSERT_EQ(res.status, CommissioningStatus::done)
       << name << ": " << fw::commissioning::error_text(res.error);
   const nlohmann::json& f = r.out.identified["figures"];
-  std::printf("%s: mass %+.1f %%, overlap %+.1f %%, K_v %+.1f %% (model) %+.1f %% (twin steady)",
-              name.c_str(), f["moving_mass_kg"]["relative_error"].get<double>() * 100,
-              f["valve_overlap"]["relative_error"].get<double>() * 100,
-              f["velocity_gain_m_s"]["relative_error"].get<double>() * 100,
-              (f["velocity_gain_m_s"]["identified"].get<double>() /
-                   f["velocity_gain_m_s"]["twin_steady"].get<double>() -
-               1) *
-                  100);
+  std::printf(
+      "%s: mass %+.1f %%, overlap %+.1f %%, K_v %+.1f %% (twin) %+.1f %% (linearized model)",
+      name.c_str(), f["moving_mass_kg"]["relative_error"].get<double>() * 100,
+      f["valve_overlap"]["relative_error"].get<double>() * 100,
+      f["velocity_gain_m_s"]["relative_error"].get<double>() * 100,
+      (f["velocity_gain_m_s"]["identified"].get<double>() /
+           f["velocity_gain_m_s"]["linearized_model"].get<double>() -
+       1) *
+          100);
   for (const auto& p : f["natural_frequency"])
     std::printf(", w_n(%.0f mm) %+.1f %%", p["position_m"].get<double>() * 1e3,
                 p["relative_error"].get<double>() * 100);
@@ -119,9 +120,8 @@ void expect_identified(const std::string& name, const Tolerances& tol) {
                 f["breakaway_friction_n"]["relative_error"].get<double>() * 100);
   std::printf("\n");
   EXPECT_LT(error_of(f["valve_overlap"]), tol.overlap) << name;
-  const double kv = f["velocity_gain_m_s"]["identified"];
-  const double kv_twin = f["velocity_gain_m_s"]["twin_steady"];
-  EXPECT_LT(std::fabs(kv / kv_twin - 1), tol.velocity_gain_twin_steady) << name;
+  EXPECT_LT(error_of(f["velocity_gain_positive_m_s"]), tol.velocity_gain) << name;
+  EXPECT_LT(error_of(f["velocity_gain_negative_m_s"]), tol.velocity_gain) << name;
   for (const auto& p : f["natural_frequency"])
     EXPECT_LT(error_of(p), tol.natural_frequency) << name << " at " << p["position_m"];
   EXPECT_LT(error_of(f["moving_mass_kg"]), tol.mass) << name;

@@ -1,0 +1,129 @@
+// servopneu campaign (sim/campaign.hpp): the twins' draw is deterministic per seed and
+// inside the issue's ranges, the table sets every identified value beside its truth and
+// the relative error between them, and the installation faults are detected on a few
+// twins with the piston moved less than 2 mm.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "sim/campaign.hpp"
+#include "sim/campaign_output.hpp"
+
+namespace servopneu::sim {
+namespace {
+
+CampaignOptions small_campaign(std::size_t twins, bool faults) {
+  CampaignOptions o;
+  o.twins = twins;
+  o.seed = 7;
+  o.jobs = 2;
+  o.faults = faults;
+  o.law = false;
+  o.twin_scenario =
+      std::string(SERVOPNEU_SOURCE_DIR) + "/scenarios/commissioning/campaign_twin.toml";
+  o.move_scenario =
+      std::string(SERVOPNEU_SOURCE_DIR) + "/scenarios/robustness/base/product_move.toml";
+  return o;
+}
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> cells;
+  std::stringstream in(line);
+  std::string cell;
+  while (std::getline(in, cell, ',')) cells.push_back(cell);
+  if (!line.empty() && line.back() == ',') cells.emplace_back();
+  return cells;
+}
+
+TEST(CommissioningCampaign, DrawIsDeterministicPerSeedAndIndex) {
+  for (std::size_t i = 0; i < 20; ++i) {
+    EXPECT_EQ(draw_twin(3, i).overrides(), draw_twin(3, i).overrides()) << i;
+    EXPECT_NE(draw_twin(3, i).overrides(), draw_twin(4, i).overrides()) << i;
+  }
+  EXPECT_NE(draw_twin(3, 0).overrides(), draw_twin(3, 1).overrides());
+}
+
+TEST(CommissioningCampaign, DrawCoversTheIssuesRanges) {
+  std::set<std::string> presets, valves;
+  std::set<bool> vertical, pressures;
+  double lightest = 1e9, heaviest = 0, least_friction = 1e9, most_friction = 0;
+  for (std::size_t i = 0; i < 300; ++i) {
+    const TwinDraw d = draw_twin(11, i);
+    presets.insert(d.preset);
+    valves.insert(d.valve_size);
+    vertical.insert(d.inclination_deg == 90.0);
+    pressures.insert(d.pressure_sensors);
+    lightest = std::fmin(lightest, d.moving_mass_kg);
+    heaviest = std::fmax(heaviest, d.moving_mass_kg);
+    least_friction = std::fmin(least_friction, d.friction_scale);
+    most_friction = std::fmax(most_friction, d.friction_scale);
+    EXPECT_GE(d.supply_bar_gauge, kCampaignSupplyMinBar);
+    EXPECT_LE(d.supply_bar_gauge, kCampaignSupplyMaxBar);
+    EXPECT_LE(d.moving_mass_kg, kCampaignMassMaxKg + 1e-9);
+    EXPECT_TRUE(d.inclination_deg == 0.0 || d.inclination_deg == 90.0);
+  }
+  EXPECT_EQ(presets.size(), 3u);
+  EXPECT_EQ(valves.size(), campaign_valve_sizes().size());
+  EXPECT_EQ(vertical.size(), 2u);
+  EXPECT_EQ(pressures.size(), 2u);
+  EXPECT_LT(lightest, 0.7);  // the lightest preset's own mass
+  EXPECT_GT(heaviest, 10.0);
+  EXPECT_LT(least_friction, 0.55);
+  EXPECT_GT(most_friction, 1.8);
+}
+
+TEST(CommissioningCampaign, TableSetsEachIdentifiedValueBesideItsTruth) {
+  const CampaignResult r = run_campaign(small_campaign(2, false));
+  const std::string csv = campaign_csv(r);
+  std::stringstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  const auto header = split(line);
+  EXPECT_EQ(header, campaign_columns());
+  std::size_t rows = 0;
+  while (std::getline(in, line)) {
+    const auto cells = split(line);
+    ASSERT_EQ(cells.size(), header.size()) << line;
+    ++rows;
+    for (const auto& f : campaign_figures()) {
+      const auto at = [&](const std::string& suffix) {
+        for (std::size_t c = 0; c < header.size(); ++c)
+          if (header[c] == std::string(f.name) + suffix) return cells[c];
+        ADD_FAILURE() << "no column " << f.name << suffix;
+        return std::string();
+      };
+      const std::string id = at("_identified"), truth = at("_true"), err = at("_rel_error");
+      if (f.pressures_only && cells[8] == "false") continue;
+      ASSERT_FALSE(id.empty()) << f.name << " in " << line;
+      ASSERT_FALSE(truth.empty()) << f.name;
+      const double expected = (std::stod(id) - std::stod(truth)) / std::fabs(std::stod(truth));
+      EXPECT_NEAR(std::stod(err), expected, 1e-9 + 1e-9 * std::fabs(expected)) << f.name;
+    }
+  }
+  EXPECT_EQ(rows, 2u);
+  // Deterministic: the same campaign again gives the same table, byte for byte.
+  EXPECT_EQ(campaign_csv(run_campaign(small_campaign(2, false))), csv);
+}
+
+TEST(CommissioningCampaign, FaultsDetectedOnAFewTwinsWithin2mm) {
+  const CampaignResult r = run_campaign(small_campaign(3, true));
+  for (const auto& t : r.twins) {
+    ASSERT_EQ(t.faults.size(), campaign_faults().size());
+    for (std::size_t k = 0; k < t.faults.size(); ++k) {
+      const auto& fault = campaign_faults()[k];
+      const auto expected =
+          t.draw.pressure_sensors ? fault.with_pressures : fault.without_pressures;
+      EXPECT_EQ(t.faults[k].error_code, static_cast<int>(expected))
+          << "twin " << t.draw.index << " " << fault.key;
+      EXPECT_TRUE(t.faults[k].detected) << "twin " << t.draw.index << " " << fault.key;
+      EXPECT_LT(t.faults[k].max_move_m, 2e-3) << "twin " << t.draw.index << " " << fault.key;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace servopneu::sim
