@@ -26,6 +26,8 @@ nlohmann::json PositioningMetrics::to_json() const {
           {"rise_time_s", number_or_null(rise_time_s)},
           {"settling_time_s", number_or_null(settling_time_s)},
           {"settled", settled},
+          {"profile_end_s", profile_end_s},
+          {"settled_after_profile_s", number_or_null(settled_after_profile_s)},
           {"hold_peak_to_peak_mm", hold_peak_to_peak_mm},
           {"valve_reversals_per_s", valve_reversals_per_s},
           {"min_exhaust_pressure_bar", number_or_null(min_exhaust_pressure_bar)},
@@ -42,6 +44,13 @@ PositioningMetrics measure_positioning(const TraceSink& trace, const MoveWindow&
   const std::size_t c_pa = trace.column_index("pa_pa");
   const std::size_t c_pb = trace.column_index("pb_pa");
   const std::size_t n = trace.rows();
+  const auto& columns = trace.columns();
+  const auto has_column = [&columns](const char* name) {
+    return std::find(columns.begin(), columns.end(), name) != columns.end();
+  };
+  const bool has_profile = has_column("y_d_dot_m_s") && has_column("y_d_ddot_m_s2");
+  const std::size_t c_v_d = has_profile ? trace.column_index("y_d_dot_m_s") : 0;
+  const std::size_t c_a_d = has_profile ? trace.column_index("y_d_ddot_m_s2") : 0;
   const double nan = std::numeric_limits<double>::quiet_NaN();
 
   PositioningMetrics m;
@@ -62,6 +71,9 @@ PositioningMetrics measure_positioning(const TraceSink& trace, const MoveWindow&
   bool ever_outside = false;
   bool after_outside = false;  // the previous sample was outside the band
   double t_after_last_outside = nan;
+  // The demand moved at the previous sample; profile_end is the first sample after that.
+  bool demand_was_moving = false;
+  double profile_end = nan;
   double min_exhaust = std::numeric_limits<double>::infinity();
   double min_exhaust_at_settling = min_exhaust;
   std::size_t i = 0;
@@ -76,6 +88,8 @@ PositioningMetrics measure_positioning(const TraceSink& trace, const MoveWindow&
       t_first = t;
     }
     if (first <= i) {
+      if (std::isnan(profile_end) || demand_was_moving) profile_end = t;
+      demand_was_moving = has_profile && (row[c_v_d] != 0 || row[c_a_d] != 0);
       const double progress = direction * (x - move.from_m);
       if (distance > 0 && std::isnan(t10) && progress >= 0.1 * distance) t10 = t;
       if (distance > 0 && std::isnan(t90) && progress >= 0.9 * distance) t90 = t;
@@ -100,6 +114,10 @@ PositioningMetrics measure_positioning(const TraceSink& trace, const MoveWindow&
   m.rise_time_s = distance > 0 ? t90 - t10 : 0.0;
   m.settled = !ever_outside || last_outside + 1 < n;
   m.settling_time_s = !ever_outside ? 0.0 : (m.settled ? t_after_last_outside - move.start_s : nan);
+  // A demand still moving at the last sample has no end within the run: the run's end.
+  m.profile_end_s = demand_was_moving ? t_last : (std::isnan(profile_end) ? t_last : profile_end);
+  const double settled_at_s = !ever_outside ? t_first : t_after_last_outside;
+  m.settled_after_profile_s = m.settled ? std::max(0.0, settled_at_s - m.profile_end_s) : nan;
 
   // During the move (until settled, or the end): the exhausting chamber is B when moving
   // towards +x (A fills), A when moving towards -x.

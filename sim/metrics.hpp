@@ -21,6 +21,13 @@ struct PositioningMetrics {
   double rise_time_s = 0;         // 10 % -> 90 % of the move; NaN if never reached
   double settling_time_s = 0;     // from start until |target - x| stays within the band
   bool settled = false;
+  // When the demand stopped moving: the first sample from which the demand's speed and
+  // acceleration (columns y_d_dot_m_s, y_d_ddot_m_s2) stay 0, after the start; the start
+  // itself for a step demand or a trace without those columns.
+  double profile_end_s = 0;
+  // From profile_end_s until |target - x| stays within the band (0 if it already was);
+  // NaN if never settled. What a PLC waits for after its profile, whatever the move's size.
+  double settled_after_profile_s = 0;
   double hold_peak_to_peak_mm = 0;      // true position over the hold phase (limit cycles)
   double valve_reversals_per_s = 0;     // sign changes of u in the hold phase (chattering)
   double min_exhaust_pressure_bar = 0;  // exhausting chamber, during the move
@@ -30,7 +37,8 @@ struct PositioningMetrics {
   nlohmann::json to_json() const;
 };
 
-// Columns used: t_s (increasing), x_m, x_meas_m, u, pa_pa, pb_pa. The hold phase is the
+// Columns used: t_s (increasing), x_m, x_meas_m, u, pa_pa, pb_pa, and if present
+// y_d_dot_m_s and y_d_ddot_m_s2 (the demand's profile). The hold phase is the
 // last hold_fraction of the time after the start (at least two samples). Two passes over
 // the rows, keeping a few running figures: a trace on disk is measured in bounded memory.
 PositioningMetrics measure_positioning(const TraceSink& trace, const MoveWindow& move,

@@ -62,6 +62,10 @@ void add_plant_keys(std::vector<KeySpec>& keys) {
   // [axis]: load
   num("axis.payload_kg", "kg", "moving payload on the rod", 0, 50,
       [](Scenario& s) -> double& { return s.axis.load.payload_kg; });
+  // A payload the unit is not told (the robustness of a law set up for another load).
+  num("axis.payload_told_kg", "kg, -1 = axis.payload_kg",
+      "payload the unit's nominal axis model is given; the twin carries axis.payload_kg", -1, 50,
+      [](Scenario& s) -> double& { return s.payload_told_kg; });
   num("axis.inclination_deg", "deg", "0 horizontal, 90 vertical with the rod up", 0, 90,
       [](Scenario& s) -> double& { return s.axis.load.inclination_deg; });
   num("axis.spring_n_per_m", "N/m", "spring load stiffness", 0, 1e6,
@@ -196,6 +200,20 @@ void add_plant_keys(std::vector<KeySpec>& keys) {
       "friction.karnopp_stick_band_m_per_s", "m/s", "Karnopp zero-velocity band", 0, 0.1,
       [](Scenario& s) -> double& { return s.axis.friction.karnopp_stick_band_m_per_s; }, true);
 
+  // After the friction keys (keys apply in table order): a twin whose seals rub more or less
+  // than the preset the unit was set up for. Reads back as 1: the scaled forces are what the
+  // keys above then show.
+  KeySpec friction_scale = number_key("friction.scale", "-",
+                                      "multiplies friction.static_n, coulomb_n and viscous_n_s_per_m",
+                                      0, 100, nullptr);
+  friction_scale.apply = [](Scenario& s, const KeyValue& v) {
+    s.axis.friction.static_n *= v.number;
+    s.axis.friction.coulomb_n *= v.number;
+    s.axis.friction.viscous_n_s_per_m *= v.number;
+  };
+  friction_scale.read = [](const Scenario&) -> nlohmann::json { return 1.0; };
+  keys.push_back(std::move(friction_scale));
+
   // [integrator]
   keys.push_back(choice_key<plant::IntegratorMode>(
       "integrator.mode", "fast fixed-step or accurate adaptive reference integration",
@@ -236,7 +254,7 @@ void add_plant_keys(std::vector<KeySpec>& keys) {
   // position_sensor.cpp): set with another model they are refused, not dropped.
   only_with(keys, "friction.model", {"lugre", "karnopp"},
             {"friction.static_n", "friction.coulomb_n", "friction.viscous_n_s_per_m",
-             "friction.stribeck_m_per_s"});
+             "friction.stribeck_m_per_s", "friction.scale"});
   only_with(keys, "friction.model", {"lugre"},
             {"friction.bristle_stiffness_n_per_m", "friction.bristle_damping_n_s_per_m"});
   only_with(keys, "friction.model", {"karnopp"}, {"friction.karnopp_stick_band_m_per_s"});

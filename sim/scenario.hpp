@@ -64,6 +64,7 @@ struct Scenario {
   ControllerSpec controller;
   DemandSpec demand;
   double settling_band_m = 0;  // 0 = max(0.01 mm, one sensor count)
+  double payload_told_kg = -1;  // payload the unit's nominal model is given; < 0: axis.payload_kg
 };
 
 // Reads `path`, applies the overrides ("section.key=value", TOML value syntax; bare words

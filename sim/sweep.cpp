@@ -327,6 +327,7 @@ const std::vector<std::string>& metric_keys() {
                                                 "rise_time_s",
                                                 "settling_time_s",
                                                 "settled",
+                                                "settled_after_profile_s",
                                                 "hold_peak_to_peak_mm",
                                                 "valve_reversals_per_s",
                                                 "min_exhaust_pressure_bar",
@@ -465,7 +466,7 @@ nlohmann::json sweep_summary(const SweepResult& result) {
   const auto& grid = result.grid;
   const std::size_t n = result.points.size();
   std::size_t passed = 0, errors = 0, settled = 0;
-  std::vector<double> error_mm, error_counts, overshoot, settling;
+  std::vector<double> error_mm, error_counts, overshoot, settling, after_profile;
   nlohmann::json failing = nlohmann::json::array();
   for (std::size_t i = 0; i < n; ++i) {
     const auto& run = result.runs[i];
@@ -485,6 +486,8 @@ nlohmann::json sweep_summary(const SweepResult& result) {
     const double t = metric_or_nan(run.metrics, "settling_time_s");
     if (std::isfinite(t)) ++settled;
     settling.push_back(std::isfinite(t) ? t : std::numeric_limits<double>::infinity());
+    const double t_p = metric_or_nan(run.metrics, "settled_after_profile_s");
+    after_profile.push_back(std::isfinite(t_p) ? t_p : std::numeric_limits<double>::infinity());
   }
 
   nlohmann::json by_key = nlohmann::json::array();
@@ -526,6 +529,7 @@ nlohmann::json sweep_summary(const SweepResult& result) {
       {"abs_final_error_counts", percentiles_of(error_counts)},
       {"overshoot_mm", percentiles_of(overshoot)},
       {"settling_time_s", percentiles_of(settling)},
+      {"settled_after_profile_s", percentiles_of(after_profile)},
   };
   out["percentile_note"] =
       "over the runs that completed; a run that never settled counts as an infinite settling "

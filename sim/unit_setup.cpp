@@ -88,6 +88,9 @@ void fill_nominal_model(const Scenario& scenario, UnitParameters& params) {
   auto& law = params.law.product_smc;
   fill(law.endgame.count_m, defaults.endgame.count_m,
        SensorReadout::resolution_of(scenario.axis.sensor));
+  // The incremental encoders count floor(x/count), the SSI transducer rounds.
+  fill(law.endgame.reading_offset_counts, defaults.endgame.reading_offset_counts,
+       scenario.axis.sensor.kind == plant::PositionSensorKind::absolute_ssi ? 0.0 : 0.5);
   if (params.axis_model.identified != 0) return;
   auto& m = params.axis_model.model;
   const fw::unit::AxisModelParams<float> model_defaults{};
@@ -99,7 +102,9 @@ void fill_nominal_model(const Scenario& scenario, UnitParameters& params) {
   fill(m.dead_volume_a_m3, d.dead_volume_a_m3, nominal.cylinder.dead_volume_a_m3);
   fill(m.dead_volume_b_m3, d.dead_volume_b_m3, nominal.cylinder.dead_volume_b_m3);
   fill(m.moving_mass_kg, d.moving_mass_kg,
-       nominal.cylinder.moving_mass_kg + scenario.axis.load.payload_kg);
+       nominal.cylinder.moving_mass_kg + (scenario.payload_told_kg < 0
+                                              ? scenario.axis.load.payload_kg
+                                              : scenario.payload_told_kg));
   fill(m.supply_pa, d.supply_pa, scenario.axis.gas.supply_pressure_pa);
   fill(m.atmospheric_pa, d.atmospheric_pa, scenario.axis.gas.atmospheric_pressure_pa);
   fill(m.valve_conductance_m3_per_s_pa, d.valve_conductance_m3_per_s_pa,

@@ -66,6 +66,10 @@ inline constexpr dictionary::Row<ProductSmcParams<Real>> kProductSmcRows[] = {
     SERVOPNEU_ROW(ProductSmcParams<Real>, 76, "product_smc.reaching_bandwidth", "rad/s, 0 = off",
                   f32, 0, 1e5, reaching_bandwidth_rad_s,
                   "bound of the speed loop gain times the air-spring frequency"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 78, "product_smc.endgame.reading_offset", "counts", f32,
+                  0, 0.999, endgame.reading_offset_counts,
+                  "where the piston lies above the reading within its count: 0.5 for an encoder "
+                  "that counts floor(x/count), 0 for a transducer that rounds"),
 };
 
 }  // namespace servopneu::fw::control

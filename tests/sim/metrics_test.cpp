@@ -141,5 +141,62 @@ TEST(PositioningMetrics, EveryFigureOnAHandMadeTrace) {
   EXPECT_NEAR(s.overshoot_mm, 0.0, kExact);
 }
 
+// The settling time after the profile's end on a hand-made trace, 0.125 s apart: the
+// demand moves (speed, then only acceleration) until 0.625 s, so the profile ends at the
+// sample of 0.75 s; the piston stays in the 1 mm band from 1.125 s on.
+TEST(PositioningMetrics, SettledAfterTheProfileCountsFromTheFirstSampleAtRest) {
+  struct Row {
+    double x_m, v_d, a_d;
+  };
+  const Row rows[] = {
+      {0.0, 0.0, 0.0},     // 0.000
+      {0.0, 0.0, 1.0},     // 0.125  before the start: not the profile's end
+      {0.0, 0.1, 1.0},     // 0.250  start
+      {0.02, 0.3, 0.0},    // 0.375
+      {0.06, 0.3, -1.0},   // 0.500
+      {0.09, 0.0, -1.0},   // 0.625  speed 0, still decelerating
+      {0.0985, 0.0, 0.0},  // 0.750  the profile's end
+      {0.1015, 0.0, 0.0},  // 0.875
+      {0.1008, 0.0, 0.0},  // 1.000  inside
+      {0.0985, 0.0, 0.0},  // 1.125  outside: the last time
+      {0.0995, 0.0, 0.0},  // 1.250  settled from here
+      {0.1001, 0.0, 0.0},  // 1.375
+  };
+  Trace trace({"t_s", "x_m", "x_meas_m", "u", "pa_pa", "pb_pa", "y_d_dot_m_s", "y_d_ddot_m_s2"});
+  for (std::size_t k = 0; k < std::size(rows); ++k) {
+    const Row& r = rows[k];
+    trace.add_row({0.125 * static_cast<double>(k), r.x_m, r.x_m, 0.0, 3e5, 3e5, r.v_d, r.a_d});
+  }
+  const MoveWindow move{0.25, 0.0, 0.1, 0.001, 1e-4};
+  constexpr double kExact = 1e-12;
+  const auto m = measure_positioning(trace, move, 0.0);
+  EXPECT_NEAR(m.profile_end_s, 0.75, kExact);
+  EXPECT_NEAR(m.settling_time_s, 1.25 - 0.25, kExact);
+  EXPECT_NEAR(m.settled_after_profile_s, 1.25 - 0.75, kExact);
+  EXPECT_NEAR(m.to_json().at("settled_after_profile_s").get<double>(), 0.5, kExact);
+
+  // Without the profile's columns (a step demand) the profile ends at the start.
+  Trace step({"t_s", "x_m", "x_meas_m", "u", "pa_pa", "pb_pa"});
+  for (std::size_t k = 0; k < std::size(rows); ++k)
+    step.add_row({0.125 * static_cast<double>(k), rows[k].x_m, rows[k].x_m, 0.0, 3e5, 3e5});
+  const auto s = measure_positioning(step, move, 0.0);
+  EXPECT_NEAR(s.profile_end_s, 0.25, kExact);
+  EXPECT_NEAR(s.settled_after_profile_s, 1.0, kExact);
+
+  // Settled before the profile ends: 0. Never settled: null.
+  Trace early({"t_s", "x_m", "x_meas_m", "u", "pa_pa", "pb_pa", "y_d_dot_m_s", "y_d_ddot_m_s2"});
+  Trace never({"t_s", "x_m", "x_meas_m", "u", "pa_pa", "pb_pa", "y_d_dot_m_s", "y_d_ddot_m_s2"});
+  for (std::size_t k = 0; k < std::size(rows); ++k) {
+    const double t = 0.125 * static_cast<double>(k);
+    early.add_row({t, k >= 3 ? 0.1 : 0.0, 0.1, 0.0, 3e5, 3e5, rows[k].v_d, rows[k].a_d});
+    never.add_row({t, rows[k].x_m, rows[k].x_m, 0.0, 3e5, 3e5, 0.0, 0.0});
+  }
+  never.add_row({1.5, 0.095, 0.095, 0.0, 3e5, 3e5, 0.0, 0.0});
+  EXPECT_EQ(measure_positioning(early, move, 0.0).settled_after_profile_s, 0.0);
+  const auto n = measure_positioning(never, move, 0.0);
+  EXPECT_TRUE(std::isnan(n.settled_after_profile_s));
+  EXPECT_TRUE(n.to_json().at("settled_after_profile_s").is_null());
+}
+
 }  // namespace
 }  // namespace servopneu::sim
