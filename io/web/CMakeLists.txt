@@ -12,15 +12,19 @@ if(NOT TARGET servopneu::modbus)
 endif()
 add_library(servopneu_web STATIC
   operating_window_server.cpp
+  parameter_backup.cpp
   request_guard.cpp
   sample_format.cpp
   sample_history.cpp
-  unit_link.cpp)
+  step_metrics.cpp
+  unit_link.cpp
+  unit_link_commissioning.cpp)
 target_include_directories(servopneu_web PUBLIC ${SERVOPNEU_ROOT_io})
 # The built page (scripts/build-web.sh) in the source tree: `serve` finds it without options.
 target_compile_definitions(servopneu_web PRIVATE
                            SERVOPNEU_WEB_DIST_DIR="${PROJECT_SOURCE_DIR}/web/dist")
-target_link_libraries(servopneu_web PUBLIC servopneu::modbus Threads::Threads
+# servopneu::sim for the project's metric definitions (sim/metrics, docs/metrics.md).
+target_link_libraries(servopneu_web PUBLIC servopneu::modbus servopneu::sim Threads::Threads
                                     PRIVATE PkgConfig::CPP_HTTPLIB nlohmann_json::nlohmann_json
                                             servopneu_warnings)
 add_library(servopneu::web ALIAS servopneu_web)

@@ -13,12 +13,16 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "firmware/commissioning/commissioning.hpp"
 #include "firmware/control/law_bank.hpp"
 #include "firmware/unit/plc/cia402.hpp"
+#include "firmware/unit/supervision/error_code.hpp"
+#include "io/web/parameter_backup.hpp"
 #include "io/web/request_guard.hpp"
 #include "io/web/sample_format.hpp"
 #include "io/web/sample_history.hpp"
 #include "io/web/snapshot_ring.hpp"
+#include "io/web/step_metrics.hpp"
 #include "io/web/unit_link.hpp"
 
 namespace servopneu::io::web {
@@ -168,6 +172,12 @@ struct OperatingWindowServer::Impl {
   void parameters_get(httplib::Response& res);
   void faults(httplib::Response& res);
   void parameters_post(const httplib::Request& req, httplib::Response& res);
+  void backup(httplib::Response& res);
+  void restore(const httplib::Request& req, httplib::Response& res);
+  void plc_get(httplib::Response& res);
+  void plc_post(const httplib::Request& req, httplib::Response& res);
+  void step_metrics(const httplib::Request& req, httplib::Response& res);
+  void commissioning(httplib::Response& res);
   void record(const httplib::Request& req, httplib::Response& res);
   void stats(httplib::Response& res);
   void latency(const httplib::Request& req, httplib::Response& res);
@@ -350,6 +360,8 @@ void OperatingWindowServer::Impl::command(const httplib::Request& req, httplib::
     r = link.halt(false);
   } else if (name == "save") {
     r = link.save_parameters();
+  } else if (name == "commission") {
+    r = link.commission();
   } else {
     r = {false, "unknown command '" + name + "'"};
   }
@@ -402,23 +414,222 @@ void OperatingWindowServer::Impl::parameters_get(httplib::Response& res) {
   reply_json(res, {{"parameters", out}, {"laws", laws}});
 }
 
-void OperatingWindowServer::Impl::parameters_post(const httplib::Request& req,
-                                                  httplib::Response& res) {
+namespace {
+// A body {"name": value, ...} as pairs; otherwise replies 400 naming the bad entry.
+bool name_values(const httplib::Request& req, std::vector<std::pair<std::string, double>>& values,
+                 httplib::Response& res) {
   const json body = json::parse(req.body, nullptr, false);
   if (!body.is_object() || body.empty()) {
     reply_json(res, {{"ok", false}, {"message", "expected {\"name\": value, ...}"}}, 400);
-    return;
+    return false;
   }
-  std::vector<std::pair<std::string, double>> values;
   for (const auto& [name, value] : body.items()) {
     if (!value.is_number()) {
-      reply_json(res, {{"ok", false}, {"message", "parameter '" + name + "': not a number"}}, 400);
-      return;
+      reply_json(res, {{"ok", false}, {"message", "'" + name + "': not a number"}}, 400);
+      return false;
     }
     values.emplace_back(name, value.get<double>());
   }
+  return true;
+}
+}  // namespace
+
+void OperatingWindowServer::Impl::parameters_post(const httplib::Request& req,
+                                                  httplib::Response& res) {
+  std::vector<std::pair<std::string, double>> values;
+  if (!name_values(req, values, res)) return;
   const CommandResult r = link.write_parameters(values);
   reply_json(res, {{"ok", r.ok}, {"message", r.message}}, r.ok ? 200 : 409);
+}
+
+// The parameter set as a file (parameter_backup.hpp).
+void OperatingWindowServer::Impl::backup(httplib::Response& res) {
+  std::vector<ParameterValue> rows;
+  std::string error;
+  if (!link.read_parameters(rows, &error)) {
+    reply_json(res, {{"ok", false}, {"message", error}}, 503);
+    return;
+  }
+  res.set_header("Content-Disposition", "attachment; filename=\"servopneu-parameters.json\"");
+  res.set_content(backup_text(rows), "application/json");
+}
+
+void OperatingWindowServer::Impl::restore(const httplib::Request& req, httplib::Response& res) {
+  const RestoreSet set = parse_backup(req.body);
+  if (!set.problems.empty()) {
+    std::string text;
+    for (const std::string& p : set.problems) text += (text.empty() ? "" : "; ") + p;
+    reply_json(res, {{"ok", false}, {"message", "restore refused: " + text + "; nothing written"}},
+               400);
+    return;
+  }
+  CommandResult r = link.write_parameters(set.values);
+  r.message = (r.ok ? "restored " + std::to_string(set.values.size()) + " objects: "
+                    : std::string("restore refused: ")) +
+              r.message;
+  reply_json(res, {{"ok", r.ok}, {"message", r.message}}, r.ok ? 200 : 409);
+}
+
+// The PLC objects (kPlcObjects) with their values; `settable` ones the page writes.
+void OperatingWindowServer::Impl::plc_get(httplib::Response& res) {
+  std::vector<PlcObjectValue> rows;
+  std::string error;
+  if (!link.read_plc_table(rows, &error)) {
+    reply_json(res, {{"error", error}}, 503);
+    return;
+  }
+  json out = json::array();
+  for (const PlcObjectValue& p : rows) {
+    const auto& o = p.row->object;
+    out.push_back({{"name", o.name},
+                   {"address", o.address},
+                   {"type", fw::dictionary::type_name(o.type)},
+                   {"unit", o.unit},
+                   {"min", o.min},
+                   {"max", o.max},
+                   {"default", o.default_value},
+                   {"doc", o.doc},
+                   {"settable", p.settable},
+                   {"value", p.value}});
+  }
+  reply_json(res, {{"objects", out}});
+}
+
+void OperatingWindowServer::Impl::plc_post(const httplib::Request& req, httplib::Response& res) {
+  std::vector<std::pair<std::string, double>> values;
+  if (!name_values(req, values, res)) return;
+  const CommandResult r = link.write_plc_settings(values);
+  reply_json(res, {{"ok", r.ok}, {"message", r.message}}, r.ok ? 200 : 409);
+}
+
+// A step test's figures from the unit's samples since the command's `seq`
+// (?from=SEQ[&seconds=N]), as docs/metrics.md defines them (sim/metrics).
+void OperatingWindowServer::Impl::step_metrics(const httplib::Request& req,
+                                               httplib::Response& res) {
+  double from_seq = -1;
+  double seconds = static_cast<double>(options.history_samples) / kTicksPerSecond;
+  if (!query_number(req, "from", 0, 9007199254740992.0, true, from_seq, res) ||
+      !query_number(req, "seconds", 0, seconds, false, seconds, res)) {
+    return;
+  }
+  if (from_seq < 0) {
+    reply_json(
+        res, {{"ok", false}, {"message", "query parameter 'from' (a command's seq) missing"}}, 400);
+    return;
+  }
+  std::vector<Sample> samples;
+  std::uint64_t skipped = 0;
+  history.read_from(static_cast<std::uint64_t>(from_seq),
+                    static_cast<std::size_t>(seconds * kTicksPerSecond), samples, skipped);
+  std::vector<ParameterValue> rows;
+  std::string error;
+  if (!link.read_parameters(rows, &error)) {
+    reply_json(res, {{"ok", false}, {"message", error}}, 503);
+    return;
+  }
+  const auto* sensor = fw::unit::parameter_named("sensor_kind");
+  const auto row = static_cast<std::size_t>(sensor - fw::unit::kParameterTable<float>.data());
+  const auto kind = static_cast<fw::PositionSensorKind>(static_cast<int>(rows.at(row).value));
+  const std::optional<StepMetrics> step = measure_step(samples, kind);
+  if (!step) {
+    reply_json(res, {{"ok", false},
+                     {"samples", samples.size()},
+                     {"message", "no move of one count or more in the samples since seq " +
+                                     std::to_string(static_cast<std::uint64_t>(from_seq))}});
+    return;
+  }
+  const sim::PositioningMetrics& m = step->metrics;
+  const double distance_m = step->target_m - step->from_m;
+  const auto or_null = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
+  reply_json(res, {{"ok", true},
+                   {"samples", step->samples},
+                   {"skipped", skipped},
+                   {"from_mm", step->from_m * 1e3},
+                   {"target_mm", step->target_m * 1e3},
+                   {"distance_mm", distance_m * 1e3},
+                   {"count_um", step->resolution_m * 1e6},
+                   {"band_um", step->band_m * 1e6},
+                   {"rise_s", or_null(m.rise_time_s)},
+                   {"overshoot_um", m.overshoot_mm * 1e3},
+                   {"overshoot_pct", m.overshoot_mm * 1e-3 / std::abs(distance_m) * 100},
+                   {"settling_s", m.settled ? json(m.settling_time_s) : json(nullptr)},
+                   {"settled", m.settled},
+                   {"final_error_counts", m.final_error_counts},
+                   {"final_error_um", m.final_error_mm * 1e3},
+                   {"hold_peak_to_peak_um", m.hold_peak_to_peak_mm * 1e3},
+                   {"valve_reversals_per_s", m.valve_reversals_per_s},
+                   {"max_abs_u", m.max_abs_u}});
+}
+
+// The commissioning routine's report and the axis model (UnitLink::read_commissioning),
+// with the movement test's verdict and the error's text.
+void OperatingWindowServer::Impl::commissioning(httplib::Response& res) {
+  CommissioningView view;
+  std::string error;
+  if (!link.read_commissioning(view, &error)) {
+    reply_json(res, {{"error", error}}, 503);
+    return;
+  }
+  json report = json::array();
+  json out = {{"available", !view.report.empty()}};
+  for (const auto& [o, value] : view.report) {
+    report.push_back({{"name", o.name},
+                      {"address", o.address},
+                      {"type", fw::dictionary::type_name(o.type)},
+                      {"unit", o.unit},
+                      {"doc", o.doc},
+                      {"value", value}});
+    // The routine's status objects by their dictionary names, without the prefix.
+    const std::string name = o.name;
+    for (const char* key : {"state", "phase", "progress", "error"}) {
+      if (name == std::string("commissioning.") + key) out[key] = value;
+    }
+  }
+  json model = json::array();
+  for (const ParameterValue& p : view.model) {
+    const auto& d = *p.descriptor;
+    model.push_back({{"name", d.name},
+                     {"address", p.address},
+                     {"unit", d.unit},
+                     {"type", fw::dictionary::type_name(d.type)},
+                     {"min", d.min},
+                     {"max", d.max},
+                     {"doc", d.doc},
+                     {"value", p.value}});
+  }
+  out["report"] = report;
+  out["model"] = model;
+  if (out.contains("error")) {
+    using fw::commissioning::CommissioningError;
+    const auto code = static_cast<CommissioningError>(static_cast<int>(out["error"].get<double>()));
+    out["error_text"] = fw::commissioning::error_text(code);
+    // The movement test's verdicts are the installation faults (error_code.hpp); it has
+    // passed once the routine is past its phases (Commissioning::Phase).
+    using Phase = fw::commissioning::Commissioning<float>::Phase;
+    const bool fault = fw::unit::installation_fault_code(code) != fw::unit::ErrorCode::none;
+    const double phase = out.value("phase", 0.0);
+    const bool beyond = phase > static_cast<int>(Phase::movement_settle);
+    out["movement_test"] = fault                              ? "failed"
+                           : beyond                           ? "passed"
+                           : code != CommissioningError::none ? "not finished"
+                                                              : "pending";
+    if (fault) out["movement_test_error"] = fw::commissioning::error_text(code);
+    out["state_name"] = [&] {
+      using fw::commissioning::CommissioningStatus;
+      switch (static_cast<CommissioningStatus>(static_cast<int>(out.value("state", 0.0)))) {
+        case CommissioningStatus::idle:
+          return "idle";
+        case CommissioningStatus::running:
+          return "running";
+        case CommissioningStatus::done:
+          return "done";
+        case CommissioningStatus::error:
+          return "error";
+      }
+      return "?";
+    }();
+  }
+  reply_json(res, out);
 }
 
 void OperatingWindowServer::Impl::record(const httplib::Request& req, httplib::Response& res) {
@@ -514,6 +725,12 @@ void OperatingWindowServer::Impl::routes() {
       {"POST", "/api/command", [this](const auto& q, auto& r) { command(q, r); }},
       {"GET", "/api/parameters", [this](const auto&, auto& r) { parameters_get(r); }},
       {"POST", "/api/parameters", [this](const auto& q, auto& r) { parameters_post(q, r); }},
+      {"GET", "/api/parameters/backup", [this](const auto&, auto& r) { backup(r); }},
+      {"POST", "/api/parameters/restore", [this](const auto& q, auto& r) { restore(q, r); }},
+      {"GET", "/api/plc_objects", [this](const auto&, auto& r) { plc_get(r); }},
+      {"POST", "/api/plc_objects", [this](const auto& q, auto& r) { plc_post(q, r); }},
+      {"GET", "/api/step", [this](const auto& q, auto& r) { step_metrics(q, r); }},
+      {"GET", "/api/commissioning", [this](const auto&, auto& r) { commissioning(r); }},
       {"GET", "/api/record", [this](const auto& q, auto& r) { record(q, r); }},
       {"GET", "/api/stats", [this](const auto&, auto& r) { stats(r); }},
       {"POST", "/api/latency", [this](const auto& q, auto& r) { latency(q, r); }},

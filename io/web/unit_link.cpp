@@ -1,14 +1,18 @@
 #include "io/web/unit_link.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 
+#include "firmware/commissioning/commissioning_objects.hpp"
+#include "firmware/commissioning/commissioning_result.hpp"
 #include "firmware/dictionary/address_blocks.hpp"
+#include "firmware/unit/parameters/parameter_registers.hpp"
 #include "firmware/unit/plc/cia402.hpp"
 #include "firmware/unit/plc/cia402_master.hpp"
+#include "firmware/unit/plc/input_registers.hpp"
 #include "firmware/unit/plc/plc_holding.hpp"
-#include "firmware/unit/parameters/parameter_registers.hpp"
 #include "firmware/unit/plc/register_map.hpp"
 
 namespace servopneu::io::web {
@@ -28,7 +32,6 @@ using fw::unit::PlcObjects;
 // link writes what a step changed.
 constexpr std::uint16_t kPlcBase = fw::dictionary::holding::kPlcObjects.first;
 constexpr std::uint16_t kPlcCount = fw::unit::regs::kHoldingPlcCount;
-constexpr std::uint16_t kInputStatusword = 0;
 constexpr std::uint16_t kInputPosition = 2;
 // The page's requests never feed the PLC's communication watchdog (docs/operating-window.md).
 constexpr auto kPage = fw::unit::RequestOrigin::local_page;
@@ -63,6 +66,30 @@ std::string format_number(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.9g", v);
   return buf;
+}
+
+// Why a name that is no parameter object is refused: it may be another kind of object.
+std::string not_a_parameter_hint(const std::string& name) {
+  for (const auto& row : fw::unit::kPlcObjects) {
+    if (name == row.object.name) {
+      return " (a PLC object, holding " + std::to_string(row.object.address) +
+             ": not part of the parameter set)";
+    }
+  }
+  std::string hint = " (no object of that name: the names are GET /api/parameters')";
+  fw::unit::detail::for_each_input_object<float>([&](const fw::dictionary::ObjectInfo& o) {
+    if (name == o.name) {
+      hint = " (input " + std::to_string(o.address) + ", read-only: the unit reports it)";
+    }
+  });
+  return hint;
+}
+
+std::string nothing_written(const std::vector<std::string>& problems) {
+  std::string text;
+  for (const std::string& p : problems) text += (text.empty() ? "" : "; ") + p;
+  return text + (problems.size() > 1 ? " (" + std::to_string(problems.size()) + " problems)" : "") +
+         "; nothing written";
 }
 
 bool controller_running(std::uint16_t statusword) {
@@ -291,7 +318,9 @@ CommandResult UnitLink::set_point(std::int32_t target_nm, bool relative, double 
   std::string error;
   const auto step = [&](std::uint16_t s, PlcObjects& p) {
     // The page's speed goes with the target (the same request); the ramps stay the unit's.
+    // A page move is a Profile Position move, also after a commissioning run (mode -1).
     p.profile_velocity_um_s = velocity_um_s;
+    p.mode_of_operation = fw::unit::kModeProfilePosition;
     return master.move(s, set_point, p);
   };
   if (!drive(step, plc, progress, steps, &error)) return fail("set-point: " + error);
@@ -345,6 +374,37 @@ CommandResult UnitLink::halt(bool on) {
   return done(on ? "halted" : "halt released");
 }
 
+CommandResult UnitLink::commission() {
+  if (CommandResult r = locked_or_failed(); !r.ok) return r;
+  fw::unit::Cia402Master master;
+  PlcObjects plc;
+  MasterProgress progress{};
+  int steps = 0;
+  std::string error;
+  // The master waits for the routine's end (a minute or so); the page only starts it here
+  // and then follows the commissioning registers.
+  const auto step = [&](std::uint16_t s, PlcObjects& p) {
+    const MasterProgress m = master.commission(s, p);
+    return m == MasterProgress::busy && master.commissioning_running() ? MasterProgress::done : m;
+  };
+  if (!drive(step, plc, progress, steps, &error)) return fail("commission: " + error);
+  if (progress == MasterProgress::done) return done("commissioning started (mode -1)");
+  if (progress == MasterProgress::busy) {
+    PlcObjects released = plc;
+    master.cancel(released);  // bit 4 low again
+    write_plc_objects(plc, released, nullptr);
+    return fail("the commissioning did not start");
+  }
+  std::uint16_t code = 0;
+  namespace row = fw::commissioning::report_row;
+  if (read_input(fw::commissioning::report_address(row::error), 1, &code, nullptr) && code != 0) {
+    return fail(
+        std::string("commissioning stopped: ") +
+        fw::commissioning::error_text(static_cast<fw::commissioning::CommissioningError>(code)));
+  }
+  return fail("the unit is in Fault: reset the fault first");
+}
+
 bool UnitLink::read_fault_history(std::vector<FaultEntry>& out, std::uint32_t& count,
                                   std::string* error) {
   using fw::unit::FaultHistory;
@@ -393,70 +453,239 @@ bool UnitLink::read_parameters(std::vector<ParameterValue>& out, std::string* er
   return true;
 }
 
+// Checks every row before anything is written; then writes the rows in runs of adjacent
+// objects (one request each: the unit checks a run as one set), in address order, and
+// writes the runs already taken back to their old values when the unit refuses one.
 CommandResult UnitLink::write_parameters(
     const std::vector<std::pair<std::string, double>>& values) {
   if (values.empty()) return fail("no parameter given");
   if (CommandResult r = locked_or_failed(); !r.ok) return r;
-  std::size_t lo = kRows, hi = 0;
+  // 1. Each row alone: known, given once, in its range. Every problem is named.
+  std::vector<std::string> problems;
+  std::vector<bool> given(kRows, false);
+  std::vector<std::pair<std::size_t, double>> rows;  // row, the value the unit receives
   for (const auto& [name, value] : values) {
     const int row = find_row(name);
-    if (row < 0) return fail("unknown parameter '" + name + "'");
+    if (row < 0) {
+      problems.push_back("unknown parameter '" + name + "'" + not_a_parameter_hint(name));
+      continue;
+    }
+    if (given[row]) {
+      problems.push_back("parameter '" + name + "' given twice");
+      continue;
+    }
+    given[row] = true;
     const auto& d = kTable<float>[row];
     // An f32 row travels as float32: the unit checks the rounded value (0.01 becomes
     // 0.0099999998, below a row minimum of 0.01), so the page checks the same number.
     const double sent =
         d.type == fw::unit::ParamType::f32 ? static_cast<double>(static_cast<float>(value)) : value;
     if (!fw::unit::value_in_range(d, sent)) {
-      return fail("parameter '" + name + "' = " + format_number(sent) + " refused: outside [" +
-                  format_number(d.min) + ", " + format_number(d.max) + "] " + d.unit +
-                  (d.type == fw::unit::ParamType::i32 ? " (integer)" : ""));
+      problems.push_back("parameter '" + name + "' = " + format_number(sent) +
+                         " refused: outside [" + format_number(d.min) + ", " +
+                         format_number(d.max) + "] " + d.unit +
+                         (d.type == fw::unit::ParamType::i32 ? " (integer)" : ""));
+      continue;
     }
-    lo = std::min(lo, static_cast<std::size_t>(row));
-    hi = std::max(hi, static_cast<std::size_t>(row));
+    rows.emplace_back(static_cast<std::size_t>(row), sent);
   }
-  // One request (<= 123 registers) so the unit checks the rows as one set.
-  const std::size_t span = hi - lo + 1;
-  if (2 * span > fw::unit::regs::kMaxWriteCount || !rows_adjacent(lo, hi)) {
-    return fail(
-        "parameters too far apart for one write (adjacent objects of one block, at most 61)");
-  }
-  std::uint16_t regs[fw::unit::regs::kMaxWriteCount];
+  if (!problems.empty()) return fail(nothing_written(problems));
+  std::sort(rows.begin(), rows.end());
+  std::string names;
+  for (const auto& [row, value] : rows)
+    names += (names.empty() ? "'" : ", '") + std::string(kTable<float>[row].name) + "'";
+
+  // 2. The set as the unit would hold it: the rules that span rows, checked here with the
+  // unit's own function, before the first write.
+  std::vector<ParameterValue> current;
   std::string error;
-  if (!read_holding(row_address(lo), static_cast<std::uint16_t>(2 * span), regs, &error)) {
-    return fail(error);
-  }
-  Params scratch{};
-  for (const auto& [name, value] : values) {
-    const auto row = static_cast<std::size_t>(find_row(name));
+  if (!read_parameters(current, &error)) return fail(error);
+  Params before{};
+  for (const ParameterValue& p : current) p.descriptor->set(before, p.value);
+  Params after = before;
+  for (const auto& [row, value] : rows) {
     const auto& d = kTable<float>[row];
-    if (name == "cycle_time") {
+    if (d.name == std::string("cycle_time") && value != current[row].value) {
       // The only cycle_time the unit accepts is the period its host ticks at, which is
       // therefore the present value (docs/plc.md "Who may write what").
-      const std::int32_t tick_us = fw::unit::get_i32(regs + 2 * (row - lo));
-      if (value != tick_us) {
-        return fail("parameter 'cycle_time' = " + format_number(value) +
-                    " refused: this target ticks every " + std::to_string(tick_us) +
-                    " us and runs only at that period");
-      }
+      problems.push_back("parameter 'cycle_time' = " + format_number(value) +
+                         " refused: this target ticks every " + format_number(current[row].value) +
+                         " us and runs only at that period");
     }
-    d.set(scratch, value);
-    fw::unit::encode_parameter(d, scratch, regs + 2 * (row - lo));
+    // A selector first writes its preset; the other values then override it (the
+    // register map's order).
+    if (d.apply_preset != nullptr) d.apply_preset(after, value);
   }
-  if (write_holding(row_address(lo), static_cast<std::uint16_t>(2 * span), regs, &error)) {
-    return done("written");
-  }
-  std::string names;
-  for (const auto& [name, value] : values) names += (names.empty() ? "'" : ", '") + name + "'";
+  for (const auto& [row, value] : rows) kTable<float>[row].set(after, value);
+  if (!problems.empty()) return fail(nothing_written(problems));
   std::uint16_t statusword = 0;
-  if (read_input(kInputStatusword, 1, &statusword, nullptr) && controller_running(statusword)) {
+  if (!read_input(kInputStatusword, 1, &statusword, &error)) return fail(error);
+  if (controller_running(statusword)) {
     return fail("parameter " + names +
                 " refused while enabled: parameters are writable only outside Operation "
                 "enabled, Quick stop active and Fault reaction active (disable first)");
   }
-  return fail("parameter " + names + ": " + error +
-              "; in range, but the set breaks a cross-row rule (soft_limit_min < "
-              "soft_limit_max, ssi_min_count < ssi_max_count) or the law's own rules (e.g. "
-              "u_min < u_max)");
+  if (!fw::unit::parameters_valid(after)) {
+    return fail("parameter " + names +
+                ": in range, but the set breaks a cross-row rule (soft_limit_min < "
+                "soft_limit_max, ssi_min_count < ssi_max_count) or the law's own rules (e.g. "
+                "u_min < u_max); nothing written");
+  }
+
+  // 3. The runs: the rows given, and the whole block of a selector (its preset changes
+  // the block, so an undo must write the block back).
+  std::vector<bool> write = given;
+  for (const auto& [row, value] : rows) {
+    if (kTable<float>[row].apply_preset == nullptr) continue;
+    for (std::size_t k = row; k < kRows && rows_adjacent(row, k); ++k) write[k] = true;
+  }
+  std::vector<std::pair<std::size_t, std::size_t>> runs;  // first, last row
+  constexpr std::size_t kRunRows = fw::unit::regs::kMaxWriteCount / 2;
+  for (std::size_t k = 0; k < kRows; ++k) {
+    if (!write[k]) continue;
+    if (!runs.empty() && runs.back().second + 1 == k && k - runs.back().first < kRunRows &&
+        rows_adjacent(runs.back().first, k)) {
+      runs.back().second = k;
+    } else {
+      runs.emplace_back(k, k);
+    }
+  }
+  const auto write_run = [&](const Params& set, std::pair<std::size_t, std::size_t> run,
+                             std::string* why) {
+    std::uint16_t regs[fw::unit::regs::kMaxWriteCount];
+    for (std::size_t k = run.first; k <= run.second; ++k)
+      fw::unit::encode_parameter(kTable<float>[k], set, regs + 2 * (k - run.first));
+    return write_holding(row_address(run.first),
+                         static_cast<std::uint16_t>(2 * (run.second - run.first + 1)), regs, why);
+  };
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (write_run(after, runs[i], &error)) continue;
+    const std::string where = "rows '" + std::string(kTable<float>[runs[i].first].name) + "' to '" +
+                              kTable<float>[runs[i].second].name + "' (holding " +
+                              std::to_string(row_address(runs[i].first)) + "-" +
+                              std::to_string(row_address(runs[i].second) + 1) + ")";
+    bool undone = true;
+    for (std::size_t j = 0; j < i; ++j) undone = write_run(before, runs[j], nullptr) && undone;
+    if (read_input(kInputStatusword, 1, &statusword, nullptr) && controller_running(statusword)) {
+      return fail("parameter " + names +
+                  " refused while enabled: parameters are writable only outside Operation "
+                  "enabled, Quick stop active and Fault reaction active (disable first)" +
+                  (undone ? "" : "; the rows written before could not be written back"));
+    }
+    return fail("the unit refused " + where + ": " + error +
+                (undone ? "; the rows written before were written back: nothing changed"
+                        : "; writing back the rows written before FAILED: read the set again"));
+  }
+  return done(runs.size() == 1 ? "written"
+                               : "written (" + std::to_string(rows.size()) + " objects in " +
+                                     std::to_string(runs.size()) + " requests)");
+}
+
+namespace {
+
+// The objects some command of the CiA 402 master writes (the controlword, the set-point
+// and its profile, the mode): the page's buttons own them. Found by stepping each
+// command once from the defaults and seeing which objects it changed.
+bool written_by_commands(const fw::unit::PlcObjectRow& row) {
+  using fw::unit::DriveState;
+  const PlcObjects start{};
+  bool written = false;
+  const auto probe = [&](auto command) {
+    PlcObjects p = start;
+    command(p);
+    written = written || row.get(p) != row.get(start);
+  };
+  fw::unit::MasterSetPoint set_point;
+  set_point.target_position_nm = 1;
+  set_point.with_profile = true;
+  set_point.profile_velocity_um_s = set_point.profile_acceleration_um_s2 =
+      set_point.profile_deceleration_um_s2 = 1;
+  for (int s = 0; s <= static_cast<int>(DriveState::fault); ++s) {
+    const std::uint16_t statusword = fw::unit::state_bits(static_cast<DriveState>(s));
+    fw::unit::Cia402Master master;
+    probe([&](PlcObjects& p) { master.enable(statusword, p); });
+    probe([&](PlcObjects& p) { master.disable(statusword, p); });
+    probe([&](PlcObjects& p) { master.quick_stop(statusword, p); });
+    probe([&](PlcObjects& p) { master.move(statusword, set_point, p); });
+    probe([&](PlcObjects& p) { master.fault_reset(statusword, p); });
+    probe([&](PlcObjects& p) { master.commission(statusword, p); });
+  }
+  return written;
+}
+
+// The communication watchdog: the object whose value is the PlcObjects' watchdog_ms.
+bool is_watchdog(const fw::unit::PlcObjectRow& row) {
+  PlcObjects p{};
+  p.watchdog_ms = 1;
+  return row.get(p) == 1 && row.get(PlcObjects{}) != 1;
+}
+
+const fw::unit::PlcObjectRow* find_plc_row(const std::string& name) {
+  for (const auto& row : fw::unit::kPlcObjects) {
+    if (name == row.object.name) return &row;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+bool plc_object_settable(const fw::unit::PlcObjectRow& row) {
+  return row.object.min < row.object.max && !written_by_commands(row);
+}
+
+bool UnitLink::read_plc_table(std::vector<PlcObjectValue>& out, std::string* error) {
+  PlcObjects plc;
+  if (!read_plc_objects(plc, error)) return false;
+  out.clear();
+  for (const auto& row : fw::unit::kPlcObjects)
+    out.push_back({&row, row.get(plc), plc_object_settable(row)});
+  return true;
+}
+
+CommandResult UnitLink::write_plc_settings(
+    const std::vector<std::pair<std::string, double>>& values) {
+  if (values.empty()) return fail("no PLC object given");
+  if (CommandResult r = locked_or_failed(); !r.ok) return r;
+  PlcObjects plc;
+  std::string error;
+  if (!read_plc_objects(plc, &error)) return fail(error);
+  PlcObjects next = plc;
+  std::vector<std::string> problems;
+  for (const auto& [name, value] : values) {
+    const fw::unit::PlcObjectRow* row = find_plc_row(name);
+    if (row == nullptr) {
+      problems.push_back(
+          "unknown PLC object '" + name + "'" +
+          (find_row(name) >= 0 ? " (a parameter object: write it as a parameter)" : ""));
+      continue;
+    }
+    const auto& o = row->object;
+    if (!plc_object_settable(*row)) {
+      problems.push_back("PLC object '" + name +
+                         "' is written by the page's commands (enable, moves, halt, fault "
+                         "reset), not set here");
+      continue;
+    }
+    if (!std::isfinite(value) || value < o.min || value > o.max || std::trunc(value) != value) {
+      problems.push_back("PLC object '" + name + "' = " + format_number(value) +
+                         " refused: an integer in [" + format_number(o.min) + ", " +
+                         format_number(o.max) + "] " + o.unit);
+      continue;
+    }
+    if (is_watchdog(*row) && value != 0) {
+      // Armed, it hands the unit to a PLC and locks the page out (docs/operating-window.md
+      // "PLC lock-out"); the page would lock itself out with nobody to feed it.
+      problems.push_back("PLC object '" + name + "' = " + format_number(value) +
+                         " refused: the page writes only 0 (off); a PLC arms the watchdog, "
+                         "which locks the page out");
+      continue;
+    }
+    row->set(next, value);
+  }
+  if (!problems.empty()) return fail(nothing_written(problems));
+  if (!write_plc_objects(plc, next, &error))
+    return fail("PLC objects refused by the unit: " + error);
+  return done("written");
 }
 
 CommandResult UnitLink::save_parameters() {

@@ -12,6 +12,7 @@
 
 #include "firmware/unit/parameters/unit_parameters.hpp"
 #include "firmware/unit/plc/cia402_master.hpp"
+#include "firmware/unit/plc/plc_objects.hpp"
 #include "io/modbus/register_mailbox.hpp"
 
 namespace servopneu::io::web {
@@ -28,11 +29,31 @@ struct ParameterValue {
   double value = 0;
 };
 
+// A PLC object (holding 0-16, kPlcObjects) as the unit holds it.
+struct PlcObjectValue {
+  const fw::unit::PlcObjectRow* row = nullptr;
+  double value = 0;
+  bool settable = false;  // plc_object_settable
+};
+
+// Whether the page sets the object itself (a position window, a timeout, the watchdog):
+// a range of more than one value and no command of the CiA 402 master writes it (the
+// controlword, the set-point and its profile, the mode belong to the page's commands).
+bool plc_object_settable(const fw::unit::PlcObjectRow& row);
+
 // One entry of the unit's fault history (input fault_history block, docs/plc.md).
 struct FaultEntry {
   std::uint16_t code = 0;
   std::uint32_t cycle = 0;
   std::uint32_t time_ms = 0;  // since the unit's power-up
+};
+
+// The commissioning routine as the unit reports it (every input object of the
+// commissioning block, with its description) and the axis model it writes (the parameter
+// objects of the holding commissioning block).
+struct CommissioningView {
+  std::vector<std::pair<fw::dictionary::ObjectInfo, double>> report;
+  std::vector<ParameterValue> model;
 };
 
 class UnitLink {
@@ -57,13 +78,27 @@ class UnitLink {
   // The fault history, newest first (only the filled entries); `count` is every fault the
   // unit latched since power-up. A read of input registers, which feeds no watchdog.
   bool read_fault_history(std::vector<FaultEntry>& out, std::uint32_t& count, std::string* error);
-  // Writes the named rows as one set (one request, so the unit checks them together).
+  // Writes the named rows as one set, all or nothing: every row is checked first (name,
+  // range, given once; then the rules across rows with the unit's own check), nothing is
+  // written when one fails and the reply names each failing row and what is allowed.
+  // Rows of several blocks take one request per run of adjacent objects; a run the unit
+  // refuses has the runs before it written back.
   CommandResult write_parameters(const std::vector<std::pair<std::string, double>>& values);
+  // The PLC objects (holding 0-16) with their values.
+  bool read_plc_table(std::vector<PlcObjectValue>& out, std::string* error);
+  // Writes settable PLC objects (plc_object_settable) in one request, all or nothing; the
+  // watchdog only to 0 (a PLC arms it, which locks the page out).
+  CommandResult write_plc_settings(const std::vector<std::pair<std::string, double>>& values);
+  // Starts the commissioning routine (the CiA 402 master's `commission`: mode -1, enable
+  // if needed, controlword bit 4's edge); returns once it runs, or why it did not start.
+  CommandResult commission();
+  bool read_commissioning(CommissioningView& out, std::string* error);
   // Holding 100 = 1: the unit's present set to its store (`serve --params FILE`); waits
   // for the store's verdict (a file write and fsync: up to about 2 s).
   CommandResult save_parameters();
 
  private:
+  static constexpr std::uint16_t kInputStatusword = 0;  // input 0, fixed (docs/plc.md)
   CommandResult locked_or_failed();
   bool read_holding(std::uint16_t address, std::uint16_t count, std::uint16_t* out,
                     std::string* error);
@@ -80,8 +115,8 @@ class UnitLink {
   // tick on the unit's statusword, writing what each step changes, until it is done or
   // refused or 50 ticks have passed (progress still busy); false when a request failed.
   template <typename Step>
-  bool drive(Step step, fw::unit::PlcObjects& plc, fw::unit::MasterProgress& progress,
-             int& steps, std::string* error);
+  bool drive(Step step, fw::unit::PlcObjects& plc, fw::unit::MasterProgress& progress, int& steps,
+             std::string* error);
   CommandResult set_point(std::int32_t target_nm, bool relative, double velocity_m_s);
 
   modbus::RegisterMailbox& mailbox_;

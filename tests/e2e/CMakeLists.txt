@@ -66,3 +66,11 @@ if(TARGET servopneu AND TARGET servopneu::web AND SERVOPNEU_NODE)
                    $<TARGET_FILE:servopneu> ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(e2e.web PROPERTIES LABELS e2e TIMEOUT 300 RESOURCE_LOCK realtime)
 endif()
+# The commissioning page, backup and restore, the PLC objects (docs/operating-window.md).
+if(TARGET servopneu AND TARGET servopneu::web AND SERVOPNEU_NODE)
+  add_test(NAME e2e.web_commissioning
+           COMMAND ${SERVOPNEU_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/web_commissioning_test.mjs
+                   $<TARGET_FILE:servopneu> ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(e2e.web_commissioning PROPERTIES LABELS e2e TIMEOUT 300
+                                                       RESOURCE_LOCK realtime)
+endif()

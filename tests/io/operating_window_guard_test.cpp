@@ -21,7 +21,7 @@
 #include "io/modbus/unit_gateway.hpp"
 #include "io/web/operating_window_server.hpp"
 #include "io/web/request_guard.hpp"
-#include "tests/firmware/unit_test_bench.hpp"
+#include "tests/io/web_rig.hpp"
 
 namespace {
 
@@ -29,71 +29,7 @@ using namespace std::chrono_literals;
 using json = nlohmann::json;
 namespace fw = servopneu::fw;
 namespace web = servopneu::io::web;
-
-class WebRig {
- public:
-  WebRig() : server_(gateway_, options()) {
-    ticker_ = std::thread([this] {
-      auto next = std::chrono::steady_clock::now();
-      while (run_) {
-        {
-          std::lock_guard lock(mutex_);
-          unit_.tick(axis_);
-          gateway_.on_tick(unit_);
-          server_.publish(unit_.snapshot());
-          axis_.advance();
-        }
-        next += 2ms;
-        std::this_thread::sleep_until(next);
-      }
-    });
-    std::string error;
-    started_ = server_.start(&error);
-    EXPECT_TRUE(started_) << error;
-  }
-  ~WebRig() {
-    server_.stop();
-    run_ = false;
-    ticker_.join();
-  }
-  int port() const { return server_.port(); }
-  std::string host() const { return "127.0.0.1:" + std::to_string(port()); }
-  std::unique_ptr<httplib::Client> client() const {
-    auto c = std::make_unique<httplib::Client>("127.0.0.1", port());
-    c->set_connection_timeout(2, 0);
-    c->set_read_timeout(3, 0);
-    return c;
-  }
-  template <typename F>
-  auto with_unit(F&& f) {
-    std::lock_guard lock(mutex_);
-    return f(unit_);
-  }
-  // A PLC's request (the Modbus server's origin).
-  fw::unit::ModbusException plc_write(std::uint16_t addr, std::uint16_t value) {
-    servopneu::io::modbus::RegisterRequest r;
-    r.kind = servopneu::io::modbus::RequestKind::write_holding;
-    r.address = addr;
-    r.count = 1;
-    r.values[0] = value;
-    return gateway_.transact(r).exception;
-  }
-
- private:
-  static web::WebOptions options() {
-    web::WebOptions o;
-    o.port = 0;
-    return o;
-  }
-  servopneu::io::modbus::UnitGateway<float> gateway_{nullptr};
-  web::OperatingWindowServer server_;
-  std::mutex mutex_;
-  servopneu::test::FakeAxis axis_;
-  fw::unit::PositioningUnit<float> unit_;
-  std::atomic<bool> run_{true};
-  std::thread ticker_;
-  bool started_ = false;
-};
+using servopneu::test::WebRig;
 
 std::string json_command(const char* name) {
   return json{{"command", name}}.dump();

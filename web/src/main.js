@@ -2,8 +2,11 @@
 import './style.css';
 import { download, getJson, postJson } from './api.js';
 import { FaultPanel } from './faults.js';
-import { metricsHtml, stepMetrics, countOf } from './metrics.js';
+import { metricsHtml, stepMetrics } from './metrics.js';
+import { wireBackup } from './backup.js';
+import { CommissioningPanel } from './commissioning.js';
 import { ParameterEditor } from './params.js';
+import { PlcObjectPanel } from './plc_objects.js';
 import { Plots } from './plots.js';
 import { SampleStream, serverClockOffsetMs } from './stream.js';
 import { TRIGGER_SIGNALS, Trigger } from './trigger.js';
@@ -25,6 +28,8 @@ function say(result) {
 
 const params = new ParameterEditor(say);
 figures.params = params;
+const plcObjects = new PlcObjectPanel($('plc-objects'), say);
+figures.plcObjects = plcObjects;
 const faultPanel = new FaultPanel($('fault-history'), $('fault-count'));
 figures.faults = faultPanel;
 
@@ -98,24 +103,37 @@ function offerCsv(target, label, name, rows) {
   target.appendChild(b);
 }
 
-function wireStepTest() {
-  $('step').onclick = async () => {
-    const seconds = Number($('step-s').value) || 2;
-    const recording = stream.record();
-    const r = await command({ command: 'step', distance_mm: Number($('step-mm').value) });
-    if (!r.ok) return recording.stop();
-    $('step-result').textContent = `recording ${seconds} s…`;
-    setTimeout(() => {
-      const rows = recording.stop();
-      const sensor = params.row('sensor_kind');
-      const m = stepMetrics(rows, stream.index, countOf(sensor ? sensor.value : 0));
-      figures.stepMetrics = m;
-      $('step-result').innerHTML = `step test: ${rows.length} samples ` +
-        (m ? metricsHtml(m) : '<div>no move in the recording</div>');
-      offerCsv($('step-result'), 'Download step CSV', 'servopneu-step.csv', rows);
-    }, seconds * 1000);
-  };
+// A step test: a relative move, the page's recording of it (offered as CSV) and the
+// server's figures of the unit's samples since the command. `ids`: the inputs and the
+// result element of one step test (the motion panel's, the commissioning's verification).
+async function runStepTest(ids) {
+  const seconds = Number($(ids.seconds).value) || 2;
+  const recording = stream.record();
+  const r = await command({ command: 'step', distance_mm: Number($(ids.mm).value) });
+  if (!r.ok) {
+    recording.stop();
+    return null;
+  }
+  $(ids.result).textContent = `recording ${seconds} s…`;
+  await new Promise((resolve) => setTimeout(resolve, seconds * 1000));
+  const rows = recording.stop();
+  const m = await stepMetrics(r.seq, seconds);
+  figures.stepMetrics = m.ok ? m : null;
+  $(ids.result).innerHTML = `step test: ${m.samples ?? rows.length} samples ` +
+    (m.ok ? metricsHtml(m) : `<div>${m.message}</div>`);
+  offerCsv($(ids.result), 'Download step CSV', 'servopneu-step.csv', rows);
+  return m;
 }
+
+function wireStepTest() {
+  $('step').onclick = () => runStepTest({ mm: 'step-mm', seconds: 'step-s', result: 'step-result' });
+}
+
+const commissioning = new CommissioningPanel({
+  command,
+  runStep: () => runStepTest({ mm: 'verify-mm', seconds: 'verify-s', result: 'verify-result' }),
+});
+figures.commissioning = commissioning;
 
 // The stream's `state` column: DriveState in firmware/unit/plc/cia402.hpp's order.
 const STATE_NAMES = ['Not ready to switch on', 'Switch on disabled', 'Ready to switch on',
@@ -176,6 +194,7 @@ function wire() {
     };
   }
   wireStepTest();
+  commissioning.wire();
   wireTrigger();
   $('record').onclick = async () => {
     const seconds = Number($('record-s').value) || 10;
@@ -191,6 +210,7 @@ function wire() {
     say(r);
   };
   $('save').onclick = () => command({ command: 'save' });
+  wireBackup({ backupButton: $('backup'), fileInput: $('restore-file'), say, reload: () => params.load() });
 }
 
 async function main() {
@@ -207,6 +227,7 @@ async function main() {
   setInterval(async () => (clockOffsetMs = await serverClockOffsetMs(4)), 30000);
   pollState();
   params.load();
+  plcObjects.load();
   const info = await getJson('api/info');
   if (info.report) $('report-link').innerHTML = '<a href="report/" target="_blank">Open the report</a>';
 }

@@ -31,11 +31,12 @@ function factor(unit) {
   return SHOWN[base] ? SHOWN[base][1] : 1;
 }
 
-// The register value that a value typed in the shown unit stands for: i32 rows are
-// integers, f32 rows travel as float32 (the unit checks the rounded number).
+// The register value that a value typed in the shown unit stands for: f32 rows travel as
+// float32 (the unit checks the rounded number), the integer types (i32, and the PLC
+// objects' u16, i16, u32) as integers.
 export function toRegister(row, shown) {
   const v = shown / factor(row.unit);
-  return row.type === 'i32' ? Math.round(v) : Math.fround(v);
+  return row.type === 'f32' ? Math.fround(v) : Math.round(v);
 }
 
 // The shortest decimal (in the shown unit) that writes back as the same register value:
