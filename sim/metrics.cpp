@@ -48,9 +48,12 @@ PositioningMetrics measure_positioning(const TraceSink& trace, const MoveWindow&
   const auto has_column = [&columns](const char* name) {
     return std::find(columns.begin(), columns.end(), name) != columns.end();
   };
-  const bool has_profile = has_column("y_d_dot_m_s") && has_column("y_d_ddot_m_s2");
+  // The demand's speed is enough (it is 0 only at the profile's ends); its acceleration,
+  // where the trace has it, also catches a profile that pauses at speed 0.
+  const bool has_profile = has_column("y_d_dot_m_s");
+  const bool has_accel = has_column("y_d_ddot_m_s2");
   const std::size_t c_v_d = has_profile ? trace.column_index("y_d_dot_m_s") : 0;
-  const std::size_t c_a_d = has_profile ? trace.column_index("y_d_ddot_m_s2") : 0;
+  const std::size_t c_a_d = has_accel ? trace.column_index("y_d_ddot_m_s2") : 0;
   const double nan = std::numeric_limits<double>::quiet_NaN();
 
   PositioningMetrics m;
@@ -89,7 +92,7 @@ PositioningMetrics measure_positioning(const TraceSink& trace, const MoveWindow&
     }
     if (first <= i) {
       if (std::isnan(profile_end) || demand_was_moving) profile_end = t;
-      demand_was_moving = has_profile && (row[c_v_d] != 0 || row[c_a_d] != 0);
+      demand_was_moving = has_profile && (row[c_v_d] != 0 || (has_accel && row[c_a_d] != 0));
       const double progress = direction * (x - move.from_m);
       if (distance > 0 && std::isnan(t10) && progress >= 0.1 * distance) t10 = t;
       if (distance > 0 && std::isnan(t90) && progress >= 0.9 * distance) t90 = t;

@@ -21,9 +21,9 @@ struct PositioningMetrics {
   double rise_time_s = 0;         // 10 % -> 90 % of the move; NaN if never reached
   double settling_time_s = 0;     // from start until |target - x| stays within the band
   bool settled = false;
-  // When the demand stopped moving: the first sample from which the demand's speed and
-  // acceleration (columns y_d_dot_m_s, y_d_ddot_m_s2) stay 0, after the start; the start
-  // itself for a step demand or a trace without those columns.
+  // When the demand stopped moving: the first sample from which the demand's speed (column
+  // y_d_dot_m_s) and, where the trace has it, acceleration (y_d_ddot_m_s2) stay 0, after
+  // the start; the start itself for a step demand or a trace without those columns.
   double profile_end_s = 0;
   // From profile_end_s until |target - x| stays within the band (0 if it already was);
   // NaN if never settled. What a PLC waits for after its profile, whatever the move's size.
@@ -38,7 +38,7 @@ struct PositioningMetrics {
 };
 
 // Columns used: t_s (increasing), x_m, x_meas_m, u, pa_pa, pb_pa, and if present
-// y_d_dot_m_s and y_d_ddot_m_s2 (the demand's profile). The hold phase is the
+// y_d_dot_m_s (and y_d_ddot_m_s2), the demand's profile. The hold phase is the
 // last hold_fraction of the time after the start (at least two samples). Two passes over
 // the rows, keeping a few running figures: a trace on disk is measured in bounded memory.
 PositioningMetrics measure_positioning(const TraceSink& trace, const MoveWindow& move,

@@ -175,6 +175,13 @@ TEST(PositioningMetrics, SettledAfterTheProfileCountsFromTheFirstSampleAtRest) {
   EXPECT_NEAR(m.settled_after_profile_s, 1.25 - 0.75, kExact);
   EXPECT_NEAR(m.to_json().at("settled_after_profile_s").get<double>(), 0.5, kExact);
 
+  // With the demand's speed only (the unit's trace), the profile ends where the speed does.
+  Trace speed_only({"t_s", "x_m", "x_meas_m", "u", "pa_pa", "pb_pa", "y_d_dot_m_s"});
+  for (std::size_t k = 0; k < std::size(rows); ++k)
+    speed_only.add_row(
+        {0.125 * static_cast<double>(k), rows[k].x_m, rows[k].x_m, 0.0, 3e5, 3e5, rows[k].v_d});
+  EXPECT_NEAR(measure_positioning(speed_only, move, 0.0).profile_end_s, 0.625, kExact);
+
   // Without the profile's columns (a step demand) the profile ends at the start.
   Trace step({"t_s", "x_m", "x_meas_m", "u", "pa_pa", "pb_pa"});
   for (std::size_t k = 0; k < std::size(rows); ++k)
