@@ -190,7 +190,8 @@ std::string law_comparison_section(const LawComparison& comparison) {
          std::to_string(comparison.rows.size()) + " rows, " + number(comparison.wall_s, "%.1f") +
          " s. Every law runs with its own defaults on the same points (the grid's own law is "
          "replaced by each row's); the product law's ablation rows switch one part from the "
-         "value the product law runs with. Pass: <code>" +
+         "value the product law runs with (smc_fig14_15 and smc_fig17_18 are one preset: the "
+         "thesis's two figures differ in the mounting, not in the law). Pass: <code>" +
          esc(kPassCriterion) +
          "</code>. This is a representative grid that keeps the report short; "
          "docs/control.md has the figures on the full product grids "
