@@ -25,6 +25,7 @@
 #include "firmware/control/control_input.hpp"
 #include "firmware/control/control_math.hpp"
 #include "firmware/control/pneumatic_axis_model.hpp"
+#include "firmware/control/smc_braking.hpp"
 #include "firmware/control/smc_endgame.hpp"
 #include "firmware/control/smc_schedule.hpp"
 #include "firmware/estimation/alpha_beta_gamma.hpp"
@@ -36,6 +37,7 @@ struct ProductSmcParams {
   PneumaticAxisModel<Real> model{};
   ScheduleParams<Real> schedule{};
   EndgameParams<Real> endgame{};
+  BrakingParams<Real> braking{};
   // Off by default: on the quick grid the velocity and friction feed-forward from the
   // nominal model made the piston overshoot (docs/control.md, ablation).
   bool feedforward = false;
@@ -55,10 +57,10 @@ struct ProductSmcParams {
 
 template <typename Real>
 constexpr bool valid(const ProductSmcParams<Real>& p) {
-  return valid(p.model) && valid(p.schedule) && valid(p.endgame) && p.reaching_gain >= Real(0) &&
-         p.reaching_gain < Real(1e3) && p.approach_speed_m_s > Real(0) &&
-         p.approach_speed_m_s < Real(100) && p.filter_theta >= Real(0) &&
-         p.filter_theta <= Real(0.999) && p.overlap_scale >= Real(0) &&
+  return valid(p.model) && valid(p.schedule) && valid(p.endgame) && valid(p.braking) &&
+         p.reaching_gain >= Real(0) && p.reaching_gain < Real(1e3) &&
+         p.approach_speed_m_s > Real(0) && p.approach_speed_m_s < Real(100) &&
+         p.filter_theta >= Real(0) && p.filter_theta <= Real(0.999) && p.overlap_scale >= Real(0) &&
          p.overlap_scale <= Real(2) && p.overlap_band >= Real(0) && p.overlap_band < Real(1) &&
          p.u_max > Real(0) && p.u_max <= Real(1) && p.friction_speed_m_s > Real(0) &&
          p.friction_speed_m_s < Real(10) && p.reaching_bandwidth_rad_s >= Real(0) &&
@@ -115,7 +117,11 @@ class ProductSmc {
 
     const ScheduledGains<Real> g = scheduled_gains(p.schedule, p.model, x.y_m);
     sig_.lambda_per_s = g.lambda_per_s;
-    const Real approach = clamp(g.lambda_per_s * e, -p.approach_speed_m_s, p.approach_speed_m_s);
+    // The line's speed is bounded by the approach speed and by the speed from which the
+    // axis can still stop on the target (smc_braking.hpp).
+    const Real v_stop = stopping_speed_m_s(p.braking, p.model, e, g.natural_frequency_rad_s);
+    const Real v_bound = v_stop < p.approach_speed_m_s ? v_stop : p.approach_speed_m_s;
+    const Real approach = clamp(g.lambda_per_s * e, -v_bound, v_bound);
     sig_.s_m_s = e_dot + approach;
     // Friction feed-forward: the seal friction must be built up as a pressure force before
     // the piston follows the demand (F_c tanh(v_d/v_s)); its rate is a command.
@@ -133,7 +139,9 @@ class ProductSmc {
 
     const bool demand_at_rest = in.y_d_dot_m_s == Real(0) && in.y_d_ddot_m_s2 == Real(0);
     endgame_.update(p.endgame, demand_at_rest, in.e_m - reading_offset_m, x.v_m_s, in.dt_s);
-    sig_.creep = endgame_.creep();
+    sig_.creep =
+        endgame_.creep() -
+        (endgame_.braking() ? p.endgame.breakaway_brake_gain * x.v_m_s * g.u_per_m_s : Real(0));
     sig_.holding = endgame_.holding();
     if (sig_.holding) return Real(0);
 

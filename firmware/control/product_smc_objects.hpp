@@ -70,6 +70,18 @@ inline constexpr dictionary::Row<ProductSmcParams<Real>> kProductSmcRows[] = {
                   0, 0.999, endgame.reading_offset_counts,
                   "where the piston lies above the reading within its count: 0.5 for an encoder "
                   "that counts floor(x/count), 0 for a transducer that rounds"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 80, "product_smc.endgame.breakaway_brake", "-", f32, 0,
+                  1e3, endgame.breakaway_brake_gain,
+                  "extra speed feedback, in multiples of the line's, while the piston moves "
+                  "near the target after the profile (0 = off)"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 82, "product_smc.braking.enabled", "0/1", i32, 0, 1,
+                  braking.enabled, "bound the line's speed by the stopping distance"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 84, "product_smc.braking.decel_fraction", "-", f32, 0,
+                  1, braking.decel_fraction,
+                  "braking deceleration as a fraction of the full-supply force over the mass"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 86, "product_smc.braking.reaction_periods", "1/w_n",
+                  f32, 0, 100, braking.reaction_periods,
+                  "time before the braking acts, in air-spring periods 1/w_n"),
 };
 
 }  // namespace servopneu::fw::control

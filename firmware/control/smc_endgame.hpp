@@ -38,6 +38,12 @@ struct EndgameParams {
   Real creep_max = Real(0.03);
   Real stop_lead_s =
       Real(0.02);  // hold when the reading, run on at this speed for this long, is on the count
+  // Breakaway brake: within near_band after the profile, a piston moving faster than
+  // rest_speed has broken away (stick-slip): the force stored to free it (static above
+  // Coulomb friction) still acts and would carry it past the target. The law then adds
+  // this many times its speed feedback (-v/K_v) on top of the sliding line's own, so the
+  // stored air is let out while the lurch is still short. 0: off.
+  Real breakaway_brake_gain = Real(6);
 };
 
 template <typename Real>
@@ -50,7 +56,8 @@ constexpr bool valid(const EndgameParams<Real>& p) {
          p.rest_speed_m_s < Real(10) && p.near_band_m >= Real(0) && p.near_band_m < Real(10) &&
          p.creep_rate_per_s >= Real(0) && p.creep_rate_per_s < Real(1e3) &&
          p.creep_max >= Real(0) && p.creep_max <= Real(1) && p.stop_lead_s >= Real(0) &&
-         p.stop_lead_s < Real(1);
+         p.stop_lead_s < Real(1) && p.breakaway_brake_gain >= Real(0) &&
+         p.breakaway_brake_gain < Real(1e3);
 }
 
 template <typename Real = float>
@@ -60,6 +67,7 @@ class Endgame {
     holding_ = false;
     creep_ = 0;
     rest_s_ = 0;
+    braking_ = false;
   }
 
   // demand_at_rest: the profile has ended. e_m from the reading, v_m_s the speed estimate.
@@ -81,10 +89,12 @@ class Endgame {
       if (abs_e_counts <= p.hold_enter_counts || will_stop_on_count || rest_s_ >= p.accept_time_s)
         holding_ = true;
     }
+    braking_ = false;
     if (holding_ || std::fabs(e_m) > p.near_band_m) {
       creep_ = 0;
       return;
     }
+    braking_ = p.breakaway_brake_gain > Real(0) && std::fabs(v_m_s) > p.rest_speed_m_s;
     const Real direction = sign(e_m);
     if (creep_ * direction < Real(0)) creep_ = 0;  // the error changed sign
     // Once the piston breaks away, the force that freed it is taken back at once: what
@@ -96,11 +106,14 @@ class Endgame {
 
   bool holding() const { return holding_; }
   Real creep() const { return creep_; }
+  // The breakaway brake acts this tick (see EndgameParams::breakaway_brake_gain).
+  bool braking() const { return braking_; }
 
  private:
   bool holding_ = false;
   Real creep_ = 0;
   Real rest_s_ = 0;
+  bool braking_ = false;
 };
 
 }  // namespace servopneu::fw::control
