@@ -9,6 +9,7 @@
 #include "firmware/control/law_bank.hpp"
 #include "firmware/control/pneumatic_axis_model.hpp"
 #include "firmware/control/product_smc.hpp"
+#include "firmware/control/smc_braking.hpp"
 #include "firmware/control/smc_endgame.hpp"
 #include "firmware/control/smc_schedule.hpp"
 
@@ -228,6 +229,42 @@ TEST(ProductSmc, BoundedForRandomInputs) {
     ASSERT_TRUE(std::isfinite(u));
     ASSERT_LE(std::fabs(u), law.params().u_max);
   }
+}
+
+TEST(ProductSmcBraking, StoppingSpeedFollowsTheBrakingChamberAndTheReactionTime) {
+  c::PneumaticAxisModel<float> m;  // dsnu25: A_a 4.91 cm^2, A_b 4.12 cm^2, 0.2 kg
+  c::BrakingParams<float> p;
+  p.reaction_periods = 0.0f;
+  const float kPi = 3.14159265f;
+  const float area_b = kPi * (0.025f * 0.025f - 0.01f * 0.01f) / 4.0f;
+  const float a_plus = p.decel_fraction * (m.supply_pa - m.atmospheric_pa) * area_b / 0.2f;
+  // Without a reaction time: v^2 = 2 a |e|, towards +x braked by the rod side (smaller).
+  EXPECT_NEAR(c::stopping_speed_m_s(p, m, 0.001f, 100.0f), std::sqrt(2.0f * a_plus * 0.001f),
+              1e-4f);
+  EXPECT_GT(c::stopping_speed_m_s(p, m, -0.001f, 100.0f),
+            c::stopping_speed_m_s(p, m, 0.001f, 100.0f));
+  // A reaction time lowers it: v t_r + v^2 / (2 a) = |e|.
+  p.reaction_periods = 1.0f;
+  const float v = c::stopping_speed_m_s(p, m, 0.001f, 100.0f);
+  EXPECT_NEAR(v * 0.01f + v * v / (2.0f * a_plus), 0.001f, 1e-6f);
+  p.enabled = false;
+  EXPECT_TRUE(std::isinf(c::stopping_speed_m_s(p, m, 0.001f, 100.0f)));
+}
+
+TEST(ProductSmcEndgame, BreakawayBrakeActsOnlyWhileMovingNearTheTargetAfterTheProfile) {
+  c::EndgameParams<float> p;
+  c::Endgame<float> g;
+  g.update(p, true, 0.0005f, 0.01f, 0.002f);  // 0.5 mm short, moving at 10 mm/s
+  EXPECT_TRUE(g.braking());
+  g.update(p, true, 0.0005f, 0.0f, 0.002f);  // at rest: the creep acts instead
+  EXPECT_FALSE(g.braking());
+  g.update(p, false, 0.0005f, 0.01f, 0.002f);  // the profile still runs
+  EXPECT_FALSE(g.braking());
+  g.update(p, true, 0.005f, 0.01f, 0.002f);  // beyond near_band
+  EXPECT_FALSE(g.braking());
+  p.breakaway_brake_gain = 0.0f;
+  g.update(p, true, 0.0005f, 0.01f, 0.002f);
+  EXPECT_FALSE(g.braking());
 }
 
 }  // namespace
