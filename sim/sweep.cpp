@@ -327,6 +327,7 @@ const std::vector<std::string>& metric_keys() {
                                                 "rise_time_s",
                                                 "settling_time_s",
                                                 "settled",
+                                                "profile_end_s",
                                                 "settled_after_profile_s",
                                                 "hold_peak_to_peak_mm",
                                                 "valve_reversals_per_s",

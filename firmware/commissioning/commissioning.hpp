@@ -337,6 +337,15 @@ class Commissioning {
     const Real dx = x_ - x_start_;
     result_.figures.movement_test_travel_m =
         std::fmax(result_.figures.movement_test_travel_m, std::fabs(dx));
+    // The positive test command fills chamber A and exhausts B. With pressure sensors,
+    // swapped tubing shows as B rising while A does not, before the seal breaks away: the
+    // test stops there, so the piston never makes the breakaway's stick-slip lurch (several
+    // mm on a light axis at low chamber pressure) the wrong way.
+    if (has_p_ && !moved_ && pb_ - pb_start_ > cfg_.pressure_change_pa &&
+        pa_ - pa_start_ < cfg_.pressure_change_pa) {
+      fail(CommissioningError::tubing_swapped);
+      return 0;
+    }
     if (std::fabs(dx) >= cfg_.test_detect_m) {
       moved_ = true;
       motion_sign_ = dx > 0 ? 1 : -1;

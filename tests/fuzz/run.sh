@@ -52,7 +52,9 @@ case "$target" in
     # unit. cpp-httplib is Debian's shared library (not instrumented); its flags fix the
     # ABI. Objects are kept while no source or header changed.
     objdir="$out/http_api-objects"
-    sources=("$root"/io/web/{operating_window_server,request_guard,sample_format,sample_history,unit_link}.cpp
+    # Every file of io/web/, so that a new handler is fuzzed as it lands; the step figures
+    # come from sim/metrics.
+    sources=("$root"/io/web/*.cpp "$root"/sim/{metrics,trace}.cpp
              "$root"/io/modbus/{register_mailbox,persistence_worker}.cpp "$here/http_api_fuzz.cpp")
     read -r -a httplib_cflags <<< "$(pkg-config --cflags cpp-httplib)"
     stamp="$(cat "$0" "${sources[@]}" $(find "$root"/io "$root"/firmware "$root"/tests/firmware -name '*.hpp' | sort) | sha1sum)"

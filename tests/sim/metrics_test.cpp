@@ -1,11 +1,15 @@
 // The positioning metrics on signals whose figures are known in closed form.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <iterator>
+#include <string>
+#include <vector>
 
 #include "sim/metrics.hpp"
+#include "sim/sweep.hpp"
 
 namespace servopneu::sim {
 namespace {
@@ -203,6 +207,18 @@ TEST(PositioningMetrics, SettledAfterTheProfileCountsFromTheFirstSampleAtRest) {
   const auto n = measure_positioning(never, move, 0.0);
   EXPECT_TRUE(std::isnan(n.settled_after_profile_s));
   EXPECT_TRUE(n.to_json().at("settled_after_profile_s").is_null());
+}
+
+// runs.csv, the report's comparison.csv and the claims read the figures by metric_keys():
+// a figure the metrics report but the list lacks would be dropped from every table.
+TEST(PositioningMetrics, TheTablesListEveryFigureTheMetricsReport) {
+  std::vector<std::string> reported;
+  const nlohmann::json figures = PositioningMetrics{}.to_json();
+  for (auto it = figures.begin(); it != figures.end(); ++it) reported.push_back(it.key());
+  std::vector<std::string> listed = metric_keys();
+  std::sort(reported.begin(), reported.end());
+  std::sort(listed.begin(), listed.end());
+  EXPECT_EQ(listed, reported);
 }
 
 }  // namespace
