@@ -21,7 +21,7 @@ import unittest
 from pymodbus.client import ModbusTcpClient
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from serve_harness import (CONTROLWORD, FAULT_BIT, POS_WINDOW, POS_WINDOW_TIME,  # noqa: E402
+from serve_harness import (CONTROLWORD, ERROR_CODE, FAULT_BIT, POS_WINDOW, POS_WINDOW_TIME,  # noqa: E402
                            TARGET_REACHED, Serve, Unit, signed32, state_of)
 
 BINARY = sys.argv[1]
@@ -184,11 +184,17 @@ def run_move(unit, index, relative, value, start_nm, target_nm):
     return r
 
 
-def recover(unit):
-    """Fault reset (bit 7 edge) and enable again, so one fault does not end the day."""
+def recover(unit, r):
+    """Fault reset (bit 7 edge) and enable again, so one fault does not end the day; a
+    fault that does not clear names its code and the move that raised it."""
     unit.write(CONTROLWORD, [0x00])
     unit.write(CONTROLWORD, [0x80])
-    unit.wait(lambda sw: state_of(sw) == "switch_on_disabled", 3, "switch on disabled after reset")
+    try:
+        unit.wait(lambda sw: state_of(sw) == "switch_on_disabled", 3,
+                  "switch on disabled after reset")
+    except AssertionError as e:
+        raise AssertionError(f"move {r.index}: fault 0x{r.fault:04x} does not clear "
+                             f"(error code now 0x{unit.input(ERROR_CODE)[0]:04x}): {e}")
     unit.enable()
 
 
@@ -223,7 +229,7 @@ class HundredMoves(unittest.TestCase):
                 r = run_move(unit, k, relative, value, start_nm, target_nm)
                 results.append(r)
                 if r.fault:
-                    recover(unit)
+                    recover(unit, r)
                 start_nm = target_nm
         finally:
             client.close()

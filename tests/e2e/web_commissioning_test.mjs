@@ -133,6 +133,9 @@ async function save(page, paramsFile) {
     null, { timeout: 10000 });
   check(/saved/.test(await page.textContent('#message')) && existsSync(paramsFile) && statSync(paramsFile).size > 100,
     `Disable and save: ${await page.textContent('#message')}`);
+  // The state line follows the unit's statusword at the page's next poll.
+  await page.waitForFunction(() => document.getElementById('state').textContent !== 'Operation enabled',
+    null, { timeout: 3000 }).catch(() => {});
   check((await page.textContent('#state')) !== 'Operation enabled', 'disabled for the save');
 }
 
