@@ -74,3 +74,11 @@ if(TARGET servopneu AND TARGET servopneu::web AND SERVOPNEU_NODE)
   set_tests_properties(e2e.web_commissioning PROPERTIES LABELS e2e TIMEOUT 300
                                                        RESOURCE_LOCK realtime)
 endif()
+if(TARGET servopneu)
+  # docs/commissioning.md's walk-through: mode -1 over pymodbus, save, restart, read back.
+  add_test(NAME e2e.commissioning_modbus
+           COMMAND ${SERVOPNEU_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/commissioning_modbus_test.py
+                   $<TARGET_FILE:servopneu> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(e2e.commissioning_modbus PROPERTIES LABELS e2e TIMEOUT 300
+                                                          RESOURCE_LOCK realtime)
+endif()
