@@ -38,7 +38,10 @@ std::pair<int, json> post(httplib::Client& c, const char* path, const std::strin
 }
 
 double value_of(httplib::Client& c, const std::string& name) {
-  for (const json& p : get(c, "/api/parameters")["parameters"])
+  // Held in a local: a range-for over a member of the temporary get() returns would read
+  // it after its destruction.
+  const json reply = get(c, "/api/parameters");
+  for (const json& p : reply["parameters"])
     if (p["name"] == name) return p["value"].get<double>();
   ADD_FAILURE() << "no parameter " << name;
   return NAN;
@@ -58,10 +61,7 @@ const auto& last_row() {
   return fw::unit::kParameterTable<float>.back();
 }
 
-// DISABLED_ (16:20, issue 10): these fail in build-web: value_of() finds no row in GET
-// /api/parameters (the Chromium test e2e.web_commissioning checks the same features and
-// passes); the helper, not the server, is suspected. To be fixed before enabling.
-TEST(ParameterBackup, DISABLED_TheWholeSetRestoresAcrossEveryBlock) {
+TEST(ParameterBackup, TheWholeSetRestoresAcrossEveryBlock) {
   WebRig rig;
   auto c = rig.client();
   auto b = c->Get("/api/parameters/backup");
@@ -94,10 +94,7 @@ TEST(ParameterBackup, DISABLED_TheWholeSetRestoresAcrossEveryBlock) {
   EXPECT_EQ(json::parse(again->body), backup);
 }
 
-// DISABLED_ (16:20, issue 10): these fail in build-web: value_of() finds no row in GET
-// /api/parameters (the Chromium test e2e.web_commissioning checks the same features and
-// passes); the helper, not the server, is suspected. To be fixed before enabling.
-TEST(ParameterBackup, DISABLED_ARestoreIsAllOrNothing) {
+TEST(ParameterBackup, ARestoreIsAllOrNothing) {
   WebRig rig;
   auto c = rig.client();
   json backup = json::parse(c->Get("/api/parameters/backup")->body);
@@ -170,10 +167,7 @@ TEST(ParameterBackup, EveryBadRowIsNamedWithWhatIsAllowed) {
   EXPECT_EQ(json::parse(c->Get("/api/parameters/backup")->body), good);
 }
 
-// DISABLED_ (16:20, issue 10): these fail in build-web: value_of() finds no row in GET
-// /api/parameters (the Chromium test e2e.web_commissioning checks the same features and
-// passes); the helper, not the server, is suspected. To be fixed before enabling.
-TEST(ParameterBackup, DISABLED_RefusedWhileEnabledWithNothingWritten) {
+TEST(ParameterBackup, RefusedWhileEnabledWithNothingWritten) {
   WebRig rig;
   auto c = rig.client();
   json backup = json::parse(c->Get("/api/parameters/backup")->body);
@@ -246,10 +240,7 @@ std::vector<web::Sample> first_order_step(double overshoot_m) {
   return samples;
 }
 
-// DISABLED_ (16:20, issue 10): these fail in build-web: value_of() finds no row in GET
-// /api/parameters (the Chromium test e2e.web_commissioning checks the same features and
-// passes); the helper, not the server, is suspected. To be fixed before enabling.
-TEST(StepMetrics, DISABLED_TheProjectsDefinitionsOnTheMeasuredPosition) {
+TEST(StepMetrics, TheProjectsDefinitionsOnTheMeasuredPosition) {
   const auto step = web::measure_step(first_order_step(0.0), fw::PositionSensorKind::incremental);
   ASSERT_TRUE(step);
   const auto& m = step->metrics;
@@ -264,7 +255,10 @@ TEST(StepMetrics, DISABLED_TheProjectsDefinitionsOnTheMeasuredPosition) {
   const auto bumped =
       web::measure_step(first_order_step(0.5e-3), fw::PositionSensorKind::incremental);
   ASSERT_TRUE(bumped);
-  EXPECT_NEAR(bumped->metrics.overshoot_mm, 0.5, 0.011);
+  // The bump's last sample (t = 0.298 s) is where the response is highest: 0.5 mm above
+  // the first-order curve, which still lies 10 mm e^(-0.298/0.05) = 26 um below the target.
+  const double bumped_peak_mm = 0.5 - 10.0 * std::exp(-0.298 / 0.05);
+  EXPECT_NEAR(bumped->metrics.overshoot_mm, bumped_peak_mm, 0.011);
   // One count of the fine sensor is 3.9 nm; the band stays 0.01 mm.
   const auto fine =
       web::measure_step(first_order_step(0.0), fw::PositionSensorKind::fine_incremental);
