@@ -6,6 +6,7 @@
 
 #include "firmware/control/law_bank.hpp"
 #include "firmware/unit/parameters/unit_parameters.hpp"
+#include "sim/report/svg_plot.hpp"
 #include "sim/scenario_error.hpp"
 
 namespace servopneu::sim::report {
@@ -16,29 +17,6 @@ std::string number(double x, const char* format) {
   char buffer[48];
   std::snprintf(buffer, sizeof buffer, format, x);
   return buffer;
-}
-
-std::string esc(const std::string& text) {
-  std::string out;
-  for (const char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
 }
 
 std::string percent(std::size_t part, std::size_t whole) {
@@ -185,14 +163,14 @@ std::string law_comparison_csv(const LawComparison& comparison) {
 
 std::string law_comparison_section(const LawComparison& comparison) {
   std::string out = "<section id=\"law-comparison\">\n<h2>Every law on one grid</h2>\n";
-  out += "<p>Grid <code>" + esc(comparison.grid_file) + "</code>";
+  out += "<p>Grid <code>" + xml_escape(comparison.grid_file) + "</code>";
   out += ": " + std::to_string(comparison.points) + " points per law, " +
          std::to_string(comparison.rows.size()) + " rows, " + number(comparison.wall_s, "%.1f") +
          " s. Every law runs with its own defaults on the same points (the grid's own law is "
          "replaced by each row's); the product law's ablation rows switch one part from the "
          "value the product law runs with (smc_fig14_15 and smc_fig17_18 are one preset: the "
          "thesis's two figures differ in the mounting, not in the law). Pass: <code>" +
-         esc(kPassCriterion) +
+         xml_escape(kPassCriterion) +
          "</code>. This is a representative grid that keeps the report short; "
          "docs/control.md has the figures on the full product grids "
          "(<code>scenarios/robustness/product.toml</code>, <code>product_long.toml</code>). "
@@ -209,7 +187,7 @@ std::string law_comparison_section(const LawComparison& comparison) {
     const auto um = [](const nlohmann::json& v) {
       return v.is_number() ? number(v.get<double>() * 1e3, "%.1f") : std::string("n/a");
     };
-    out += "<tr><td>" + esc(row.variant.label) + "</td><td>" + percent(f.passed, f.runs) +
+    out += "<tr><td>" + xml_escape(row.variant.label) + "</td><td>" + percent(f.passed, f.runs) +
            "</td><td>" + percent(f.within_one_count, f.runs) + "</td><td>" +
            mm(f.overshoot_p95_mm) + "</td><td>" + um(f.abs_final_error_p95_mm) + "</td><td>" +
            std::to_string(f.run_errors) + "</td></tr>\n";
