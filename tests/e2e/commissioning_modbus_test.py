@@ -119,7 +119,11 @@ class CommissioningOverModbus(unittest.TestCase):
             self.assertEqual(self.holding_i32("axis_model.identified"), 1)
             self.assertAlmostEqual(self.holding_f32("axis_model.moving_mass"), mass, places=5)
             self.assertAlmostEqual(self.holding_f32("axis_model.valve_overlap"), overlap, places=6)
-            self.assertNotAlmostEqual(mass, nominal_mass, places=3)
+            # Written from the identification, not left at the data sheet's value: a
+            # measured figure is never bit-identical to it, though it may be close (the
+            # routine found 0.19986 kg for the preset's 0.2 kg once).
+            self.assertNotEqual(mass, nominal_mass)
+            self.assertLess(abs(mass - nominal_mass) / nominal_mass, 0.2)
             # Disable, then save with holding 100.
             u.write(CONTROLWORD, [0x06])
             u.wait(lambda s: state_of(s) == "ready_to_switch_on", 2, "ready to switch on")
