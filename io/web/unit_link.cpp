@@ -221,6 +221,12 @@ bool UnitLink::write_plc_objects(const PlcObjects& before, const PlcObjects& aft
                        static_cast<std::uint16_t>(last - first + 1), new_image + first, error);
 }
 
+void UnitLink::release_command_bits(fw::unit::Cia402Master& master, const PlcObjects& plc) {
+  PlcObjects released = plc;
+  master.cancel(released);
+  write_plc_objects(plc, released, nullptr);
+}
+
 template <typename Step>
 bool UnitLink::drive(Step step, PlcObjects& plc, MasterProgress& progress, int& steps,
                      std::string* error) {
@@ -295,9 +301,7 @@ CommandResult UnitLink::fault_reset() {
   const auto step = [&](std::uint16_t s, PlcObjects& p) { return master.fault_reset(s, p); };
   if (!drive(step, plc, progress, steps, &error)) return fail("fault reset: " + error);
   if (progress != MasterProgress::done) {
-    PlcObjects released = plc;
-    master.cancel(released);  // bit 7 low again
-    write_plc_objects(plc, released, nullptr);
+    release_command_bits(master, plc);
     return fail("fault persists: its cause is still present");
   }
   return done("fault reset (Switch on disabled)");
@@ -326,9 +330,7 @@ CommandResult UnitLink::set_point(std::int32_t target_nm, bool relative, double 
   if (!drive(step, plc, progress, steps, &error)) return fail("set-point: " + error);
   if (progress == MasterProgress::refused) return fail("not enabled: enable first");
   if (progress == MasterProgress::busy) {
-    PlcObjects released = plc;
-    master.cancel(released);  // bit 4 low again
-    write_plc_objects(plc, released, nullptr);
+    release_command_bits(master, plc);
     return fail("set-point not acknowledged by the unit");
   }
   return done("set-point " + format_number(target_nm * 1e-6) + " mm" +
@@ -390,9 +392,7 @@ CommandResult UnitLink::commission() {
   if (!drive(step, plc, progress, steps, &error)) return fail("commission: " + error);
   if (progress == MasterProgress::done) return done("commissioning started (mode -1)");
   if (progress == MasterProgress::busy) {
-    PlcObjects released = plc;
-    master.cancel(released);  // bit 4 low again
-    write_plc_objects(plc, released, nullptr);
+    release_command_bits(master, plc);
     return fail("the commissioning did not start");
   }
   std::uint16_t code = 0;

@@ -111,6 +111,9 @@ class UnitLink {
   // Writes the objects `after` changes from `before`, in one request.
   bool write_plc_objects(const fw::unit::PlcObjects& before, const fw::unit::PlcObjects& after,
                          std::string* error);
+  // A command the unit did not finish: the master's bit (4, or 7 for a fault reset) goes
+  // low again, so that the next command starts from a clean controlword.
+  void release_command_bits(fw::unit::Cia402Master& master, const fw::unit::PlcObjects& plc);
   // Steps a command of the CiA 402 master (firmware/unit/plc/cia402_master.hpp) once per
   // tick on the unit's statusword, writing what each step changes, until it is done or
   // refused or 50 ticks have passed (progress still busy); false when a request failed.
