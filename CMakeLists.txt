@@ -36,6 +36,8 @@ add_subdirectory(plant)
 add_subdirectory(sim)
 add_subdirectory(io)
 add_subdirectory(apps)
+# The Python module servopneu (pybind11), built when Debian's pybind11-dev is installed.
+add_subdirectory(python)
 
 if(SERVOPNEU_BUILD_TESTS)
   enable_testing()

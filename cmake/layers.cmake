@@ -7,6 +7,7 @@
 #   sim/       firmware/, plant/
 #   io/        firmware/, sim/ (with plant/ only through sim's own headers), io/
 #   apps/      everything
+#   python/    firmware/, plant/, sim/ (the pybind11 module)
 #
 # firmware/ is header-only and compiled inside the upper layers' translation units, which
 # see more; so every firmware header (and every plant header) is also compiled on its own
@@ -40,6 +41,8 @@ servopneu_layer_root(plant plant)
 servopneu_layer_root(sim firmware plant sim)
 servopneu_layer_root(io firmware sim io)
 servopneu_layer_root(apps firmware plant sim io apps)
+# The Python module (python/): the simulation's layer and its own sources, no io/.
+servopneu_layer_root(python firmware plant sim python)
 # The cross-build's host replay (targets/cortex-m4): the firmware and its own sources.
 servopneu_layer_root(targets firmware targets)
 

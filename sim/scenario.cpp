@@ -10,6 +10,7 @@
 #include "firmware/unit/axis_io.hpp"
 #include "sim/scenario_error.hpp"
 #include "sim/scenario_keys.hpp"
+#include "sim/scenario_table.hpp"
 #include "sim/toml_file.hpp"
 
 namespace servopneu::sim {
@@ -35,8 +36,9 @@ std::string describe(const toml::node& node) {
 }
 
 std::string where_in_file(const std::string& file, const toml::node& node) {
+  // A table built in memory (a Python dict) has no lines: the key names the place.
   const auto& src = node.source();
-  return file + ":" + std::to_string(src.begin.line);
+  return src.begin.line == 0 ? file : file + ":" + std::to_string(src.begin.line);
 }
 
 [[noreturn]] void fail(const std::string& where, const KeySpec& key, const std::string& shown,
@@ -264,8 +266,6 @@ void derive_axis_dependent_defaults(Scenario& s, const std::map<std::string, Pen
 
 }  // namespace
 
-namespace {
-
 Scenario scenario_from_table(const std::string& source, const toml::table& root,
                              const std::vector<std::string>& overrides) {
   std::map<std::string, Pending> given;
@@ -291,8 +291,6 @@ Scenario scenario_from_table(const std::string& source, const toml::table& root,
   scenario.axis.sensor.seed = scenario.run.seed;
   return scenario;
 }
-
-}  // namespace
 
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
   const toml::table root = parse_toml_file(path, "scenario");

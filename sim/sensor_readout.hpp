@@ -29,6 +29,9 @@ class SensorReadout {
     return count * resolution_m_;
   }
 
+  // The twin's peripherals behind the readout (the pressure ADC, for the Python Twin).
+  TwinHal& hal() { return hal_; }
+
   static double resolution_of(const plant::SensorParams& sensor) {
     switch (sensor.kind) {
       case plant::PositionSensorKind::incremental:

@@ -19,8 +19,8 @@
 #include "sim/closed_loop.hpp"
 #include "sim/output_files.hpp"
 #include "sim/scenario_error.hpp"
-#include "sim/toml_file.hpp"
 #include "sim/scenario_keys.hpp"
+#include "sim/toml_file.hpp"
 
 namespace servopneu::sim {
 
@@ -412,6 +412,19 @@ void run_in_parallel(std::size_t count, unsigned jobs, const std::function<void(
   if (error) std::rethrow_exception(error);
 }
 
+SweepRun run_sweep_point(const Scenario& scenario) {
+  SweepRun run;
+  try {
+    const RunResult r = run_scenario(scenario);
+    run.metrics = r.summary.value("metrics", nlohmann::json());
+    run.failure = failure_reason(run.metrics);
+  } catch (const std::exception& e) {
+    run.run_error = true;
+    run.failure = std::string("run failed: ") + e.what();
+  }
+  return run;
+}
+
 SweepResult run_sweep(const Grid& grid, std::vector<SweepPoint> points, unsigned jobs,
                       const Progress& progress) {
   SweepResult result;
@@ -422,17 +435,7 @@ SweepResult run_sweep(const Grid& grid, std::vector<SweepPoint> points, unsigned
   const auto start = std::chrono::steady_clock::now();
   run_in_parallel(
       result.points.size(), result.jobs,
-      [&result](std::size_t i) {
-        SweepRun& run = result.runs[i];
-        try {
-          const RunResult r = run_scenario(result.points[i].scenario);
-          run.metrics = r.summary.value("metrics", nlohmann::json());
-          run.failure = failure_reason(run.metrics);
-        } catch (const std::exception& e) {
-          run.run_error = true;
-          run.failure = std::string("run failed: ") + e.what();
-        }
-      },
+      [&result](std::size_t i) { result.runs[i] = run_sweep_point(result.points[i].scenario); },
       progress);
   result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;

@@ -96,6 +96,10 @@ struct SweepResult {
   unsigned jobs = 1;
 };
 
+// One point's run and verdict; a run that throws is a failed point, not a failed sweep.
+// What every sweep runs per point, on local threads or on a Dask worker.
+SweepRun run_sweep_point(const Scenario& scenario);
+
 SweepResult run_sweep(const Grid& grid, std::vector<SweepPoint> points, unsigned jobs,
                       const Progress& progress = {});
 

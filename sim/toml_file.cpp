@@ -122,14 +122,18 @@ toml::table parse_toml_file(const std::string& path, const char* what) {
   std::ostringstream buffer;
   buffer << in.rdbuf();
   if (!in) throw ScenarioError(path + ": cannot read the " + what + " file");
-  const std::string text = buffer.str();
-  if (text.size() > kTomlMaxFileBytes)  // grew between the size check and the read
-    throw ScenarioError(path + ": more than " + std::to_string(kTomlMaxFileBytes) + " bytes");
-  NestingCheck(path, text).run();
+  return parse_toml_text(buffer.str(), path, what);
+}
+
+toml::table parse_toml_text(const std::string& text, const std::string& source, const char* what) {
+  if (text.size() > kTomlMaxFileBytes)  // a file that grew between the size check and the read
+    throw ScenarioError(source + ": more than " + std::to_string(kTomlMaxFileBytes) + " bytes, " +
+                        "more than a " + what + " file may have");
+  NestingCheck(source, text).run();
   try {
-    return toml::parse(text, path);
+    return toml::parse(text, source);
   } catch (const toml::parse_error& e) {
-    throw ScenarioError(path + ":" + std::to_string(e.source().begin.line) + ":" +
+    throw ScenarioError(source + ":" + std::to_string(e.source().begin.line) + ":" +
                         std::to_string(e.source().begin.column) +
                         ": TOML syntax error: " + std::string(e.description()));
   }

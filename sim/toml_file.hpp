@@ -19,5 +19,8 @@ inline constexpr int kTomlMaxDepth = 32;
 inline constexpr std::size_t kTomlMaxArrayElements = 65536;
 
 toml::table parse_toml_file(const std::string& path, const char* what);
+// The same checks and messages for text already in memory (a scenario shipped to a Dask
+// worker, a pickled one); `source` names it in messages.
+toml::table parse_toml_text(const std::string& text, const std::string& source, const char* what);
 
 }  // namespace servopneu::sim
