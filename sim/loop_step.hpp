@@ -8,6 +8,11 @@
 //   4. the twin integrates the period: the previous valve command is still held for the
 //      computation delay (controller.computation_delay_ms, from reading the sensors to the
 //      valve command), the new one for the rest of the period.
+// The real-time twin uses tick_at() instead: there a tick may start late, or a period may
+// be skipped, and the piston does not wait for the unit, so the twin first moves on to the
+// tick's instant on the wall clock and the unit reads where the piston is then.
+#include <algorithm>
+
 #include "plant/axis_model.hpp"
 #include "sim/twin_hal.hpp"
 #include "sim/unit_setup.hpp"
@@ -29,11 +34,27 @@ class LoopStep {
     advance_twin();
   }
 
+  // The real-time twin's step: the twin moves on to `time_s` (this tick's instant of wall
+  // clock on the twin's time axis) under what the valve holds, then the unit ticks. Its new
+  // command reaches the valve computation_delay_s after the tick, as in operator().
+  template <typename BeforeTick, typename AfterTick>
+  void tick_at(double time_s, BeforeTick&& before_tick, AfterTick&& after_tick) {
+    advance_twin_to(time_s);
+    before_tick(unit_);
+    unit_.tick(hal_);
+    after_tick(unit_);
+    pending_ = hal_.actuator_command();
+    pending_at_s_ = std::max(time_s, axis_.state().time_s) + delay_s_;
+    has_pending_ = true;
+  }
+
   double period_s() const { return period_s_; }
   double computation_delay_s() const { return delay_s_; }
 
  private:
   void advance_twin();
+  void advance_twin_to(double time_s);
+  void advance_held(double until_s, const plant::ActuatorCommand& command);
 
   SimUnit& unit_;
   TwinHal& hal_;
@@ -41,6 +62,10 @@ class LoopStep {
   double period_s_;
   double delay_s_;
   plant::ActuatorCommand previous_;  // the command the valve holds during the delay
+  // tick_at(): the last tick's command and the twin time at which the valve takes it.
+  plant::ActuatorCommand pending_;
+  double pending_at_s_ = 0;
+  bool has_pending_ = false;
 };
 
 }  // namespace servopneu::sim

@@ -98,6 +98,7 @@ void RealtimeTwin::run(const std::atomic<bool>& stop, double duration_s) {
   realtime_priority_ = lock_memory() && fifo;
   const auto period_ns = static_cast<std::int64_t>(std::llround(step_->period_s() * 1e9));
   const std::int64_t start_ns = now_ns();
+  const double twin_start_s = axis_.state().time_s;
   const std::int64_t end_ns =
       duration_s > 0 ? start_ns + static_cast<std::int64_t>(duration_s * 1e9) : INT64_MAX;
   std::int64_t deadline_ns = start_ns + period_ns;
@@ -108,10 +109,15 @@ void RealtimeTwin::run(const std::atomic<bool>& stop, double duration_s) {
     const std::int64_t late_ns = std::max<std::int64_t>(0, woke_ns - deadline_ns);
 
     // The PLC's objects came in through the hook between periods (the Modbus mailbox).
-    (*step_)([](SimUnit&) {},
-             [this](SimUnit& unit) {
-               if (hook_) hook_(unit);
-             });
+    // The twin's time follows the wall clock: a late tick reads where the piston is at
+    // the late instant, as on a board, so the unit's measured period and the distance the
+    // piston moved in it agree (the plausibility monitor judges one against the other).
+    const double tick_time_s = twin_start_s + static_cast<double>(woke_ns - start_ns) * 1e-9;
+    step_->tick_at(
+        tick_time_s, [](SimUnit&) {},
+        [this](SimUnit& unit) {
+          if (hook_) hook_(unit);
+        });
 
     const double late_us = static_cast<double>(late_ns) / 1e3;
     const auto bin = std::min<std::size_t>(static_cast<std::size_t>(late_us), kHistogramBins - 1);

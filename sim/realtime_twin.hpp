@@ -1,8 +1,9 @@
 #pragma once
 // The real-time twin: the positioning unit ticks every period of wall clock, on absolute
-// deadlines, with the physics twin advancing in lockstep (sim/loop_step.hpp: the same step,
-// computation delay included, as the offline closed loop). The unit's clock is the wall
-// clock, so the jitter it reports (input registers 100+) is the host's real jitter.
+// deadlines, with the physics twin following the wall clock (sim/loop_step.hpp tick_at:
+// the computation delay as in the offline closed loop; a late or skipped tick finds the
+// piston where it is by then). The unit's clock is the wall clock, so the jitter it
+// reports (input registers 100+) is the host's real jitter.
 // Host links (Modbus, the operating window) attach through the tick hook, which runs on
 // the tick thread right after each unit tick and must never block.
 #include <array>

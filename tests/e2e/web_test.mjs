@@ -8,100 +8,26 @@
 // the law choice and a parameter (refused while enabled, accepted after disable), Save
 // (holding 100), a following-error fault and its reset, the PLC lock-out over Modbus TCP,
 // and saves a screenshot (OUTPUT_DIR/web_test.png). Exits non-zero on the first failed check.
-import { spawn } from 'node:child_process';
-import { mkdtempSync, rmSync, existsSync, statSync } from 'node:fs';
-import { createRequire } from 'node:module';
-import net from 'node:net';
-import os from 'node:os';
+import { existsSync, statSync } from 'node:fs';
 import path from 'node:path';
-import { fileURLToPath } from 'node:url';
-
-const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
-const require = createRequire(path.join(root, 'web/package.json'));
-const { chromium } = require('playwright-core');
+import { act as actOn, check, launchBrowser, modbusWrite, startServe } from './web_harness.mjs';
 
 const [binary, outDir = process.cwd()] = process.argv.slice(2);
 if (!binary) throw new Error('usage: web_test.mjs SERVOPNEU_BINARY [OUTPUT_DIR]');
-const dist = path.join(root, 'web/dist');
-if (!existsSync(path.join(dist, 'index.html'))) {
-  throw new Error(`${dist} is not built: run scripts/build-web.sh`);
-}
 
-function freePort() {
-  return new Promise((resolve, reject) => {
-    const s = net.createServer();
-    s.listen(0, '127.0.0.1', () => {
-      const { port } = s.address();
-      s.close(() => resolve(port));
-    });
-    s.on('error', reject);
-  });
-}
-
-// One Modbus TCP "write single register" (FC 06), as a PLC would send it.
-function modbusWrite(port, address, value) {
-  return new Promise((resolve, reject) => {
-    const frame = Buffer.from([0, 1, 0, 0, 0, 6, 1, 6, address >> 8, address & 255, value >> 8, value & 255]);
-    const sock = net.connect(port, '127.0.0.1', () => sock.write(frame));
-    sock.on('data', (reply) => {
-      sock.end();
-      reply[7] === 6 ? resolve() : reject(new Error(`Modbus exception ${reply[8]}`));
-    });
-    sock.on('error', reject);
-  });
-}
-
-function check(condition, what) {
-  if (!condition) throw new Error(`FAILED: ${what}`);
-  console.log(`ok: ${what}`);
-}
-
-const httpPort = await freePort();
-const modbusPort = await freePort();
-const storeDir = mkdtempSync(path.join(os.tmpdir(), 'servopneu-store-'));
-const paramsFile = path.join(storeDir, 'params.bin');
-const serve = spawn(binary, ['serve', '--http', `127.0.0.1:${httpPort}`, '--modbus-tcp',
-  `127.0.0.1:${modbusPort}`, '--web-dir', dist, '--params', paramsFile],
-{ stdio: ['ignore', 'inherit', 'pipe'] });
-let serveLog = '';
-await new Promise((resolve, reject) => {
-  const timer = setTimeout(() => reject(new Error(`serve did not start:\n${serveLog}`)), 20000);
-  serve.stderr.on('data', (d) => {
-    serveLog += d;
-    process.stderr.write(d);
-    if (serveLog.includes('operating window')) { clearTimeout(timer); resolve(); }
-  });
-  serve.on('exit', (code) => reject(new Error(`serve exited ${code}:\n${serveLog}`)));
-});
-
-const profile = mkdtempSync(path.join(os.tmpdir(), 'servopneu-chromium-'));
-let browser = null;
+const unit = await startServe(binary);
+const { modbusPort, paramsFile } = unit;
+const { browser, close } = await launchBrowser();
 let failed = false;
 try {
-  // A fresh profile (--user-data-dir) is playwright's persistent context on a new folder.
-  browser = await chromium.launchPersistentContext(profile, {
-    executablePath: '/usr/bin/chromium',
-    headless: true,
-    timeout: 60000,
-    viewport: { width: 1400, height: 1000 },
-    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-      '--disable-background-networking', '--disable-component-update', '--disable-sync'],
-  });
   const page = browser.pages()[0] || (await browser.newPage());
   page.on('pageerror', (e) => console.error(`page error: ${e}`));
-  await page.goto(`http://127.0.0.1:${httpPort}/`);
+  await page.goto(unit.url);
   const state = () => page.textContent('#state');
   const waitState = (name, ms = 5000) =>
     page.waitForFunction((n) => document.getElementById('state').textContent === n, name, { timeout: ms });
   const message = () => page.textContent('#message');
-  // Clicks and returns the page's verdict on that click (the message box is cleared first,
-  // so an earlier verdict is never taken for this one).
-  const act = async (selector) => {
-    await page.evaluate(() => (document.getElementById('message').textContent = ''));
-    await page.click(selector);
-    await page.waitForFunction(() => document.getElementById('message').textContent !== '');
-    return message();
-  };
+  const act = (selector) => actOn(page, selector);
   const position = async () => Number(await page.getAttribute('#position', 'data-m'));
 
   await waitState('Switch on disabled', 10000);
@@ -340,10 +266,7 @@ try {
     await page.screenshot({ path: path.join(outDir, 'web_test_failed.png') }).catch(() => {});
   }
 } finally {
-  if (browser) await browser.close();
-  serve.kill('SIGTERM');
-  await new Promise((r) => serve.once('exit', r));
-  rmSync(profile, { recursive: true, force: true });
-  rmSync(storeDir, { recursive: true, force: true });
+  await close();
+  await unit.stop();
 }
 process.exit(failed ? 1 : 0);

@@ -110,5 +110,34 @@ TEST(LoopStep, ThePlcObjectsComeInBeforeTheTickAndTheHookSeesItsOutputs) {
   EXPECT_DOUBLE_EQ(b.axis.state().time_s, b.scenario.run.period_s);
 }
 
+// The real-time twin's step: a tick that starts late (here 2.5 periods after the one
+// before, the host having skipped a period) finds the twin already at its instant, and the
+// command of the tick before reached the valve after the computation delay, not before.
+TEST(LoopStep, TickAtMovesTheTwinToTheTicksInstantBeforeTheUnitReads) {
+  Bench b;
+  const double period_s = b.scenario.run.period_s;
+  const double delay_s = 0.6 * period_s;
+  LoopStep step(b.unit, b.hal, b.axis, period_s, delay_s);
+  const plant::ActuatorCommand held = b.hal.actuator_command();
+  constexpr std::uint16_t kOpen = 60000;
+  const double late_tick_s = 2.5 * period_s;
+  step.tick_at(
+      0.0, [](SimUnit&) {}, [&](SimUnit&) { b.hal.write_valve_dac(kOpen); });
+  EXPECT_EQ(b.axis.state().time_s, 0.0);  // nothing moves before the next tick's instant
+  double twin_time_at_tick_s = -1;
+  step.tick_at(
+      late_tick_s, [&](SimUnit&) { twin_time_at_tick_s = b.axis.state().time_s; }, [](SimUnit&) {});
+  EXPECT_DOUBLE_EQ(twin_time_at_tick_s, late_tick_s);
+
+  // By hand: the closed centre until the delay, then open, at most a period per advance.
+  plant::AxisModel reference = at_rest(b.scenario);
+  reference.advance(delay_s, held);
+  const plant::ActuatorCommand open = valve_at(kOpen, b.scenario.axis);
+  reference.advance(period_s, open);
+  reference.advance(late_tick_s - delay_s - period_s, open);
+  expect_same_state(b.axis, reference);
+  EXPECT_GT(b.axis.state().x_m, at_rest(b.scenario).state().x_m + 1e-7);  // it moved
+}
+
 }  // namespace
 }  // namespace servopneu::sim
