@@ -14,6 +14,8 @@ packages=(
   # pymodbus's serial (RTU) client needs serial_asyncio, which Debian only recommends and
   # --no-install-recommends leaves out
   mbpoll socat python3-pymodbus python3-serial-asyncio python3-numpy
+  # the Python package (python/, docs/python.md): the module, its examples and the Dask sweep
+  pybind11-dev python3-dev python3-matplotlib python3-distributed python3-pytest
   chromium
 )
 # Node.js: the machine's own (which may bundle npm) when there is one, else Debian's.

@@ -106,7 +106,7 @@ def main(argv=None):
                                    dashboard_address=None)
             client = Client(cluster)
         else:
-            client = Client(args.scheduler, timeout="30s")
+            client = Client(args.scheduler, timeout="15s")
         with client:
             summary = sweep(args.grid, client, out=args.out, chunk_size=args.chunk_size,
                             threads_per_chunk=args.jobs, progress=True)

@@ -41,6 +41,18 @@ struct SweepPlan {
     return out;
   }
 
+  // The local sweep of `servopneu sweep` (sim::run_sweep on `jobs` threads, GIL released),
+  // written to DIR; returns the summary.
+  py::object run_local(const std::string& dir, unsigned jobs) const {
+    sim::SweepResult result;
+    {
+      py::gil_scoped_release release;
+      result = sim::run_sweep(grid, points, jobs);
+      sim::write_sweep(dir, result);
+    }
+    return to_python(sim::sweep_summary(result));
+  }
+
   // Each chunk's result (run_chunk's bytes) in point order; writes DIR/runs.csv and
   // DIR/summary.json; returns the summary.
   py::object write(const std::string& dir, const std::vector<py::bytes>& chunks, double wall_s,
@@ -99,6 +111,7 @@ void bind_sweep(py::module_& m) {
       .def_property_readonly("base_path", [](const SweepPlan& p) { return p.grid.base_path; })
       .def_property_readonly("base_text", [](const SweepPlan& p) { return p.base_text; })
       .def("overrides", &SweepPlan::overrides, py::arg("begin"), py::arg("end"))
+      .def("run_local", &SweepPlan::run_local, py::arg("out"), py::arg("jobs") = 0)
       .def("write", &SweepPlan::write, py::arg("out"), py::arg("chunks"), py::arg("wall_s"),
            py::arg("jobs"));
   m.def("_run_chunk", &run_chunk, py::arg("source"), py::arg("base_text"), py::arg("overrides"),
