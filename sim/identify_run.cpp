@@ -165,6 +165,64 @@ double twin_velocity_gain(const Scenario& scenario, const Commissioning::Figures
   return (n * suv - su * sv) / det * (1 - scenario.axis.valve.proportional.overlap);
 }
 
+// The twin's steady speed at command u: its speed once it no longer changes (within 0.2 %
+// over 0.1 s, three times in a row). The steady state does not depend on the chamber
+// volumes (the flows then only follow the volumes' growth), so it is measured host side on
+// the same twin with a stroke long enough to reach it, started from rest where the
+// routine's run starts (towards the cap: as far from the cap as that start is from the
+// head end, so the exhausting chamber is the same). 0 if it never settles.
+double twin_steady_speed(const Scenario& scenario, double u, int direction, double start_m) {
+  Scenario longer = scenario;
+  const double stroke_m = scenario.axis.cylinder.stroke_m;
+  const double long_stroke_m = 20 * stroke_m;
+  longer.axis.cylinder.stroke_m = long_stroke_m;
+  const double from_m = direction > 0 ? start_m : start_m + (long_stroke_m - stroke_m);
+  TwinWithUnitIo twin(longer, from_m);
+  const double period_s = scenario.run.period_s;
+  const int window = std::max(1, static_cast<int>(std::lround(0.1 / period_s)));
+  double last_speed = 0, x_window = twin.state().x_m;
+  int steady = 0;
+  for (int k = 1; k * period_s < 60.0; ++k) {
+    twin.write_and_advance(u);
+    const double x = twin.state().x_m;
+    if (x < 0.01 * stroke_m || x > long_stroke_m - 0.01 * stroke_m) return 0;
+    if (k % window != 0) continue;
+    const double speed = (x - x_window) / (window * period_s);
+    x_window = x;
+    steady = speed * direction > 0 && std::fabs(speed - last_speed) < 2e-3 * std::fabs(speed)
+                 ? steady + 1
+                 : 0;
+    last_speed = speed;
+    if (steady >= 3) return speed;
+  }
+  return 0;
+}
+
+// The steady velocity gain per direction: the slope of the twin's steady speed against the
+// commands the routine's velocity runs held, rescaled like the model's K_v with the twin's
+// true overlap.
+double twin_steady_velocity_gain(const Scenario& scenario, const Commissioning::Figures& f,
+                                 int direction, double soft_min_m, double soft_max_m) {
+  const double start_m = soft_min_m + (direction > 0 ? 0.15 : 0.85) * (soft_max_m - soft_min_m);
+  const double* commands = direction > 0 ? f.command_positive : f.command_negative;
+  double su = 0, sv = 0, suu = 0, suv = 0;
+  int n = 0;
+  for (int level = 0; level < Commissioning::kLevels; ++level) {
+    const double u = commands[level];
+    if (u * direction <= 0) continue;
+    const double v = twin_steady_speed(scenario, u, direction, start_m);
+    if (v == 0) continue;
+    su += u;
+    sv += v;
+    suu += u * u;
+    suv += u * v;
+    ++n;
+  }
+  const double det = n * suu - su * su;
+  if (n < 2 || det == 0) return 0;
+  return (n * suv - su * sv) / det * (1 - scenario.axis.valve.proportional.overlap);
+}
+
 nlohmann::json compare(double identified, double truth) {
   nlohmann::json j{{"identified", identified}, {"true", truth}};
   j["relative_error"] = truth != 0 ? nlohmann::json((identified - truth) / std::fabs(truth))
@@ -197,13 +255,20 @@ nlohmann::json figures_json(const Scenario& scenario, const CommissioningResult&
         compare(f.viscous_friction_n_s_per_m, truth["viscous_friction_n_s_per_m"]);
     j["load_force_n"] = f.load_force_n;
   }
-  // Truth: the twin's own speed per command at the test speeds (twin_velocity_gain); the
-  // linearized model's K_v with the true parameters beside it.
-  const double kv_pos = twin_velocity_gain(scenario, f, 1, soft_min_m, soft_max_m);
-  const double kv_neg = twin_velocity_gain(scenario, f, -1, soft_min_m, soft_max_m);
+  // Truth: the twin's steady speed per command at the routine's commands
+  // (twin_steady_velocity_gain): what the model's K_v is. Beside it the mean speed from
+  // rest over the routine's timed stretch on a fresh twin (the earlier truth: a transient
+  // from mid-pressure chambers, which the routine never starts from) and the linearized
+  // model's K_v with the true parameters.
+  const double kv_pos = twin_steady_velocity_gain(scenario, f, 1, soft_min_m, soft_max_m);
+  const double kv_neg = twin_steady_velocity_gain(scenario, f, -1, soft_min_m, soft_max_m);
   const double kv_linear = truth["velocity_gain_linearized_m_s"];
   j["velocity_gain_positive_m_s"] = compare(f.velocity_gain_positive_m_s, kv_pos);
   j["velocity_gain_negative_m_s"] = compare(f.velocity_gain_negative_m_s, kv_neg);
+  j["velocity_gain_positive_m_s"]["from_rest_stretch"] =
+      twin_velocity_gain(scenario, f, 1, soft_min_m, soft_max_m);
+  j["velocity_gain_negative_m_s"]["from_rest_stretch"] =
+      twin_velocity_gain(scenario, f, -1, soft_min_m, soft_max_m);
   j["velocity_gain_m_s"] = compare(
       (f.velocity_gain_positive_m_s + f.velocity_gain_negative_m_s) / 2, (kv_pos + kv_neg) / 2);
   j["velocity_gain_m_s"]["linearized_model"] = kv_linear;
@@ -295,28 +360,44 @@ nlohmann::json true_axis_values(const Scenario& scenario,
   return j;
 }
 
-IdentifyOutcome run_identify(const Scenario& scenario, TraceSink& trace) {
+IdentifyOutcome run_identify(const Scenario& scenario, TraceSink& trace,
+                             const IdentifyRepeat& repeat) {
   if (trace.columns() != identify_columns())
     throw std::logic_error("run_identify: the trace needs identify_columns()");
   TwinWithUnitIo twin(scenario, scenario.demand.from_m);
   Commissioning routine;
   const auto cfg = commissioning_config(scenario);
-  routine.start(cfg);
 
   const double period_s = scenario.run.period_s;
   const double duration_s = std::min(std::max(scenario.run.duration_s, period_s), kMaxDurationS);
   const auto periods = static_cast<std::size_t>(std::llround(duration_s / period_s));
-  for (std::size_t k = 0; k < periods; ++k) {
-    const auto in = twin.read();
-    const double u = routine.step(in);
+  const auto pause =
+      static_cast<std::size_t>(std::llround(std::max(repeat.pause_s, 0.0) / period_s));
+  const auto row = [&](const fw::commissioning::CommissioningInput<IdentifyReal>& in, double u) {
     const auto& s = twin.state();
     trace.add_row({s.time_s, u, twin.valve_volts(), s.x_m, s.v_m_s, s.pa_pa, s.pb_pa, in.position_m,
                    static_cast<double>(routine.phase()), static_cast<double>(routine.status()),
                    static_cast<double>(routine.result().error)});
-    if (routine.status() != fw::commissioning::CommissioningStatus::running) break;
-    twin.write_and_advance(u);
+  };
+  for (int run = 0; run < std::max(repeat.runs, 1); ++run) {
+    if (run > 0) {
+      if (routine.status() != fw::commissioning::CommissioningStatus::done) break;
+      for (std::size_t k = 0; k < pause; ++k) {
+        const auto in = twin.read();
+        row(in, Commissioning::safe_command());
+        twin.write_and_advance(Commissioning::safe_command());
+      }
+    }
+    routine.start(cfg);
+    for (std::size_t k = 0; k < periods; ++k) {
+      const auto in = twin.read();
+      const double u = routine.step(in);
+      row(in, u);
+      if (routine.status() != fw::commissioning::CommissioningStatus::running) break;
+      twin.write_and_advance(u);
+    }
+    if (routine.status() == fw::commissioning::CommissioningStatus::running) routine.abort();
   }
-  if (routine.status() == fw::commissioning::CommissioningStatus::running) routine.abort();
 
   IdentifyOutcome out;
   out.result = routine.result();

@@ -29,9 +29,17 @@ struct IdentifyOutcome {
   nlohmann::json identified;  // identified.json: each figure, the truth, the relative error
 };
 
-// Runs the routine to its end (or run.duration_s, at most 120 s of twin time), rows to
-// `trace` (identify_columns()).
-IdentifyOutcome run_identify(const Scenario& scenario, TraceSink& trace);
+// How often the routine runs on the same twin: a second run starts from where the first
+// stopped, after `pause_s` with the safe command (an operator pressing start again).
+struct IdentifyRepeat {
+  int runs = 1;
+  double pause_s = 1.0;
+};
+
+// Runs the routine to its end (or run.duration_s, at most 120 s of twin time, per run), rows
+// to `trace` (identify_columns()). The outcome is the last run's.
+IdentifyOutcome run_identify(const Scenario& scenario, TraceSink& trace,
+                             const IdentifyRepeat& repeat = {});
 
 // The twin's true values of what the routine identifies (host side only).
 nlohmann::json true_axis_values(const Scenario& scenario,

@@ -49,15 +49,22 @@ struct CommissioningConfig {
   Real end_zone_m = Real(0.02);
   Real end_zone_speed_m_s = Real(0.05);
   Real guard_deceleration_m_s2 = Real(20);  // assumed braking, well below what a valve gives
-  // Movement test: ramp to test_command_max at test_ramp_per_s, done at test_detect_m.
+  // Movement test: pulses of test_pulse_s, each test_step above the last, with the valve
+  // closed test_pause_s between them, up to test_command_max; it moved at test_detect_m
+  // (a few counts). A pulse stores little force beyond the breakaway, so the piston slides
+  // only a little however the axis is wired; the brake stops it at the first counts.
   Real test_command_max = Real(0.3);
-  Real test_ramp_per_s = Real(0.5);
-  Real test_detect_m = Real(0.3e-3);
-  Real test_hold_s = Real(0.3);
+  Real test_step = Real(0.015);
+  Real test_pulse_s = Real(0.02);
+  Real test_pause_s = Real(0.02);
+  Real test_detect_m = Real(0.05e-3);
   // Once it moved: the command against the test's (whatever the wiring, that opposes the
-  // motion the test caused) while the reading still moves on faster than this, for at
-  // most test_brake_max_s. A heavy payload breaks away with the force the ramp stored.
-  Real test_brake_command = Real(0.3);
+  // motion the test caused), in proportion to the reading's speed up to test_brake_ratio
+  // times the pulse that moved it at test_brake_full_m_s, while the reading still moves on
+  // faster than test_brake_stop_m_s, for at most test_brake_max_s. A brake much stronger
+  // than that pulse would store the force for a lurch the other way.
+  Real test_brake_ratio = Real(1.0);
+  Real test_brake_full_m_s = Real(0.05);
   Real test_brake_stop_m_s = Real(0.005);
   Real test_brake_max_s = Real(0.2);
   Real pressure_change_pa = Real(0.15e5);  // a chamber "responds" beyond this
@@ -90,8 +97,9 @@ constexpr bool valid(const CommissioningConfig<Real>& c) {
   return control::valid(c.nominal) && range > Real(0.04) && c.period_s > Real(0) &&
          c.period_s < Real(0.1) && c.end_zone_m > Real(0) && c.end_zone_m < range / 4 &&
          c.guard_deceleration_m_s2 > Real(0) && c.test_command_max > Real(0) &&
-         c.test_command_max <= Real(1) && c.test_ramp_per_s > Real(0) &&
-         c.test_brake_command >= Real(0) && c.test_brake_command <= Real(1) &&
+         c.test_command_max <= Real(1) && c.test_step > Real(0) && c.test_pulse_s > Real(0) &&
+         c.test_pause_s >= Real(0) && c.test_detect_m > Real(0) && c.test_brake_ratio >= Real(0) &&
+         c.test_brake_ratio <= Real(4) && c.test_brake_full_m_s > Real(0) &&
          c.test_brake_stop_m_s >= Real(0) && c.test_brake_max_s >= Real(0) &&
          c.static_ramp_per_s > Real(0) && c.velocity_levels_m_s[0] > Real(0) &&
          c.velocity_levels_m_s[1] > c.velocity_levels_m_s[0] &&
@@ -123,6 +131,9 @@ class Commissioning {
 
   // Starts (or restarts) the routine; a refused configuration ends it at once.
   void start(const CommissioningConfig<Real>& cfg) {
+    // Every figure and every intermediate of a previous run goes: a second run must not
+    // build on the first one's stretches, lines or positioning state.
+    *this = Commissioning{};
     cfg_ = cfg;
     result_ = CommissioningResult<Real>{};
     result_.model = cfg.nominal;
@@ -319,10 +330,10 @@ class Commissioning {
     f_start_ = force_;
     pa_start_ = pa_max_ = pa_min_ = pa_;
     pb_start_ = pb_max_ = pb_min_ = pb_;
-    u_ramp_ = 0;
+    u_ramp_ = cfg_.test_step;
     moved_ = false;
     enter(Phase::movement_test);
-    return 0;
+    return u_ramp_;
   }
 
   void track_pressures() {
@@ -339,8 +350,7 @@ class Commissioning {
         std::fmax(result_.figures.movement_test_travel_m, std::fabs(dx));
     // The positive test command fills chamber A and exhausts B. With pressure sensors,
     // swapped tubing shows as B rising while A does not, before the seal breaks away: the
-    // test stops there, so the piston never makes the breakaway's stick-slip lurch (several
-    // mm on a light axis at low chamber pressure) the wrong way.
+    // test stops there, so the piston never moves the wrong way.
     if (has_p_ && !moved_ && pb_ - pb_start_ > cfg_.pressure_change_pa &&
         pa_ - pa_start_ < cfg_.pressure_change_pa) {
       fail(CommissioningError::tubing_swapped);
@@ -350,20 +360,40 @@ class Commissioning {
       moved_ = true;
       motion_sign_ = dx > 0 ? 1 : -1;
       force_change_n_ = force_ - f_start_;
+      // What the pulses did to the chambers up to the first counts (the few counts of
+      // travel change them by far less): A up and B down is a positive command feeding A.
+      fed_a_pa_ = (pa_ - pa_start_) - (pb_ - pb_start_);
       break_pos_ = u_ramp_;  // a first breakaway figure, for positioning only
       enter(Phase::movement_settle);
-      // Against the command, not the motion: with swapped tubing the motion is reversed.
-      return -cfg_.test_brake_command;
+      return brake_test_motion();
     }
+    // Pulse (sub 0), then the closed valve (sub 1) and the next, higher pulse.
+    sub_time_s_ += dt_;
+    if (sub_ == 0) {
+      if (sub_time_s_ < cfg_.test_pulse_s) return u_ramp_;
+      sub_ = 1;
+      sub_time_s_ = 0;
+      return 0;
+    }
+    if (sub_time_s_ < cfg_.test_pause_s) return 0;
     if (u_ramp_ >= cfg_.test_command_max) {
-      sub_time_s_ += dt_;
-      if (sub_time_s_ >= cfg_.test_hold_s) {
-        enter(Phase::movement_settle);
-        return 0;
-      }
+      enter(Phase::movement_settle);  // nothing moved up to the largest pulse
+      return 0;
     }
-    u_ramp_ = std::fmin(u_ramp_ + cfg_.test_ramp_per_s * dt_, cfg_.test_command_max);
+    u_ramp_ = std::fmin(u_ramp_ + cfg_.test_step, cfg_.test_command_max);
+    sub_ = 0;
+    sub_time_s_ = 0;
     return u_ramp_;
+  }
+
+  // Against the test command (whatever the wiring, that opposes the motion the test
+  // caused), in proportion to the reading's speed: a damper that stops the slide within
+  // the first counts without driving it back hard.
+  Real brake_test_motion() const {
+    const Real speed = static_cast<Real>(motion_sign_) * v_;
+    if (speed <= cfg_.test_brake_stop_m_s) return 0;
+    const Real full = std::fmin(cfg_.test_brake_ratio * u_ramp_, Real(1));
+    return -full * std::fmin(speed / cfg_.test_brake_full_m_s, Real(1));
   }
 
   Real movement_settle() {
@@ -372,9 +402,8 @@ class Commissioning {
         std::fmax(result_.figures.movement_test_travel_m, std::fabs(x_ - x_start_));
     // The brake against the test command until the reading stops, then the closed valve.
     if (sub_ == 0) {
-      if (moved_ && static_cast<Real>(motion_sign_) * v_ > cfg_.test_brake_stop_m_s &&
-          phase_time_s_ < cfg_.test_brake_max_s)
-        return -cfg_.test_brake_command;
+      const Real u = moved_ && phase_time_s_ < cfg_.test_brake_max_s ? brake_test_motion() : 0;
+      if (u != 0) return u;
       sub_ = 1;
     }
     if (phase_time_s_ < cfg_.settle_s) return 0;
@@ -395,12 +424,18 @@ class Commissioning {
       const Real th = cfg_.pressure_change_pa;
       const bool rose = pa_max_ - pa_start_ > th || pb_max_ - pb_start_ > th;
       const bool dropped = pa_start_ - pa_min_ > th || pb_start_ - pb_min_ > th;
-      if (!rose && !dropped)
-        return moved_ ? CommissioningError::supply_missing
-                      : CommissioningError::valve_not_responding;
-      if (!rose) return CommissioningError::supply_missing;
-      if (!moved_) return CommissioningError::axis_blocked;
-      const bool force_forward = force_change_n_ > 0;
+      if (!moved_) {
+        if (!rose && !dropped) return CommissioningError::valve_not_responding;
+        if (!rose) return CommissioningError::supply_missing;
+        return CommissioningError::axis_blocked;
+      }
+      // It moved at the first counts, perhaps before a chamber changed the full threshold:
+      // a fed chamber rises at least a little unless the supply is missing.
+      const bool rose_some = pa_max_ - pa_start_ > th / 3 || pb_max_ - pb_start_ > th / 3;
+      if (!rose_some) return CommissioningError::supply_missing;
+      // The chambers' own verdict where it is clear, else the pressure force's change.
+      const bool decided = std::fabs(fed_a_pa_) > th / 3;
+      const bool force_forward = decided ? fed_a_pa_ > 0 : force_change_n_ > 0;
       if (motion_sign_ > 0) {
         return force_forward ? CommissioningError::none
                              : CommissioningError::pressure_sensors_swapped;
@@ -461,25 +496,45 @@ class Commissioning {
   }
 
   // ---- 3a. velocity runs ---------------------------------------------------------------
-  // The middle of the range is measured; the first and last parts are for speeding up and
-  // braking. The + run goes from 15 % to 75 %, the - run back.
+  // The first part of the range is for speeding up, the last for braking. The + run goes
+  // from 12 % to 80 %, the - run back.
   Real velocity_run() {
     Real u = 0;
     const Real dir = static_cast<Real>(run_dir_);
-    const Real start = at_fraction(run_dir_ > 0 ? Real(0.15) : Real(0.85));
-    const Real m_begin = at_fraction(run_dir_ > 0 ? Real(0.35) : Real(0.65));
-    const Real m_end = at_fraction(run_dir_ > 0 ? Real(0.65) : Real(0.35));
-    const Real brake_at = at_fraction(run_dir_ > 0 ? Real(0.75) : Real(0.25));
+    // The timed stretch late in the run, where the speed has come closest to its steady
+    // value (K_v is the steady speed per command): 45-75 % of the range.
+    const Real start = at_fraction(run_dir_ > 0 ? Real(0.12) : Real(0.88));
+    const Real m_begin = at_fraction(run_dir_ > 0 ? Real(0.45) : Real(0.55));
+    const Real m_end = at_fraction(run_dir_ > 0 ? Real(0.75) : Real(0.25));
+    const Real brake_at = at_fraction(run_dir_ > 0 ? Real(0.8) : Real(0.2));
     switch (sub_) {
       case 0:  // to the start and rest
         if (!position_to(start, u)) return u;
         run_command_ = command_for_speed(dir * cfg_.velocity_levels_m_s[level_]);
         x_run_start_ = x_;
         measured_ = false;
+        accelerating_ = false;
         sub_ = 1;
         return run_command_;
       case 1: {  // driving at the level's command
+        // The speeding up, from the first slide to the timed stretch: with pressures the
+        // force's impulse there against the speed gained (the moving mass, finish()).
+        if (!accelerating_ && sub_time_s_ == 0 && dir * (x_ - x_run_start_) >= cfg_.fit_detect_m) {
+          accelerating_ = true;
+          acc_t_s_ = 0;
+          acc_x_m_ = x_;
+          acc_v_m_s_ = slow_speed();
+          acc_impulse_ = 0;
+        } else if (accelerating_) {
+          acc_t_s_ += dt_;
+          acc_impulse_ += force_ * dt_;
+        }
         if (dir * (x_ - m_begin) >= 0 && sub_time_s_ == 0) {
+          if (accelerating_)
+            record_stretch(run_dir_ > 0 ? level_ : kLevels + level_, acc_t_s_, x_ - acc_x_m_,
+                           slow_speed() - acc_v_m_s_, acc_impulse_);
+          accelerating_ = false;
+          v_m_begin_ = slow_speed();
           t_m_begin_ = time_s_;
           x_m_begin_ = x_;
           force_sum_ = 0;
@@ -492,9 +547,13 @@ class Commissioning {
         }
         if (dir * (x_ - m_end) >= 0 && !measured_) {
           measured_ = true;
-          const Real v = (x_ - x_m_begin_) / (time_s_ - t_m_begin_);
-          record_level(v,
-                       force_count_ > 0 ? force_sum_ / static_cast<Real>(force_count_) : Real(0));
+          const Real duration_s = time_s_ - t_m_begin_;
+          const Real v = (x_ - x_m_begin_) / duration_s;
+          const Real mean_force_n =
+              force_count_ > 0 ? force_sum_ / static_cast<Real>(force_count_) : Real(0);
+          record_level(v, mean_force_n);
+          record_stretch((run_dir_ > 0 ? level_ : kLevels + level_) + 2 * kLevels, duration_s,
+                         x_ - x_m_begin_, slow_speed() - v_m_begin_, mean_force_n * duration_s);
         }
         if (dir * (x_ - brake_at) >= 0) {
           sub_ = 2;
@@ -523,6 +582,23 @@ class Commissioning {
         enter(Phase::velocity_run);
         return 0;
     }
+  }
+
+  // The speed over the reading history (14 ms): steadier than v_ for the speed gained.
+  Real slow_speed() const {
+    if (history_count_ < kHistory) return v_;
+    return (history_[0] - history_[kHistory - 1]) / (static_cast<Real>(kHistory - 1) * dt_);
+  }
+
+  void record_stretch(int i, Real duration_s, Real travel_m, Real speed_gained_m_s,
+                      Real impulse_n_s) {
+    Stretch& s = stretches_[i];
+    s.duration_s = duration_s;
+    s.travel_m = travel_m;
+    s.speed_gained_m_s = speed_gained_m_s;
+    s.impulse_n_s = impulse_n_s;
+    s.sign = static_cast<Real>(run_dir_);
+    s.valid = duration_s > 0;
   }
 
   void record_level(Real v, Real force) {
@@ -571,21 +647,29 @@ class Commissioning {
     return true;
   }
 
-  // Steady runs: F = F_load + F_c sign(v) + c v over the six runs.
+  // The runs' equation of motion in integrated form, one row per stretch (each run's
+  // speeding up from the first slide to the timed stretch, and the timed stretch itself):
+  //   (1/T) integral F dt = F_load + F_c sign(v) + c (dx/T) + M (dv/T)
+  // with the pressure force F: the load, Coulomb and viscous friction and the moving mass
+  // at once. A run still speeding up in its timed stretch is no error of the friction.
   void fit_friction() {
     Figures& f = result_.figures;
-    LeastSquares<Real, 3> ls;
-    for (int i = 0; i < kLevels; ++i) {
-      const Real rp[3] = {Real(1), Real(1), f.velocity_positive_m_s[i]};
-      ls.add(rp, force_pos_[i]);
-      const Real rn[3] = {Real(1), Real(-1), f.velocity_negative_m_s[i]};
-      ls.add(rn, force_neg_[i]);
+    LeastSquares<Real, 4> ls;
+    int rows = 0;
+    for (const Stretch& st : stretches_) {
+      if (!st.valid) continue;
+      const Real row[4] = {Real(1), st.sign, st.travel_m / st.duration_s,
+                           st.speed_gained_m_s / st.duration_s};
+      ls.add(row, st.impulse_n_s / st.duration_s);
+      ++rows;
     }
-    Real p[3];
-    if (!ls.solve(p)) return;
+    Real p[4];
+    if (rows < 6 || !ls.solve(p)) return;
     f.load_force_n = p[0];
     f.coulomb_friction_n = p[1];
     f.viscous_friction_n_s_per_m = p[2];
+    // p[3], the mass, reads 25-60 % low on the campaign's twins (the speed gained from the
+    // first counts is not yet resolved well enough): the mass stays the burst's.
   }
 
   // ---- 3b. full-command burst at mid-stroke --------------------------------------------
@@ -825,7 +909,7 @@ class Commissioning {
   Real u_ramp_ = 0;
   bool moved_ = false;
   int motion_sign_ = 0;
-  Real force_change_n_ = 0;
+  Real force_change_n_ = 0, fed_a_pa_ = 0;
   // Static ramp.
   int ramp_dir_ = 1;
   Real x_ramp_start_ = 0;
@@ -840,6 +924,14 @@ class Commissioning {
   bool have_velocity_line_ = false;
   Real slope_pos_ = 0, zero_pos_ = 0, slope_neg_ = 0, zero_neg_ = 0;
   bool measured_ = false;
+  // Per run (+ levels, then - levels): its speeding up, then its timed stretch.
+  struct Stretch {
+    Real duration_s = 0, travel_m = 0, speed_gained_m_s = 0, impulse_n_s = 0, sign = 0;
+    bool valid = false;
+  };
+  Stretch stretches_[4 * kLevels] = {};
+  bool accelerating_ = false;
+  Real acc_t_s_ = 0, acc_x_m_ = 0, acc_v_m_s_ = 0, acc_impulse_ = 0, v_m_begin_ = 0;
   DrivenFit<Real> driven_;
   CoastFit<Real> coast_;
   // Burst and free responses.

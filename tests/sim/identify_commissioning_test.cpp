@@ -30,11 +30,12 @@ struct Identified {
   double soft_min_m = 0, soft_max_m = 0;
 };
 
-Identified identify(const std::string& name, const std::vector<std::string>& overrides = {}) {
+Identified identify(const std::string& name, const std::vector<std::string>& overrides = {},
+                    const IdentifyRepeat& repeat = {}) {
   const Scenario scenario = load_scenario(scenario_path(name), overrides);
   Trace trace(identify_columns());
   Identified r;
-  r.out = run_identify(scenario, trace);
+  r.out = run_identify(scenario, trace, repeat);
   const auto x = trace.column("x_m");
   r.min_x_m = r.max_x_m = x.front();
   for (const double xi : x) {
@@ -149,6 +150,17 @@ TEST(IdentifyOnTwin, Dsnu25WithPressureSensors) {
 }
 TEST(IdentifyOnTwin, Dnc32WithPressureSensors) {
   expect_identified("dnc32_pressure", {});
+}
+
+// Started again from where a finished run stopped (what the operating window does on a
+// second start): the second run must pass its movement test and identify the axis again.
+// It used to stop with pressure_sensors_swapped on dsnu25 with pressures.
+TEST(IdentifyOnTwin, StartedAgainWhereTheLastRunStopped) {
+  for (const char* name : {"dsnu25_pressure", "dnc32_pressure", "dsnu25_no_pressure"}) {
+    const Identified r = identify(name, {}, IdentifyRepeat{2, 1.0});
+    EXPECT_EQ(r.out.result.status, CommissioningStatus::done)
+        << name << ": " << fw::commissioning::error_text(r.out.result.error);
+  }
 }
 
 }  // namespace
