@@ -165,12 +165,13 @@ double twin_velocity_gain(const Scenario& scenario, const Commissioning::Figures
   return (n * suv - su * sv) / det * (1 - scenario.axis.valve.proportional.overlap);
 }
 
-// The twin's steady speed at command u: its speed once it no longer changes (within 0.2 %
-// over 0.1 s, three times in a row). The steady state does not depend on the chamber
-// volumes (the flows then only follow the volumes' growth), so it is measured host side on
-// the same twin with a stroke long enough to reach it, started from rest where the
-// routine's run starts (towards the cap: as far from the cap as that start is from the
-// head end, so the exhausting chamber is the same). 0 if it never settles.
+// The twin's steady speed at command u: its speed once it no longer changes (within 0.1 %
+// over 0.25 s, three times in a row: with a chamber's time constant of 5 s that is within
+// 2 % of the end value). The steady state does not depend on the chamber volumes (the flows
+// then only follow the volumes' growth), so it is measured host side on the same twin with
+// a stroke long enough to reach it, started from rest where the routine's run starts
+// (towards the cap: as far from the cap as that start is from the head end, so the feeding
+// chamber is the same). 0 if it never settles.
 double twin_steady_speed(const Scenario& scenario, double u, int direction, double start_m) {
   Scenario longer = scenario;
   const double stroke_m = scenario.axis.cylinder.stroke_m;
@@ -179,17 +180,17 @@ double twin_steady_speed(const Scenario& scenario, double u, int direction, doub
   const double from_m = direction > 0 ? start_m : start_m + (long_stroke_m - stroke_m);
   TwinWithUnitIo twin(longer, from_m);
   const double period_s = scenario.run.period_s;
-  const int window = std::max(1, static_cast<int>(std::lround(0.1 / period_s)));
+  const int window = std::max(1, static_cast<int>(std::lround(0.25 / period_s)));
   double last_speed = 0, x_window = twin.state().x_m;
   int steady = 0;
-  for (int k = 1; k * period_s < 60.0; ++k) {
+  for (int k = 1; k * period_s < 120.0; ++k) {
     twin.write_and_advance(u);
     const double x = twin.state().x_m;
     if (x < 0.01 * stroke_m || x > long_stroke_m - 0.01 * stroke_m) return 0;
     if (k % window != 0) continue;
     const double speed = (x - x_window) / (window * period_s);
     x_window = x;
-    steady = speed * direction > 0 && std::fabs(speed - last_speed) < 2e-3 * std::fabs(speed)
+    steady = speed * direction > 0 && std::fabs(speed - last_speed) < 1e-3 * std::fabs(speed)
                  ? steady + 1
                  : 0;
     last_speed = speed;

@@ -7,6 +7,7 @@
 #include <algorithm>
 
 #include <cmath>
+#include <cstdio>
 #include <set>
 #include <sstream>
 #include <string>
@@ -141,6 +142,49 @@ TEST(CommissioningCampaign, FaultsDetectedOnAFewTwinsWithin2mm) {
           << "twin " << t.draw.index << " " << fault.key;
     }
   }
+}
+
+// The first 12 twins of the documented campaign (seed 1), bounded at the levels measured
+// (docs/commissioning.md, "Figures"): every fault its right code; the movement test's
+// pulses stop at the first counts, so the largest move is 6.3 mm (a 10.7 kg vertical load
+// without pressure sensors, tubing swapped) and 5 of the 36 fault runs pass 2 mm (all on
+// twins without pressure sensors; before the pulses: up to 37 mm). Identification: 10 of 12
+// commissioned, the velocity gain within 15 % of the twin's steady speed per command on
+// 9 of them, and the goals' shares do not fall below what was measured.
+TEST(CommissioningCampaign, FirstTwelveOfTheDocumentedCampaignAtTheMeasuredLevels) {
+  CampaignOptions o = small_campaign(12, true);
+  o.seed = 1;
+  const CampaignResult r = run_campaign(o);
+  std::size_t beyond_2mm = 0;
+  double largest_m = 0;
+  for (const auto& t : r.twins) {
+    for (std::size_t k = 0; k < t.faults.size(); ++k) {
+      EXPECT_TRUE(t.faults[k].detected)
+          << "twin " << t.draw.index << " " << campaign_faults()[k].key << " code "
+          << t.faults[k].error_code;
+      beyond_2mm += t.faults[k].max_move_m > 2e-3 ? 1 : 0;
+      largest_m = std::fmax(largest_m, t.faults[k].max_move_m);
+    }
+  }
+  EXPECT_LE(beyond_2mm, 5u);
+  EXPECT_LT(largest_m, 7e-3);
+  const nlohmann::json summary = campaign_summary(r);
+  std::size_t commissioned = 0;
+  for (const auto& t : r.twins) commissioned += t.done ? 1 : 0;
+  EXPECT_GE(commissioned, 10u);
+  const auto within = [&](const std::string& goal) {
+    for (const auto& g : summary["goals"])
+      if (g["goal"].get<std::string>().rfind(goal, 0) == 0) return g["within"].get<std::size_t>();
+    ADD_FAILURE() << "no goal " << goal;
+    return std::size_t{0};
+  };
+  std::printf("first 12 twins: overlap %zu, velocity gain %zu, w_n %zu, mass (pressures) %zu\n",
+              within("overlap"), within("velocity gain"), within("natural frequency"),
+              within("mass within 20 % (pressure"));
+  EXPECT_GE(within("overlap"), 10u);
+  EXPECT_GE(within("velocity gain"), 9u);
+  EXPECT_GE(within("natural frequency"), 1u);
+  EXPECT_GE(within("mass within 20 % (pressure"), 1u);
 }
 
 }  // namespace

@@ -95,10 +95,9 @@ double error_of(const nlohmann::json& figure) {
 
 struct Tolerances {
   double overlap = 0.1;
-  // Against the twin's own speed per command at the test commands, measured from rest: the
-  // routine reads 20-22 % low on dsnu25 and dnc32 (the goal is 15 %; the gap is
-  // the open item of docs/commissioning.md). The bound catches a regression beyond it.
-  double velocity_gain = 0.25;
+  // Against the twin's steady speed per command at the routine's commands (what K_v is):
+  // -1.0 % on dsnu25, +0.7 % on dnc32 (both directions' mean); each direction within 5 %.
+  double velocity_gain = 0.05;
   double natural_frequency = 0.1;
   double mass = 0.1;
   double coulomb = 0.1;
