@@ -13,6 +13,15 @@ target_link_libraries(firmware_replay_host PRIVATE servopneu::firmware servopneu
 # Same rounding as the image: no fused multiply-add on either side.
 target_compile_options(firmware_replay_host PRIVATE -ffp-contract=off)
 
+# The twin's end of the unit image's lockstep sensor link, and the host build of the same
+# unit beside it (targets/cortex-m4/run-qemu-unit.sh). A test program: it needs the twin.
+if(TARGET servopneu::sim)
+  add_executable(firmware_twin_bridge ${PROJECT_SOURCE_DIR}/tests/firmware/rtu_twin_bridge.cpp)
+  target_include_directories(firmware_twin_bridge PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(firmware_twin_bridge PRIVATE servopneu::sim servopneu_warnings)
+  target_compile_options(firmware_twin_bridge PRIVATE -ffp-contract=off)
+endif()
+
 if(SERVOPNEU_BUILD_TESTS AND SERVOPNEU_FIRMWARE_TARGET)
   # Said at configure time too, so that nobody first learns it from a failed test.
   foreach(tool arm-none-eabi-g++ qemu-system-arm)

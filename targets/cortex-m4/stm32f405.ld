@@ -10,7 +10,7 @@ MEMORY
 }
 
 _estack = ORIGIN(RAM) + LENGTH(RAM);
-_min_stack_size = 8K;
+_min_stack_size = 16K;  /* the unit image peaks near 10 KiB (a parameter blob on the stack) */
 
 SECTIONS
 {
@@ -33,6 +33,15 @@ SECTIONS
     KEEP(*(.init_array))
     __init_array_end = .;
   } > FLASH
+
+  /* Neither copied nor zeroed by the startup: the parameter store's RAM record survives a
+     reset (ram_parameter_store.hpp). First in RAM, below the painted stack. */
+  .noinit (NOLOAD) :
+  {
+    . = ALIGN(4);
+    *(.noinit .noinit.*)
+    . = ALIGN(4);
+  } > RAM
 
   _sidata = LOADADDR(.data);
   .data :
