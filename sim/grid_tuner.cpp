@@ -7,6 +7,7 @@
 
 #include <toml++/toml.h>
 
+#include "firmware/control/law_bank.hpp"
 #include "sim/scenario_error.hpp"
 #include "sim/toml_file.hpp"
 
@@ -177,6 +178,35 @@ SweepResult run_cases(const TuneCases& cases, const std::vector<TunedParameter>&
     point.scenario = load_scenario(cases.grid.base_path, point.overrides);
   }
   return run_sweep(cases.grid, std::move(points), jobs);
+}
+
+void check_parameters_act(const TuneCases& cases, const std::vector<TunedParameter>& parameters,
+                          unsigned jobs) {
+  std::vector<double> values;
+  for (const auto& p : parameters) values.push_back(p.initial);
+  for (std::size_t i = 0; i < parameters.size(); ++i) {
+    std::vector<double> at_min = values, at_max = values;
+    at_min[i] = parameters[i].bound.min;
+    at_max[i] = parameters[i].bound.max;
+    const SweepResult low = run_cases(cases, parameters, at_min, jobs);
+    const SweepResult high = run_cases(cases, parameters, at_max, jobs);
+    bool differs = false;
+    for (std::size_t k = 0; k < low.runs.size() && !differs; ++k)
+      differs = low.runs[k].metrics != high.runs[k].metrics ||
+                low.runs[k].failure != high.runs[k].failure;
+    if (differs) continue;
+    const auto& unit = cases.points.front().scenario.controller.unit;
+    const std::string law = fw::control::choice_name({unit.law_kind, unit.law.smc_configuration});
+    throw ScenarioError("--param " + parameters[i].key->path + "=" +
+                        number_text(parameters[i].bound.min) + ":" +
+                        number_text(parameters[i].bound.max) + ": no effect on any of the " +
+                        std::to_string(low.runs.size()) + " cases of " + cases.file +
+                        " (every run's metrics are the same at MIN and at MAX): the law they "
+                        "run, " +
+                        law +
+                        ", does not read it; tune a key of that law's own "
+                        "section (servopneu keys)");
+  }
 }
 
 RobustCost cost_on_cases(const TuneCases& cases, const std::vector<TunedParameter>& parameters,

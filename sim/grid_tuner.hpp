@@ -44,6 +44,14 @@ TunedParameter parse_tuned_parameter(const std::string& text, const TuneCases& c
 std::vector<TunedParameter> parse_tuned_parameters(const std::vector<std::string>& texts,
                                                    const TuneCases& cases);
 
+// Refuses a parameter that changes nothing: each one alone at its MIN and at its MAX
+// (the others at the cases' own values) on every case; when every run's metrics are the
+// same at both ends, the law the cases run does not read it (a key of another law, or a
+// part switched off), and a tune over it would spend its generations on noise. Throws
+// ScenarioError "--param KEY=MIN:MAX: ..." naming the law.
+void check_parameters_act(const TuneCases& cases, const std::vector<TunedParameter>& parameters,
+                          unsigned jobs);
+
 // "key=value" for each parameter, the value written so that it reads back exactly.
 std::vector<std::string> parameter_overrides(const std::vector<TunedParameter>& parameters,
                                              const std::vector<double>& values);

@@ -93,6 +93,7 @@ int tune(const TuneOptions& options) {
     std::string why = sim::genetic_check(bounds, tune.ga);
     if (why.empty()) why = sim::robust_cost_check(tune.cost);
     if (!why.empty()) throw sim::ScenarioError(why);
+    sim::check_parameters_act(cases, parameters, options.threads);
   } catch (const sim::ScenarioError& e) {
     std::cerr << "servopneu: error: " << e.what() << "\n";
     return kExitBadInput;

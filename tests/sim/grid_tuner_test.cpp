@@ -141,6 +141,24 @@ TEST(GridTuner, RefusesBadParametersNamingTheKeyAndWhatIsAllowed) {
   EXPECT_EQ(refusal("controller.pid.kp=1:2", cases), "");
 }
 
+// A key the cases' law never reads (the tiny grid runs pid): refused before any
+// generation, naming the key, the law and the cases; a pid gain passes the probe.
+TEST(GridTuner, RefusesAParameterTheLawDoesNotRead) {
+  const TuneCases cases = load_tune_cases(kTiny, {});
+  const auto other_law = parse_tuned_parameters({"controller.smc.surface.lambda=5:50"}, cases);
+  try {
+    check_parameters_act(cases, other_law, 1);
+    ADD_FAILURE() << "a key of the sliding mode law was accepted for a pid tune";
+  } catch (const ScenarioError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("--param controller.smc.surface.lambda=5.0:50.0"), std::string::npos) << what;
+    EXPECT_NE(what.find("no effect on any of the 2 cases"), std::string::npos) << what;
+    EXPECT_NE(what.find("pid"), std::string::npos) << what;
+  }
+  EXPECT_NO_THROW(
+      check_parameters_act(cases, parse_tuned_parameters({"controller.pid.kp=1:40"}, cases), 1));
+}
+
 TEST(GridTuner, RefusesAGridWithoutCases) {
   const fs::path dir =
       fs::temp_directory_path() / ("grid_tuner_empty_" + std::to_string(::getpid()));
