@@ -1,6 +1,7 @@
 #include "plant/axis_model.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -44,12 +45,14 @@ DormandPrinceStepper<kStateSize> reference_stepper(const AxisParams& p) {
 // damping C = c_stop + sigma_1 + sigma_2 + d. Their largest eigenvalue |lambda| bounds the
 // step: 2.5/|lambda| stays inside the classical fourth-order stability region (2.78 on the
 // real axis, about 2.6 along the 135 degree ray).
-double fast_step_limit_s(const AxisDynamics& d, const AxisParams& p) {
+// Without the stops (in_contact false): the limit of a long step, which never touches one.
+double fast_step_limit_s(const AxisDynamics& d, const AxisParams& p, bool with_stops = true) {
   const double m = d.moving_mass_kg();
   const bool lugre = p.friction.model == FrictionModel::lugre;
-  const double k =
-      p.cylinder.end_stop_stiffness_n_per_m + (lugre ? p.friction.bristle_stiffness_n_per_m : 0.0);
-  const double c = p.cylinder.end_stop_damping_n_s_per_m +
+  const double stops = with_stops ? 1.0 : 0.0;
+  const double k = stops * p.cylinder.end_stop_stiffness_n_per_m +
+                   (lugre ? p.friction.bristle_stiffness_n_per_m : 0.0);
+  const double c = stops * p.cylinder.end_stop_damping_n_s_per_m +
                    (lugre ? d.friction().bristle_damping_n_s_per_m() : 0.0) +
                    p.friction.viscous_n_s_per_m + p.load.viscous_load_n_s_per_m;
   const double disc = c * c - 4.0 * k * m;
@@ -74,6 +77,7 @@ AxisModel::AxisModel(const AxisParams& params)
       reference_(reference_stepper(params)),
       fast_step_s_(std::min(std::max(params.integrator.fast_step_s, 1e-7),
                             fast_step_limit_s(dynamics_, params))),
+      long_step_s_(std::max(fast_step_limit_s(dynamics_, params, false), fast_step_s_)),
       contact_omega_(
           std::sqrt(params.cylinder.end_stop_stiffness_n_per_m / dynamics_.moving_mass_kg())) {
   substeps_.reserve(kMaxSubstepSamples);
@@ -214,12 +218,97 @@ void AxisModel::advance_segment(double t1_s) {
     dynamics_.hold_karnopp_phase(dynamics_.friction().karnopp_phase(s_[kV]));
   }
   dynamics_.derivative_and_stiff_rates(t0_s, s_, f_start_, rates_start_);
+  if (params_.integrator.long_steps && steps >= 3 && try_long_step(t0_s, t1_s)) return;
   for (long k = 0; k < steps; ++k) {
     const double t = t0_s + static_cast<double>(k) * h;
     fast_step(t, h);
     state_.time_s = (k + 1 == steps) ? t1_s : t0_s + static_cast<double>(k + 1) * h;
     substep_sample(state_.time_s, s_[kX]);
   }
+}
+
+bool AxisModel::try_long_step(double t0_s, double t1_s) {
+  // While the piston rests or moves smoothly a segment needs no 250 us steps: it is tried in
+  // the fewest equal steps within the stability limit of the explicit stages away from the
+  // stops (long_step_s_), each checked by the embedded third-order estimate (etd_rk4.hpp)
+  // against long_step_tolerance and by the same rules as a fixed step (rate change, no
+  // end-stop contact, plausible, Karnopp phase unchanged). One step that fails refuses the
+  // segment, which is then integrated in fixed steps from its start as before. A refused
+  // try is not repeated on the next segments (back-off 1, 2, 4 .. 16 segments), so that
+  // continuous motion pays for few failed tries.
+  if (long_step_skip_ > 0) {
+    --long_step_skip_;
+    return false;
+  }
+  constexpr double kMaxRateChange = 1.0;
+  constexpr long kMaxLongSteps = 16;
+  const double span_s = t1_s - t0_s;
+  const long n = static_cast<long>(std::ceil(span_s / long_step_s_ - 1e-9));
+  const long fixed = static_cast<long>(std::ceil(span_s / fast_step_s_ - 1e-9));
+  // Worth it only where it saves at least half of the fixed steps.
+  if (2 * n > fixed || n > kMaxLongSteps) return false;
+  const double h = span_s / static_cast<double>(n);
+  const double stroke = params_.cylinder.stroke_m;
+  const double supply = params_.gas.supply_pressure_pa;
+  const double rtol = params_.integrator.long_step_tolerance;
+  const auto& scale = reference_.scale;
+  const Friction& friction = dynamics_.friction();
+  const bool karnopp = friction.model() == FrictionModel::karnopp;
+  const auto in_contact = [stroke](const StateVector& s) { return s[kX] < 0.0 || s[kX] > stroke; };
+  const auto refuse = [this, karnopp] {
+    ++long_steps_refused_;
+    long_step_backoff_ = std::clamp(2 * long_step_backoff_, 1, kMaxLongStepBackoff);
+    long_step_skip_ = long_step_backoff_;
+    if (karnopp) dynamics_.hold_karnopp_phase(dynamics_.friction().karnopp_phase(s_[kV]));
+    return false;
+  };
+  if (in_contact(s_)) return refuse();
+  const KarnoppPhase phase = friction.karnopp_phase(s_[kV]);
+  if (karnopp) dynamics_.hold_karnopp_phase(phase);
+
+  StateVector s = s_;
+  StateVector f = f_start_;
+  StateVector rates = rates_start_;
+  StateVector stage4, f_end, rates_end;
+  std::array<double, kMaxLongSteps> x_m{};
+  for (long j = 0; j < n; ++j) {
+    const double tj = t0_s + static_cast<double>(j) * h;
+    StateVector next = s;
+    etd_rk4_step(dynamics_, tj, h, next, f, rates, &stage4);
+    dynamics_.project(next);
+    dynamics_.derivative_and_stiff_rates(j + 1 == n ? t1_s : tj + h, next, f_end, rates_end);
+    fast_steps_ += 1;
+    double change = 0.0;
+    for (std::size_t i = 0; i < kStateSize; ++i) {
+      change = std::max(change, std::abs(rates_end[i] - rates[i]) * h);
+    }
+    if (change > kMaxRateChange || in_contact(next) || !plausible(next, supply, stroke) ||
+        (karnopp && friction.karnopp_phase(next[kV]) != phase)) {
+      return refuse();
+    }
+    for (std::size_t i = 0; i < kStateSize; ++i) {
+      // The bristle deflection is a displacement added to the piston's: its error is judged
+      // on the stroke's scale like x, not on its own (F_s/sigma_0, some 30 um), which would
+      // refuse every resting step for an error of picometres.
+      const double typical = i == kBristle ? scale[kX] : scale[i];
+      const double tol = rtol * (typical + std::max(std::abs(s[i]), std::abs(next[i])));
+      if (!(etd_rk4_error_component(h, i, stage4, next, f_end, rates) <= tol)) return refuse();
+    }
+    s = next;
+    f = f_end;
+    rates = rates_end;
+    x_m[static_cast<std::size_t>(j)] = s[kX];
+  }
+  s_ = s;
+  f_start_ = f;
+  rates_start_ = rates;
+  ++long_steps_taken_;
+  long_step_backoff_ = 0;
+  for (long j = 0; j < n; ++j) {
+    state_.time_s = j + 1 == n ? t1_s : t0_s + static_cast<double>(j + 1) * h;
+    substep_sample(state_.time_s, x_m[static_cast<std::size_t>(j)]);
+  }
+  return true;
 }
 
 void AxisModel::fast_step(double t_s, double h_s) {
@@ -308,8 +397,9 @@ void AxisModel::advance(double dt_s, const ActuatorCommand& command) {
   command_ = command;
   // A disconnected valve sees no command: its spool springs to the centre.
   dynamics_.set_proportional_command(
-      params_.wiring.valve_disconnected ? 0.0
-                                        : ProportionalValve::normalized_command(command.valve_volts));
+      params_.wiring.valve_disconnected
+          ? 0.0
+          : ProportionalValve::normalized_command(command.valve_volts));
   OnOffValves& onoff = dynamics_.onoff_valves();
   onoff.command(params_.wiring.valve_disconnected ? std::uint8_t{0} : command.onoff_mask,
                 state_.time_s);

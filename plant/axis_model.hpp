@@ -75,8 +75,12 @@ class AxisModel {
   // the last sample is overwritten (it still ends at the final position).
   std::span<const PositionSample> substep_positions() const { return substeps_; }
   static constexpr std::size_t kMaxSubstepSamples = 8192;
-  // Integration substeps taken so far (fast: fixed steps; reference: accepted + rejected).
+  // Integration substeps taken so far (fast: fixed steps, a long step counting its three
+  // stepper calls; reference: accepted + rejected).
   long integration_steps() const;
+  // Fast mode: segments integrated as one checked long step, and tries refused.
+  long long_steps_taken() const { return long_steps_taken_; }
+  long long_steps_refused() const { return long_steps_refused_; }
   // The step the fast mode uses: IntegratorParams::fast_step_s, reduced if needed to the
   // explicit stages' stability limit of this axis (end-stop contact, stuck bristle).
   double fast_step_s() const { return fast_step_s_; }
@@ -91,6 +95,7 @@ class AxisModel {
   void substep_sample(double t_s, double x_m);
   void advance_segment(double t1_s);
   void fast_step(double t_s, double h_s);
+  bool try_long_step(double t0_s, double t1_s);
 
   AxisParams params_;
   AxisState state_;
@@ -99,8 +104,16 @@ class AxisModel {
   StateVector s_{};
   DormandPrinceStepper<kStateSize> reference_;
   double fast_step_s_;    // the fast mode's step: fast_step_s within the stability limit
+  double long_step_s_;    // the longest long step: the stability limit away from the stops
   double contact_omega_;  // sqrt(k_stop / M), rad/s
   long fast_steps_ = 0;
+  // Long steps (IntegratorParams::long_steps): segments still to skip after a refused try,
+  // and the current back-off (doubling up to kMaxLongStepBackoff while they keep failing).
+  int long_step_skip_ = 0;
+  int long_step_backoff_ = 0;
+  long long_steps_taken_ = 0;
+  long long_steps_refused_ = 0;
+  static constexpr int kMaxLongStepBackoff = 16;
   StateVector f_start_{};  // fast mode: derivative and stiff rates at s_
   StateVector rates_start_{};
   std::vector<PositionSample> substeps_;

@@ -126,6 +126,14 @@ struct IntegratorParams {
   // open-loop scenario and on repeated stop impacts (tests/plant/
   // integrator_convergence_test.cpp, docs/twin.md).
   double fast_step_s = 250e-6;
+  // Fast mode: a segment (a tick between valve switches) is first tried in long steps, the
+  // fewest within the explicit stages' stability limit away from the stops (about 1 ms for
+  // the bare dsnu25), each checked by the embedded third-order error estimate against
+  // long_step_tolerance (relative, on the reference's component scales); a segment that
+  // fails is integrated in fixed steps as before. false: fixed steps only (the path before,
+  // kept for comparison: bench/twin_throughput_bench.cpp).
+  bool long_steps = true;
+  double long_step_tolerance = 1e-5;
   double reference_tolerance = 1e-9;   // relative tolerance of the adaptive reference mode
   double reference_max_step_s = 1e-3;  // upper bound of the adaptive step
 };

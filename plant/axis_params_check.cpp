@@ -74,8 +74,8 @@ std::string axis_params_error(const AxisParams& p) {
     return "friction: LuGre needs a Coulomb or static force > 0 (g(v) divides)";
   }
   if (!positive(p.integrator.fast_step_s) || !positive(p.integrator.reference_tolerance) ||
-      !positive(p.integrator.reference_max_step_s)) {
-    return "integrator: steps and tolerance must be > 0";
+      !positive(p.integrator.reference_max_step_s) || !positive(p.integrator.long_step_tolerance)) {
+    return "integrator: steps and tolerances must be > 0";
   }
   const SensorParams& s = p.sensor;
   if (!positive(s.incremental_resolution_m) || !positive(s.absolute_resolution_m) ||

@@ -68,9 +68,13 @@ inline double etd_phi1_with_exp(double z, double e) {
 // plain Runge-Kutta weights without the exponential bookkeeping.
 // System: void derivative(double t, const std::array<double,N>& s, std::array<double,N>& ds)
 //         static constexpr std::array<std::size_t, K> kStiffComponents
+// last_stage, if given, receives the fourth stage's nonlinear part N(t + h, c) (for the
+// stiff components f + lambda*c): with the end's derivative it gives the embedded estimate
+// of etd_rk4_error_estimate().
 template <class System, std::size_t N>
 void etd_rk4_step(const System& system, double t_s, double h_s, std::array<double, N>& s,
-                  const std::array<double, N>& f_start, const std::array<double, N>& lambda) {
+                  const std::array<double, N>& f_start, const std::array<double, N>& lambda,
+                  std::array<double, N>* last_stage = nullptr) {
   using Vec = std::array<double, N>;
   constexpr auto stiff = System::kStiffComponents;
   constexpr std::size_t kStiff = stiff.size();
@@ -120,6 +124,7 @@ void etd_rk4_step(const System& system, double t_s, double h_s, std::array<doubl
   }
   system.derivative(t_s + h_s, c, nc);
   for (std::size_t j = 0; j < kStiff; ++j) nc[stiff[j]] += k[j].lambda * c[stiff[j]];
+  if (last_stage != nullptr) *last_stage = nc;
 
   const double h6 = h_s / 6.0;
   for (std::size_t i = 0; i < N; ++i) {
@@ -129,6 +134,20 @@ void etd_rk4_step(const System& system, double t_s, double h_s, std::array<doubl
     const std::size_t i = stiff[j];
     s[i] = k[j].e_full * k[j].s0 + k[j].w1 * k[j].nu + k[j].w23 * (na[i] + nb[i]) + k[j].w4 * nc[i];
   }
+}
+
+// Local error estimate of the step just taken, per component: classical RK4 (c = 0, 1/2,
+// 1/2, 1) has with the end's derivative as a fifth, first-same-as-last stage the embedded
+// third-order weights (1/6, 1/3, 1/3, 0, 1/6) (the order conditions sum b = 1, b.c = 1/2,
+// b.c^2 = 1/3, b.A.c = 1/6 hold), so y4 - y3 = h/6 (k4 - k5). For a stiff component the
+// nonlinear parts N = f + lambda*s take the place of f (lambda of the step's start). The
+// estimate is that of the third-order solution, so it bounds the kept fourth-order one.
+template <std::size_t N>
+double etd_rk4_error_component(double h_s, std::size_t i, const std::array<double, N>& last_stage,
+                               const std::array<double, N>& s_end,
+                               const std::array<double, N>& f_end,
+                               const std::array<double, N>& lambda) {
+  return h_s / 6.0 * std::abs(last_stage[i] - (f_end[i] + lambda[i] * s_end[i]));
 }
 
 }  // namespace servopneu::plant

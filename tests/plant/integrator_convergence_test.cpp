@@ -17,10 +17,14 @@ double sine_volts(double t_s) {
   return 5.0 + 0.6 * std::sin(2.0 * std::numbers::pi * 2.0 * t_s);
 }
 
+// long_steps false: the fixed steps alone, whose order the step sequence below measures
+// (the long steps' tolerance would put a floor under it).
 std::vector<double> trajectory(IntegratorMode mode, double fast_step_s, double tolerance,
-                               double (*volts)(double) = test::standard_pulse_volts) {
+                               double (*volts)(double) = test::standard_pulse_volts,
+                               bool long_steps = true) {
   AxisParams p = test::preset("dsnu25");
   p.integrator.mode = mode;
+  p.integrator.long_steps = long_steps;
   if (fast_step_s > 0.0) p.integrator.fast_step_s = fast_step_s;
   if (tolerance > 0.0) p.integrator.reference_tolerance = tolerance;
   AxisModel model(p);
@@ -49,7 +53,9 @@ TEST(IntegratorConvergence, FastModeConvergesToTheReference) {
   const double steps_s[] = {200e-6, 100e-6, 50e-6, 25e-6};
   double errors[4];
   for (int i = 0; i < 4; ++i) {
-    errors[i] = max_error_m(trajectory(IntegratorMode::fast, steps_s[i], 0.0), truth);
+    errors[i] = max_error_m(
+        trajectory(IntegratorMode::fast, steps_s[i], 0.0, test::standard_pulse_volts, false),
+        truth);
     RecordProperty("max_error_nm_at_" + std::to_string(static_cast<int>(steps_s[i] * 1e6)) + "us",
                    static_cast<int>(errors[i] * 1e9));
   }
@@ -73,6 +79,38 @@ TEST(IntegratorConvergence, RepeatedStopImpactsStayBelowOneMicron) {
       truth);
   RecordProperty("max_error_nm_impacts", static_cast<int>(error * 1e9));
   EXPECT_LT(error, 1e-6);
+}
+
+// The long steps (IntegratorParams::long_steps, the default) against the reference on the
+// benchmark scenarios of bench/plant_twin_throughput_bench.cpp: below 1 um, and really
+// taken (a broken estimate that refused every try would leave only the fixed steps).
+TEST(IntegratorConvergence, LongStepsStayBelowOneMicronOfTheReference) {
+  const auto check = [](double (*volts)(double), double payload_kg, double duration_s,
+                        long min_long_segments) {
+    const auto run = [&](IntegratorMode mode, double tolerance, long* long_segments) {
+      AxisParams p = test::preset("dsnu25");
+      p.load.payload_kg = payload_kg;
+      p.integrator.mode = mode;
+      if (tolerance > 0.0) p.integrator.reference_tolerance = tolerance;
+      AxisModel model(p);
+      model.reset_at_rest(0.1);
+      std::vector<double> x;
+      test::run_open_loop(model, duration_s, volts,
+                          [&](const AxisModel& m) { x.push_back(m.state().x_m); });
+      if (long_segments != nullptr) *long_segments = model.long_steps_taken();
+      return x;
+    };
+    const std::vector<double> truth = run(IntegratorMode::reference, 1e-11, nullptr);
+    long long_segments = 0;
+    const std::vector<double> fast = run(IntegratorMode::fast, 0.0, &long_segments);
+    EXPECT_EQ(fast.size(), truth.size());
+    EXPECT_LT(max_error_m(fast, truth), 1e-6);
+    EXPECT_GE(long_segments, min_long_segments);
+  };
+  // 2 ms ticks: 1000 in 2 s, 5000 in 10 s.
+  check(test::standard_pulse_volts, 0.0, 2.0, 500);
+  check(sine_volts, 0.0, 2.0, 300);
+  check([](double t_s) { return t_s >= 0.1 && t_s < 0.11 ? 5.6 : 5.0; }, 1.0, 10.0, 4500);
 }
 
 }  // namespace
