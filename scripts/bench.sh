@@ -8,6 +8,8 @@ for bench in "$build"/bench/*_bench; do
   echo "== $(basename "$bench")"
   "$bench"
 done
+echo "== servopneu run vs the same physics in python3 + scipy LSODA (whole processes)"
+/usr/bin/python3 bench/run_vs_lsoda.py "$build/apps/servopneu/servopneu" 5
 echo "== modbus (60 s at 1000 requests/s)"
 /usr/bin/python3 bench/modbus_bench.py "$build/apps/servopneu/servopneu" 60 1000
 if [ -f web/bench-web.mjs ] || [ -x scripts/bench-web.sh ]; then

@@ -16,6 +16,8 @@ packages=(
   mbpoll socat python3-pymodbus python3-serial-asyncio python3-numpy
   # the Python package (python/, docs/python.md): the module, its examples and the Dask sweep
   pybind11-dev python3-dev python3-matplotlib python3-distributed python3-pytest
+  # make bench: the twin's physics in Python with scipy's LSODA (bench/twin_lsoda.py)
+  python3-scipy
   chromium
 )
 # Node.js: the machine's own (which may bundle npm) when there is one, else Debian's.

@@ -1,0 +1,72 @@
+#!/usr/bin/python3
+"""Whole-process comparison: one `servopneu run` of the 10 s open-loop valve pulse
+(scenarios/open_loop/valve_pulse.toml, trace.csv and summary.json written) against the same
+physics in Python with scipy's LSODA (bench/twin_lsoda.py, its trace written too), the two
+processes in turn, RUNS times each. Prints the median wall and CPU (user + sys, from the
+kernel's accounting of each finished child) of each, their ratio per pair, and the largest
+position difference between the two traces. Timing depends on the machine's load; the
+ratio of pairs measured side by side is the figure to quote.
+
+usage: run_vs_lsoda.py SERVOPNEU [RUNS]
+"""
+import csv
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+
+
+def timed(argv):
+    start = time.perf_counter()
+    proc = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    _, status, usage = os.wait4(proc.pid, 0)
+    wall = time.perf_counter() - start
+    err = proc.stderr.read().decode()
+    proc.stderr.close()
+    proc.returncode = os.waitstatus_to_exitcode(status)
+    if proc.returncode != 0:
+        sys.exit(f"run_vs_lsoda: {' '.join(argv)} failed ({proc.returncode}): {err}")
+    return wall, usage.ru_utime + usage.ru_stime
+
+
+def column(path, name):
+    with open(path, newline="") as f:
+        return [float(row[name]) for row in csv.DictReader(f)]
+
+
+def main():
+    servopneu = sys.argv[1]
+    runs = int(sys.argv[2]) if len(sys.argv) > 2 else 5
+    with tempfile.TemporaryDirectory() as out:
+        cpp = [servopneu, "run", os.path.join(ROOT, "scenarios/open_loop/valve_pulse.toml"),
+               "--out", out, "--set", "input.duration_s=10"]
+        py = ["/usr/bin/python3", os.path.join(HERE, "twin_lsoda.py"), "10",
+              os.path.join(out, "lsoda.csv")]
+        timed(cpp)  # warm-up: page cache, dynamic loader
+        timed(py)
+        pairs = []
+        for _ in range(runs):
+            pairs.append((timed(cpp), timed(py)))
+        x_cpp = column(os.path.join(out, "trace.csv"), "x_m")
+        x_py = column(os.path.join(out, "lsoda.csv"), "x_m")
+    diff_um = max(abs(a - b) for a, b in zip(x_cpp, x_py)) * 1e6
+    med = statistics.median
+    cpp_wall = med(p[0][0] for p in pairs)
+    cpp_cpu = med(p[0][1] for p in pairs)
+    py_wall = med(p[1][0] for p in pairs)
+    py_cpu = med(p[1][1] for p in pairs)
+    print(f"10 s open-loop valve pulse, whole process, median of {runs} pairs")
+    print(f"  servopneu run      {cpp_wall * 1e3:8.1f} ms wall {cpp_cpu * 1e3:8.1f} ms cpu")
+    print(f"  python3 + LSODA    {py_wall * 1e3:8.1f} ms wall {py_cpu * 1e3:8.1f} ms cpu")
+    print(f"  LSODA / servopneu: {med(p[1][0] / p[0][0] for p in pairs):.1f}x (wall), "
+          f"{med(p[1][1] / max(p[0][1], 1e-6) for p in pairs):.1f}x (cpu)")
+    print(f"  max |x_servopneu - x_lsoda| over {len(x_cpp)} rows: {diff_um:.3f} um")
+
+
+if __name__ == "__main__":
+    main()
