@@ -1,7 +1,14 @@
-// `servopneu sweep GRID.toml --out DIR [--jobs N]`: a base scenario over the cartesian
-// product of a grid's values, in parallel; DIR/runs.csv and DIR/summary.json. The whole
-// grid is checked first: a bad key or value writes nothing and exits 2.
+// `servopneu sweep GRID.toml --out DIR [--jobs N] [--dask ADDRESS]`: a base scenario over
+// the cartesian product of a grid's values, in parallel; DIR/runs.csv and DIR/summary.json.
+// The whole grid is checked first: a bad key or value writes nothing and exits 2. With
+// --dask the command hands over to the Python package (python3 -m servopneu.dask_sweep,
+// docs/python.md), which runs the grid in chunks on that dask.distributed cluster.
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <iostream>
 
 #include "apps/servopneu/commands.hpp"
@@ -16,7 +23,36 @@ struct SweepOptions {
   std::string grid;
   std::string out_dir;
   unsigned jobs = 0;
+  std::string dask;
 };
+
+// Replaces this process by the Dask client of the package built beside this binary; returns
+// only if that cannot start.
+int hand_over_to_dask(const SweepOptions& options) {
+#ifdef SERVOPNEU_PYTHON_DIR
+  const char* python =
+      std::getenv("SERVOPNEU_PYTHON") ? std::getenv("SERVOPNEU_PYTHON") : SERVOPNEU_PYTHON;
+  const char* previous = std::getenv("PYTHONPATH");
+  const std::string path = std::string(SERVOPNEU_PYTHON_DIR) +
+                           (previous && *previous ? std::string(":") + previous : std::string());
+  ::setenv("PYTHONPATH", path.c_str(), 1);
+  std::vector<std::string> args{python,        "-m",        "servopneu.dask_sweep",
+                                options.grid,  "--out",     options.out_dir,
+                                "--scheduler", options.dask};
+  if (options.jobs) args.insert(args.end(), {"--jobs", std::to_string(options.jobs)});
+  std::vector<char*> argv;
+  for (auto& arg : args) argv.push_back(arg.data());
+  argv.push_back(nullptr);
+  ::execv(python, argv.data());
+  std::cerr << "servopneu: error: --dask: cannot start " << python << ": " << std::strerror(errno)
+            << "\n";
+#else
+  (void)options;
+  std::cerr << "servopneu: error: --dask needs the Python module, and this build has none "
+               "(install pybind11-dev and python3-distributed, then rebuild; docs/python.md)\n";
+#endif
+  return kExitBadInput;
+}
 
 }  // namespace
 
@@ -28,7 +64,14 @@ void add_sweep_command(CLI::App& app, int& exit_code) {
       ->required();
   cmd->add_option("--jobs", options.jobs, "parallel runs (default: all cores)")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--dask", options.dask,
+                  "run on this dask.distributed scheduler (tcp://HOST:8786) through the Python "
+                  "package; --jobs is then the C++ threads per chunk (docs/python.md)");
   cmd->callback([&exit_code] {
+    if (!options.dask.empty()) {
+      exit_code = hand_over_to_dask(options);
+      return;
+    }
     sim::Grid grid;
     std::vector<sim::SweepPoint> points;
     try {

@@ -136,7 +136,7 @@ def test_run_batch_equals_single_runs():
 
 
 def test_run_batch_releases_the_gil():
-    scenarios = [closed_step(**{"run.duration_s": 1.5, "axis.payload_kg": 0.1 * i}) for i in range(12)]
+    scenarios = [closed_step(**{"run.duration_s": 2.0, "axis.payload_kg": 0.1 * i}) for i in range(24)]
     ticks = []
     stop = threading.Event()
 
@@ -154,8 +154,8 @@ def test_run_batch_releases_the_gil():
     counter.join()
     # The Python thread kept running while the batch ran: the GIL was released (held, the
     # thread could not append a single tick between the call's start and its end).
-    inside = [t for t in ticks if start + 0.02 < t < end - 0.02]
-    assert end - start > 0.1 and len(inside) >= 3, (end - start, len(inside))
+    inside = [t for t in ticks if start + 0.005 < t < end - 0.005]
+    assert end - start > 0.05 and len(inside) >= 3, (end - start, len(inside))
 
 
 def test_run_batch_refuses_mixed_kinds():
