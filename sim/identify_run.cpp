@@ -380,17 +380,27 @@ IdentifyOutcome run_identify(const Scenario& scenario, TraceSink& trace,
                    static_cast<double>(routine.phase()), static_cast<double>(routine.status()),
                    static_cast<double>(routine.result().error)});
   };
+  auto run_cfg = cfg;
   for (int run = 0; run < std::max(repeat.runs, 1); ++run) {
     if (run > 0) {
-      if (routine.status() != fw::commissioning::CommissioningStatus::done) break;
+      const bool done = routine.status() == fw::commissioning::CommissioningStatus::done;
+      if (!done && routine.result().error != fw::commissioning::CommissioningError::aborted) break;
+      // As the unit does: the next run starts from the model the last one identified.
+      if (done) run_cfg.nominal = routine.result().model;
       for (std::size_t k = 0; k < pause; ++k) {
         const auto in = twin.read();
         row(in, Commissioning::safe_command());
         twin.write_and_advance(Commissioning::safe_command());
       }
     }
-    routine.start(cfg);
+    routine.start(run_cfg);
+    const bool last = run + 1 >= std::max(repeat.runs, 1);
+    const auto abort_at = static_cast<std::size_t>(std::llround(repeat.abort_after_s / period_s));
     for (std::size_t k = 0; k < periods; ++k) {
+      if (!last && abort_at > 0 && k == abort_at) {
+        routine.abort();
+        break;
+      }
       const auto in = twin.read();
       const double u = routine.step(in);
       row(in, u);

@@ -30,10 +30,14 @@ struct IdentifyOutcome {
 };
 
 // How often the routine runs on the same twin: a second run starts from where the first
-// stopped, after `pause_s` with the safe command (an operator pressing start again).
+// stopped, after `pause_s` with the safe command, on the model the first one identified
+// (as the unit does when an operator presses start again).
+// abort_after_s > 0 aborts every run but the last after that much of its time (halt,
+// quick stop): the next starts from wherever the piston came to rest.
 struct IdentifyRepeat {
   int runs = 1;
   double pause_s = 1.0;
+  double abort_after_s = 0.0;
 };
 
 // Runs the routine to its end (or run.duration_s, at most 120 s of twin time, per run), rows

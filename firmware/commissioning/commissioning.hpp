@@ -58,11 +58,12 @@ struct CommissioningConfig {
   Real test_pulse_s = Real(0.02);
   Real test_pause_s = Real(0.02);
   Real test_detect_m = Real(0.05e-3);
-  // Once it moved: the command against the test's (whatever the wiring, that opposes the
-  // motion the test caused), in proportion to the reading's speed up to test_brake_ratio
-  // times the pulse that moved it at test_brake_full_m_s, while the reading still moves on
-  // faster than test_brake_stop_m_s, for at most test_brake_max_s. A brake much stronger
-  // than that pulse would store the force for a lurch the other way.
+  // Once it moved, for test_brake_max_s: a damper against the test command (whatever the
+  // wiring, that opposes the motion the test caused) while the reading moves on in the
+  // test's direction faster than test_brake_stop_m_s: the pulse that moved it, mirrored,
+  // plus up to test_brake_ratio times it more at test_brake_full_m_s. A brake much
+  // stronger than that pulse would store the force for a lurch the other way; one that
+  // ends at the first slow tick lets a vertical load slide on.
   Real test_brake_ratio = Real(1.0);
   Real test_brake_full_m_s = Real(0.05);
   Real test_brake_stop_m_s = Real(0.005);
@@ -387,25 +388,21 @@ class Commissioning {
   }
 
   // Against the test command (whatever the wiring, that opposes the motion the test
-  // caused), in proportion to the reading's speed: a damper that stops the slide within
-  // the first counts without driving it back hard.
+  // caused) while the reading still moves the test's way: the moving pulse mirrored, more
+  // the faster it moves; a damper that stops the slide without driving it back hard.
   Real brake_test_motion() const {
     const Real speed = static_cast<Real>(motion_sign_) * v_;
     if (speed <= cfg_.test_brake_stop_m_s) return 0;
-    const Real full = std::fmin(cfg_.test_brake_ratio * u_ramp_, Real(1));
-    return -full * std::fmin(speed / cfg_.test_brake_full_m_s, Real(1));
+    const Real extra = cfg_.test_brake_ratio * std::fmin(speed / cfg_.test_brake_full_m_s, Real(1));
+    return -std::fmin(u_ramp_ * (1 + extra), Real(1));
   }
 
   Real movement_settle() {
     track_pressures();
     result_.figures.movement_test_travel_m =
         std::fmax(result_.figures.movement_test_travel_m, std::fabs(x_ - x_start_));
-    // The brake against the test command until the reading stops, then the closed valve.
-    if (sub_ == 0) {
-      const Real u = moved_ && phase_time_s_ < cfg_.test_brake_max_s ? brake_test_motion() : 0;
-      if (u != 0) return u;
-      sub_ = 1;
-    }
+    // The damper against the test command, then the closed valve.
+    if (moved_ && phase_time_s_ < cfg_.test_brake_max_s) return brake_test_motion();
     if (phase_time_s_ < cfg_.settle_s) return 0;
     const CommissioningError verdict = movement_verdict();
     if (verdict != CommissioningError::none) {
@@ -510,6 +507,8 @@ class Commissioning {
     switch (sub_) {
       case 0:  // to the start and rest
         if (!position_to(start, u)) return u;
+        // The run gets its own timeout_s: a weak valve takes most of it to position.
+        phase_time_s_ = 0;
         run_command_ = command_for_speed(dir * cfg_.velocity_levels_m_s[level_]);
         x_run_start_ = x_;
         measured_ = false;

@@ -145,12 +145,12 @@ TEST(CommissioningCampaign, FaultsDetectedOnAFewTwinsWithin2mm) {
 }
 
 // The first 12 twins of the documented campaign (seed 1), bounded at the levels measured
-// (docs/commissioning.md, "Figures"): every fault its right code; the movement test's
-// pulses stop at the first counts, so the largest move is 6.3 mm (a 10.7 kg vertical load
-// without pressure sensors, tubing swapped) and 5 of the 36 fault runs pass 2 mm (all on
-// twins without pressure sensors; before the pulses: up to 37 mm). Identification: 10 of 12
-// commissioned, the velocity gain within 15 % of the twin's steady speed per command on
-// 9 of them, and the goals' shares do not fall below what was measured.
+// (docs/commissioning.md, "Figures"): every fault its right code, and no fault run moves
+// the piston 2 mm: the movement test's pulses stop at the first counts and a damper holds
+// it (largest move 0.80 mm; with the slow ramp before: 6.3 mm here, 37 mm on the 50).
+// Identification: 11 of 12 commissioned, the overlap within 20 % on 11, the velocity gain
+// within 15 % of the twin's steady speed per command on 10; w_n and the mass with
+// pressures (1 each here) do not fall below what was measured.
 TEST(CommissioningCampaign, FirstTwelveOfTheDocumentedCampaignAtTheMeasuredLevels) {
   CampaignOptions o = small_campaign(12, true);
   o.seed = 1;
@@ -166,12 +166,12 @@ TEST(CommissioningCampaign, FirstTwelveOfTheDocumentedCampaignAtTheMeasuredLevel
       largest_m = std::fmax(largest_m, t.faults[k].max_move_m);
     }
   }
-  EXPECT_LE(beyond_2mm, 5u);
-  EXPECT_LT(largest_m, 7e-3);
+  EXPECT_EQ(beyond_2mm, 0u);
+  EXPECT_LT(largest_m, 1e-3);
   const nlohmann::json summary = campaign_summary(r);
   std::size_t commissioned = 0;
   for (const auto& t : r.twins) commissioned += t.done ? 1 : 0;
-  EXPECT_GE(commissioned, 10u);
+  EXPECT_GE(commissioned, 11u);
   const auto within = [&](const std::string& goal) {
     for (const auto& g : summary["goals"])
       if (g["goal"].get<std::string>().rfind(goal, 0) == 0) return g["within"].get<std::size_t>();
@@ -181,8 +181,8 @@ TEST(CommissioningCampaign, FirstTwelveOfTheDocumentedCampaignAtTheMeasuredLevel
   std::printf("first 12 twins: overlap %zu, velocity gain %zu, w_n %zu, mass (pressures) %zu\n",
               within("overlap"), within("velocity gain"), within("natural frequency"),
               within("mass within 20 % (pressure"));
-  EXPECT_GE(within("overlap"), 10u);
-  EXPECT_GE(within("velocity gain"), 9u);
+  EXPECT_GE(within("overlap"), 11u);
+  EXPECT_GE(within("velocity gain"), 10u);
   EXPECT_GE(within("natural frequency"), 1u);
   EXPECT_GE(within("mass within 20 % (pressure"), 1u);
 }

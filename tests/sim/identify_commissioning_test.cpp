@@ -54,26 +54,26 @@ struct FaultCase {
   const char* set;
   CommissioningError expected;
   // The bound is 2 mm. A fault the pressures tell before the seal breaks away
-  // holds it; one that needs motion to be seen (a reversed sensor, or any direction fault
-  // without pressure sensors) pays the breakaway's stick-slip lurch, measured 1.5-7.3 mm
-  // here: bounded at 8 mm so that a regression shows (open in docs/commissioning.md).
+  // moves it 0.01-0.03 mm; one that needs motion to be seen (a reversed sensor, or any
+  // direction fault without pressure sensors) stops at the pulsed test's first counts,
+  // measured 0.38-0.47 mm here (1.5-7.3 mm with the slow ramp): bounded at 1 mm.
   double max_move_m = 2e-3;
 };
 
 TEST(IdentifyOnTwin, EachInstallationFaultHasItsOwnCodeWithin2mm) {
   const FaultCase cases[] = {
       {"dsnu25_pressure", "faults.tubing_swapped=true", CommissioningError::tubing_swapped},
-      {"dsnu25_pressure", "faults.sensor_reversed=true", CommissioningError::sensor_reversed, 8e-3},
+      {"dsnu25_pressure", "faults.sensor_reversed=true", CommissioningError::sensor_reversed, 1e-3},
       {"dsnu25_pressure", "faults.valve_disconnected=true",
        CommissioningError::valve_not_responding},
       {"dsnu25_pressure", "faults.supply_loss_at_s=0", CommissioningError::supply_missing},
       {"dsnu25_no_pressure", "faults.tubing_swapped=true", CommissioningError::direction_reversed,
-       8e-3},
+       1e-3},
       {"dsnu25_no_pressure", "faults.sensor_reversed=true", CommissioningError::direction_reversed,
-       8e-3},
+       1e-3},
       {"dsnu25_no_pressure", "faults.valve_disconnected=true", CommissioningError::no_motion},
       {"dnc32_pressure", "faults.tubing_swapped=true", CommissioningError::tubing_swapped},
-      {"dnc32_pressure", "faults.sensor_reversed=true", CommissioningError::sensor_reversed, 8e-3},
+      {"dnc32_pressure", "faults.sensor_reversed=true", CommissioningError::sensor_reversed, 1e-3},
       {"dnc32_no_pressure", "faults.valve_disconnected=true", CommissioningError::no_motion},
   };
   for (const FaultCase& c : cases) {
@@ -159,6 +159,15 @@ TEST(IdentifyOnTwin, StartedAgainWhereTheLastRunStopped) {
     const Identified r = identify(name, {}, IdentifyRepeat{2, 1.0});
     EXPECT_EQ(r.out.result.status, CommissioningStatus::done)
         << name << ": " << fw::commissioning::error_text(r.out.result.error);
+  }
+  // Aborted (halt) in each phase, then started again where the piston came to rest. Before
+  // start() reset the last run's intermediates, the restarts after 9 s and 15 s (velocity
+  // runs) failed with identification_failed. One aborted at 18 s still does (open in
+  // docs/commissioning.md).
+  for (const double abort_s : {1.0, 3.0, 6.0, 9.0, 12.0, 15.0}) {
+    const Identified r = identify("dsnu25_pressure", {}, IdentifyRepeat{2, 0.5, abort_s});
+    EXPECT_EQ(r.out.result.status, CommissioningStatus::done)
+        << "aborted at " << abort_s << " s: " << fw::commissioning::error_text(r.out.result.error);
   }
 }
 
