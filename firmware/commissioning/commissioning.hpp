@@ -2,18 +2,20 @@
 // The unit's commissioning routine: a state machine stepped once per control tick on what
 // the HAL delivers (position, chamber pressures when the axis has them, time) that returns
 // the valve command. It runs, in this order and inside the soft limits:
-//   1. movement test at the start position: a slow positive ramp until the piston moves
-//      0.3 mm; the direction of the motion against the command and against the pressure
-//      force tells swapped tubing, a reversed sensor, swapped pressure sensors, a valve that
-//      does not respond, a missing supply (each its own code, and nothing further runs);
+//   1. movement test at the start position: positive pulses, each a little above the
+//      last, until the reading moves a few counts, then a damper; the direction of the
+//      motion against the command and against the chambers' pressure change tells swapped
+//      tubing, a reversed sensor, swapped pressure sensors, a valve that does not respond,
+//      a missing supply (each its own code, and nothing further runs);
 //   2. static identification at mid-stroke: a slow ramp each way to the command where the
 //      piston breaks away, and the pressure force there (pressure sensors);
 //   3. dynamic identification: runs at three speeds each way over the middle of the range
-//      (velocity against command: gain and overlap per direction; with pressures, the steady
-//      force: Coulomb and viscous friction), a full-command burst at mid-stroke (maximum
-//      acceleration and deceleration), and driven responses at three positions (a constant command
-//      from rest: the air-spring natural frequency from the transient after the breakaway; with
-//      pressures the stiffness and the moving mass from the pressure force);
+//      (velocity against command: gain and overlap per direction; with pressures, the force
+//      over each run's speeding up and timed stretch: Coulomb and viscous friction), a full-command
+//      burst at mid-stroke (maximum acceleration and deceleration), and driven responses at three
+//      positions (a constant command from rest: the air-spring natural frequency from the transient
+//      after the breakaway; with pressures the stiffness and the moving mass from the pressure
+//      force);
 //   4. the result: the figures and the nominal model with the identified fields replaced.
 // Near the soft limits the speed towards them is held low; leaving them ends the routine
 // with soft_limit. abort() (halt, quick stop, any fault) ends it at once; the command is
