@@ -27,6 +27,7 @@
 #include "firmware/control/pneumatic_axis_model.hpp"
 #include "firmware/control/smc_braking.hpp"
 #include "firmware/control/smc_endgame.hpp"
+#include "firmware/control/smc_fine_pulse.hpp"
 #include "firmware/control/smc_schedule.hpp"
 #include "firmware/estimation/alpha_beta_gamma.hpp"
 
@@ -38,6 +39,7 @@ struct ProductSmcParams {
   ScheduleParams<Real> schedule{};
   EndgameParams<Real> endgame{};
   BrakingParams<Real> braking{};
+  FinePulseParams<Real> fine{};
   // Off by default: on the quick grid the velocity and friction feed-forward from the
   // nominal model made the piston overshoot (docs/control.md, ablation).
   bool feedforward = false;
@@ -58,7 +60,7 @@ struct ProductSmcParams {
 template <typename Real>
 constexpr bool valid(const ProductSmcParams<Real>& p) {
   return valid(p.model) && valid(p.schedule) && valid(p.endgame) && valid(p.braking) &&
-         p.reaching_gain >= Real(0) && p.reaching_gain < Real(1e3) &&
+         valid(p.fine) && p.reaching_gain >= Real(0) && p.reaching_gain < Real(1e3) &&
          p.approach_speed_m_s > Real(0) && p.approach_speed_m_s < Real(100) &&
          p.filter_theta >= Real(0) && p.filter_theta <= Real(0.999) && p.overlap_scale >= Real(0) &&
          p.overlap_scale <= Real(2) && p.overlap_band >= Real(0) && p.overlap_band < Real(1) &&
@@ -75,6 +77,7 @@ struct ProductSmcSignals {
   Real u_smc = 0;
   Real creep = 0;
   bool holding = false;
+  bool fine = false;  // the pulse fine positioning owns the valve
 };
 
 template <typename Real = float>
@@ -92,6 +95,8 @@ class ProductSmc {
   void reset() {
     primed_ = false;
     endgame_.reset();
+    fine_.reset();
+    fine_engaged_ = false;
     sig_ = {};
   }
 
@@ -143,6 +148,16 @@ class ProductSmc {
         endgame_.creep() -
         (endgame_.braking() ? p.endgame.breakaway_brake_gain * x.v_m_s * g.u_per_m_s : Real(0));
     sig_.holding = endgame_.holding();
+    if (fine_step(p, demand_at_rest, in.e_m - reading_offset_m, x.v_m_s, in.dt_s)) {
+      // The pulses replace the creep; a piston that moves between them (it broke away) is
+      // braked by the line and the breakaway brake as before.
+      sig_.creep -= endgame_.creep();
+      const bool moving = std::fabs(x.v_m_s) > p.endgame.rest_speed_m_s;
+      if (fine_.pulsing() || !moving) {
+        const Real pulse = fine_.command();
+        return valve_command(pulse + p.model.valve_overlap * sign(pulse), p.u_max);
+      }
+    }
     if (sig_.holding) return Real(0);
 
     const Real u = sig_.u_ff + sig_.u_smc + sig_.creep;
@@ -151,9 +166,31 @@ class ProductSmc {
   }
 
  private:
+  // The fine positioning (smc_fine_pulse.hpp) takes over once the piston has come to rest
+  // within near_band after the profile, and keeps the valve until the demand moves or the
+  // error leaves the band; the hold still wins on the count. True: it owns the valve.
+  bool fine_step(const Params& p, bool demand_at_rest, Real e_m, Real v_m_s, Real dt_s) {
+    const Real band_m = p.fine.band_counts * p.endgame.count_m;
+    const bool in_band =
+        std::fabs(e_m) <= (band_m < p.endgame.near_band_m ? band_m : p.endgame.near_band_m);
+    if (!p.fine.enabled || !p.endgame.enabled || !demand_at_rest || !in_band) {
+      fine_engaged_ = false;
+      fine_.stop();
+    } else if (std::fabs(v_m_s) <= p.endgame.rest_speed_m_s) {
+      fine_engaged_ = true;
+    }
+    if (fine_engaged_ && endgame_.holding()) fine_.stop();
+    sig_.fine = fine_engaged_ && !endgame_.holding();
+    if (sig_.fine)
+      fine_.update(p.fine, e_m, v_m_s, p.endgame.count_m, p.endgame.rest_speed_m_s, dt_s);
+    return sig_.fine;
+  }
+
   Params params_{};
   estimation::AlphaBetaGamma<Real> filter_{};
   Endgame<Real> endgame_{};
+  FinePulse<Real> fine_{};
+  bool fine_engaged_ = false;
   ProductSmcSignals<Real> sig_{};
   Real a_d_prev_ = 0;
   bool primed_ = false;

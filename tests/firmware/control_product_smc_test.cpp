@@ -5,12 +5,14 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <vector>
 
 #include "firmware/control/law_bank.hpp"
 #include "firmware/control/pneumatic_axis_model.hpp"
 #include "firmware/control/product_smc.hpp"
 #include "firmware/control/smc_braking.hpp"
 #include "firmware/control/smc_endgame.hpp"
+#include "firmware/control/smc_fine_pulse.hpp"
 #include "firmware/control/smc_schedule.hpp"
 
 namespace {
@@ -133,6 +135,7 @@ TEST(ProductSmc, HoldsOnlyOnTheCountsThatLeaveThePistonWithinOneCount) {
   below.update(at_rest(target - count, target));
   EXPECT_TRUE(below.signals().holding);
   c::ProductSmc<float> law;
+  law.params().fine.enabled = false;  // the continuous correction (the pulses: below)
   law.update(at_rest(target, target));
   EXPECT_TRUE(law.signals().holding);
   const float u = law.update(at_rest(target + count, target));
@@ -141,12 +144,15 @@ TEST(ProductSmc, HoldsOnlyOnTheCountsThatLeaveThePistonWithinOneCount) {
 }
 
 TEST(ProductSmc, OverlapIsCompensatedForASmallError) {
+  // The continuous command (the pulse fine positioning would take over at rest).
   c::ProductSmc<float> law;
+  law.params().fine.enabled = false;
   // 0.8 mm short, at rest: beyond the overlap, towards the target (the surface alone asks
   // for a command inside it).
   const float u = law.update(at_rest(0.1f, 0.1008f));
   EXPECT_GT(u, law.params().model.valve_overlap * 0.99f);
   c::ProductSmc<float> back;
+  back.params().fine.enabled = false;
   EXPECT_LT(back.update(at_rest(0.1f, 0.0992f)), -back.params().model.valve_overlap * 0.99f);
   c::ProductSmc<float> none;
   none.params().overlap_scale = 0.0f;
@@ -265,6 +271,142 @@ TEST(ProductSmcEndgame, BreakawayBrakeActsOnlyWhileMovingNearTheTargetAfterThePr
   p.breakaway_brake_gain = 0.0f;
   g.update(p, true, 0.0005f, 0.01f, 0.002f);
   EXPECT_FALSE(g.braking());
+}
+
+// The pulse part as these tests run it: a pulse pair (push and as long back), 30 ms settle,
+// growing also when it moved less than half the error; the defaults differ (docs/control.md).
+c::FinePulseParams<float> pair_params() {
+  c::FinePulseParams<float> p;
+  p.enabled = true;
+  p.band_counts = 1000.0f;
+  p.pulse_s = 0.004f;
+  p.pull_ratio = 1.0f;
+  p.settle_s = 0.03f;
+  p.amplitude_start = 0.03f;
+  p.amplitude_min = 0.005f;
+  p.grow = 1.4f;
+  p.aim = 0.5f;
+  p.shrink = 0.6f;
+  return p;
+}
+
+// One tick of the pulse part at rest with the error e_m (2 ms ticks, 10 um counts).
+float tick(c::FinePulse<float>& f, const c::FinePulseParams<float>& p, float e_m) {
+  f.update(p, e_m, 0.0f, 10e-6f, 0.002f, 0.002f);
+  return f.command();
+}
+
+// Ticks until the next push starts (at most 1000): its command.
+float next_push(c::FinePulse<float>& f, const c::FinePulseParams<float>& p, float e_m) {
+  for (int i = 0; i < 1000; ++i) {
+    const float u = tick(f, p, e_m);
+    if (u != 0.0f) return u;
+  }
+  return 0.0f;
+}
+
+// Ticks through the rest of the pulse pair.
+void finish_pulse(c::FinePulse<float>& f, const c::FinePulseParams<float>& p, float e_m) {
+  for (int i = 0; i < 1000 && f.pulsing(); ++i) tick(f, p, e_m);
+}
+
+TEST(ProductSmcFinePulse, PushThenPullOfEqualLengthAfterTheSettleTime) {
+  const c::FinePulseParams<float> p = pair_params();  // 4 ms halves, 30 ms settle, 2 ms ticks
+  c::FinePulse<float> f;
+  std::vector<float> u;
+  for (int i = 0; i < 30; ++i) u.push_back(tick(f, p, 5e-5f));
+  // 15 ticks at rest (30 ms) with the valve at its centre (the 15th starts the push), 2
+  // ticks towards the target and 2 back, then the centre again while the piston settles.
+  for (int i = 0; i < 14; ++i) EXPECT_EQ(u[i], 0.0f) << i;
+  EXPECT_FLOAT_EQ(u[14], p.amplitude_start);
+  EXPECT_FLOAT_EQ(u[15], p.amplitude_start);
+  EXPECT_FLOAT_EQ(u[16], -p.amplitude_start);
+  EXPECT_FLOAT_EQ(u[17], -p.amplitude_start);
+  for (int i = 18; i < 30; ++i) EXPECT_EQ(u[i], 0.0f) << i;
+  // Towards -x for a negative error.
+  c::FinePulse<float> g;
+  EXPECT_FLOAT_EQ(next_push(g, p, -5e-5f), -p.amplitude_start);
+  // A moving piston delays the pulse: the settle time counts at rest only.
+  c::FinePulse<float> h;
+  for (int i = 0; i < 100; ++i) {
+    h.update(p, 5e-5f, 0.01f, 10e-6f, 0.002f, 0.002f);
+    EXPECT_EQ(h.command(), 0.0f);
+  }
+}
+
+TEST(ProductSmcFinePulse, AmplitudeGrowsWhenStuckAndShrinksAfterAnOvershoot) {
+  const c::FinePulseParams<float> p = pair_params();
+  c::FinePulse<float> f;
+  EXPECT_FLOAT_EQ(next_push(f, p, 5e-5f), p.amplitude_start);
+  finish_pulse(f, p, 5e-5f);  // the piston did not move: the next pulse is larger
+  const float grown = p.amplitude_start * p.grow;
+  EXPECT_FLOAT_EQ(next_push(f, p, 5e-5f), grown);
+  finish_pulse(f, p, -3e-5f);  // that one carried it 3 counts past: smaller, and back
+  EXPECT_FLOAT_EQ(next_push(f, p, -3e-5f), -grown * p.shrink);
+  // Moved most of the way (3 counts past -> 0.8 counts short): kept.
+  finish_pulse(f, p, 8e-6f);
+  EXPECT_FLOAT_EQ(next_push(f, p, 8e-6f), grown * p.shrink);
+  // Bounded by amplitude_max however long it stays stuck.
+  for (int i = 0; i < 40; ++i) {
+    finish_pulse(f, p, 5e-5f);
+    next_push(f, p, 5e-5f);
+  }
+  EXPECT_FLOAT_EQ(f.amplitude(), p.amplitude_max);
+  f.reset();
+  EXPECT_FLOAT_EQ(next_push(f, p, 5e-5f), p.amplitude_start);
+}
+
+TEST(ProductSmc, FinePulsesTakeTheLastCountsAtRestAfterTheProfile) {
+  // 5 counts short, at rest, the profile ended: the valve stays closed while the piston
+  // settles, then a pulse beyond the overlap towards the target and one as long back.
+  c::ProductSmc<float> law;
+  law.params().fine = pair_params();
+  const float overlap = law.params().model.valve_overlap;
+  const float amplitude = law.params().fine.amplitude_start;
+  std::vector<float> u;
+  for (int i = 0; i < 20; ++i) {
+    u.push_back(law.update(at_rest(0.1f, 0.10005f)));
+    EXPECT_TRUE(law.signals().fine);
+  }
+  EXPECT_EQ(u[0], 0.0f);
+  EXPECT_NEAR(u[14], overlap + amplitude, 1e-6f);
+  EXPECT_NEAR(u[16], -(overlap + amplitude), 1e-6f);
+  EXPECT_EQ(u[19], 0.0f);
+  // On the count the hold wins; beyond near_band, or while the profile runs, the line acts.
+  c::ProductSmc<float> held;
+  held.params().fine = pair_params();
+  held.update(at_rest(0.1f, 0.1f));
+  EXPECT_FALSE(held.signals().fine);
+  c::ProductSmc<float> far;
+  far.params().fine = pair_params();
+  far.update(at_rest(0.1f, 0.105f));
+  EXPECT_FALSE(far.signals().fine);
+  c::ProductSmc<float> running;
+  running.params().fine = pair_params();
+  ControlInput<float> in = at_rest(0.1f, 0.10005f);
+  in.y_d_dot_m_s = 0.01f;
+  running.update(in);
+  EXPECT_FALSE(running.signals().fine);
+  // Switched off: the end-game's continuous creep from the first tick.
+  c::ProductSmc<float> off;
+  off.params().fine = pair_params();
+  off.params().fine.enabled = false;
+  EXPECT_GT(off.update(at_rest(0.1f, 0.10005f)), 0.0f);
+  EXPECT_FALSE(off.signals().fine);
+}
+
+TEST(ProductSmc, FinePulsesActOnlyWithinTheirBand) {
+  // The defaults: within 1.5 counts (the reading one count above the target) the pulses,
+  // beyond it the creep. And off by default.
+  c::ProductSmcParams<float> p;
+  EXPECT_FALSE(p.fine.enabled);
+  p.fine.enabled = true;
+  c::ProductSmc<float> near(p);
+  near.update(at_rest(0.100005f, 0.1f));  // one count off, within the band
+  EXPECT_TRUE(near.signals().fine);
+  c::ProductSmc<float> beyond(p);
+  beyond.update(at_rest(0.10003f, 0.1f));
+  EXPECT_FALSE(beyond.signals().fine);
 }
 
 }  // namespace
