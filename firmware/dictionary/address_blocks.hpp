@@ -1,7 +1,7 @@
 #pragma once
 // The address ranges of the object dictionary's blocks (docs/plc.md "Address blocks").
 // Each block has room to grow; an object's address is its block's base plus its own
-// offset, so adding an object never moves another. Holding 0-16, holding 100 and input
+// offset, so adding an object never moves another. Holding 0-17, holding 100 and input
 // 0-13 / 100-117 are the PLC interface's fixed addresses and never change.
 #include <cstddef>
 #include <cstdint>
@@ -15,7 +15,7 @@ struct AddressBlock {
 };
 
 namespace holding {
-inline constexpr AddressBlock kPlcObjects{"plc", 0, 99};  // 0-16 in use, fixed
+inline constexpr AddressBlock kPlcObjects{"plc", 0, 99};  // 0-17 in use, fixed
 inline constexpr AddressBlock kParameterCommand{"parameter_command", 100, 109};
 inline constexpr AddressBlock kUnit{"unit", 1000, 1199};
 inline constexpr AddressBlock kEstimator{"estimator", 1200, 1299};

@@ -12,7 +12,8 @@
 // In mode of operation -1 (commissioning, docs/commissioning.md) the commissioning
 // routine drives the valve instead of the law: started by a rising edge of controlword
 // bit 4 in Operation enabled, aborted by halt, quick stop, disable and every fault; its
-// result becomes the axis model.
+// result becomes the axis model. Homing (mode 6, firmware/unit/homing.hpp) and record
+// select (mode -2, firmware/unit/records.hpp) are described in docs/plc.md.
 // Fixed-size state, no heap, no exceptions: the same object runs offline, in the
 // real-time twin and on a board.
 #include <cmath>
@@ -27,6 +28,7 @@
 #include "firmware/hal.hpp"
 #include "firmware/unit/axis_io.hpp"
 #include "firmware/unit/demand_channel.hpp"
+#include "firmware/unit/homing.hpp"
 #include "firmware/unit/parameters/parameter_blob.hpp"
 #include "firmware/unit/parameters/parameter_store.hpp"
 #include "firmware/unit/parameters/unit_parameters.hpp"
@@ -34,6 +36,7 @@
 #include "firmware/unit/plc/plc_objects.hpp"
 #include "firmware/unit/plc/profile_position.hpp"
 #include "firmware/unit/plc/register_map.hpp"
+#include "firmware/unit/records.hpp"
 #include "firmware/unit/supervision/error_code.hpp"
 #include "firmware/unit/supervision/fault_history.hpp"
 #include "firmware/unit/supervision/monitors.hpp"
@@ -73,6 +76,10 @@ class PositioningUnit {
   // The movement test's last installation fault, none once a movement test has passed:
   // while set, entering Operation enabled in any mode but commissioning faults with it.
   ErrorCode installation_fault() const { return installation_fault_; }
+  // Homing's last run and whether the position frame is referenced (mode 6).
+  const Homing<Real>& homing() const { return homing_; }
+  // The record-select mode's chain (mode -2): status and the record under way.
+  const RecordSequencer& records() const { return records_; }
   DriveState state() const { return sm_.state(); }
   // The law object, for its own signals (terms, surface) in a trace, and for tests.
   Law& law() { return law_; }
@@ -197,7 +204,9 @@ class PositioningUnit {
     s_.has_pressures = t.reading.has_pressures;
     s_.pa_meas_pa = t.reading.pa_pa;
     s_.pb_meas_pa = t.reading.pb_pa;
-    if (t.reading.position_valid) s_.x_meas_m = t.reading.position_m;
+    // Homing moved the frame by home_shift_nm_ (the sensor's own reading is unchanged).
+    if (t.reading.position_valid)
+      s_.x_meas_m = t.reading.position_m + static_cast<Real>(home_shift_nm_) * Real(1e-9);
   }
 
   // 2 estimate, in every state, so that it is settled when the loop closes.
@@ -235,7 +244,10 @@ class PositioningUnit {
     const MonitorResult plausibility = plausibility_monitor_.update(
         reading.position_valid, reading.position_m, static_cast<Real>(elapsed_us) * Real(1e-6),
         static_cast<Real>(resolution_nm_x32(params_.unit.sensor)) * Real(1e-9 / 32.0));
-    if (sensor.trip || plausibility.trip) raise(ErrorCode::position_sensor);
+    if (sensor.trip || plausibility.trip) {
+      raise(ErrorCode::position_sensor);
+      homing_.forget();  // counts may have been lost: the reference with them
+    }
     if (pressure.trip) raise(ErrorCode::supply_pressure_low);
     if (watchdog.trip) raise(ErrorCode::communication_watchdog);
     if (!t.estimate_finite) raise(ErrorCode::internal_software);
@@ -261,12 +273,16 @@ class PositioningUnit {
     t.halted = (plc_.controlword & cw::halt) != 0;
     const bool commissioning_mode = plc_.mode_of_operation == kModeCommissioning;
     if (state == DriveState::operation_enabled && mode_before_ != plc_.mode_of_operation) {
-      // A mode change while enabled: the routine stops, Profile Position starts from here.
+      // A mode change while enabled: the routine, a homing run and a record chain stop,
+      // the new mode starts from here.
       routine_.abort();
+      homing_.abort();
+      records_.abort();
       if (!commissioning_mode) hold_here();
     }
     mode_before_ = plc_.mode_of_operation;
     const bool start_bit = (plc_.controlword & cw::new_set_point) != 0;
+    const bool start_edge = start_bit && !start_bit_before_;
     if (state == DriveState::operation_enabled && commissioning_mode) {
       if (t.halted) routine_.abort();
       if (start_bit && !start_bit_before_ && !t.halted &&
@@ -274,15 +290,22 @@ class PositioningUnit {
         routine_.start(commissioning_config());
       }
     }
+    const bool start_fell = !start_bit && start_bit_before_;
     start_bit_before_ = start_bit;  // a bit held high while enabling starts nothing
     if (state == DriveState::operation_enabled && !commissioning_mode) {
-      const bool changed = pp_.step(plc_.controlword, move_request(), limits(), demand_.arrived());
-      if (t.halted) {
-        if (!was_halted_) demand_.brake(max_deceleration());
-      } else if (changed || was_halted_) {
-        start_move(pp_.active());
+      if (t.halted && !was_halted_) demand_.brake(max_deceleration());
+      if (plc_.mode_of_operation == kModeHoming) {
+        plan_homing(t, start_edge, start_fell);
+      } else if (plc_.mode_of_operation == kModeRecords) {
+        plan_records_start(t, start_edge, start_bit);
+      } else if (start_edge && (plc_.controlword & cw::relative) == 0 && homing_blocks()) {
+        raise(ErrorCode::homing_required);  // the set-point is not taken
+      } else {
+        const bool changed =
+            pp_.step(plc_.controlword, move_request(), limits(), demand_.arrived());
+        if (!t.halted && (changed || was_halted_)) start_move(pp_.active());
+        t.move_done = !t.halted && demand_.arrived() && !pp_.has_buffered();
       }
-      t.move_done = !t.halted && demand_.arrived() && !pp_.has_buffered();
     }
     was_halted_ = t.halted && state == DriveState::operation_enabled;
     if (law_drives(state)) {
@@ -298,9 +321,12 @@ class PositioningUnit {
     s_.e_dot_m_s = d.v_m_s - s_.v_est_m_s;
     s_.e_ddot_m_s2 = d.a_m_s2 - s_.a_est_m_s2;
 
+    // Searching for a fixed stop, the demand runs ahead of the blocked piston on purpose
+    // (the search has its own bound, homing.travel).
+    const bool searching = homing_.running() && plc_.mode_of_operation == kModeHoming;
     const MonitorResult following = following_monitor_.update(
-        law_drives(state) && !braking_fault_reaction(), s_.e_m, plc_.following_error_window_nm,
-        ms_to_us(plc_.following_error_timeout_ms), t.elapsed_us);
+        law_drives(state) && !braking_fault_reaction() && !searching, s_.e_m,
+        plc_.following_error_window_nm, ms_to_us(plc_.following_error_timeout_ms), t.elapsed_us);
     if (following.trip) {
       following_error_latched_ = true;
       raise(ErrorCode::following_error);
@@ -320,6 +346,14 @@ class PositioningUnit {
         state == DriveState::operation_enabled && (t.halted ? demand_.stopped() : reached);
     at_rest_ = rest_timer_.update(std::fabs(s_.v_est_m_s) <= kRestSpeed_m_s, t.elapsed_us,
                                   ms_to_us(plc_.position_window_time_ms));
+    // The chain hands over on this tick's target reached, so the next record's move starts
+    // from the next tick on.
+    if (state == DriveState::operation_enabled && plc_.mode_of_operation == kModeRecords &&
+        !t.halted) {
+      const PositionRecord* next =
+          records_.update(params_.records, target_reached_, m_to_nm(s_.y_est_m), t.elapsed_us);
+      if (next != nullptr) start_record(*next);
+    }
   }
 
   // 5 control: the law, guarded against NaN and limited to the valve range.
@@ -329,7 +363,11 @@ class PositioningUnit {
     if (new_fault_) sm_.enter_fault_reaction();
     // Every fault (raised in this tick or standing), disable and quick stop end the routine
     // before anything could step it.
-    if (new_fault_ || sm_.state() != DriveState::operation_enabled) routine_.abort();
+    if (new_fault_ || sm_.state() != DriveState::operation_enabled) {
+      routine_.abort();
+      homing_.abort();
+      records_.abort();
+    }
     if (commissioning_drives(sm_.state())) {
       t.u = commission_step(t);
     } else if (law_drives(sm_.state())) {
@@ -340,8 +378,12 @@ class PositioningUnit {
         raise(ErrorCode::internal_software);
         sm_.enter_fault_reaction();
       } else {
-        const Real lim = params_.unit.valve_limit;
+        const bool searching = homing_.running() && plc_.mode_of_operation == kModeHoming;
+        const Real lim = searching ? std::fmin(params_.unit.valve_limit,
+                                               static_cast<Real>(params_.homing.stop_command))
+                                   : params_.unit.valve_limit;
         t.u = s_.u_law > lim ? lim : (s_.u_law < -lim ? -lim : s_.u_law);
+        if (searching) search_step(t);
       }
     }
   }
@@ -449,6 +491,126 @@ class PositioningUnit {
     following_monitor_.reset();
     window_timer_.reset();
     following_error_latched_ = false;
+  }
+
+  // ---- homing (mode 6) and record select (mode -2) ---------------------------------------
+  // Absolute moves wait for a home (homing.required = 1 and not homed yet).
+  bool homing_blocks() const { return params_.homing.required != 0 && !homing_.homed(); }
+
+  // Bit 4's rising edge starts homing, its falling edge (or halt) interrupts it (CiA 402).
+  void plan_homing(TickContext& t, bool start_edge, bool start_fell) {
+    if (homing_.running() && (t.halted || start_fell)) {
+      homing_.abort();
+      if (!t.halted) demand_.brake(homing_deceleration());
+    } else if (start_edge && !t.halted && !homing_.running()) {
+      if (params_.homing.method == kHomingCurrentPosition) {
+        set_home();
+      } else {
+        MoveProfile<Real> profile;
+        profile.v_max_m_s =
+            um_to_m(static_cast<std::uint32_t>(params_.homing.search_velocity_um_s));
+        profile.a_max_m_s2 = homing_deceleration();
+        profile.d_max_m_s2 = profile.a_max_m_s2;
+        demand_.move_to(homing_.start_search(params_.homing, s_.y_est_m), profile);
+        window_timer_.reset();
+      }
+    }
+    t.move_done = !t.halted && demand_.arrived();
+  }
+  Real homing_deceleration() const {
+    return um_to_m(static_cast<std::uint32_t>(params_.homing.acceleration_um_s2));
+  }
+
+  // One tick of the fixed-stop search, after the law: at the stop the home is set, past
+  // the permitted travel (or no stop before the far target) the demand brakes.
+  void search_step(const TickContext& t) {
+    const HomingStatus status = homing_.update_search(s_.y_est_m, s_.v_est_m_s, s_.y_d_m, s_.u_law,
+                                                      demand_.arrived(), t.elapsed_us);
+    if (status == HomingStatus::attained) set_home();
+    if (status == HomingStatus::error) demand_.brake(homing_deceleration());
+  }
+
+  // position := homing offset here: the frame moves, the estimator and the demand follow
+  // at once (no jump for the law or the following error), Profile Position holds here.
+  void set_home() {
+    const std::int64_t here_nm = m_to_nm(s_.x_meas_m);
+    home_shift_nm_ += std::int64_t{params_.homing.offset_nm} - here_nm;
+    s_.x_meas_m = nm_to_m(params_.homing.offset_nm);
+    estimator_.reset(s_.x_meas_m);
+    s_.y_est_m = s_.x_meas_m;
+    s_.v_est_m_s = 0;
+    s_.a_est_m_s2 = 0;
+    hold_here();
+    homing_.attain_here();
+  }
+
+  // Bit 4's rising edge starts the chain at holding 17's record; halt interrupts it.
+  void plan_records_start(TickContext& t, bool start_edge, bool start_bit) {
+    if (t.halted) {
+      records_.abort();
+    } else if (start_edge && records_.status() != RecordStatus::running) {
+      records_ack_ = true;
+      const PositionRecord* first = records_.start(params_.records, plc_.record_number);
+      if (first != nullptr) start_record(*first);
+    }
+    if (!start_bit) records_ack_ = false;
+    t.move_done = !t.halted && demand_.arrived();
+  }
+
+  // A record's move, as a Profile Position set-point (relative to the preceding target).
+  void start_record(const PositionRecord& r) {
+    if (r.relative == 0 && homing_blocks()) {
+      records_.abort();
+      raise(ErrorCode::homing_required);
+      return;
+    }
+    const MoveRequest request{r.target_nm, static_cast<std::uint32_t>(r.velocity_um_s),
+                              static_cast<std::uint32_t>(r.acceleration_um_s2),
+                              static_cast<std::uint32_t>(r.deceleration_um_s2)};
+    const SetPoint point =
+        ProfilePosition::make_set_point(request, r.relative != 0, pp_.active().target_nm, limits());
+    pp_.command(point);
+    window_timer_.reset();
+    target_reached_ = false;
+    records_.began(m_to_nm(s_.y_est_m), point.target_nm);
+    start_move(point);
+  }
+
+  // Statusword bits 13/12/10 in homing, as CiA 402 defines them.
+  std::uint16_t homing_bits() const {
+    const std::uint16_t rest = at_rest_ ? sw::target_reached : 0;
+    switch (homing_.status()) {
+      case HomingStatus::not_started:
+        return sw::target_reached;
+      case HomingStatus::running:
+        return 0;
+      case HomingStatus::attained:
+        return static_cast<std::uint16_t>(sw::set_point_acknowledge | rest);
+      case HomingStatus::error:
+        return static_cast<std::uint16_t>(sw::following_error | rest);
+      case HomingStatus::interrupted:
+        return demand_.stopped() ? sw::target_reached : 0;
+    }
+    return 0;
+  }
+
+  // Record select: 12 acknowledges the start while bit 4 is high, 10 the chain's end (or a
+  // halt's stop), 13 a record that cannot run.
+  std::uint16_t record_bits() const {
+    std::uint16_t word = records_ack_ ? sw::set_point_acknowledge : 0;
+    if (pp_.limit_active()) word |= sw::internal_limit_active;
+    switch (records_.status()) {
+      case RecordStatus::idle:
+      case RecordStatus::done:
+        return static_cast<std::uint16_t>(word | sw::target_reached);
+      case RecordStatus::running:
+        return word;
+      case RecordStatus::error:
+        return static_cast<std::uint16_t>(word | sw::following_error | sw::target_reached);
+      case RecordStatus::interrupted:
+        return static_cast<std::uint16_t>(word | (demand_.stopped() ? sw::target_reached : 0));
+    }
+    return word;
   }
 
   // ---- commissioning (mode -1) ------------------------------------------------------------
@@ -623,7 +785,12 @@ class PositioningUnit {
       if (sm_.state() == DriveState::operation_enabled) word |= commissioning_bits();
       return word;
     }
-    if (sm_.state() == DriveState::operation_enabled) {
+    if (sm_.state() == DriveState::operation_enabled && plc_.mode_of_operation == kModeHoming) {
+      word |= homing_bits();
+    } else if (sm_.state() == DriveState::operation_enabled &&
+               plc_.mode_of_operation == kModeRecords) {
+      word |= record_bits();
+    } else if (sm_.state() == DriveState::operation_enabled) {
       if (target_reached_) word |= sw::target_reached;
       if (pp_.limit_active()) word |= sw::internal_limit_active;
       if (pp_.acknowledged()) word |= sw::set_point_acknowledge;
@@ -674,6 +841,10 @@ class PositioningUnit {
   bool start_bit_before_ = false;
   bool at_rest_ = false;
   bool model_refused_ = false;
+  Homing<Real> homing_{};
+  RecordSequencer records_{};
+  std::int64_t home_shift_nm_ = 0;  // position = sensor position + shift (homing)
+  bool records_ack_ = false;
 };
 
 }  // namespace servopneu::fw::unit

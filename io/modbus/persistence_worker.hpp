@@ -8,13 +8,16 @@
 #include <mutex>
 #include <thread>
 
+#include "firmware/unit/parameters/parameter_blob.hpp"
 #include "firmware/unit/parameters/parameter_store.hpp"
 
 namespace servopneu::io::modbus {
 
 class PersistenceWorker {
  public:
-  static constexpr std::size_t kCapacity = 4096;
+  // The unit's whole blob (6 bytes per parameter object: with the 64 position records it
+  // outgrew the 4096 bytes this once was, and every save stayed pending).
+  static constexpr std::size_t kCapacity = fw::unit::kParameterBlobSize<float>;
   enum class Job : std::uint8_t { none, save, load };
   struct Result {
     Job job = Job::none;

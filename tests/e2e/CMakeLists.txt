@@ -82,3 +82,12 @@ if(TARGET servopneu)
   set_tests_properties(e2e.commissioning_modbus PROPERTIES LABELS e2e TIMEOUT 300
                                                           RESOURCE_LOCK realtime)
 endif()
+if(TARGET servopneu)
+  # docs/plc.md's homing and records: fixed-stop homing, absolute moves, a chain of three
+  # records, persistence over a restart, and the walk-through script as written.
+  add_test(NAME e2e.plc_homing_records
+           COMMAND ${SERVOPNEU_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/plc_homing_records_test.py
+                   $<TARGET_FILE:servopneu> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(e2e.plc_homing_records PROPERTIES LABELS e2e TIMEOUT 300
+                                                         RESOURCE_LOCK realtime)
+endif()

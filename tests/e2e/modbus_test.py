@@ -101,7 +101,7 @@ class ServeTcp(unittest.TestCase):
         self.assertEqual(u.input(ERROR_CODE)[0], 0x8130)
 
     def test_illegal_address_and_value_get_exceptions_and_change_nothing(self):
-        r = self.client.read_holding_registers(5000, 1, slave=1)
+        r = self.client.read_holding_registers(5900, 1, slave=1)
         self.assertTrue(r.isError())
         self.assertEqual(r.exception_code, 2)
         r = self.client.read_input_registers(60000, 2, slave=1)
@@ -166,7 +166,7 @@ class ServeRtu(unittest.TestCase):
                 u = Unit(client)
                 u.wait(lambda sw: state_of(sw) == "switch_on_disabled", 3, "switch on disabled")
                 self.assertLess(abs(u.position_nm() - 100_000_000), 20_000)
-                r = client.read_holding_registers(5000, 1, slave=1)
+                r = client.read_holding_registers(5900, 1, slave=1)
                 self.assertEqual(r.exception_code, 2)
                 # A broadcast (unit id 0) changes no parameter: valve_null (holding
                 # 1400) stays 5 V. Nobody answers a broadcast, so pymodbus reports no reply.

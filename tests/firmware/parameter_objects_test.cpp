@@ -107,7 +107,7 @@ bool parameter_line(const std::string& line) {
   unsigned address = 0;
   in >> space >> address;
   return space == "holding" && address >= dict::holding::kUnit.first &&
-         address <= dict::holding::kCommissioning.last;
+         address <= dict::holding::kRecords.last;
 }
 
 TEST(ParameterObjects, AddressesMatchTheGoldenList) {

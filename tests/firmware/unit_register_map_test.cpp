@@ -44,8 +44,8 @@ TEST(RegisterMap, HoldingDefaultsAndWordOrder) {
 TEST(RegisterMap, IllegalAddresses) {
   UnitBench<> b;
   std::uint16_t r[125];
-  EXPECT_EQ(read_holding(b.unit, 17, 1, r), ModbusException::illegal_data_address);
-  EXPECT_EQ(read_holding(b.unit, 16, 2, r), ModbusException::illegal_data_address);  // runs off
+  EXPECT_EQ(read_holding(b.unit, 18, 1, r), ModbusException::illegal_data_address);
+  EXPECT_EQ(read_holding(b.unit, 17, 2, r), ModbusException::illegal_data_address);  // runs off
   EXPECT_EQ(read_holding(b.unit, 99, 1, r), ModbusException::illegal_data_address);
   EXPECT_EQ(read_holding(b.unit, 100, 2, r), ModbusException::illegal_data_address);  // 101 gap
   EXPECT_EQ(read_holding(b.unit, kParamEnd, 1, r), ModbusException::illegal_data_address);
@@ -54,9 +54,9 @@ TEST(RegisterMap, IllegalAddresses) {
   EXPECT_EQ(read_input(b.unit, 10, 10, r), ModbusException::illegal_data_address);
   EXPECT_EQ(read_input(b.unit, 99, 2, r), ModbusException::illegal_data_address);
   EXPECT_EQ(read_input(b.unit, 117, 2, r), ModbusException::illegal_data_address);
-  const std::uint16_t v[2] = {0, 0};
-  EXPECT_EQ(write_holding(b.unit, 17, 1, v), ModbusException::illegal_data_address);
-  EXPECT_EQ(write_holding(b.unit, 16, 2, v), ModbusException::illegal_data_address);
+  const std::uint16_t v[3] = {0, 0, 0};
+  EXPECT_EQ(write_holding(b.unit, 18, 1, v), ModbusException::illegal_data_address);
+  EXPECT_EQ(write_holding(b.unit, 16, 3, v), ModbusException::illegal_data_address);
   EXPECT_EQ(b.unit.plc().watchdog_ms, 0);  // nothing of the failed write applied
   // Every mapped read succeeds.
   EXPECT_EQ(read_holding(b.unit, kLongRun, 125, r), ModbusException::none);
@@ -281,7 +281,7 @@ TEST(RegisterMap, LawChoiceAndGainsThroughTheMapDriveTheLawBank) {
 
 TEST(RegisterMap, TableCoversEveryLawAndFitsTheAddressSpace) {
   EXPECT_GT(kParameterCount<float>, 200u);
-  EXPECT_LE(kParamEnd, blocks::kCommissioning.last + 1);
+  EXPECT_LE(kParamEnd, blocks::kRecords.last + 1);
   // Names are unique: the documentation and tools address rows by name.
   for (std::size_t i = 0; i < kParameterCount<float>; ++i) {
     for (std::size_t j = i + 1; j < kParameterCount<float>; ++j) {

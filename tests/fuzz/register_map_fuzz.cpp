@@ -44,12 +44,15 @@ int parameter_of(std::uint32_t addr) {
 // One past the last parameter object.
 constexpr std::uint32_t kParamEnd = kParameterTable<float>.back().address + 2u;
 
-// Every holding register, in address order (0-16, 100, then each parameter object).
+// The PLC objects' holding registers 0-17 (docs/plc.md), written out.
+constexpr std::uint32_t kPlcCount = 18;
+
+// Every holding register, in address order (0-17, 100, then each parameter object).
 std::vector<std::uint16_t> holding_image(Unit& unit) {
   std::vector<std::uint16_t> image;
   std::uint16_t r[125];
-  check(read_holding(unit, 0, 17, r) == ModbusException::none);
-  image.insert(image.end(), r, r + 17);
+  check(read_holding(unit, 0, kPlcCount, r) == ModbusException::none);
+  image.insert(image.end(), r, r + kPlcCount);
   check(read_holding(unit, 100, 1, r) == ModbusException::none);
   image.push_back(r[0]);
   for (const auto& d : kParameterTable<float>) {
@@ -60,10 +63,11 @@ std::vector<std::uint16_t> holding_image(Unit& unit) {
 }
 
 std::size_t image_index(std::uint32_t addr) {
-  if (addr < 17) return addr;
-  if (addr == 100) return 17;
+  if (addr < kPlcCount) return addr;
+  if (addr == 100) return kPlcCount;
   const int k = parameter_of(addr);
-  return 18 + 2 * static_cast<std::size_t>(k) + (addr - kParameterTable<float>[k].address);
+  return kPlcCount + 1 + 2 * static_cast<std::size_t>(k) +
+         (addr - kParameterTable<float>[k].address);
 }
 
 // The Modbus limits per request (V1.1b3 6.3, 6.4, 6.12), written out rather than taken
@@ -71,12 +75,12 @@ std::size_t image_index(std::uint32_t addr) {
 constexpr std::uint32_t kMaxRead = 125;
 constexpr std::uint32_t kMaxWrite = 123;
 
-// The documented maps (docs/plc.md): holding 0-16, 100 and two per parameter object;
+// The documented maps (docs/plc.md): holding 0-17, 100 and two per parameter object;
 // input 0-13 (PLC status), 100-117 (health), 200-232 (signals), 400-481 (fault
 // history) or 600-679 (commissioning), one block per request.
 bool holding_mapped(std::uint32_t addr, std::uint32_t count) {
   for (std::uint32_t a = addr; a < addr + count; ++a) {
-    const bool mapped = a < 17 || a == 100 || parameter_of(a) >= 0;
+    const bool mapped = a < kPlcCount || a == 100 || parameter_of(a) >= 0;
     if (!mapped) return false;
   }
   return true;
@@ -179,7 +183,7 @@ void exercise(Unit& unit, servopneu::test::FakeAxis& axis, const std::uint8_t* p
           for (std::size_t k = 0; k < before.size(); ++k) {
             const bool written = k >= image_index(request.address) &&
                                  k < image_index(request.address) + request.count;
-            if (!written && k != 17) check(before[k] == after[k]);
+            if (!written && k != kPlcCount) check(before[k] == after[k]);
           }
         }
       }
@@ -220,12 +224,12 @@ void exercise_limits() {
     request(0x03, base, count);
     request(0x03, end - count, count);
   }
-  for (const std::uint32_t count : {1u, 16u, 17u, 18u}) request(0x10, 0, count);
+  for (const std::uint32_t count : {1u, 17u, 18u, 19u}) request(0x10, 0, count);
   for (const std::uint32_t count : {13u, 14u, 15u}) request(0x04, 0, count);
   for (const std::uint32_t count : {17u, 18u, 19u}) request(0x04, 100, count);
   request(0x03, end - 1, 2);
   request(0x06, end, 0);
-  request(0x06, 17, 0);
+  request(0x06, 18, 0);
   request(0x06, base - 1, 0);
 }
 

@@ -100,7 +100,7 @@ TEST(ModbusServer, IllegalAddressesValuesAndFunctions) {
   Client c(rig.connect_client());
   ASSERT_TRUE(c);
   std::uint16_t r[130];
-  EXPECT_EQ(modbus_read_registers(c.get(), 17, 1, r), -1);
+  EXPECT_EQ(modbus_read_registers(c.get(), 18, 1, r), -1);
   EXPECT_EQ(errno, EMBXILADD);
   EXPECT_EQ(modbus_read_input_registers(c.get(), 50, 2, r), -1);
   EXPECT_EQ(errno, EMBXILADD);

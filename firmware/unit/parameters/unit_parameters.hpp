@@ -22,6 +22,8 @@
 #include "firmware/estimation/estimator_objects.hpp"
 #include "firmware/motion/demand_objects.hpp"
 #include "firmware/unit/axis_model_objects.hpp"
+#include "firmware/unit/homing_objects.hpp"
+#include "firmware/unit/record_objects.hpp"
 #include "firmware/unit/unit_config.hpp"
 #include "firmware/unit/unit_config_objects.hpp"
 
@@ -55,6 +57,10 @@ struct UnitParameters {
   // The axis as the unit knows it (data sheet, then commissioning); the unit copies its
   // model into law.product_smc.model, which has no objects of its own.
   AxisModelParams<Real> axis_model{};
+  // Homing (mode 6) and the position records (mode -2): persisted with the set, so the
+  // homing offset and the record table survive a restart.
+  HomingParams homing{};
+  RecordTable records{};
 };
 
 // The law selector block (holding 1500-): which law runs.
@@ -88,6 +94,8 @@ SERVOPNEU_PART(FuzzyPd, .law.fuzzy_pd);
 SERVOPNEU_PART(NeuralRbf, .law.neural_rbf);
 SERVOPNEU_PART(ProductSmc, .law.product_smc);
 SERVOPNEU_PART(AxisModel, .axis_model);
+SERVOPNEU_PART(Homing, .homing);
+SERVOPNEU_PART(Records, .records);
 #undef SERVOPNEU_PART
 }  // namespace parts
 
@@ -111,7 +119,9 @@ inline constexpr auto kParameterTable = [] {
       block_rows<P, parts::FuzzyPd, control::kFuzzyPdRows<Real>>(b::kFuzzyPd),
       block_rows<P, parts::NeuralRbf, control::kRbfRows<Real>>(b::kNeuralRbf),
       block_rows<P, parts::ProductSmc, control::kProductSmcRows<Real>>(b::kProductSmc),
-      block_rows<P, parts::AxisModel, kAxisModelRows<Real>>(b::kCommissioning));
+      block_rows<P, parts::AxisModel, kAxisModelRows<Real>>(b::kCommissioning),
+      block_rows<P, parts::Homing, kHomingRows>(b::kHoming),
+      block_rows<P, parts::Records, kRecordRows>(b::kRecords));
 }();
 
 template <typename Real>
@@ -162,7 +172,7 @@ bool parameters_valid(const UnitParameters<Real>& p) {
   }
   // The laws' own rules (firmware/control/), for every law, selected or not.
   return p.unit.soft_limit_min_nm < p.unit.soft_limit_max_nm && p.ssi.min_count < p.ssi.max_count &&
-         control::valid(law_with_axis_model(p));
+         valid(p.homing) && valid(p.records) && control::valid(law_with_axis_model(p));
 }
 
 }  // namespace servopneu::fw::unit

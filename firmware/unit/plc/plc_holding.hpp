@@ -1,5 +1,5 @@
 #pragma once
-// The PLC objects of holding registers 0-16 (docs/plc.md) <-> their register image, walked
+// The PLC objects of holding registers 0-17 (docs/plc.md) <-> their register image, walked
 // from kPlcObjects: each row's address, type and range, nothing by hand.
 #include <cstdint>
 

@@ -1,5 +1,5 @@
 #pragma once
-// The CiA 402 objects the PLC writes (holding registers 0-16, docs/plc.md), as the unit
+// The CiA 402 objects the PLC writes (holding registers 0-17, docs/plc.md), as the unit
 // holds them, and their dictionary rows. Defaults are what the unit uses until the PLC
 // writes them. A new PLC object is one field and one row of kPlcObjects (at the next free
 // offset of the plc block); the register map, docs/plc.md and the golden address list
@@ -12,14 +12,18 @@
 
 namespace servopneu::fw::unit {
 
-// Modes of operation (0x6060): CiA 402's Profile Position, and a manufacturer-specific
-// mode (the standard reserves the negative values for them) that runs the unit's
-// commissioning routine (docs/commissioning.md). Every other value is refused.
+// Modes of operation (0x6060): CiA 402's Profile Position and Homing, and two
+// manufacturer-specific modes (the standard reserves the negative values for them): the
+// unit's commissioning routine (docs/commissioning.md) and record select, which runs the
+// position records (docs/plc.md "Position records"). Every other value is refused.
 inline constexpr std::int16_t kModeProfilePosition = 1;
+inline constexpr std::int16_t kModeHoming = 6;
 inline constexpr std::int16_t kModeCommissioning = -1;
+inline constexpr std::int16_t kModeRecords = -2;
 
 constexpr bool mode_supported(double mode) {
-  return mode == kModeProfilePosition || mode == kModeCommissioning;
+  return mode == kModeProfilePosition || mode == kModeHoming || mode == kModeCommissioning ||
+         mode == kModeRecords;
 }
 
 struct PlcObjects {
@@ -34,6 +38,7 @@ struct PlcObjects {
   std::uint32_t following_error_window_nm = 20'000'000;   // 0x6065, 0 = check off
   std::uint16_t following_error_timeout_ms = 500;         // 0x6066
   std::uint16_t watchdog_ms = 0;                          // 0 = off
+  std::uint16_t record_number = 1;                        // mode -2: the record bit 4 starts
 };
 
 // One PLC object: its description, and its value as a number (exact in a double for every
@@ -74,9 +79,10 @@ inline constexpr PlcObjectRow kPlcObjects[] = {
                         "0x6040: the CiA 402 commands and Profile Position bits"),
      [](const PlcObjects& p) { return double(p.controlword); },
      [](PlcObjects& p, double v) { p.controlword = static_cast<std::uint16_t>(v); }},
-    {detail::plc_object(1, "mode_of_operation", dictionary::ObjectType::i16, "", kModeCommissioning,
-                        kModeProfilePosition, detail::kPlcDefaults.mode_of_operation,
-                        "0x6060: 1 = Profile Position, -1 = commissioning (0 refused)"),
+    {detail::plc_object(1, "mode_of_operation", dictionary::ObjectType::i16, "", kModeRecords,
+                        kModeHoming, detail::kPlcDefaults.mode_of_operation,
+                        "0x6060: 1 = Profile Position, 6 = Homing, -1 = commissioning, -2 = "
+                        "record select (others refused)"),
      [](const PlcObjects& p) { return double(p.mode_of_operation); },
      [](PlcObjects& p, double v) { p.mode_of_operation = static_cast<std::int16_t>(v); },
      &mode_supported},
@@ -126,6 +132,11 @@ inline constexpr PlcObjectRow kPlcObjects[] = {
                         "not locked out)"),
      [](const PlcObjects& p) { return double(p.watchdog_ms); },
      [](PlcObjects& p, double v) { p.watchdog_ms = static_cast<std::uint16_t>(v); }},
+    {detail::plc_object(17, "record_number", dictionary::ObjectType::u16, "", 1, 64,
+                        detail::kPlcDefaults.record_number,
+                        "mode -2: the position record (1-64) controlword bit 4 starts"),
+     [](const PlcObjects& p) { return double(p.record_number); },
+     [](PlcObjects& p, double v) { p.record_number = static_cast<std::uint16_t>(v); }},
 };
 
 inline constexpr std::size_t kPlcObjectCount = sizeof kPlcObjects / sizeof kPlcObjects[0];

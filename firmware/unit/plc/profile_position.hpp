@@ -93,6 +93,15 @@ class ProfilePosition {
     return changed;
   }
 
+  // A set-point from elsewhere (a position record) becomes the active one: target reached
+  // and relative records are then judged against it as against a PLC set-point.
+  void command(const SetPoint& point) {
+    active_ = point;
+    buffered_valid_ = false;
+    limit_active_ = point.clamped;
+    generation_ += 1;
+  }
+
   const SetPoint& active() const { return active_; }
   bool has_buffered() const { return buffered_valid_; }
   bool acknowledged() const { return acknowledged_; }  // statusword bit 12

@@ -43,7 +43,7 @@ inline constexpr std::uint16_t failed = 0x0200;   // | command
 }  // namespace param_status
 
 namespace regs {
-inline constexpr std::uint16_t kHoldingPlcCount = 17;  // 0..16
+inline constexpr std::uint16_t kHoldingPlcCount = 18;  // 0..17
 inline constexpr std::uint16_t kHoldingParamCommand = 100;
 inline constexpr std::uint16_t kMaxReadCount = 125;  // Modbus limits per request
 inline constexpr std::uint16_t kMaxWriteCount = 123;

@@ -1,5 +1,5 @@
 #pragma once
-// The Modbus register map (docs/plc.md: holding 0-16 and input 0-13 of the PLC interface,
+// The Modbus register map (docs/plc.md: holding 0-17 and input 0-13 of the PLC interface,
 // and the project's extensions: holding 100, the parameter objects' blocks from 1000,
 // input 100..), as pure
 // functions over a unit. Both the Modbus server and the operating window call these, so
@@ -26,7 +26,7 @@ namespace servopneu::fw::unit {
 
 namespace detail {
 
-// What a holding address is: one of the PLC objects 0-16, the parameter command 100, a
+// What a holding address is: one of the PLC objects 0-17, the parameter command 100, a
 // word of a parameter object (found by a binary search of the address-sorted table), or
 // nothing (exception 02: the gaps between objects and blocks are not mapped).
 enum class HoldingKind : std::uint8_t { none, plc, command, parameter };

@@ -29,6 +29,9 @@ enum class ErrorCode : std::uint16_t {
   no_motion = 0xFF06,
   axis_blocked = 0xFF07,
   pressure_sensors_swapped = 0xFF08,
+  // An absolute move (Profile Position or a record) while homing.required = 1 and the unit
+  // is not homed (docs/plc.md "Homing").
+  homing_required = 0xFF10,
 };
 
 // The unit's error code of a movement-test verdict, or none for a routine error that is
@@ -89,10 +92,12 @@ inline constexpr ErrorInfo kErrorCodes[] = {
      "internal software (NaN or infinity in the loop)", FaultReaction::immediate_safe_state,
      "NaN or infinity anywhere in the loop; it never reaches the valve", "bit 7 edge"},
 #define SERVOPNEU_INSTALLATION_FAULT(NAME)                                                      \
-  {ErrorCode::NAME, #NAME, commissioning::error_text(commissioning::CommissioningError::NAME), \
-   FaultReaction::immediate_safe_state,                                                         \
-   "the commissioning movement test (mode -1); latched: an enable in mode 1 faults again",     \
-   "bit 7 edge; the latch: a movement test passed in mode -1"}
+  {                                                                                             \
+    ErrorCode::NAME, #NAME, commissioning::error_text(commissioning::CommissioningError::NAME), \
+        FaultReaction::immediate_safe_state,                                                    \
+        "the commissioning movement test (mode -1); latched: an enable in mode 1 faults again", \
+        "bit 7 edge; the latch: a movement test passed in mode -1"                              \
+  }
     SERVOPNEU_INSTALLATION_FAULT(tubing_swapped),
     SERVOPNEU_INSTALLATION_FAULT(sensor_reversed),
     SERVOPNEU_INSTALLATION_FAULT(direction_reversed),
@@ -102,6 +107,11 @@ inline constexpr ErrorInfo kErrorCodes[] = {
     SERVOPNEU_INSTALLATION_FAULT(axis_blocked),
     SERVOPNEU_INSTALLATION_FAULT(pressure_sensors_swapped),
 #undef SERVOPNEU_INSTALLATION_FAULT
+    {ErrorCode::homing_required, "homing_required",
+     "absolute move refused: not homed (home in mode 6 first)", FaultReaction::immediate_safe_state,
+     "an absolute set-point or record while homing.required = 1 and the unit is not homed; the "
+     "move does not start",
+     "bit 7 edge; then home (mode 6) or move relatively"},
 };
 
 inline constexpr std::size_t kErrorCodeCount = sizeof kErrorCodes / sizeof kErrorCodes[0];
