@@ -47,6 +47,17 @@ if(SERVOPNEU_BUILD_TESTS AND SERVOPNEU_FIRMWARE_TARGET)
   add_test(NAME firmware_qemu_replay_cortex_m4
            COMMAND bash ${cm4}/run-qemu-replay.sh ${out}/cortex-m4-qemu
                    $<TARGET_FILE:firmware_replay_host>)
+  # The unit image: PositioningUnit<float> with its RTU slave, under qemu with the twin in
+  # the loop (run-qemu-unit.sh; pymodbus and mbpoll from Debian).
+  if(TARGET firmware_twin_bridge)
+    foreach(check parameters move figures)
+      add_test(NAME firmware_qemu_unit_${check}_cortex_m4
+               COMMAND bash ${cm4}/run-qemu-unit.sh ${check} ${out}/cortex-m4-unit-${check}
+                       $<TARGET_FILE:firmware_twin_bridge>)
+      set_tests_properties(firmware_qemu_unit_${check}_cortex_m4
+                           PROPERTIES TIMEOUT 900 LABELS firmware_target)
+    endforeach()
+  endif()
   # The scripts above fail, not skip, when a tool is missing; this proves it.
   add_test(NAME firmware_target_missing_tool_fails COMMAND bash ${cm4}/missing-tool-test.sh)
   set_tests_properties(firmware_headers_cortex_m4 firmware_image_cortex_m4

@@ -28,9 +28,9 @@ if "$ARM_NM" "$out/$name.elf" | awk '{print $NF}' | grep -E "$forbidden"; then
 fi
 "$ARM_SIZE" "$out/$name.elf" | tee "$out/$name.size"
 read -r text data _ < <(tail -1 "$out/$name.size")
-# .bss in the size report also holds the linker script's 16 KiB minimum-stack reservation.
+# .bss in the size report also holds the linker script's 24 KiB minimum-stack reservation.
 addr() { "$ARM_NM" "$out/$name.elf" | awk -v s="$1" '$3 == s {print "0x" $1}'; }
 # Static RAM: everything below the stack (.noinit, the parameter store's record, first).
 static_ram=$(($(addr _ebss) - 0x20000000))
 echo "build-image: flash $((text + data)) bytes of 1048576; RAM $static_ram bytes of static" \
-  "data (+ 16384 reserved for the stack) of 131072"
+  "data (+ 24576 reserved for the stack) of 131072"

@@ -16,6 +16,7 @@ arm_tool_package() {
     *g++ | *gcc) echo "gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib" ;;
     *size | *nm | *objdump) echo "binutils-arm-none-eabi" ;;
     qemu-system-arm) echo "qemu-system-arm" ;;
+    mbpoll) echo "mbpoll" ;;
     *) echo "the package providing $1" ;;
   esac
 }

@@ -10,11 +10,17 @@ of the lockstep sensor link (rtu_twin_bridge). Two checks:
               the image until target reached (statusword bit 10); the image's per-tick
               output is compared with the host build of the same unit fed the same readings.
 
-Both print the image's figures (SysTick cycles per tick and per served frame under
--icount shift=0: 1 ns per instruction, so instructions = cycles * 1000 / 168; stack
-high-water). Exit 0 when every check holds.
+  figures     the move again under -icount shift=0 (1 ns of virtual time per instruction,
+              so the image's SysTick cycles * 1000 / 168 are its instructions): instructions
+              per tick of the full unit and per served Modbus frame. icount runs the polling
+              image slowly (a Modbus request takes about a second), so the PLC polls gently.
 
-usage: qemu_unit.py parameters|move IMAGE.elf BRIDGE OUT_DIR
+Each prints the image's figures (stack high-water, SysTick cycles). Exit 0 when every
+check holds. The image for parameters/move is built with -DRTU_TIMING_BAUD=1200 (qemu
+passes pty bytes with main-loop latency, main_unit.cpp), for figures with the 19200-baud
+timing (under icount those gaps are microseconds of virtual time).
+
+usage: qemu_unit.py parameters|move|figures IMAGE.elf BRIDGE OUT_DIR
 """
 import json
 import os
@@ -22,11 +28,13 @@ import re
 import subprocess
 import sys
 import time
+import tty
 
 from pymodbus.client import ModbusSerialClient
+from pymodbus.exceptions import ModbusIOException
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "../../tests/e2e"))
-from serve_harness import TARGET_REACHED, Unit, signed32, state_of, words  # noqa: E402
+from serve_harness import SETPOINT_ACK, TARGET_REACHED, Unit, signed32, state_of, words  # noqa: E402
 
 MAX_VELOCITY = 1008  # holding 1008-1009, i32 um/s (docs/plc.md)
 PARAM_COMMAND = 100
@@ -34,13 +42,37 @@ CPU_HZ = 168e6
 TICK_BUDGET_CYCLES = 336000  # 2 ms at 168 MHz
 
 
-def start_qemu(image, out):
+class Repeating:
+    """The pymodbus client, repeating a request that got no reply at all (as a PLC does),
+    up to three times; exception replies are answers and are returned. Under qemu the
+    first exchange after the pty was opened anew is now and then lost."""
+
+    def __init__(self, client):
+        self.client = client
+        self.repeats = 0
+
+    def __getattr__(self, name):
+        fn = getattr(self.client, name)
+        if name not in ("read_input_registers", "read_holding_registers", "write_registers"):
+            return fn
+
+        def call(*args, **kwargs):
+            for _ in range(3):
+                r = fn(*args, **kwargs)
+                if not isinstance(r, ModbusIOException):
+                    return r
+                self.repeats += 1
+            return r
+        return call
+
+
+def start_qemu(image, out, icount):
     sock = os.path.join(out, "twin.sock")
     for f in (sock, os.path.join(out, "semihosting.txt")):
         if os.path.exists(f):
             os.remove(f)
     cmd = ["qemu-system-arm", "-M", "netduinoplus2", "-nographic", "-monitor", "none",
-           "-icount", "shift=0",
+           *(["-icount", "shift=0"] if icount else []),
            "-chardev", "pty,id=plc", "-serial", "chardev:plc",
            "-chardev", f"socket,id=twin,path={sock},server=on,wait=off",
            "-serial", "chardev:twin",
@@ -53,16 +85,40 @@ def start_qemu(image, out):
     if not m:
         qemu.kill()
         raise SystemExit(f"qemu_unit: no pty in qemu's first line: {line!r}")
-    return qemu, m.group(1), sock
+    # qemu drops what the UART sends while no one has the pty open, and notices an opened
+    # pty only on a 1 s timer: hold it open from here on, so that no reply is lost between
+    # mbpoll's runs, and give qemu that second.
+    # Raw at once: a fresh pty echoes, and the echo of a reply would reach the slave as bytes.
+    hold = os.open(m.group(1), os.O_RDWR | os.O_NOCTTY)
+    tty.setraw(hold)
+    time.sleep(1.5)
+    return qemu, m.group(1), sock, hold
 
 
-def mbpoll(pty, *args):
+def mbpoll(pty, *args, values=(), client=None):
+    """mbpoll on the pty: reads once, or writes `values` (they follow the device). The
+    pymodbus client, if given, lets go of the pty meanwhile: one master on the line."""
+    if client is not None:
+        client.close()
+    try:
+        return run_mbpoll(pty, *args, values=values)
+    finally:
+        if client is not None:
+            assert client.connect()
+
+
+def run_mbpoll(pty, *args, values=()):
     cmd = ["mbpoll", "-m", "rtu", "-b", "19200", "-P", "none", "-d", "8", "-s", "2",
-           "-a", "1", "-0", "-1", "-o", "2", *args, pty]
-    out = subprocess.run(cmd, capture_output=True, text=True, timeout=30)
-    if out.returncode != 0:
-        raise AssertionError(f"{' '.join(cmd)}: exit {out.returncode}\n{out.stdout}{out.stderr}")
-    return out.stdout
+           "-a", "1", "-0", "-1", "-o", "2", *args, pty, *map(str, values)]
+    # mbpoll does not repeat a request; a PLC does (pymodbus: retries=3). Under qemu a
+    # reply is now and then lost while mbpoll reconfigures the freshly opened pty.
+    for attempt in range(3):
+        out = subprocess.run(cmd, capture_output=True, text=True, timeout=30)
+        if out.returncode == 0:
+            return out.stdout
+        print(f"qemu_unit: mbpoll attempt {attempt + 1} failed: "
+              f"{(out.stdout + out.stderr).strip().splitlines()[-1:]}")
+    raise AssertionError(f"{' '.join(cmd)}: exit {out.returncode}\n{out.stdout}{out.stderr}")
 
 
 def mbpoll_value(text, ref):
@@ -73,17 +129,18 @@ def mbpoll_value(text, ref):
 
 def check_parameters(pty, client):
     u = Unit(client)
+    wait_for(u, lambda s: state_of(s) == "switch_on_disabled", "the first ticks")
     # mbpoll reads the statusword (input 0) and the position (input 2-3, i32).
-    sw = mbpoll_value(mbpoll(pty, "-t", "3", "-r", "0", "-c", "1"), 0)
+    sw = mbpoll_value(mbpoll(pty, "-t", "3", "-r", "0", "-c", "1", client=client), 0)
     assert state_of(sw) == "switch_on_disabled", f"statusword 0x{sw:04x}"
-    pos = mbpoll_value(mbpoll(pty, "-t", "3:int", "-B", "-r", "2", "-c", "1"), 2)
+    pos = mbpoll_value(mbpoll(pty, "-t", "3:int", "-B", "-r", "2", "-c", "1", client=client), 2)
     assert abs(pos - 100_000_000) < 20_000, pos
     print(f"qemu_unit: mbpoll: statusword 0x{sw:04x}, position {pos} nm")
     # A parameter: pymodbus writes it, mbpoll reads it back.
     default = signed32(*u.holding(MAX_VELOCITY, 2))
     u.write(MAX_VELOCITY, words(200_000))
-    assert mbpoll_value(mbpoll(pty, "-t", "4:int", "-B", "-r", str(MAX_VELOCITY), "-c", "1"),
-                        MAX_VELOCITY) == 200_000
+    assert mbpoll_value(mbpoll(pty, "-t", "4:int", "-B", "-r", str(MAX_VELOCITY), "-c", "1",
+                               client=client), MAX_VELOCITY) == 200_000
     # Out of range (1 .. 5000000): exception 03, the value stays.
     r = client.write_registers(MAX_VELOCITY, words(0), slave=1)
     assert r.isError() and getattr(r, "exception_code", None) == 3, r
@@ -99,12 +156,20 @@ def check_parameters(pty, client):
     print(f"qemu_unit: max_velocity {default} -> 200000 um/s, saved, defaults, loaded back")
     # mbpoll enables (controlword 6, 7, 15); parameters are then refused (03).
     for cw, state in ((6, "ready_to_switch_on"), (7, "switched_on"), (15, "operation_enabled")):
-        mbpoll(pty, "-t", "4", "-r", "0", str(cw))
-        u.wait(lambda s, want=state: state_of(s) == want, 5, state)
+        mbpoll(pty, "-t", "4", "-r", "0", values=[cw], client=client)
+        wait_for(u, lambda s, want=state: state_of(s) == want, state)
     r = client.write_registers(MAX_VELOCITY, words(250_000), slave=1)
     assert r.isError() and getattr(r, "exception_code", None) == 3, r
-    # An unknown function (08 diagnostics) through a raw frame: exception 01.
     print(f"qemu_unit: enabled by mbpoll, statusword 0x{u.statusword():04x}")
+
+
+def answering(client, timeout_s=60):
+    """Waits until the slave answers at all (qemu boots, the twin connects and ticks)."""
+    end = time.monotonic() + timeout_s
+    while time.monotonic() < end:
+        if not client.read_input_registers(0, 1, slave=1).isError():
+            return
+    raise AssertionError(f"the image did not answer on the pty within {timeout_s} s")
 
 
 def wait_command(u):
@@ -118,14 +183,30 @@ def wait_command(u):
     raise AssertionError("holding 100 never returned to idle")
 
 
+def wait_for(u, predicate, what, timeout_s=120):
+    """Lockstep under qemu runs some 70 ticks (0.14 s of the twin) per second of wall clock;
+    under icount a request takes about a second: poll gently, wait long."""
+    end = time.monotonic() + timeout_s
+    while time.monotonic() < end:
+        sw = u.statusword()
+        if predicate(sw):
+            return sw
+        time.sleep(0.2)
+    raise AssertionError(f"timed out waiting for {what}; statusword 0x{u.statusword():04x}")
+
+
 def check_move(client):
     u = Unit(client)
-    u.wait(lambda s: state_of(s) == "switch_on_disabled", 10, "switch on disabled")
-    u.enable()
-    u.send_set_point(150_000_000)
-    # Lockstep under qemu runs some 70 ticks (0.14 s of the twin) per second of wall clock.
-    sw = u.wait(lambda s: s & TARGET_REACHED, 60, "target reached")
-    pos = u.reached_position_nm()
+    wait_for(u, lambda s: state_of(s) == "switch_on_disabled", "switch on disabled")
+    for cw, state in ((6, "ready_to_switch_on"), (7, "switched_on"), (15, "operation_enabled")):
+        u.write(0, [cw])
+        wait_for(u, lambda s, want=state: state_of(s) == want, state)
+    u.write(2, words(150_000_000))
+    u.write(0, [0x1F])
+    wait_for(u, lambda s: s & SETPOINT_ACK, "set-point acknowledge")
+    u.write(0, [0x0F])
+    sw = wait_for(u, lambda s: not s & SETPOINT_ACK and s & TARGET_REACHED, "target reached")
+    pos = signed32(*u.input(2, 2))
     assert abs(pos - 150_000_000) <= 100_000, pos
     print(f"qemu_unit: move 100 -> 150 mm: target reached, statusword 0x{sw:04x}, "
           f"position {pos} nm")
@@ -138,21 +219,25 @@ def main():
     stop = os.path.join(out, "stop")
     if os.path.exists(stop):
         os.remove(stop)
-    qemu, pty, sock = start_qemu(image, out)
+    qemu, pty, sock, hold = start_qemu(image, out, icount=mode == "figures")
     bridge_proc = None
     ok = False
     try:
         bridge_proc = subprocess.Popen([bridge, sock, os.path.join(out, "trace.csv"), stop],
                                        stdout=subprocess.PIPE, text=True)
         client = ModbusSerialClient(port=pty, baudrate=19200, parity="N", stopbits=2, bytesize=8,
-                                    timeout=2)
+                                    timeout=5 if mode == "figures" else 2, retries=3,
+                                    retry_on_empty=True)
         assert client.connect(), f"cannot open {pty}"
+        client = Repeating(client)
+        answering(client)
         started = time.monotonic()
         if mode == "parameters":
             check_parameters(pty, client)
         else:
             check_move(client)
         client.close()
+        print(f"qemu_unit: requests repeated after no reply: {client.repeats}")
         plc_s = time.monotonic() - started
         open(stop, "w").close()
         summary_line, _ = bridge_proc.communicate(timeout=120)
@@ -168,6 +253,7 @@ def main():
             print(f"qemu_unit: qemu exit {qemu.returncode} (the image's exit through semihosting)")
             ok = False
     finally:
+        os.close(hold)
         for p in (bridge_proc, qemu):
             if p is not None and p.poll() is None:
                 p.kill()
@@ -200,13 +286,13 @@ def judge(mode, s):
     if img["crc_errors"] != 0 or img["frames_served"] == 0:
         print("qemu_unit: RTU: CRC errors or no frame served")
         ok = False
-    if mode == "move":
+    if mode in ("move", "figures"):
         # The same code on the same readings: the same statusword and DAC code every tick.
         if s["statusword_equal"] != s["ticks"] or s["dac_equal"] != s["ticks"]:
             print("qemu_unit: the image and the host build of the unit disagree (trace.csv)")
             ok = False
-        if not s["final_statusword"] & TARGET_REACHED:
-            print(f"qemu_unit: final statusword 0x{s['final_statusword']:04x} without bit 10")
+        if s["target_reached_ticks"] == 0:
+            print("qemu_unit: the image never reported target reached after the set-point")
             ok = False
     return ok
 

@@ -10,7 +10,7 @@ MEMORY
 }
 
 _estack = ORIGIN(RAM) + LENGTH(RAM);
-_min_stack_size = 16K;  /* the unit image peaks near 10 KiB (a parameter blob on the stack) */
+_min_stack_size = 24K;  /* the unit image peaked at 15236 bytes (holding-100 load: a parameter blob on the stack) */
 
 SECTIONS
 {

@@ -154,6 +154,10 @@ int run(int argc, char** argv) {
   long ticks = 0, dac_equal = 0, statusword_equal = 0, u_bit_equal = 0;
   double max_du = 0;
   std::uint16_t last_statusword = 0;
+  // Ticks with target reached (bit 10) after a set-point was acknowledged (bit 12) and
+  // released: the move's arrival as the image reports it.
+  bool acknowledged = false;
+  long reached_ticks = 0;
   const auto wall_start = std::chrono::steady_clock::now();
   for (; ticks < max_ticks; ++ticks) {
     if (ticks % 50 == 0 && std::filesystem::exists(stop_file)) break;
@@ -181,6 +185,9 @@ int run(int argc, char** argv) {
     u_bit_equal += a.u_bits == std::bit_cast<std::uint32_t>(host_u) ? 1 : 0;
     max_du = std::max(max_du, static_cast<double>(std::fabs(u - host_u)));
     last_statusword = a.statusword;
+    if ((a.statusword & (1u << 12)) != 0) acknowledged = true;
+    if (acknowledged && (a.statusword & (1u << 12)) == 0 && (a.statusword & (1u << 10)) != 0)
+      ++reached_ticks;
     trace << ticks << ',' << s.time_us * 1e-6 << ',' << axis.state().x_m << ',' << a.statusword
           << ',' << host.snapshot().statusword << ',' << u << ',' << host_u << ',' << a.dac_code
           << ',' << host_hal.dac_code() << '\n';
@@ -210,6 +217,7 @@ int run(int argc, char** argv) {
       {"u_bit_identical", u_bit_equal},
       {"max_abs_du", max_du},
       {"final_statusword", last_statusword},
+      {"target_reached_ticks", reached_ticks},
       {"final_position_m", axis.state().x_m},
       {"link_errors", link.errors()},
       {"image",
