@@ -17,5 +17,7 @@ foreach(source ${bench_sources})
   endif()
   # Benches see the whole tree (bench/ may time targets/cortex-m4's workloads).
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  # Benches that load the repository's scenarios find them here.
+  target_compile_definitions(${name} PRIVATE SERVOPNEU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(${name} PRIVATE ${layer} benchmark::benchmark servopneu_warnings)
 endforeach()

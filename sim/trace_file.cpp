@@ -7,15 +7,24 @@
 
 namespace servopneu::sim {
 
-TraceFile::TraceFile(std::string path, std::vector<std::string> columns)
-    : TraceSink(std::move(columns)), file_(std::move(path)) {
+TraceFile::TraceFile(std::string path, std::vector<std::string> columns, std::size_t memory_values)
+    : TraceSink(std::move(columns)), memory_values_(memory_values), file_(std::move(path)) {
   buffer_.reserve(kBufferBytes + 4096);
   append_csv_header(buffer_, this->columns());
 }
 
 void TraceFile::append_row(const double* values) {
-  append_csv_row(buffer_, values, columns().size());
+  const std::size_t width = columns().size();
+  append_csv_row(buffer_, values, width);
   ++rows_;
+  if (!spilled_) {
+    if (values_.size() + width <= memory_values_) {
+      values_.insert(values_.end(), values, values + width);
+    } else {
+      spilled_ = true;
+      values_ = std::vector<double>();
+    }
+  }
   if (buffer_.size() >= kBufferBytes) flush();
 }
 
@@ -30,6 +39,15 @@ void TraceFile::commit() {
 }
 
 void TraceFile::for_each_row(const std::function<void(const double* row)>& f) const {
+  if (spilled_) {
+    for_each_row_from_file(f);
+    return;
+  }
+  const std::size_t width = columns().size();
+  for (std::size_t r = 0; r < rows_; ++r) f(values_.data() + r * width);
+}
+
+void TraceFile::for_each_row_from_file(const std::function<void(const double* row)>& f) const {
   flush();
   std::ifstream in(file_.temporary_path(), std::ios::binary);
   const auto fail = [this](const std::string& what) {

@@ -40,10 +40,13 @@ class TraceFileTest : public ::testing::Test {
     return summary;
   }
 
-  void expect_same_as_in_memory(const Scenario& scenario) {
+  // memory_values: the streamed trace's in-memory copy; a small one makes the figures read
+  // the rows back from the file.
+  void expect_same_as_in_memory(const Scenario& scenario,
+                                std::size_t memory_values = TraceFile::kMemoryValues) {
     const RunResult in_memory = run_scenario(scenario);
     const fs::path path = dir_ / "trace.csv";
-    TraceFile streamed(path.string(), trace_columns(scenario));
+    TraceFile streamed(path.string(), trace_columns(scenario), memory_values);
     const nlohmann::json summary = run_scenario(scenario, streamed);
     streamed.commit();
     EXPECT_EQ(streamed.rows(), in_memory.trace.rows());
@@ -60,9 +63,12 @@ TEST_F(TraceFileTest, AnOpenLoopRunStreamsTheSameTraceAndSummary) {
 }
 
 TEST_F(TraceFileTest, AClosedLoopRunStreamsTheSameTraceSummaryAndMetrics) {
-  // Long enough for the rows to pass through the write buffer several times.
-  expect_same_as_in_memory(load_scenario(
-      std::string(SERVOPNEU_SOURCE_DIR) + "/scenarios/thesis/fig9_10.toml", {"run.duration_s=12"}));
+  // Long enough for the rows to pass through the write buffer several times; once with the
+  // rows kept in memory, once read back from the file beyond the first 1000 values.
+  const Scenario scenario = load_scenario(
+      std::string(SERVOPNEU_SOURCE_DIR) + "/scenarios/thesis/fig9_10.toml", {"run.duration_s=12"});
+  expect_same_as_in_memory(scenario);
+  expect_same_as_in_memory(scenario, 1000);
 }
 
 TEST_F(TraceFileTest, AnUncommittedTraceLeavesNothing) {
