@@ -139,10 +139,10 @@ int main() {
     std::printf("  long / fixed: %.2fx faster\n", fixed.cpu_s / fast.cpu_s);
     for (const double tol : {1e-8, 1e-7, 1e-6, 1e-5}) {
       const Run r = best_of(sc, axis(sc, IntegratorMode::fast, true, 0.0, tol), 3);
-      std::printf("  long steps at tolerance %g: %8.0f x real time  max |x - x_ref| %6.3f um"
-                  "  (%ld long, %ld refused)\n",
-                  tol, sc.duration_s / r.cpu_s, max_error_um(r, truth), r.long_taken,
-                  r.long_refused);
+      std::printf(
+          "  long steps at tolerance %g: %8.0f x real time  max |x - x_ref| %6.3f um"
+          "  (%ld long, %ld refused)\n",
+          tol, sc.duration_s / r.cpu_s, max_error_um(r, truth), r.long_taken, r.long_refused);
     }
   }
   return 0;
