@@ -44,5 +44,6 @@ if(TARGET servopneu)
 endif()
 
 if(SERVOPNEU_BUILD_TESTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/CMakeLists.txt)
+  enable_testing()  # python/ comes before the top level's enable_testing()
   add_subdirectory(tests)
 endif()
