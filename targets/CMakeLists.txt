@@ -54,8 +54,10 @@ if(SERVOPNEU_BUILD_TESTS AND SERVOPNEU_FIRMWARE_TARGET)
       add_test(NAME firmware_qemu_unit_${check}_cortex_m4
                COMMAND bash ${cm4}/run-qemu-unit.sh ${check} ${out}/cortex-m4-unit-${check}
                        $<TARGET_FILE:firmware_twin_bridge>)
+      # RESOURCE_LOCK: the pty link under qemu times its silences; beside the real-time
+      # tests on two cores the PLC script saw split frames.
       set_tests_properties(firmware_qemu_unit_${check}_cortex_m4
-                           PROPERTIES TIMEOUT 900 LABELS firmware_target)
+                           PROPERTIES TIMEOUT 900 LABELS firmware_target RESOURCE_LOCK realtime)
     endforeach()
   endif()
   # The scripts above fail, not skip, when a tool is missing; this proves it.

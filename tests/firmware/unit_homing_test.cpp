@@ -36,26 +36,11 @@ struct StopBench : UnitBench<> {
   double stop_min_m = -1;
   double stop_max_m = 10;
   double max_abs_u = 0;
-  void tick() {
+  void tick() override {
     UnitBench<>::tick();
     if (axis.x_m < stop_min_m) axis.x_m = stop_min_m, axis.v_m_s = 0;
     if (axis.x_m > stop_max_m) axis.x_m = stop_max_m, axis.v_m_s = 0;
     max_abs_u = std::fmax(max_abs_u, std::fabs(axis.u()));
-  }
-  template <typename Pred>
-  bool until(Pred pred, int max_ms) {
-    for (int i = 0; i < max_ms / 2; ++i) {
-      tick();
-      if (pred()) return true;
-    }
-    return false;
-  }
-  void ticks(int ms) {
-    for (int i = 0; i < ms / 2; ++i) tick();
-  }
-  void cw(std::uint16_t word) {
-    write(0, {word});
-    tick();
   }
   std::int32_t input32(std::uint16_t addr) {
     std::uint16_t r[2];
@@ -77,10 +62,10 @@ struct StopBench : UnitBench<> {
     EXPECT_EQ(write32(param("homing.offset"), offset_nm), ModbusException::none);
     if (!enable()) return false;
     EXPECT_EQ(mode(6), ModbusException::none);
-    cw(0x0F);
-    cw(0x1F);
-    const bool ended = until([&] { return (statusword() & 0x3000) != 0; }, max_ms);
-    cw(0x0F);
+    controlword(0x0F);
+    controlword(0x1F);
+    const bool ended = run_until([&] { return (statusword() & 0x3000) != 0; }, max_ms);
+    controlword(0x0F);
     return ended && (statusword() & sw::set_point_acknowledge) != 0;
   }
 };
@@ -88,7 +73,7 @@ struct StopBench : UnitBench<> {
 TEST(UnitHoming, Method37SetsThePositionToTheOffsetWhereThePistonIs) {
   StopBench b;
   ASSERT_TRUE(b.home(37, 50'000'000));
-  b.ticks(100);
+  b.run_ms(100);
   EXPECT_NEAR(b.position_nm(), 50'000'000, 20'000);  // two counts of the 10 um encoder
   EXPECT_NEAR(b.axis.x_m, 0.100, 30e-6);             // the piston did not move
   EXPECT_EQ(b.mode_bits(), sw::set_point_acknowledge | sw::target_reached);  // 0/1/1
@@ -97,7 +82,7 @@ TEST(UnitHoming, Method37SetsThePositionToTheOffsetWhereThePistonIs) {
   ASSERT_EQ(b.mode(1), ModbusException::none);
   b.tick();
   b.move(60'000'000);
-  ASSERT_TRUE(b.until([&] { return b.status(sw::target_reached); }, 5000));
+  ASSERT_TRUE(b.run_until([&] { return b.status(sw::target_reached); }, 5000));
   EXPECT_NEAR(b.axis.x_m, 0.110, 30e-6);
   EXPECT_NEAR(b.position_nm(), 60'000'000, 20'000);
 }
@@ -108,10 +93,10 @@ TEST(UnitHoming, NotStartedShowsBit10AndRunningShowsNone) {
   ASSERT_EQ(b.write32(param("homing.method"), -17), ModbusException::none);
   ASSERT_TRUE(b.enable());
   ASSERT_EQ(b.mode(6), ModbusException::none);
-  b.ticks(20);
+  b.run_ms(20);
   EXPECT_EQ(b.mode_bits(), sw::target_reached);  // 0/0/1 not started
-  b.cw(0x1F);
-  b.ticks(100);
+  b.controlword(0x1F);
+  b.run_ms(100);
   EXPECT_EQ(b.mode_bits(), 0);  // 0/0/0 in progress
 }
 
@@ -122,7 +107,7 @@ TEST(UnitHoming, FixedStopNegativeFindsTheStopGentlyAndSetsTheOffset) {
             ModbusException::none);
   ASSERT_TRUE(b.home(-17, 0));
   EXPECT_NEAR(b.axis.x_m, 0.080, 1e-6);  // against the stop
-  b.ticks(200);
+  b.run_ms(200);
   EXPECT_NEAR(b.position_nm(), 0, 20'000);
   EXPECT_LE(b.max_abs_u, 0.1 + 1e-3);  // the command stayed at the low bound
   EXPECT_EQ(b.mode_bits(), sw::set_point_acknowledge | sw::target_reached);
@@ -130,7 +115,7 @@ TEST(UnitHoming, FixedStopNegativeFindsTheStopGentlyAndSetsTheOffset) {
   ASSERT_EQ(b.mode(1), ModbusException::none);
   b.tick();
   b.move(20'000'000);
-  ASSERT_TRUE(b.until([&] { return b.status(sw::target_reached); }, 5000));
+  ASSERT_TRUE(b.run_until([&] { return b.status(sw::target_reached); }, 5000));
   EXPECT_NEAR(b.axis.x_m, 0.100, 30e-6);
 }
 
@@ -141,7 +126,7 @@ TEST(UnitHoming, FixedStopPositiveGoesTheOtherWay) {
   ASSERT_EQ(b.write32(param("homing.stop_lag"), 1'000'000'000), ModbusException::none);
   ASSERT_TRUE(b.home(-18, 200'000'000));
   EXPECT_NEAR(b.axis.x_m, 0.130, 1e-6);
-  b.ticks(200);
+  b.run_ms(200);
   EXPECT_NEAR(b.position_nm(), 200'000'000, 20'000);
 }
 
@@ -150,7 +135,7 @@ TEST(UnitHoming, NoStopWithinThePermittedTravelIsAHomingError) {
   ASSERT_EQ(b.write32(param("homing.travel"), 10'000'000), ModbusException::none);
   EXPECT_FALSE(b.home(-17, 0, 10000));
   EXPECT_TRUE(b.status(sw::following_error));  // bit 13: homing error
-  b.ticks(500);
+  b.run_ms(500);
   EXPECT_EQ(b.mode_bits(), sw::following_error | sw::target_reached);  // 1/0/1 at rest
   EXPECT_FALSE(b.unit.homing().homed());
   EXPECT_GT(b.axis.x_m, 0.100 - 0.012);  // it stopped near the travel's end
@@ -164,16 +149,16 @@ TEST(UnitHoming, HaltBit4DownAndQuickStopInterruptTheSearch) {
     ASSERT_EQ(b.write32(param("homing.method"), -17), ModbusException::none);
     ASSERT_TRUE(b.enable());
     ASSERT_EQ(b.mode(6), ModbusException::none);
-    b.cw(0x1F);
-    b.ticks(500);
+    b.controlword(0x1F);
+    b.run_ms(500);
     ASSERT_TRUE(b.unit.homing().running());
     const std::uint16_t word = how == 0 ? 0x11F : (how == 1 ? 0x0F : 0x02);
-    b.cw(word);
-    b.ticks(1000);
+    b.controlword(word);
+    b.run_ms(1000);
     EXPECT_EQ(b.unit.homing().status(), unit::HomingStatus::interrupted) << how;
     EXPECT_FALSE(b.unit.homing().homed()) << how;
     const double here = b.axis.x_m;
-    b.ticks(1000);
+    b.run_ms(1000);
     EXPECT_NEAR(b.axis.x_m, here, 1e-4) << how;  // stopped, far from the stop
     EXPECT_GT(b.axis.x_m, 0.080) << how;
     if (how < 2) {
@@ -187,28 +172,28 @@ TEST(UnitHoming, AbsoluteMovesFaultUntilHomedWhenRequired) {
   ASSERT_EQ(b.write32(param("homing.required"), 1), ModbusException::none);
   ASSERT_TRUE(b.enable());
   b.move(120'000'000);
-  b.ticks(200);
+  b.run_ms(200);
   EXPECT_EQ(b.error_code(), 0xFF10);
   EXPECT_TRUE(b.status(sw::fault));
   EXPECT_NEAR(b.axis.x_m, 0.100, 1e-4);  // the move never started
   // Relative moves are allowed: reset, enable, +5 mm.
-  b.cw(0x00);
-  b.cw(0x80);
-  b.cw(0x00);
+  b.controlword(0x00);
+  b.controlword(0x80);
+  b.controlword(0x00);
   ASSERT_TRUE(b.enable());
   b.move(5'000'000, 0x40);
-  ASSERT_TRUE(b.until([&] { return b.status(sw::target_reached); }, 5000));
+  ASSERT_TRUE(b.run_until([&] { return b.status(sw::target_reached); }, 5000));
   EXPECT_NEAR(b.axis.x_m, 0.105, 30e-6);
   // Homed (37 here, offset 0), the absolute move runs.
   ASSERT_EQ(b.mode(6), ModbusException::none);
-  b.cw(0x0F);
-  b.cw(0x1F);
-  b.cw(0x0F);
+  b.controlword(0x0F);
+  b.controlword(0x1F);
+  b.controlword(0x0F);
   ASSERT_TRUE(b.unit.homing().homed());
   ASSERT_EQ(b.mode(1), ModbusException::none);
   b.tick();
   b.move(10'000'000);
-  ASSERT_TRUE(b.until([&] { return b.status(sw::target_reached); }, 5000));
+  ASSERT_TRUE(b.run_until([&] { return b.status(sw::target_reached); }, 5000));
   // The home took the reading's count (10 um) where the piston was: 10 mm beyond it.
   EXPECT_NEAR(b.axis.x_m, 0.115, 45e-6);
   EXPECT_EQ(b.error_code(), 0);
@@ -218,7 +203,7 @@ TEST(UnitHoming, WithoutTheRequirementAbsoluteMovesRunInThePowerUpFrame) {
   StopBench b;  // homing.required defaults to 0
   ASSERT_TRUE(b.enable());
   b.move(120'000'000);
-  ASSERT_TRUE(b.until([&] { return b.status(sw::target_reached); }, 5000));
+  ASSERT_TRUE(b.run_until([&] { return b.status(sw::target_reached); }, 5000));
   EXPECT_NEAR(b.axis.x_m, 0.120, 30e-6);
 }
 
@@ -227,7 +212,7 @@ TEST(UnitHoming, ASensorFaultForgetsTheHome) {
   ASSERT_TRUE(b.home(37, 0));
   ASSERT_TRUE(b.unit.homing().homed());
   b.axis.illegal_transitions = 1000;
-  b.ticks(20);
+  b.run_ms(20);
   EXPECT_TRUE(b.status(sw::fault));
   EXPECT_FALSE(b.unit.homing().homed());
 }

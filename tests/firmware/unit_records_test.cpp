@@ -31,26 +31,11 @@ std::uint16_t field(int record, const char* name) {
 struct RecordBench : UnitBench<> {
   std::vector<std::int32_t> targets_seen;  // each new active target, in order
   double max_x_m = 0;
-  void tick() {
+  void tick() override {
     UnitBench<>::tick();
     const std::int32_t t = unit.snapshot().target_nm;
     if (targets_seen.empty() || targets_seen.back() != t) targets_seen.push_back(t);
     max_x_m = std::fmax(max_x_m, axis.x_m);
-  }
-  template <typename Pred>
-  bool until(Pred pred, int max_ms) {
-    for (int i = 0; i < max_ms / 2; ++i) {
-      tick();
-      if (pred()) return true;
-    }
-    return false;
-  }
-  void ticks(int ms) {
-    for (int i = 0; i < ms / 2; ++i) tick();
-  }
-  void cw(std::uint16_t word) {
-    write(0, {word});
-    tick();
   }
   void set(int record, const char* name, std::int32_t value) {
     ASSERT_EQ(write32(field(record, name), value), ModbusException::none) << record << name;
@@ -59,10 +44,10 @@ struct RecordBench : UnitBench<> {
   void start(std::uint16_t number) {
     ASSERT_EQ(write(1, {static_cast<std::uint16_t>(-2)}), ModbusException::none);
     ASSERT_EQ(write(17, {number}), ModbusException::none);
-    cw(0x0F);
-    cw(0x1F);
+    controlword(0x0F);
+    controlword(0x1F);
     EXPECT_TRUE(status(sw::set_point_acknowledge));
-    cw(0x0F);
+    controlword(0x0F);
     EXPECT_FALSE(status(sw::set_point_acknowledge));
   }
 };
@@ -95,7 +80,7 @@ TEST(UnitRecords, AChainOfThreeRecordsRunsToItsEnd) {
   ASSERT_TRUE(b.enable());
   b.start(1);
   EXPECT_FALSE(b.status(sw::target_reached));  // running: bit 10 low
-  ASSERT_TRUE(b.until([&] { return b.status(sw::target_reached); }, 10000));
+  ASSERT_TRUE(b.run_until([&] { return b.status(sw::target_reached); }, 10000));
   EXPECT_EQ(b.unit.records().status(), unit::RecordStatus::done);
   EXPECT_EQ(b.unit.records().number(), 3);
   EXPECT_EQ(b.unit.records().started_count(), 3u);
@@ -115,7 +100,7 @@ TEST(UnitRecords, TheDwellHoldsTheNextRecordBack) {
   b.set(2, "target", 100'000'000);
   ASSERT_TRUE(b.enable());
   b.start(1);
-  ASSERT_TRUE(b.until([&] { return b.unit.snapshot().target_nm == 100'000'000; }, 10000));
+  ASSERT_TRUE(b.run_until([&] { return b.unit.snapshot().target_nm == 100'000'000; }, 10000));
   // The unit has been at 110 mm for the dwell before record 2's target came.
   EXPECT_NEAR(b.axis.x_m, 0.110, 50e-6);
   EXPECT_EQ(b.unit.records().number(), 2);
@@ -137,7 +122,7 @@ TEST(UnitRecords, AfterATimeAndAtAPositionHandOverBeforeTheTarget) {
   b.set(3, "target", 120'000'000);
   ASSERT_TRUE(b.enable());
   b.start(1);
-  ASSERT_TRUE(b.until([&] { return b.status(sw::target_reached); }, 10000));
+  ASSERT_TRUE(b.run_until([&] { return b.status(sw::target_reached); }, 10000));
   EXPECT_NEAR(b.axis.x_m, 0.120, 30e-6);
   EXPECT_LT(b.max_x_m, 0.160);  // record 1 never reached 180 mm
   EXPECT_GT(b.max_x_m, 0.129);
@@ -149,17 +134,17 @@ TEST(UnitRecords, AForceRecordOrAnEmptyChainEndAreReported) {
   b.set(5, "mode", 1);  // force: reserved
   ASSERT_TRUE(b.enable());
   b.start(5);
-  b.ticks(50);
+  b.run_ms(50);
   EXPECT_EQ(b.unit.records().status(), unit::RecordStatus::error);
   EXPECT_TRUE(b.status(sw::following_error | sw::target_reached));  // 1/0/1
   EXPECT_NEAR(b.axis.x_m, 0.100, 1e-4);
   // A chain that leads into it runs its first record, then stops with the error.
-  b.cw(0x06);
+  b.controlword(0x06);
   b.set(4, "target", 110'000'000);
   b.set(4, "next", 5);
   ASSERT_TRUE(b.enable());
   b.start(4);
-  ASSERT_TRUE(b.until([&] { return b.status(sw::following_error); }, 5000));
+  ASSERT_TRUE(b.run_until([&] { return b.status(sw::following_error); }, 5000));
   EXPECT_NEAR(b.axis.x_m, 0.110, 1e-4);
 }
 
@@ -171,14 +156,14 @@ TEST(UnitRecords, HaltInterruptsTheChain) {
   b.set(2, "target", 100'000'000);
   ASSERT_TRUE(b.enable());
   b.start(1);
-  b.ticks(300);
-  b.cw(0x10F);
-  ASSERT_TRUE(b.until([&] { return b.status(sw::target_reached); }, 2000));
+  b.run_ms(300);
+  b.controlword(0x10F);
+  ASSERT_TRUE(b.run_until([&] { return b.status(sw::target_reached); }, 2000));
   EXPECT_EQ(b.unit.records().status(), unit::RecordStatus::interrupted);
-  b.ticks(300);  // the piston settles at the braked demand
+  b.run_ms(300);  // the piston settles at the braked demand
   const double here = b.axis.x_m;
-  b.cw(0x0F);  // release: the chain does not resume
-  b.ticks(1000);
+  b.controlword(0x0F);  // release: the chain does not resume
+  b.run_ms(1000);
   EXPECT_NEAR(b.axis.x_m, here, 1e-4);
   EXPECT_LT(here, 0.150);
 }
@@ -193,19 +178,19 @@ TEST(UnitRecords, AnAbsoluteRecordFaultsUntilHomedWhenRequired) {
   ASSERT_TRUE(b.enable());
   ASSERT_EQ(b.write(1, {static_cast<std::uint16_t>(-2)}), ModbusException::none);
   ASSERT_EQ(b.write(17, {1}), ModbusException::none);
-  b.cw(0x0F);
-  b.cw(0x1F);
-  b.cw(0x0F);
-  b.ticks(100);
+  b.controlword(0x0F);
+  b.controlword(0x1F);
+  b.controlword(0x0F);
+  b.run_ms(100);
   EXPECT_TRUE(b.status(sw::fault));
   EXPECT_EQ(b.unit.snapshot().error_code, unit::ErrorCode::homing_required);
   EXPECT_NEAR(b.axis.x_m, 0.100, 1e-4);
-  b.cw(0x00);
-  b.cw(0x80);
-  b.cw(0x00);
+  b.controlword(0x00);
+  b.controlword(0x80);
+  b.controlword(0x00);
   ASSERT_TRUE(b.enable());
   b.start(2);  // relative: allowed
-  ASSERT_TRUE(b.until([&] { return b.status(sw::target_reached); }, 5000));
+  ASSERT_TRUE(b.run_until([&] { return b.status(sw::target_reached); }, 5000));
   EXPECT_NEAR(b.axis.x_m, 0.110, 30e-6);
 }
 

@@ -14,8 +14,8 @@
 #include "firmware/drivers/pressure_adc.hpp"
 #include "firmware/drivers/valve_dac.hpp"
 #include "firmware/hal.hpp"
-#include "firmware/unit/positioning_unit.hpp"
 #include "firmware/unit/plc/register_map.hpp"
+#include "firmware/unit/positioning_unit.hpp"
 
 namespace servopneu::test {
 
@@ -120,8 +120,11 @@ struct UnitBench {
   Unit unit;
 
   UnitBench() { tune_for_bench(unit.law()); }
+  virtual ~UnitBench() = default;
 
-  void tick() {
+  // A bench that watches or constrains the axis each tick (end stops, a record of the
+  // targets) overrides this; run_ms, run_until and controlword then tick through it.
+  virtual void tick() {
     unit.tick(axis);
     axis.advance();
   }
