@@ -203,9 +203,9 @@ void add_plant_keys(std::vector<KeySpec>& keys) {
   // After the friction keys (keys apply in table order): a twin whose seals rub more or less
   // than the preset the unit was set up for. Reads back as 1: the scaled forces are what the
   // keys above then show.
-  KeySpec friction_scale = number_key("friction.scale", "-",
-                                      "multiplies friction.static_n, coulomb_n and viscous_n_s_per_m",
-                                      0, 100, nullptr);
+  KeySpec friction_scale =
+      number_key("friction.scale", "-",
+                 "multiplies friction.static_n, coulomb_n and viscous_n_s_per_m", 0, 100, nullptr);
   friction_scale.apply = [](Scenario& s, const KeyValue& v) {
     s.axis.friction.static_n *= v.number;
     s.axis.friction.coulomb_n *= v.number;
@@ -222,6 +222,10 @@ void add_plant_keys(std::vector<KeySpec>& keys) {
   num(
       "integrator.fast_step_s", "s", "step of the fast mode", 0, 1e-3,
       [](Scenario& s) -> double& { return s.axis.integrator.fast_step_s; }, true);
+  keys.push_back(
+      bool_key("integrator.long_steps",
+               "fast mode: try each tick in long steps checked by an error estimate (docs/twin.md)",
+               [](Scenario& s) -> bool& { return s.axis.integrator.long_steps; }));
   num("integrator.reference_tolerance", "", "relative tolerance of the reference mode", 1e-14, 1e-3,
       [](Scenario& s) -> double& { return s.axis.integrator.reference_tolerance; });
 

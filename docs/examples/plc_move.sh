@@ -26,7 +26,7 @@ if ! [[ $target_mm =~ $number && $velocity_mm_s =~ $number && $WINDOW_UM =~ $num
   echo "usage: $0 [TARGET_MM] [VELOCITY_MM_S] (non-negative numbers; WINDOW_MS an integer)" >&2
   exit 2
 fi
-# Registers in nm and um/s (docs/plc.md "Holding registers 0-16").
+# Registers in nm and um/s (docs/plc.md "Holding registers 0-17").
 target_nm=$(awk -v x="$target_mm" 'BEGIN { printf "%d", x * 1e6 }')
 velocity_um_s=$(awk -v x="$velocity_mm_s" 'BEGIN { printf "%d", x * 1e3 }')
 window_nm=$(awk -v x="$WINDOW_UM" 'BEGIN { printf "%d", x * 1e3 }')

@@ -84,9 +84,10 @@ bool query_number(const httplib::Request& req, const char* name, double lo, doub
 
 constexpr std::size_t kRingSize = 4096;    // 8 s of 2 ms ticks between collector runs
 constexpr double kTicksPerSecond = 500.0;  // the unit's 2 ms tick
-// The largest body any route needs (every parameter row by name is about 20 kB); larger
-// ones are refused (413) without being buffered.
-constexpr std::size_t kMaxBodyBytes = 64 * 1024;
+// The largest body any route needs: a parameter restore names every row (about 1400
+// with the 64 position records, some 90 kB); larger ones are refused (413) without
+// being buffered.
+constexpr std::size_t kMaxBodyBytes = 1024 * 1024;
 // Each open stream holds one of the pool's threads for as long as it is open. Capping the
 // streams keeps the rest of the pool for commands and state, whatever the streams do.
 constexpr int kMaxStreams = 8;

@@ -190,11 +190,12 @@ TEST(PlcObjects, ThePageSetsTheSettingsNotTheCommandObjects) {
     EXPECT_TRUE(o.contains("doc") && o.contains("unit") && o.contains("min") && o.contains("max"));
     if (o["settable"]) settable.insert(o["name"]);
   }
-  // Holding 10-16: the windows, their times and the watchdog; the controlword, the mode,
-  // the set-point and its profile belong to the commands.
+  // Holding 10-17: the windows, their times, the watchdog and the record a record-select
+  // start runs (the page has no record command); the controlword, the mode, the set-point
+  // and its profile belong to the commands.
   EXPECT_EQ(settable, (std::set<std::string>{"position_window", "position_window_time",
                                              "following_error_window", "following_error_timeout",
-                                             "watchdog"}));
+                                             "record_number", "watchdog"}));
   auto [ok, written] = post(*c, "/api/plc_objects", json{{"position_window", 30000}}.dump());
   EXPECT_EQ(ok, 200) << written.dump();
   for (const json& o : get(*c, "/api/plc_objects")["objects"]) {

@@ -81,9 +81,9 @@ TEST(IntegratorConvergence, RepeatedStopImpactsStayBelowOneMicron) {
   EXPECT_LT(error, 1e-6);
 }
 
-// The long steps (IntegratorParams::long_steps, the default) against the reference on the
-// benchmark scenarios of bench/plant_twin_throughput_bench.cpp: below 1 um, and really
-// taken (a broken estimate that refused every try would leave only the fixed steps).
+// The long steps (IntegratorParams::long_steps, scenario key integrator.long_steps) against the
+// reference on the benchmark scenarios of bench/plant_twin_throughput_bench.cpp: below 1 um, and
+// really taken (a broken estimate that refused every try would leave only the fixed steps).
 TEST(IntegratorConvergence, LongStepsStayBelowOneMicronOfTheReference) {
   const auto check = [](double (*volts)(double), double payload_kg, double duration_s,
                         long min_long_segments) {
@@ -91,6 +91,7 @@ TEST(IntegratorConvergence, LongStepsStayBelowOneMicronOfTheReference) {
       AxisParams p = test::preset("dsnu25");
       p.load.payload_kg = payload_kg;
       p.integrator.mode = mode;
+      p.integrator.long_steps = true;
       if (tolerance > 0.0) p.integrator.reference_tolerance = tolerance;
       AxisModel model(p);
       model.reset_at_rest(0.1);
