@@ -139,7 +139,7 @@ TEST(OperatingWindowGuard, ARefusalEchoingBytesThatAreNotUtf8IsStillARefusal) {
 TEST(OperatingWindowGuard, OversizedBodiesAreRefused) {
   WebRig rig;
   auto c = rig.client();
-  const std::string big(1 << 20, ' ');
+  const std::string big((1 << 20) + 1, ' ');  // one byte over the server's 1 MiB
   auto r = c->Post("/api/parameters", big, "application/json");
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 413);
