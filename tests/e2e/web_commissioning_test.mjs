@@ -82,8 +82,9 @@ async function backupAndRestore(page) {
 async function plcObjects(page) {
   await page.waitForSelector('#plc-objects input[data-plc]');
   const settable = await page.$$eval('#plc-objects input[data-plc]', (l) => l.map((i) => i.dataset.plc));
+  // Holding 10-17 but the commands' own: the windows, the watchdog, the record to start.
   check(JSON.stringify(settable) === JSON.stringify(['position_window', 'position_window_time',
-    'following_error_window', 'following_error_timeout', 'watchdog']),
+    'following_error_window', 'following_error_timeout', 'watchdog', 'record_number']),
   `the page sets the PLC objects ${settable.join(', ')}`);
   const unit = await page.$eval('#plc-objects input[data-plc="position_window"]', (i) => i.closest('tr').querySelector('.unit').textContent);
   await page.fill('#plc-objects input[data-plc="position_window"]', '0.03');
