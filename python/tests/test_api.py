@@ -136,7 +136,9 @@ def test_run_batch_equals_single_runs():
 
 
 def test_run_batch_releases_the_gil():
-    scenarios = [closed_step(**{"run.duration_s": 2.0, "axis.payload_kg": 0.1 * i}) for i in range(24)]
+    # Long enough to watch on a quiet machine too (24 runs of 2 s took 41 ms on a fresh
+    # Debian root, under the 50 ms this test needs to judge).
+    scenarios = [closed_step(**{"run.duration_s": 4.0, "axis.payload_kg": 0.05 * i}) for i in range(96)]
     ticks = []
     stop = threading.Event()
 
