@@ -19,14 +19,7 @@ volatile std::uint32_t g_sink;  // keeps silent passes from being optimized away
 void report_stack() {
   char line[48] = "# stack high-water ";
   char* p = line + 19;
-  std::uint32_t n = servopneu::target::stack_high_water_bytes();
-  char digits[10];
-  int k = 0;
-  do {
-    digits[k++] = static_cast<char>('0' + n % 10);
-    n /= 10;
-  } while (n != 0);
-  while (k > 0) *p++ = digits[--k];
+  servopneu::target::put_decimal(p, servopneu::target::stack_high_water_bytes());
   for (const char* s = " bytes\n"; *s != '\0'; ++s) *p++ = *s;
   *p = '\0';
   servopneu::target::semihost_write0(line);

@@ -51,23 +51,13 @@ std::uint8_t g_link_tx[twin::kActuatorsBody + 4];
 static_assert(twin::kFiguresBody <= twin::kActuatorsBody);
 static_assert(ImageUnit::kBlobSize + 2 <= twin::kMaxBody, "the parameter blob outgrew the link");
 
-void put_decimal(char*& p, std::uint32_t n) {
-  char digits[10];
-  int k = 0;
-  do {
-    digits[k++] = static_cast<char>('0' + n % 10);
-    n /= 10;
-  } while (n != 0);
-  while (k > 0) *p++ = digits[--k];
-}
-
 // "# name value ..." through semihosting, for the log of the run.
 void report(const twin::Figures& f) {
   char line[256];
   char* p = line;
   auto field = [&p](const char* name, std::uint32_t v) {
     while (*name != '\0') *p++ = *name++;
-    put_decimal(p, v);
+    servopneu::target::put_decimal(p, v);
   };
   field("# ticks ", f.ticks);
   field(" stack_high_water_bytes ", f.stack_high_water_bytes);

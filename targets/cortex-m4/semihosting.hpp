@@ -12,6 +12,17 @@ inline std::uint32_t semihost(std::uint32_t op, const void* arg) {
   return r0;
 }
 
+// Appends n in decimal at p (no terminator): the images' figures lines, without printf.
+inline void put_decimal(char*& p, std::uint32_t n) {
+  char digits[10];
+  int k = 0;
+  do {
+    digits[k++] = static_cast<char>('0' + n % 10);
+    n /= 10;
+  } while (n != 0);
+  while (k > 0) *p++ = digits[--k];
+}
+
 inline void semihost_write0(const char* text) {
   semihost(0x04, text);
 }  // SYS_WRITE0
