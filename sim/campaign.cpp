@@ -5,10 +5,11 @@
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <utility>
 
 #include "plant/axis_params.hpp"
-#include "sim/closed_loop.hpp"
 #include "sim/scenario_error.hpp"
+#include "sim/sweep.hpp"
 #include "sim/trace.hpp"
 
 namespace servopneu::sim {
@@ -89,15 +90,12 @@ IdentifyOutcome identify(const Scenario& scenario, double& max_move) {
   return out;
 }
 
+// One move judged as a sweep judges its points (the same run, the same pass criterion).
 MoveOutcome run_move(const Scenario& scenario) {
+  SweepRun run = run_sweep_point(scenario);
   MoveOutcome m;
-  try {
-    const RunResult r = run_scenario(scenario);
-    m.metrics = r.summary.value("metrics", nlohmann::json());
-    m.failure = failure_reason(m.metrics);
-  } catch (const std::exception& e) {
-    m.failure = std::string("run failed: ") + e.what();
-  }
+  m.metrics = std::move(run.metrics);
+  m.failure = std::move(run.failure);
   m.pass = m.failure.empty();
   return m;
 }
