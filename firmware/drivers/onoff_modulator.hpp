@@ -23,7 +23,11 @@
 // Pulses the valve cannot follow are not sent: a pulse (or a gap between two pulses of one
 // valve) shorter than the minimum pulse (the valve's switching time, min_pulse_us, in
 // ticks rounded up) is stretched to it when at least half as long, else dropped (or the
-// gap closed), so the mean duty error stays under half a minimum pulse per period.
+// gap closed). What a period's pulse lacks or exceeds against the command is carried into
+// the next period of the same mode (error feedback, as a sigma-delta modulator does), so a
+// small command that no single period could execute still gives the minimum pulse every
+// few periods and the mean duty follows |u| down to the dead zone; the carry is cleared
+// when the mode changes (another direction, hold, or the other region of multimode).
 // |u| below dead_zone holds (all closed: the chambers keep their air). Never opens a
 // chamber to supply and exhaust at once. No heap, fixed-size state.
 #include <cstdint>
@@ -85,6 +89,8 @@ class OnOffModulator {
     primary_ticks_ = 0;
     primary_ = onoff::hold;
     secondary_ = onoff::hold;
+    carry_ = 0;
+    carry_mode_ = onoff::hold;
   }
 
   // One tick: the mask to write to the valves now.
@@ -103,9 +109,22 @@ class OnOffModulator {
   std::int32_t min_pulse_ticks() const { return min_pulse_; }
 
  private:
-  // The ticks of a pulse of `ideal` ticks that the valve can execute: at least min_pulse_
-  // long (stretched from half of it, dropped below), and leaving no shorter gap either.
-  std::int32_t executable(Real ideal) const {
+  // The ticks of a pulse of `wanted` ticks (plus what earlier periods of the same mode
+  // owe) that the valve can execute: at least min_pulse_ long (stretched from half of it,
+  // dropped below), leaving no shorter gap either; the difference is carried on.
+  std::int32_t executable(Real wanted, std::uint8_t mode) {
+    if (mode != carry_mode_) carry_ = 0;
+    carry_mode_ = mode;
+    const Real ideal = wanted + carry_;
+    const std::int32_t on = executable_ticks(ideal);
+    carry_ = ideal - Real(on);
+    // A command that changes within one mode must not wind the carry up.
+    const Real bound = Real(min_pulse_ > 1 ? min_pulse_ : 1);
+    carry_ = carry_ > bound ? bound : (carry_ < -bound ? -bound : carry_);
+    return on;
+  }
+  std::int32_t executable_ticks(Real ideal) const {
+    if (!(ideal > Real(0))) return 0;
     auto on = static_cast<std::int32_t>(ideal + Real(0.5));
     if (on > period_) on = period_;
     if (on > 0 && on < min_pulse_) on = ideal * Real(2) >= Real(min_pulse_) ? min_pulse_ : 0;
@@ -131,23 +150,27 @@ class OnOffModulator {
     primary_ticks_ = 0;
     primary_ = onoff::hold;
     secondary_ = onoff::hold;
-    if (!(u == u)) return;  // NaN: hold
+    if (!(u == u) || !(u > cfg_.dead_zone || -u > cfg_.dead_zone)) {  // NaN or dead zone
+      carry_mode_ = onoff::hold;
+      carry_ = 0;
+      return;
+    }
     const bool extend = u > Real(0);
     const Real mag = extend ? u : -u;
-    if (mag < cfg_.dead_zone) return;
     const Real m = mag > Real(1) ? Real(1) : mag;
     const std::uint8_t full = extend ? onoff::extend : onoff::retract;
     const Real n = Real(period_);
     const Real b = cfg_.slow_fraction;
     if (cfg_.scheme != OnOffScheme::multimode || !(b > Real(0) && b < Real(1))) {
       primary_ = full;
-      primary_ticks_ = executable(m * n);
+      primary_ticks_ = executable(m * n, full);
       return;
     }
     const std::uint8_t slow = slow_mode(extend, p);
     if (m < b) {  // the slow mode pulsed against hold
       primary_ = slow;
-      primary_ticks_ = executable(m / b * n);
+      // Both single valves of a direction are one mode for the carry (they alternate).
+      primary_ticks_ = executable(m / b * n, static_cast<std::uint8_t>(full | 0x10u));
       if (primary_ticks_ == 0) primary_ = onoff::hold;
       return;
     }
@@ -155,7 +178,7 @@ class OnOffModulator {
     // valve stays open all period, the other one pulses.
     primary_ = full;
     secondary_ = slow;
-    primary_ticks_ = executable((m - b) / (Real(1) - b) * n);
+    primary_ticks_ = executable((m - b) / (Real(1) - b) * n, full);
   }
 
   OnOffModulatorConfig<Real> cfg_{};
@@ -166,6 +189,8 @@ class OnOffModulator {
   std::uint8_t primary_ = onoff::hold;
   std::uint8_t secondary_ = onoff::hold;
   bool alternate_ = false;
+  Real carry_ = 0;  // ticks owed (+) or given in excess (-) to the mode carry_mode_
+  std::uint8_t carry_mode_ = onoff::hold;
 };
 
 }  // namespace servopneu::fw::drivers
