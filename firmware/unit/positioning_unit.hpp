@@ -13,7 +13,9 @@
 // routine drives the valve instead of the law: started by a rising edge of controlword
 // bit 4 in Operation enabled, aborted by halt, quick stop, disable and every fault; its
 // result becomes the axis model. Homing (mode 6, firmware/unit/homing.hpp) and record
-// select (mode -2, firmware/unit/records.hpp) are described in docs/plc.md.
+// select (mode -2, firmware/unit/records.hpp) and force mode (mode -3,
+// firmware/unit/force_mode.hpp: an approach, then a force held by the force loop from the
+// chamber pressures instead of the position law) are described in docs/plc.md.
 // Fixed-size state, no heap, no exceptions: the same object runs offline, in the
 // real-time twin and on a board.
 #include <cmath>
@@ -24,10 +26,12 @@
 #include "firmware/commissioning/commissioning.hpp"
 #include "firmware/commissioning/commissioning_objects.hpp"
 #include "firmware/control/control_input.hpp"
+#include "firmware/control/force_control.hpp"
 #include "firmware/control/law_bank.hpp"
 #include "firmware/hal.hpp"
 #include "firmware/unit/axis_io.hpp"
 #include "firmware/unit/demand_channel.hpp"
+#include "firmware/unit/force_mode.hpp"
 #include "firmware/unit/homing.hpp"
 #include "firmware/unit/parameters/parameter_blob.hpp"
 #include "firmware/unit/parameters/parameter_store.hpp"
@@ -80,6 +84,8 @@ class PositioningUnit {
   const Homing<Real>& homing() const { return homing_; }
   // The record-select mode's chain (mode -2): status and the record under way.
   const RecordSequencer& records() const { return records_; }
+  // Force mode's press (mode -3): status, set value, travel since the press began.
+  const ForceMode<Real>& force() const { return force_; }
   DriveState state() const { return sm_.state(); }
   // The law object, for its own signals (terms, surface) in a trace, and for tests.
   Law& law() { return law_; }
@@ -204,6 +210,9 @@ class PositioningUnit {
     s_.has_pressures = t.reading.has_pressures;
     s_.pa_meas_pa = t.reading.pa_pa;
     s_.pb_meas_pa = t.reading.pb_pa;
+    s_.force_n = t.reading.has_pressures ? control::piston_force_n(params_.axis_model.model,
+                                                                   t.reading.pa_pa, t.reading.pb_pa)
+                                         : Real(0);
     // Homing moved the frame by home_shift_nm_ (the sensor's own reading is unchanged).
     if (t.reading.position_valid)
       s_.x_meas_m = t.reading.position_m + static_cast<Real>(home_shift_nm_) * Real(1e-9);
@@ -278,6 +287,7 @@ class PositioningUnit {
       routine_.abort();
       homing_.abort();
       records_.abort();
+      force_.abort();
       if (!commissioning_mode) hold_here();
     }
     mode_before_ = plc_.mode_of_operation;
@@ -298,6 +308,8 @@ class PositioningUnit {
         plan_homing(t, start_edge, start_fell);
       } else if (plc_.mode_of_operation == kModeRecords) {
         plan_records_start(t, start_edge, start_bit);
+      } else if (plc_.mode_of_operation == kModeForce) {
+        plan_force(t, start_edge, start_bit);
       } else if (start_edge && (plc_.controlword & cw::relative) == 0 && homing_blocks()) {
         raise(ErrorCode::homing_required);  // the set-point is not taken
       } else {
@@ -308,7 +320,9 @@ class PositioningUnit {
       }
     }
     was_halted_ = t.halted && state == DriveState::operation_enabled;
-    if (law_drives(state)) {
+    // While pressing the force loop drives and the demand stays with the piston, so the
+    // position law takes over where the press ends.
+    if (law_drives(state) && !force_.pressing()) {
       demand_.update(t.dt_s);
     } else {
       demand_.hold(s_.y_est_m);
@@ -350,10 +364,26 @@ class PositioningUnit {
     // from the next tick on.
     if (state == DriveState::operation_enabled && plc_.mode_of_operation == kModeRecords &&
         !t.halted) {
+      // A force record's "motion complete" is force reached.
+      const bool record_reached = force_.active() ? force_.reached() : target_reached_;
       const PositionRecord* next =
-          records_.update(params_.records, target_reached_, m_to_nm(s_.y_est_m), t.elapsed_us);
+          records_.update(params_.records, record_reached, m_to_nm(s_.y_est_m), t.elapsed_us);
       if (next != nullptr) start_record(*next);
     }
+    // Beyond the permitted stroke the position law stops the piston; at rest (or after
+    // kStrokeStopMaxUs, or when the drive leaves Operation enabled) the fault follows.
+    if (stroke_stopping_) {
+      stroke_stop_us_ += t.elapsed_us;
+      if (at_rest_ || stroke_stop_us_ >= kStrokeStopMaxUs ||
+          state != DriveState::operation_enabled) {
+        stroke_stopping_ = false;
+        raise(ErrorCode::force_stroke_exceeded);
+      }
+    }
+    // The approach has arrived (target reached): the press begins on the force there.
+    if (state == DriveState::operation_enabled && force_.approaching() && target_reached_ &&
+        !t.halted)
+      force_.begin_press(s_.y_est_m, s_.force_n);
   }
 
   // 5 control: the law, guarded against NaN and limited to the valve range.
@@ -367,9 +397,12 @@ class PositioningUnit {
       routine_.abort();
       homing_.abort();
       records_.abort();
+      force_.abort();
     }
     if (commissioning_drives(sm_.state())) {
       t.u = commission_step(t);
+    } else if (force_.pressing()) {
+      t.u = press_step(t);
     } else if (law_drives(sm_.state())) {
       const ControlInput<Real> ci = control_input(t.dt_s, t.reading);
       s_.u_law = law_.update(ci);
@@ -411,6 +444,9 @@ class PositioningUnit {
     s_.velocity_um_s = m_to_nm(s_.v_est_m_s / Real(1000));
     s_.following_error_nm = m_to_nm(s_.e_m);
     s_.target_nm = pp_.active().target_nm;
+    s_.force_reference_n = force_.pressing() ? force_.reference_n() : Real(0);
+    s_.force_status = static_cast<std::uint16_t>(force_.status());
+    s_.force_stroke_nm = m_to_nm(force_.stroke_m());
     timer_.finish(hal.micros());
     s_.timing = timer_.timing();
   }
@@ -548,6 +584,7 @@ class PositioningUnit {
   void plan_records_start(TickContext& t, bool start_edge, bool start_bit) {
     if (t.halted) {
       records_.abort();
+      end_press();
     } else if (start_edge && records_.status() != RecordStatus::running) {
       records_ack_ = true;
       const PositionRecord* first = records_.start(params_.records, plc_.record_number);
@@ -557,8 +594,10 @@ class PositioningUnit {
     t.move_done = !t.halted && demand_.arrived();
   }
 
-  // A record's move, as a Profile Position set-point (relative to the preceding target).
+  // A record's move, as a Profile Position set-point (relative to the preceding target);
+  // a force record's move is the approach of a press with the record's force.
   void start_record(const PositionRecord& r) {
+    end_press();  // a force record before this one hands over here
     if (r.relative == 0 && homing_blocks()) {
       records_.abort();
       raise(ErrorCode::homing_required);
@@ -567,6 +606,14 @@ class PositioningUnit {
     const MoveRequest request{r.target_nm, static_cast<std::uint32_t>(r.velocity_um_s),
                               static_cast<std::uint32_t>(r.acceleration_um_s2),
                               static_cast<std::uint32_t>(r.deceleration_um_s2)};
+    if (r.mode == static_cast<std::int32_t>(RecordMode::force)) {
+      if (!start_press(request, r.relative != 0, static_cast<Real>(r.force_n))) {
+        records_.abort();
+        return;
+      }
+      records_.began(m_to_nm(s_.y_est_m), pp_.active().target_nm);
+      return;
+    }
     const SetPoint point =
         ProfilePosition::make_set_point(request, r.relative != 0, pp_.active().target_nm, limits());
     pp_.command(point);
@@ -599,6 +646,7 @@ class PositioningUnit {
   std::uint16_t record_bits() const {
     std::uint16_t word = records_ack_ ? sw::set_point_acknowledge : 0;
     if (pp_.limit_active()) word |= sw::internal_limit_active;
+    if (force_.pressing()) word |= sw::force_control_active;
     switch (records_.status()) {
       case RecordStatus::idle:
       case RecordStatus::done:
@@ -608,6 +656,110 @@ class PositioningUnit {
       case RecordStatus::error:
         return static_cast<std::uint16_t>(word | sw::following_error | sw::target_reached);
       case RecordStatus::interrupted:
+        return static_cast<std::uint16_t>(word | (demand_.stopped() ? sw::target_reached : 0));
+    }
+    return word;
+  }
+
+  // ---- force mode (mode -3) ---------------------------------------------------------------
+  // Bit 4's rising edge starts a press: the approach to holding 2 (absolute, or relative
+  // with bit 6) on the profile objects. Halt interrupts it: braking during the approach,
+  // the position law holding where the piston is during the press.
+  void plan_force(TickContext& t, bool start_edge, bool start_bit) {
+    if (t.halted && force_.active()) {
+      end_press();
+    } else if (start_edge && !t.halted && !force_.active()) {
+      force_ack_ = true;
+      start_press(move_request(), (plc_.controlword & cw::relative) != 0,
+                  static_cast<Real>(params_.force.target_n));
+    }
+    if (!start_bit) force_ack_ = false;
+    t.move_done = !t.halted && demand_.arrived();
+  }
+
+  // Without pressure readings there is no force to hold: refused with its own fault, the
+  // approach does not start (false).
+  bool start_press(const MoveRequest& request, bool relative, Real target_n) {
+    if (!s_.has_pressures) {
+      force_.refuse();
+      raise(ErrorCode::force_without_pressure_sensors);
+      return false;
+    }
+    if (!relative && homing_blocks()) {
+      raise(ErrorCode::homing_required);
+      return false;
+    }
+    const SetPoint point =
+        ProfilePosition::make_set_point(request, relative, pp_.active().target_nm, limits());
+    pp_.command(point);
+    window_timer_.reset();
+    target_reached_ = false;
+    force_.start(target_n);
+    start_move(point);
+    return true;
+  }
+
+  // A press under way ends: the position law holds where the piston is (an approach
+  // brakes on halt's ramp, or goes on as the next record's move).
+  void end_press() {
+    const bool pressing = force_.pressing();
+    force_.abort();
+    if (pressing) hold_here();
+  }
+
+  // One tick of the press: the force loop's command, fed forward with the axis model at
+  // this position and these pressures (the valve's force rate per command K_q, the air's
+  // stiffness K). Beyond the permitted stroke
+  // nothing resists the force: the position law takes over here and stops the piston
+  // (the closed centre alone would let the trapped air push it on), then plan() faults.
+  // Pressure readings lost fault at once.
+  Real press_step(const TickContext& t) {
+    const Real safe = params_.unit.safe_valve_command;
+    if (!t.reading.has_pressures) {
+      force_.abort();
+      raise(ErrorCode::force_without_pressure_sensors);
+      sm_.enter_fault_reaction();
+      return safe;
+    }
+    const Real u = force_.press(params_.force, params_.axis_model.model, t.dt_s, t.elapsed_us,
+                                s_.y_est_m, s_.v_est_m_s, t.reading.pa_pa, t.reading.pb_pa,
+                                s_.force_n, params_.unit.valve_limit);
+    s_.u_law = u;
+    if (force_.status() == ForceStatus::stroke_exceeded) {
+      hold_here();
+      rest_timer_.reset();
+      stroke_stopping_ = true;
+      stroke_stop_us_ = 0;
+      return safe;  // this one tick; the law holds from the next one
+    }
+    if (!finite(u)) {
+      force_.abort();
+      raise(ErrorCode::internal_software);
+      sm_.enter_fault_reaction();
+      return safe;
+    }
+    return u;
+  }
+
+  // Statusword in mode -3: 12 acknowledges the start while bit 4 is high, 14 the force
+  // loop drives, 10 force reached (in the window for its time after the ramp; not started,
+  // or interrupted and stopped, as in the other modes), 11 the approach clamped.
+  std::uint16_t force_bits() const {
+    std::uint16_t word = force_ack_ ? sw::set_point_acknowledge : 0;
+    if (pp_.limit_active()) word |= sw::internal_limit_active;
+    switch (force_.status()) {
+      case ForceStatus::idle:
+      case ForceStatus::refused:
+      case ForceStatus::stroke_exceeded:
+        return static_cast<std::uint16_t>(word | sw::target_reached);
+      case ForceStatus::approaching:
+        return word;
+      case ForceStatus::ramping:
+        return static_cast<std::uint16_t>(word | sw::force_control_active);
+      case ForceStatus::holding:
+        return static_cast<std::uint16_t>(word | sw::force_control_active |
+                                          (force_.reached() ? sw::target_reached : 0));
+      case ForceStatus::interrupted:
         return static_cast<std::uint16_t>(word | (demand_.stopped() ? sw::target_reached : 0));
     }
     return word;
@@ -790,6 +942,9 @@ class PositioningUnit {
     } else if (sm_.state() == DriveState::operation_enabled &&
                plc_.mode_of_operation == kModeRecords) {
       word |= record_bits();
+    } else if (sm_.state() == DriveState::operation_enabled &&
+               plc_.mode_of_operation == kModeForce) {
+      word |= force_bits();
     } else if (sm_.state() == DriveState::operation_enabled) {
       if (target_reached_) word |= sw::target_reached;
       if (pp_.limit_active()) word |= sw::internal_limit_active;
@@ -845,6 +1000,11 @@ class PositioningUnit {
   RecordSequencer records_{};
   std::int64_t home_shift_nm_ = 0;  // position = sensor position + shift (homing)
   bool records_ack_ = false;
+  ForceMode<Real> force_{};
+  bool force_ack_ = false;
+  bool stroke_stopping_ = false;  // stroke exceeded: stopping before the fault
+  std::uint32_t stroke_stop_us_ = 0;
+  static constexpr std::uint32_t kStrokeStopMaxUs = 1'000'000;
 };
 
 }  // namespace servopneu::fw::unit

@@ -1,7 +1,7 @@
 #pragma once
 // The position records (docs/plc.md "Position records"): a table of kRecordCount records
-// in the records block (holding 4000-), record n (1-64) at 4000 + 24 (n - 1), ten objects
-// each, saved and restored with the parameter set (holding 100) and written outside
+// in the records block (holding 4000-), record n (1-64) at 4000 + 24 (n - 1), eleven
+// objects each, saved and restored with the parameter set (holding 100) and written outside
 // Operation enabled like every parameter. The record-select mode (mode of operation -2,
 // firmware/unit/records.hpp) runs them, started by a record number from the PLC.
 // Field offsets inside a record are permanent; a new field takes one of the two spare
@@ -24,7 +24,9 @@ enum class RecordCondition : std::int32_t {
   after_time = 1,       // condition_value ms after the record started
   at_position = 2,      // the position has passed condition_value nm towards the target
 };
-enum class RecordMode : std::int32_t { position = 0, force = 1 /* reserved: refused */ };
+// A force record approaches its target, then presses with its force (mode -3's press,
+// firmware/unit/force_mode.hpp, with the force block's ramp, window and stroke).
+enum class RecordMode : std::int32_t { position = 0, force = 1 };
 
 struct PositionRecord {
   std::int32_t target_nm = 0;
@@ -37,6 +39,7 @@ struct PositionRecord {
   std::int32_t condition = 0;           // a RecordCondition
   std::int32_t condition_value = 0;     // ms (after_time) or nm (at_position)
   std::int32_t mode = 0;                // a RecordMode
+  std::int32_t force_n = 0;             // force records: the force to hold, N
 };
 
 struct RecordTable {
@@ -73,7 +76,10 @@ inline constexpr RecordField kRecordFields[] = {
     {"condition_value", "ms or nm", dictionary::ParamType::i32, -2e9, 2e9,
      "the time (condition 1) or position (condition 2)"},
     {"mode", "0 position, 1 force", dictionary::ParamType::i32, 0, 1,
-     "position record; force is reserved (starting one is a record error)"},
+     "1: a force record: approach the target, then press with record.n.force"},
+    {"force", "N, + towards larger positions", dictionary::ParamType::i32, -100000, 100000,
+     "force records: the force to hold once the target is reached (ramp, window, stroke: the "
+     "force block)"},
 };
 inline constexpr std::size_t kRecordFieldCount = sizeof kRecordFields / sizeof kRecordFields[0];
 static_assert(2 * kRecordFieldCount <= kRecordStride);
@@ -90,6 +96,7 @@ constexpr auto& record_field(Record& r) {
   if constexpr (F == 7) return r.condition;
   if constexpr (F == 8) return r.condition_value;
   if constexpr (F == 9) return r.mode;
+  if constexpr (F == 10) return r.force_n;
 }
 
 template <std::size_t R, std::size_t F>
@@ -141,7 +148,7 @@ constexpr std::array<dictionary::Row<RecordTable>, sizeof...(I)> record_rows(
 
 }  // namespace detail
 
-// Every record's ten objects, record by record (address order).
+// Every record's eleven objects, record by record (address order).
 inline constexpr auto kRecordRows =
     detail::record_rows(std::make_index_sequence<kRecordCount * detail::kRecordFieldCount>{});
 

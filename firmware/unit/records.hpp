@@ -18,7 +18,7 @@ enum class RecordStatus : std::uint8_t {
   idle,         // no chain started: statusword 13/12/10 = 0/0/1
   running,      // a record's move or dwell under way: 0/x/0 (12: start acknowledged)
   done,         // the last record's condition and dwell are over: 0/x/1
-  error,        // a record number out of range or a force record: 1/x/1
+  error,        // a record number out of range: 1/x/1
   interrupted,  // halt, a mode change, disable, quick stop, fault: 0/x/1 once stopped
 };
 
@@ -75,10 +75,6 @@ class RecordSequencer {
       return nullptr;
     }
     const PositionRecord& r = table.records[static_cast<std::size_t>(number - 1)];
-    if (r.mode != static_cast<std::int32_t>(RecordMode::position)) {
-      status_ = RecordStatus::error;
-      return nullptr;
-    }
     number_ = number;
     started_count_ = status_ == RecordStatus::running && dwelling_ ? started_count_ + 1 : 1;
     dwelling_ = false;

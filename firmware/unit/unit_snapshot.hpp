@@ -52,7 +52,13 @@ struct UnitSnapshot {
   std::int32_t following_error_nm = 0;
   std::int32_t target_nm = 0;  // active set-point
   std::int16_t valve_mv = 0;   // around the closed centre
-  TickTiming timing{};         // input health block 100-113, not a signal of its own
+  // Force mode (mode -3): the piston force from the pressures, the ramped set value, the
+  // press's status (ForceStatus) and its travel since the press began.
+  Real force_n = 0;
+  Real force_reference_n = 0;
+  std::uint16_t force_status = 0;
+  std::int32_t force_stroke_nm = 0;
+  TickTiming timing{};  // input health block 100-113, not a signal of its own
 };
 
 // Where a signal is shown besides its input registers.
@@ -218,6 +224,24 @@ inline constexpr SignalInfo<Real> kSignals[] = {
     {detail::signal_object(dictionary::input::kHealth, 16, "target_nm", dictionary::ObjectType::i32,
                            "nm", "the active set-point"),
      [](const UnitSnapshot<Real>& s) { return double(s.target_nm); }, signal_view::web},
+    {detail::signal_object(dictionary::input::kSignals, 34, "force_n", dictionary::ObjectType::f32,
+                           "N",
+                           "force actual value: (p_A - p_atm) A_A - (p_B - p_atm) A_B with the "
+                           "axis model's areas, 0 without pressure sensors"),
+     [](const UnitSnapshot<Real>& s) { return double(s.force_n); }, 0},
+    {detail::signal_object(dictionary::input::kSignals, 36, "force_reference_n",
+                           dictionary::ObjectType::f32, "N",
+                           "mode -3: the ramped force set value while pressing"),
+     [](const UnitSnapshot<Real>& s) { return double(s.force_reference_n); }, 0},
+    {detail::signal_object(dictionary::input::kSignals, 38, "force_status",
+                           dictionary::ObjectType::u16, "",
+                           "mode -3: 0 idle, 1 approaching, 2 ramping, 3 holding, 4 interrupted, "
+                           "5 stroke exceeded, 6 refused (no pressure sensors)"),
+     [](const UnitSnapshot<Real>& s) { return double(s.force_status); }, 0},
+    {detail::signal_object(dictionary::input::kSignals, 39, "force_stroke_nm",
+                           dictionary::ObjectType::i32, "nm",
+                           "mode -3: the piston's travel since the press began"),
+     [](const UnitSnapshot<Real>& s) { return double(s.force_stroke_nm); }, 0},
 };
 
 template <typename Real = float>

@@ -91,3 +91,11 @@ if(TARGET servopneu)
   set_tests_properties(e2e.plc_homing_records PROPERTIES LABELS e2e TIMEOUT 300
                                                          RESOURCE_LOCK realtime)
 endif()
+if(TARGET servopneu)
+  # docs/plc.md's force mode: pressing against a spring on the twin, the missing
+  # workpiece's stroke fault, the refusal without pressure sensors, and the walk-through.
+  add_test(NAME e2e.plc_force
+           COMMAND ${SERVOPNEU_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/plc_force_test.py
+                   $<TARGET_FILE:servopneu> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(e2e.plc_force PROPERTIES LABELS e2e TIMEOUT 300 RESOURCE_LOCK realtime)
+endif()

@@ -129,23 +129,18 @@ TEST(UnitRecords, AfterATimeAndAtAPositionHandOverBeforeTheTarget) {
   EXPECT_EQ(b.unit.records().started_count(), 3u);
 }
 
-TEST(UnitRecords, AForceRecordOrAnEmptyChainEndAreReported) {
-  RecordBench b;
-  b.set(5, "mode", 1);  // force: reserved
+TEST(UnitRecords, AForceRecordWithoutPressureSensorsIsRefused) {
+  RecordBench b;  // the bench axis has no pressure sensors
+  b.set(5, "mode", 1);
+  b.set(5, "force", 100);
+  b.set(5, "target", 120'000'000);
   ASSERT_TRUE(b.enable());
   b.start(5);
   b.run_ms(50);
-  EXPECT_EQ(b.unit.records().status(), unit::RecordStatus::error);
-  EXPECT_TRUE(b.status(sw::following_error | sw::target_reached));  // 1/0/1
+  EXPECT_EQ(b.unit.records().status(), unit::RecordStatus::interrupted);
+  EXPECT_TRUE(b.status(sw::fault));
+  EXPECT_EQ(b.unit.snapshot().error_code, unit::ErrorCode::force_without_pressure_sensors);
   EXPECT_NEAR(b.axis.x_m, 0.100, 1e-4);
-  // A chain that leads into it runs its first record, then stops with the error.
-  b.controlword(0x06);
-  b.set(4, "target", 110'000'000);
-  b.set(4, "next", 5);
-  ASSERT_TRUE(b.enable());
-  b.start(4);
-  ASSERT_TRUE(b.run_until([&] { return b.status(sw::following_error); }, 5000));
-  EXPECT_NEAR(b.axis.x_m, 0.110, 1e-4);
 }
 
 TEST(UnitRecords, HaltInterruptsTheChain) {

@@ -22,6 +22,7 @@
 #include "firmware/estimation/estimator_objects.hpp"
 #include "firmware/motion/demand_objects.hpp"
 #include "firmware/unit/axis_model_objects.hpp"
+#include "firmware/unit/force_objects.hpp"
 #include "firmware/unit/homing_objects.hpp"
 #include "firmware/unit/record_objects.hpp"
 #include "firmware/unit/unit_config.hpp"
@@ -61,6 +62,8 @@ struct UnitParameters {
   // homing offset and the record table survive a restart.
   HomingParams homing{};
   RecordTable records{};
+  // Force mode (mode -3): set value, ramp, window, permitted stroke and the force loop.
+  ForceParams force{};
 };
 
 // The law selector block (holding 1500-): which law runs.
@@ -96,6 +99,7 @@ SERVOPNEU_PART(ProductSmc, .law.product_smc);
 SERVOPNEU_PART(AxisModel, .axis_model);
 SERVOPNEU_PART(Homing, .homing);
 SERVOPNEU_PART(Records, .records);
+SERVOPNEU_PART(Force, .force);
 #undef SERVOPNEU_PART
 }  // namespace parts
 
@@ -121,6 +125,7 @@ inline constexpr auto kParameterTable = [] {
       block_rows<P, parts::ProductSmc, control::kProductSmcRows<Real>>(b::kProductSmc),
       block_rows<P, parts::AxisModel, kAxisModelRows<Real>>(b::kCommissioning),
       block_rows<P, parts::Homing, kHomingRows>(b::kHoming),
+      block_rows<P, parts::Force, kForceRows>(b::kForceMode),
       block_rows<P, parts::Records, kRecordRows>(b::kRecords));
 }();
 
@@ -172,7 +177,8 @@ bool parameters_valid(const UnitParameters<Real>& p) {
   }
   // The laws' own rules (firmware/control/), for every law, selected or not.
   return p.unit.soft_limit_min_nm < p.unit.soft_limit_max_nm && p.ssi.min_count < p.ssi.max_count &&
-         valid(p.homing) && valid(p.records) && control::valid(law_with_axis_model(p));
+         valid(p.homing) && valid(p.records) && valid(p.force) &&
+         control::valid(law_with_axis_model(p));
 }
 
 }  // namespace servopneu::fw::unit

@@ -46,6 +46,9 @@ inline constexpr std::uint16_t target_reached = 1u << 10;
 inline constexpr std::uint16_t internal_limit_active = 1u << 11;
 inline constexpr std::uint16_t set_point_acknowledge = 1u << 12;
 inline constexpr std::uint16_t following_error = 1u << 13;
+// Manufacturer-specific (CiA 402 leaves bits 14-15 to the manufacturer): in force mode
+// (mode -3) the force loop drives the valve (docs/plc.md "Force mode").
+inline constexpr std::uint16_t force_control_active = 1u << 14;
 }  // namespace sw
 
 enum class Command : std::uint8_t {

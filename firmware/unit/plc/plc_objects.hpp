@@ -12,18 +12,21 @@
 
 namespace servopneu::fw::unit {
 
-// Modes of operation (0x6060): CiA 402's Profile Position and Homing, and two
+// Modes of operation (0x6060): CiA 402's Profile Position and Homing, and three
 // manufacturer-specific modes (the standard reserves the negative values for them): the
-// unit's commissioning routine (docs/commissioning.md) and record select, which runs the
-// position records (docs/plc.md "Position records"). Every other value is refused.
+// unit's commissioning routine (docs/commissioning.md), record select, which runs the
+// position records (docs/plc.md "Position records"), and force mode, an approach and then
+// a force held from the chamber pressures (docs/plc.md "Force mode": why not profile
+// torque, 4). Every other value is refused.
 inline constexpr std::int16_t kModeProfilePosition = 1;
 inline constexpr std::int16_t kModeHoming = 6;
 inline constexpr std::int16_t kModeCommissioning = -1;
 inline constexpr std::int16_t kModeRecords = -2;
+inline constexpr std::int16_t kModeForce = -3;
 
 constexpr bool mode_supported(double mode) {
   return mode == kModeProfilePosition || mode == kModeHoming || mode == kModeCommissioning ||
-         mode == kModeRecords;
+         mode == kModeRecords || mode == kModeForce;
 }
 
 struct PlcObjects {
@@ -79,10 +82,10 @@ inline constexpr PlcObjectRow kPlcObjects[] = {
                         "0x6040: the CiA 402 commands and Profile Position bits"),
      [](const PlcObjects& p) { return double(p.controlword); },
      [](PlcObjects& p, double v) { p.controlword = static_cast<std::uint16_t>(v); }},
-    {detail::plc_object(1, "mode_of_operation", dictionary::ObjectType::i16, "", kModeRecords,
+    {detail::plc_object(1, "mode_of_operation", dictionary::ObjectType::i16, "", kModeForce,
                         kModeHoming, detail::kPlcDefaults.mode_of_operation,
                         "0x6060: 1 = Profile Position, 6 = Homing, -1 = commissioning, -2 = "
-                        "record select (others refused)"),
+                        "record select, -3 = force mode (others refused)"),
      [](const PlcObjects& p) { return double(p.mode_of_operation); },
      [](PlcObjects& p, double v) { p.mode_of_operation = static_cast<std::int16_t>(v); },
      &mode_supported},

@@ -32,6 +32,11 @@ enum class ErrorCode : std::uint16_t {
   // An absolute move (Profile Position or a record) while homing.required = 1 and the unit
   // is not homed (docs/plc.md "Homing").
   homing_required = 0xFF10,
+  // Force mode (mode -3, docs/plc.md "Force mode"): the piston went beyond the permitted
+  // stroke while pressing (the workpiece is missing), and a press started (or running)
+  // without chamber pressure readings.
+  force_stroke_exceeded = 0xFF20,
+  force_without_pressure_sensors = 0xFF21,
 };
 
 // The unit's error code of a movement-test verdict, or none for a routine error that is
@@ -112,6 +117,18 @@ inline constexpr ErrorInfo kErrorCodes[] = {
      "an absolute set-point or record while homing.required = 1 and the unit is not homed; the "
      "move does not start",
      "bit 7 edge; then home (mode 6) or move relatively"},
+    {ErrorCode::force_stroke_exceeded, "force_stroke_exceeded",
+     "force mode: permitted stroke exceeded (workpiece missing?)",
+     FaultReaction::immediate_safe_state,
+     "while pressing in mode -3 the piston travelled farther than force.stroke from where the "
+     "press began",
+     "bit 7 edge; check the workpiece, then approach and press again"},
+    {ErrorCode::force_without_pressure_sensors, "force_without_pressure_sensors",
+     "force mode refused: no chamber pressure readings (axis without pressure sensors)",
+     FaultReaction::immediate_safe_state,
+     "a press started in mode -3 (or a force record) on an axis that delivers no valid "
+     "pressure readings, or the readings lost while pressing; the press does not start",
+     "bit 7 edge; fit pressure sensors or use a position mode"},
 };
 
 inline constexpr std::size_t kErrorCodeCount = sizeof kErrorCodes / sizeof kErrorCodes[0];
