@@ -134,8 +134,13 @@ TEST(UnitRecords, AForceRecordWithoutPressureSensorsIsRefused) {
   b.set(5, "mode", 1);
   b.set(5, "force", 100);
   b.set(5, "target", 120'000'000);
+  EXPECT_EQ(field(5, "force"), 4000 + 24 * 4 + 20);
   ASSERT_TRUE(b.enable());
-  b.start(5);
+  ASSERT_EQ(b.write(1, {static_cast<std::uint16_t>(-2)}), ModbusException::none);
+  ASSERT_EQ(b.write(17, {5}), ModbusException::none);
+  b.controlword(0x0F);
+  b.controlword(0x1F);  // refused in this tick: the fault, no acknowledge
+  b.controlword(0x0F);
   b.run_ms(50);
   EXPECT_EQ(b.unit.records().status(), unit::RecordStatus::interrupted);
   EXPECT_TRUE(b.status(sw::fault));
