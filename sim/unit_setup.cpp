@@ -107,17 +107,42 @@ void fill_nominal_model(const Scenario& scenario, UnitParameters& params) {
                                               : scenario.payload_told_kg));
   fill(m.supply_pa, d.supply_pa, scenario.axis.gas.supply_pressure_pa);
   fill(m.atmospheric_pa, d.atmospheric_pa, scenario.axis.gas.atmospheric_pressure_pa);
+  // The valve the unit drives: the proportional valve's data, or one on/off valve's (each
+  // flow path is one 2/2 valve, fully open in a pulse).
+  const bool onoff = params.actuator.kind == fw::drivers::ActuatorKind::onoff;
   fill(m.valve_conductance_m3_per_s_pa, d.valve_conductance_m3_per_s_pa,
-       nominal.valve.proportional.sonic_conductance_max_m3_per_s_pa);
-  fill(m.valve_critical_ratio, d.valve_critical_ratio, nominal.valve.proportional.critical_ratio);
+       onoff ? nominal.valve.onoff.sonic_conductance_m3_per_s_pa
+             : nominal.valve.proportional.sonic_conductance_max_m3_per_s_pa);
+  fill(m.valve_critical_ratio, d.valve_critical_ratio,
+       onoff ? nominal.valve.onoff.critical_ratio : nominal.valve.proportional.critical_ratio);
   fill(m.valve_overlap, d.valve_overlap, nominal.valve.proportional.overlap);
   fill(m.friction_n, d.friction_n, nominal.friction.coulomb_n);
+}
+
+// The unit drives the actuator its parameters name (controller.actuator_kind): the DAC of
+// a proportional valve or the pulses of four on/off valves. On a twin fitted with the other
+// kind the unit's output would reach no valve (the twin reads only its own kind's input).
+void check_actuator(const Scenario& scenario, const UnitParameters& params) {
+  const bool unit_onoff = params.actuator.kind == fw::drivers::ActuatorKind::onoff;
+  const bool twin_onoff = scenario.axis.valve.kind == plant::ActuatorKind::onoff;
+  if (unit_onoff == twin_onoff) return;
+  throw ScenarioError(scenario.source + ": valve.kind = \"" +
+                      (twin_onoff ? "onoff" : "proportional") + "\" (the twin's " +
+                      (twin_onoff ? "four on/off valves" : "proportional valve") +
+                      ") but controller.actuator_kind = " +
+                      (unit_onoff ? "1 (the unit pulses on/off valves)"
+                                  : "0 (the unit drives a proportional valve)") +
+                      ": the unit must drive the valve the twin "
+                      "has; set controller.actuator_kind = " +
+                      (twin_onoff ? "1" : "0") + " or valve.kind = \"" +
+                      (twin_onoff ? "proportional" : "onoff") + "\"");
 }
 
 }  // namespace
 
 void configure_unit(const Scenario& scenario, SimUnit& unit) {
   UnitParameters params = scenario.controller.unit;
+  check_actuator(scenario, params);
   params.unit.sensor = firmware_sensor_kind(scenario.axis.sensor.kind);
   params.unit.cycle_us = static_cast<std::uint32_t>(std::llround(scenario.run.period_s * 1e6));
   // The run steps the unit at run.period_s: the only cycle_time it may honour.

@@ -1,10 +1,12 @@
 #pragma once
 // The unit's sensor and valve I/O through the drivers (firmware/drivers/): position from
 // the quadrature counter or the SSI reader, chamber pressures from the ADC codes, and the
-// valve command to the DAC. Position arithmetic stays in integers (1/32 nm) up to the
-// final conversion, so the offset and every count are exact whatever Real is.
+// valve command to the DAC or, as pulses, to the four on/off valves. Position arithmetic
+// stays in integers (1/32 nm) up to the final conversion, so the offset and every count are
+// exact whatever Real is.
 #include <cstdint>
 
+#include "firmware/drivers/onoff_modulator.hpp"
 #include "firmware/drivers/pressure_adc.hpp"
 #include "firmware/drivers/ssi_reader.hpp"
 #include "firmware/drivers/valve_dac.hpp"
@@ -75,10 +77,27 @@ class AxisIo {
     return r;
   }
 
+  void configure_actuator(const drivers::OnOffModulatorConfig<Real>& onoff,
+                          std::uint32_t cycle_us) {
+    onoff_.configure(onoff, cycle_us);
+  }
+
   std::uint16_t write_valve(Hal& hal, Real u) {
     const std::uint16_t code = dac_.to_code(u);
     hal.write_valve_dac(code);
     return code;
+  }
+
+  // The command as on/off valve pulses; `restart` begins a new PWM period at once (the safe
+  // state must not wait for the end of a pulse). The slow mode's choice sees the pressures.
+  std::uint8_t write_onoff(Hal& hal, Real u, bool restart, const AxisReading<Real>& r,
+                           Real supply_pa, Real atmospheric_pa) {
+    if (restart) onoff_.reset();
+    const drivers::OnOffPressures<Real> p{r.has_pressures, r.pa_pa, r.pb_pa, supply_pa,
+                                          atmospheric_pa};
+    const std::uint8_t mask = onoff_.update(u, p);
+    hal.write_onoff_valves(mask);
+    return mask;
   }
 
   // What the DAC actually puts out, in mV around the valve's nominal closed centre (5 V),
@@ -93,6 +112,7 @@ class AxisIo {
 
  private:
   drivers::ValveDac<Real> dac_{};
+  drivers::OnOffModulator<Real> onoff_{};
   drivers::SsiReader ssi_{};
 };
 

@@ -120,6 +120,7 @@ class PositioningUnit {
     if (!parameters_writable() || !parameters_valid(next)) return false;
     tick_period_us_ = period_us;
     params_.unit.cycle_us = period_us;
+    io_.configure_actuator(params_.actuator.onoff, period_us);  // the pulses count in ticks
     return true;
   }
   std::uint32_t tick_period_us() const { return tick_period_us_; }
@@ -422,14 +423,23 @@ class PositioningUnit {
   }
 
   // 6 actuate: the safe state wins (any state that does not run the controller or the
-  // routine gets the safe command, including a fault raised in this very tick), then the DAC.
+  // routine gets the safe command, including a fault raised in this very tick), then the
+  // actuator the unit is configured for (actuator_kind): the DAC, or the on/off valves'
+  // pulses (a safe state starts its own period at once); the other one is held closed.
   void actuate(Hal& hal, TickContext& t) {
-    if (!(law_drives(sm_.state()) || commissioning_drives(sm_.state()))) {
-      t.u = params_.unit.safe_valve_command;
-    }
+    const bool safe = !(law_drives(sm_.state()) || commissioning_drives(sm_.state()));
+    if (safe) t.u = params_.unit.safe_valve_command;
     new_fault_ = false;
     s_.u = t.u;
-    s_.dac_code = io_.write_valve(hal, t.u);
+    if (params_.actuator.kind == drivers::ActuatorKind::onoff) {
+      const auto& m = params_.axis_model.model;
+      s_.onoff_mask = io_.write_onoff(hal, t.u, safe, t.reading, m.supply_pa, m.atmospheric_pa);
+      s_.dac_code = io_.write_valve(hal, Real(0));
+    } else {
+      s_.onoff_mask = drivers::onoff::hold;
+      hal.write_onoff_valves(drivers::onoff::hold);
+      s_.dac_code = io_.write_valve(hal, t.u);
+    }
     s_.valve_mv = io_.valve_millivolts(s_.dac_code);
   }
 
@@ -468,6 +478,7 @@ class PositioningUnit {
     estimator_.configure(p.estimator);
     estimator_primed_ = false;
     io_.configure(p.valve, p.ssi);
+    io_.configure_actuator(p.actuator.onoff, p.unit.cycle_us);
     demand_.configure(p.motion);
     if constexpr (requires(Law & law) {
                     law.params() = p.law;

@@ -39,6 +39,7 @@ struct UnitSnapshot {
   Real u_law = 0;
   Real u = 0;
   std::uint16_t dac_code = 0;
+  std::uint8_t onoff_mask = 0;  // the on/off valves' states (drivers/onoff_valves.hpp bits)
   // Chamber pressures (absolute) as the unit measures them, when the axis has sensors.
   bool has_pressures = false;
   Real pa_meas_pa = 0;
@@ -224,6 +225,10 @@ inline constexpr SignalInfo<Real> kSignals[] = {
     {detail::signal_object(dictionary::input::kHealth, 16, "target_nm", dictionary::ObjectType::i32,
                            "nm", "the active set-point"),
      [](const UnitSnapshot<Real>& s) { return double(s.target_nm); }, signal_view::web},
+    {detail::signal_object(dictionary::input::kSignals, 33, "onoff_mask",
+                           dictionary::ObjectType::u16, "",
+                           "the on/off valves' states: bit0 P->A, bit1 A->R, bit2 P->B, bit3 B->R"),
+     [](const UnitSnapshot<Real>& s) { return double(s.onoff_mask); }, 0},
     {detail::signal_object(dictionary::input::kSignals, 34, "force_n", dictionary::ObjectType::f32,
                            "N",
                            "force actual value: (p_A - p_atm) A_A - (p_B - p_atm) A_B with the "

@@ -99,3 +99,11 @@ if(TARGET servopneu)
                    $<TARGET_FILE:servopneu> ${PROJECT_SOURCE_DIR})
   set_tests_properties(e2e.plc_force PROPERTIES LABELS e2e TIMEOUT 300 RESOURCE_LOCK realtime)
 endif()
+if(TARGET servopneu)
+  # docs/onoff.md: the on/off valve actuator over pymodbus (enable, two moves, target
+  # reached, the valves pulsing, the safe state closing them) and the refused mismatch.
+  add_test(NAME e2e.plc_onoff
+           COMMAND ${SERVOPNEU_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/plc_onoff_test.py
+                   $<TARGET_FILE:servopneu> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(e2e.plc_onoff PROPERTIES LABELS e2e TIMEOUT 300 RESOURCE_LOCK realtime)
+endif()

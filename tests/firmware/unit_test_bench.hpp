@@ -64,7 +64,8 @@ class FakeAxis final : public fw::Hal {
     last_code = code;
     ++dac_writes;
   }
-  void write_onoff_valves(std::uint8_t) override {}
+  void write_onoff_valves(std::uint8_t mask) override { onoff_mask = mask; }
+  std::uint8_t onoff_mask = 0;  // what the unit last wrote (the bench plant ignores it)
 
   double u() const { return fw::drivers::ValveDac<double>{}.to_u(last_code); }
 

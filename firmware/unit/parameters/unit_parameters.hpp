@@ -19,6 +19,7 @@
 #include "firmware/dictionary/address_blocks.hpp"
 #include "firmware/dictionary/parameter_table.hpp"
 #include "firmware/drivers/driver_objects.hpp"
+#include "firmware/drivers/onoff_objects.hpp"
 #include "firmware/estimation/estimator_objects.hpp"
 #include "firmware/motion/demand_objects.hpp"
 #include "firmware/unit/axis_model_objects.hpp"
@@ -50,6 +51,8 @@ struct UnitParameters {
   motion::DemandConfig<Real> motion{};
   drivers::ValveDacConfig<Real> valve{};
   drivers::SsiConfig ssi{};
+  // Which actuator the unit drives, and the on/off valves' modulator (drivers block 1440-).
+  drivers::ActuatorConfig<Real> actuator{};
   // The control law: which one runs, and every law's parameters (LawBank). The default
   // is the unit's own law (docs/control.md "The product law"); the thesis's sliding mode
   // configurations are chosen by name (controller.law = "smc_fig9_10", ...).
@@ -88,6 +91,7 @@ SERVOPNEU_PART(Estimator, .estimator);
 SERVOPNEU_PART(Motion, .motion);
 SERVOPNEU_PART(Valve, .valve);
 SERVOPNEU_PART(Ssi, .ssi);
+SERVOPNEU_PART(Actuator, .actuator);
 SERVOPNEU_PART(Law, .law);
 SERVOPNEU_PART(Pid, .law.pid);
 SERVOPNEU_PART(NonlinearPid, .law.nonlinear_pid);
@@ -114,6 +118,7 @@ inline constexpr auto kParameterTable = [] {
       block_rows<P, parts::Motion, motion::kDemandRows<Real>>(b::kMotion),
       block_rows<P, parts::Valve, drivers::kValveDacRows<Real>>(b::kDrivers),
       block_rows<P, parts::Ssi, drivers::kSsiRows>(b::kDrivers),
+      block_rows<P, parts::Actuator, drivers::kActuatorRows<Real>>(b::kDrivers),
       block_rows<P, parts::Self, kLawSelectorRows<Real>>(b::kLawSelector),
       block_rows<P, parts::Law, control::kSmcRows<Real>>(b::kSmc),
       block_rows<P, parts::Pid, control::kPidRows<Real>>(b::kPid),

@@ -1,0 +1,109 @@
+#!/usr/bin/python3
+"""The on/off valve actuator over Modbus TCP (pymodbus) against `servopneu serve` on the
+on/off valve scenario (scenarios/robustness/base/onoff_move.toml: the twin's four 2/2
+valves, the unit's actuator_kind = 1): the PLC reads the actuator objects, enables, makes
+two Profile Position moves (+10 mm, then back) and sees target reached at the target while
+the unit's valve states (input onoff_mask) pulse; the DAC stays at its closed centre. A
+serve whose unit drives the other valve than the twin has is refused at start, naming the
+keys.
+
+usage: plc_onoff_test.py SERVOPNEU_BINARY SOURCE_DIR
+"""
+import os
+import re
+import subprocess
+import sys
+import time
+import unittest
+
+from pymodbus.client import ModbusTcpClient
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from serve_harness import CONTROLWORD, TARGET_REACHED, Serve, Unit, state_of  # noqa: E402
+
+BINARY = sys.argv[1]
+SOURCE = sys.argv[2]
+SCENARIO = os.path.join(SOURCE, "scenarios", "robustness", "base", "onoff_move.toml")
+
+
+def objects(section):
+    """Addresses by name, from the dictionary's own listing (never by hand)."""
+    out = subprocess.run([BINARY, "objects", section, "--markdown"], check=True,
+                         capture_output=True, text=True).stdout
+    return {m.group(2): int(m.group(1))
+            for m in re.finditer(r"^\| (\d+)(?:-\d+)? \| `([^`]+)` \|", out, re.M)}
+
+
+HOLDING = objects("parameters")
+INPUT = objects("input_objects")
+
+
+class OnOffActuator(unittest.TestCase):
+    def setUp(self):
+        self.serve = Serve(BINARY, [SCENARIO]).start()
+        self.addCleanup(self.kill_serve)
+        self.client = ModbusTcpClient("127.0.0.1", port=self.serve.port, timeout=2)
+        self.assertTrue(self.client.connect())
+        self.unit = Unit(self.client)
+        self.unit.wait(lambda sw: state_of(sw) == "switch_on_disabled", 5, "switch on disabled")
+
+    def kill_serve(self):
+        if self.serve.proc.poll() is None:
+            self.serve.proc.kill()
+            self.serve.proc.communicate()
+
+    def get32(self, name):
+        hi, lo = self.unit.holding(HOLDING[name], 2)
+        return (hi << 16) | lo
+
+    def move_watching_valves(self, target_nm):
+        """The set-point handshake, then polls until target reached: the masks seen."""
+        u = self.unit
+        u.send_set_point(target_nm)
+        masks = set()
+        first, last = INPUT["dac_code"], INPUT["onoff_mask"]
+        end = time.monotonic() + 10
+        while time.monotonic() < end:  # as fast as the link answers: pulses last 2-10 ms
+            sw = u.statusword()
+            block = u.input(first, last - first + 1)
+            masks.add(block[-1])
+            self.assertEqual(block[0], 32768, "the DAC left its closed centre")
+            if sw & TARGET_REACHED:
+                return masks, u.reached_position_nm()
+        self.fail(f"target reached never seen; position {u.position_nm()} nm, masks {masks}")
+
+    def test_enable_move_and_reach_the_target(self):
+        u = self.unit
+        self.assertEqual(self.get32("actuator_kind"), 1)
+        start_nm = u.position_nm()
+        u.enable()
+        for target_nm in (start_nm + 10_000_000, start_nm):
+            masks, reached_nm = self.move_watching_valves(target_nm)
+            # Within 0.1 mm (10 counts) when bit 10 rises: the unit's window is one count,
+            # the read of position and statusword is one, so this bounds the read's lag.
+            self.assertLess(abs(reached_nm - target_nm), 100_000, (reached_nm, target_nm))
+            # The valves pulsed in the move's direction (P->A + B->R extends, bits 0 and 3).
+            direction = 0b1001 if target_nm > start_nm else 0b0110
+            self.assertTrue(any(m & direction for m in masks), masks)
+            self.assertFalse(any((m & 0b0011) == 0b0011 or (m & 0b1100) == 0b1100
+                                 for m in masks), masks)
+        u.write(CONTROLWORD, [0x06])
+        u.wait(lambda sw: state_of(sw) == "ready_to_switch_on", 2, "ready to switch on")
+        self.assertEqual(u.input(INPUT["onoff_mask"])[0], 0, "the safe state closes the valves")
+        self.client.close()
+        returncode, err = self.serve.stop()
+        self.assertEqual(returncode, 0, err)
+
+
+class Mismatch(unittest.TestCase):
+    def test_a_unit_for_the_proportional_valve_is_refused(self):
+        run = subprocess.run([BINARY, "serve", SCENARIO, "--http", "off", "--modbus-tcp", "off",
+                              "--duration", "1", "--set", "controller.actuator_kind=0"],
+                             capture_output=True, text=True, timeout=30)
+        self.assertNotEqual(run.returncode, 0, run.stderr)
+        self.assertIn('valve.kind = "onoff"', run.stderr)
+        self.assertIn("controller.actuator_kind = 0", run.stderr)
+
+
+if __name__ == "__main__":
+    unittest.main(argv=sys.argv[:1], verbosity=2)
