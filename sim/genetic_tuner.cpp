@@ -40,26 +40,49 @@ double sanitize(double c) {
   return std::isnan(c) ? std::numeric_limits<double>::infinity() : c;
 }
 
-void evaluate(std::vector<Individual>& pop, const CostFunction& cost, unsigned threads,
+// Every individual not yet evaluated gets its cost from one batch call.
+void evaluate(std::vector<Individual>& pop, const BatchCostFunction& cost,
               std::size_t& evaluations) {
   std::vector<std::size_t> todo;
+  std::vector<std::vector<double>> candidates;
   for (std::size_t i = 0; i < pop.size(); ++i)
-    if (!pop[i].evaluated) todo.push_back(i);
+    if (!pop[i].evaluated) {
+      todo.push_back(i);
+      candidates.push_back(pop[i].genes);
+    }
+  if (todo.empty()) return;
+  const std::vector<double> costs = cost(candidates);
+  if (costs.size() != todo.size())
+    throw std::length_error("genetic_minimize: the batch cost returned " +
+                            std::to_string(costs.size()) + " costs for " +
+                            std::to_string(todo.size()) + " candidates");
   evaluations += todo.size();
-  if (threads <= 1 || todo.size() <= 1) {
-    for (std::size_t i : todo) pop[i].cost = sanitize(cost(pop[i].genes));
-  } else {
+  for (std::size_t k = 0; k < todo.size(); ++k) {
+    pop[todo[k]].cost = sanitize(costs[k]);
+    pop[todo[k]].evaluated = true;
+  }
+}
+
+// A per-candidate cost on `threads` threads as one batch; each cost lands in its
+// candidate's slot, never in completion order.
+BatchCostFunction on_threads(const CostFunction& cost, unsigned threads) {
+  return [&cost, threads](const std::vector<std::vector<double>>& candidates) {
+    std::vector<double> costs(candidates.size());
+    if (threads <= 1 || candidates.size() <= 1) {
+      for (std::size_t k = 0; k < candidates.size(); ++k) costs[k] = cost(candidates[k]);
+      return costs;
+    }
     std::atomic<std::size_t> next{0};
     const auto worker = [&] {
-      for (std::size_t k = next++; k < todo.size(); k = next++)
-        pop[todo[k]].cost = sanitize(cost(pop[todo[k]].genes));
+      for (std::size_t k = next++; k < candidates.size(); k = next++)
+        costs[k] = cost(candidates[k]);
     };
     std::vector<std::thread> pool;
-    const unsigned n = std::min<unsigned>(threads, static_cast<unsigned>(todo.size()));
+    const unsigned n = std::min<unsigned>(threads, static_cast<unsigned>(candidates.size()));
     for (unsigned t = 0; t < n; ++t) pool.emplace_back(worker);
     for (auto& t : pool) t.join();
-  }
-  for (std::size_t i : todo) pop[i].evaluated = true;
+    return costs;
+  };
 }
 
 // Indices sorted by cost, ties by index: a total order, so elitism is reproducible.
@@ -153,10 +176,16 @@ std::string genetic_check(const std::vector<ParameterBound>& bounds, const Genet
 
 GeneticResult genetic_minimize(const std::vector<ParameterBound>& bounds, const CostFunction& cost,
                                const GeneticOptions& o, const GenerationCallback& on_generation) {
-  if (const std::string why = genetic_check(bounds, o); !why.empty())
-    throw std::invalid_argument("genetic_minimize: " + why);
   const unsigned threads =
       o.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : o.threads;
+  return genetic_minimize_batch(bounds, on_threads(cost, threads), o, on_generation);
+}
+
+GeneticResult genetic_minimize_batch(const std::vector<ParameterBound>& bounds,
+                                     const BatchCostFunction& cost, const GeneticOptions& o,
+                                     const GenerationCallback& on_generation) {
+  if (const std::string why = genetic_check(bounds, o); !why.empty())
+    throw std::invalid_argument("genetic_minimize: " + why);
   const double pm = o.mutation_probability < 0.0 ? 1.0 / static_cast<double>(bounds.size())
                                                  : o.mutation_probability;
   Rng rng(o.seed);
@@ -174,7 +203,7 @@ GeneticResult genetic_minimize(const std::vector<ParameterBound>& bounds, const 
   const auto report = [&](std::size_t gen, double best_cost) {
     if (on_generation) on_generation({gen, o.generations, best_cost, r.evaluations});
   };
-  evaluate(pop, cost, threads, r.evaluations);
+  evaluate(pop, cost, r.evaluations);
   std::vector<std::size_t> order = ranking(pop);
   record(pop, order[0], r);
   report(0, pop[order[0]].cost);
@@ -193,7 +222,7 @@ GeneticResult genetic_minimize(const std::vector<ParameterBound>& bounds, const 
       if (next.size() < o.population) next.push_back(std::move(b));
     }
     pop = std::move(next);
-    evaluate(pop, cost, threads, r.evaluations);
+    evaluate(pop, cost, r.evaluations);
     order = ranking(pop);
     record(pop, order[0], r);
     report(gen + 1, pop[order[0]].cost);

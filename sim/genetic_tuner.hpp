@@ -60,6 +60,10 @@ struct GeneticResult {
 };
 
 using CostFunction = std::function<double(const std::vector<double>&)>;
+// The costs of one generation's new candidates at once, in their order: a cluster
+// evaluates them side by side (servopneu.tune on Dask). Must return one cost per candidate.
+using BatchCostFunction =
+    std::function<std::vector<double>(const std::vector<std::vector<double>>&)>;
 
 // Empty string when usable, else what is wrong (bounds or options).
 std::string genetic_check(const std::vector<ParameterBound>& bounds, const GeneticOptions& options);
@@ -68,5 +72,12 @@ std::string genetic_check(const std::vector<ParameterBound>& bounds, const Genet
 GeneticResult genetic_minimize(const std::vector<ParameterBound>& bounds, const CostFunction& cost,
                                const GeneticOptions& options = {},
                                const GenerationCallback& on_generation = {});
+// The same algorithm with each generation evaluated by one call (options.threads unused):
+// the same seed and options give the same result as genetic_minimize with the same costs.
+// Throws std::length_error when the batch returns a wrong number of costs.
+GeneticResult genetic_minimize_batch(const std::vector<ParameterBound>& bounds,
+                                     const BatchCostFunction& cost,
+                                     const GeneticOptions& options = {},
+                                     const GenerationCallback& on_generation = {});
 
 }  // namespace servopneu::sim

@@ -9,6 +9,7 @@
 
 #include "firmware/control/law_bank.hpp"
 #include "sim/scenario_error.hpp"
+#include "sim/scenario_table.hpp"
 #include "sim/toml_file.hpp"
 
 namespace servopneu::sim {
@@ -180,6 +181,40 @@ SweepResult run_cases(const TuneCases& cases, const std::vector<TunedParameter>&
   return run_sweep(cases.grid, std::move(points), jobs);
 }
 
+std::vector<std::vector<std::string>> candidate_overrides(
+    const TuneCases& cases, const std::vector<TunedParameter>& parameters,
+    const std::vector<double>& values) {
+  const auto extra = parameter_overrides(parameters, values);
+  std::vector<std::vector<std::string>> out;
+  for (const auto& point : cases.points) {
+    out.push_back(point.overrides);
+    out.back().insert(out.back().end(), extra.begin(), extra.end());
+  }
+  return out;
+}
+
+double candidate_cost(const std::string& source, const toml::table& base,
+                      const std::vector<std::vector<std::string>>& case_overrides,
+                      const RobustCostOptions& options, unsigned jobs) {
+  SweepResult result;
+  try {
+    for (std::size_t i = 0; i < case_overrides.size(); ++i) {
+      SweepPoint point;
+      point.index = i;
+      point.overrides = case_overrides[i];
+      point.scenario = scenario_from_table(source, base, point.overrides);
+      result.points.push_back(std::move(point));
+    }
+  } catch (const ScenarioError&) {
+    return std::numeric_limits<double>::infinity();  // values the unit refuses
+  }
+  result.runs.resize(result.points.size());
+  run_in_parallel(result.points.size(), jobs, [&result](std::size_t i) {
+    result.runs[i] = run_sweep_point(result.points[i].scenario);
+  });
+  return robust_cost(result, options).cost_s;
+}
+
 void check_parameters_act(const TuneCases& cases, const std::vector<TunedParameter>& parameters,
                           unsigned jobs) {
   std::vector<double> values;
@@ -237,14 +272,13 @@ GridTuneResult tune_on_cases(const TuneCases& cases, const std::vector<TunedPara
     r.initial.push_back(p.initial);
   }
   ga.initial.insert(ga.initial.begin(), r.initial);
+  const toml::table base = parse_toml_file(cases.grid.base_path, "scenario");
   const auto cost = [&](const std::vector<double>& x) {
-    try {
-      return robust_cost(run_cases(cases, parameters, x, case_jobs), options.cost).cost_s;
-    } catch (const ScenarioError&) {
-      return std::numeric_limits<double>::infinity();  // values the unit refuses
-    }
+    return candidate_cost(cases.grid.base_path, base, candidate_overrides(cases, parameters, x),
+                          options.cost, case_jobs);
   };
-  r.ga = genetic_minimize(bounds, cost, ga, on_generation);
+  r.ga = options.evaluate ? genetic_minimize_batch(bounds, options.evaluate, ga, on_generation)
+                          : genetic_minimize(bounds, cost, ga, on_generation);
   // The initial values may lie outside the bounds; they are judged as they are.
   r.initial_cost = cost_on_cases(cases, parameters, r.initial, options.cost, jobs, &r.initial_runs);
   r.tuned_cost = cost_on_cases(cases, parameters, r.ga.best, options.cost, jobs, &r.tuned_runs);

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include <toml++/toml.h>
+
 #include "sim/genetic_tuner.hpp"
 #include "sim/robust_cost.hpp"
 #include "sim/scenario_keys.hpp"
@@ -61,10 +63,28 @@ std::vector<std::string> parameter_overrides(const std::vector<TunedParameter>& 
 SweepResult run_cases(const TuneCases& cases, const std::vector<TunedParameter>& parameters,
                       const std::vector<double>& values, unsigned jobs);
 
+// What one candidate's evaluation loads: every case's overrides with the values appended
+// (the grid point's own, the --set ones, then "key=value" per parameter).
+std::vector<std::vector<std::string>> candidate_overrides(
+    const TuneCases& cases, const std::vector<TunedParameter>& parameters,
+    const std::vector<double>& values);
+
+// The robust cost of one candidate: each case loaded from the base scenario's table
+// (`source` names it in messages) with its overrides, run on `jobs` threads and judged by
+// robust_cost. +infinity when the unit refuses the values in any case (a ScenarioError
+// from the loader: a cross-field rule), before anything runs. The tuner's own cost on
+// this machine and a Dask worker's (python/servopneu/dask_tune.py) are this function.
+double candidate_cost(const std::string& source, const toml::table& base,
+                      const std::vector<std::vector<std::string>>& case_overrides,
+                      const RobustCostOptions& options, unsigned jobs);
+
 struct GridTuneOptions {
   GeneticOptions ga;
   RobustCostOptions cost;
   unsigned jobs = 0;  // threads, 0 = all cores
+  // Evaluates each generation's candidates elsewhere (a Dask cluster): candidate values ->
+  // their candidate_cost, in order. Empty: candidate_cost on this machine's `jobs` threads.
+  BatchCostFunction evaluate;
 };
 
 struct GridTuneResult {

@@ -3,15 +3,11 @@
 // The whole grid is checked first: a bad key or value writes nothing and exits 2. With
 // --dask the command hands over to the Python package (python3 -m servopneu.dask_sweep,
 // docs/python.md), which runs the grid in chunks on that dask.distributed cluster.
-#include <unistd.h>
-
-#include <cerrno>
 #include <cstdio>
-#include <cstdlib>
-#include <cstring>
 #include <iostream>
 
 #include "apps/servopneu/commands.hpp"
+#include "apps/servopneu/python_handover.hpp"
 #include "sim/scenario_error.hpp"
 #include "sim/sweep.hpp"
 
@@ -26,32 +22,11 @@ struct SweepOptions {
   std::string dask;
 };
 
-// Replaces this process by the Dask client of the package built beside this binary; returns
-// only if that cannot start.
 int hand_over_to_dask(const SweepOptions& options) {
-#ifdef SERVOPNEU_PYTHON_DIR
-  const char* python =
-      std::getenv("SERVOPNEU_PYTHON") ? std::getenv("SERVOPNEU_PYTHON") : SERVOPNEU_PYTHON;
-  const char* previous = std::getenv("PYTHONPATH");
-  const std::string path = std::string(SERVOPNEU_PYTHON_DIR) +
-                           (previous && *previous ? std::string(":") + previous : std::string());
-  ::setenv("PYTHONPATH", path.c_str(), 1);
-  std::vector<std::string> args{python,        "-m",        "servopneu.dask_sweep",
-                                options.grid,  "--out",     options.out_dir,
-                                "--scheduler", options.dask};
+  std::vector<std::string> args{options.grid, "--out", options.out_dir, "--scheduler",
+                                options.dask};
   if (options.jobs) args.insert(args.end(), {"--jobs", std::to_string(options.jobs)});
-  std::vector<char*> argv;
-  for (auto& arg : args) argv.push_back(arg.data());
-  argv.push_back(nullptr);
-  ::execv(python, argv.data());
-  std::cerr << "servopneu: error: --dask: cannot start " << python << ": " << std::strerror(errno)
-            << "\n";
-#else
-  (void)options;
-  std::cerr << "servopneu: error: --dask needs the Python module, and this build has none "
-               "(install pybind11-dev and python3-distributed, then rebuild; docs/python.md)\n";
-#endif
-  return kExitBadInput;
+  return hand_over_to_python("servopneu.dask_sweep", args);
 }
 
 }  // namespace

@@ -5,12 +5,12 @@ the firmware unit, the metrics and the pass criterion. SI units throughout (m, s
 """
 
 from . import _servopneu as _core
-from ._servopneu import (PASS_CRITERION, Scenario, ScenarioError, SweepPlan, Twin, Unit,
-                         default_threads, keys, load_scenario, metric_keys)
+from ._servopneu import (PASS_CRITERION, Scenario, ScenarioError, SweepPlan, TunePlan, Twin,
+                         Unit, default_threads, keys, load_scenario, metric_keys)
 
 __all__ = ["BatchResult", "PASS_CRITERION", "Result", "Scenario", "ScenarioError", "SweepPlan",
-           "Trace", "Twin", "Unit", "default_threads", "keys", "load_scenario", "metric_keys",
-           "run", "run_batch", "sweep"]
+           "Trace", "TunePlan", "Twin", "Unit", "default_threads", "keys", "load_scenario",
+           "metric_keys", "run", "run_batch", "sweep", "tune"]
 
 
 class Trace:
@@ -97,3 +97,15 @@ def sweep(grid, client, out=None, chunk_size=None, threads_per_chunk=None):
     servopneu.dask_sweep.sweep."""
     from .dask_sweep import sweep as _sweep
     return _sweep(grid, client, out=out, chunk_size=chunk_size, threads_per_chunk=threads_per_chunk)
+
+
+def tune(cases, params, client=None, out=None, **options):
+    """`servopneu tune` from Python: the genetic tuner over the cases of a grid (or one
+    scenario) file -> summary dict; with `out`, DIR/tuned.toml, tuned_grid.toml, history.csv
+    and summary.json as the CLI writes them. client=None tunes on this machine's threads; a
+    distributed.Client evaluates each generation's candidates on its workers, with the same
+    result. Options (the CLI's): overrides, holdout, generations, population, seed,
+    quantile, quantile_weight, fail_weight, threads, threads_per_candidate, progress,
+    on_generation. See servopneu.dask_tune.tune."""
+    from .dask_tune import tune as _tune
+    return _tune(cases, params, client=client, out=out, **options)

@@ -9,4 +9,5 @@ PYBIND11_MODULE(_servopneu, m) {
   servopneu::python::bind_twin(m);
   servopneu::python::bind_unit(m);
   servopneu::python::bind_sweep(m);
+  servopneu::python::bind_tune(m);
 }

@@ -16,6 +16,8 @@ set(pytest -m pytest -q -p no:cacheprovider)
 servopneu_python_test(python.api 180 ${pytest} ${CMAKE_CURRENT_SOURCE_DIR}/test_api.py)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_dask.py)
   servopneu_python_test(python.dask 300 ${pytest} ${CMAKE_CURRENT_SOURCE_DIR}/test_dask.py)
+  servopneu_python_test(python.dask_tune 400 ${pytest}
+                        ${CMAKE_CURRENT_SOURCE_DIR}/test_dask_tune.py)
 endif()
 # The examples as a user runs them, each writing its figure into the test's folder.
 file(GLOB examples CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/python/examples/*.py)

@@ -9,22 +9,12 @@ import sys
 import time
 
 import pytest
-from distributed import Client, LocalCluster
 
 import servopneu
 from conftest import CLI, SOURCE, scenario_path
 
 QUICK = scenario_path("robustness", "quick.toml")
 TIMING = {"wall_s", "jobs", "runs_per_s"}
-
-
-@pytest.fixture(scope="module")
-def client():
-    cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                           dashboard_address=None)
-    with Client(cluster) as c:
-        yield c
-    cluster.close()
 
 
 def summary_without_timing(folder):

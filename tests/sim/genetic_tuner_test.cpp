@@ -87,6 +87,34 @@ TEST(ControlGeneticTuner, ParallelEvaluationIsBitExactWithSerial) {
   EXPECT_EQ(serial.best_cost_history, parallel.best_cost_history);
 }
 
+// A generation evaluated in one call (a cluster's way) is the same algorithm: the costs
+// computed in any order land in their candidates' slots.
+TEST(ControlGeneticTuner, BatchEvaluationIsBitExactWithPerCandidate) {
+  s::GeneticOptions o;
+  o.generations = 20;
+  o.seed = 9;
+  const auto single = s::genetic_minimize(box(3, -3.0, 3.0), rosenbrock, o);
+  std::size_t calls = 0;
+  const auto batch = s::genetic_minimize_batch(
+      box(3, -3.0, 3.0),
+      [&calls](const std::vector<std::vector<double>>& candidates) {
+        ++calls;
+        std::vector<double> costs(candidates.size());
+        for (std::size_t k = candidates.size(); k-- > 0;) costs[k] = rosenbrock(candidates[k]);
+        return costs;
+      },
+      o);
+  EXPECT_EQ(single.best, batch.best);
+  EXPECT_EQ(single.best_cost_history, batch.best_cost_history);
+  EXPECT_EQ(single.mean_cost_history, batch.mean_cost_history);
+  EXPECT_EQ(single.evaluations, batch.evaluations);
+  EXPECT_EQ(calls, o.generations + 1);  // one call per generation, the initial one too
+  const auto short_batch = [](const std::vector<std::vector<double>>& candidates) {
+    return std::vector<double>(candidates.size() - 1, 0.0);
+  };
+  EXPECT_THROW(s::genetic_minimize_batch(box(2, -1.0, 1.0), short_batch, o), std::length_error);
+}
+
 TEST(ControlGeneticTuner, ElitismMakesBestCostNonIncreasing) {
   s::GeneticOptions o;
   o.generations = 80;

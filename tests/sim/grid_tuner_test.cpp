@@ -8,9 +8,11 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include "sim/grid_tuner.hpp"
 #include "sim/scenario_error.hpp"
+#include "sim/toml_file.hpp"
 
 namespace servopneu::sim {
 namespace {
@@ -112,6 +114,40 @@ TEST(GridTuner, SeededTuneIsBitExactForAnyThreadsAndNeverWorse) {
   fs::remove_all(dir);
 }
 
+// What a Dask worker computes for a candidate (candidate_cost from the base scenario's
+// text) is the local tuner's cost, and a tune whose generations go through such an
+// evaluator (as servopneu.tune's Dask client does) gives the local tune's result.
+TEST(GridTuner, ACandidateCostFromTheBaseTextIsTheLocalCost) {
+  const TuneCases cases = load_tune_cases(kTiny, {});
+  const auto parameters =
+      parse_tuned_parameters({"controller.pid.kp=2:30", "controller.pid.kd=0:0.6"}, cases);
+  std::ifstream in(cases.grid.base_path);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const toml::table base = parse_toml_text(text, cases.grid.base_path, "scenario");
+  const std::vector<double> values{12.0, 0.3};
+  EXPECT_EQ(candidate_cost(cases.grid.base_path, base,
+                           candidate_overrides(cases, parameters, values), {}, 2),
+            robust_cost(run_cases(cases, parameters, values, 1), {}).cost_s);
+
+  const GridTuneResult local = tune_on_cases(cases, parameters, short_tune(2));
+  GridTuneOptions remote = short_tune(1);
+  std::size_t batches = 0;
+  remote.evaluate = [&](const std::vector<std::vector<double>>& candidates) {
+    ++batches;
+    std::vector<double> costs;
+    for (const auto& x : candidates)
+      costs.push_back(candidate_cost(cases.grid.base_path, base,
+                                     candidate_overrides(cases, parameters, x), {}, 1));
+    return costs;
+  };
+  const GridTuneResult distributed = tune_on_cases(cases, parameters, remote);
+  EXPECT_EQ(batches, 3u);  // generation 0 and two more, each in one call
+  EXPECT_EQ(distributed.ga.best, local.ga.best);
+  EXPECT_EQ(distributed.ga.best_cost_history, local.ga.best_cost_history);
+  EXPECT_EQ(distributed.ga.mean_cost_history, local.ga.mean_cost_history);
+  EXPECT_EQ(distributed.tuned_cost.case_costs_s, local.tuned_cost.case_costs_s);
+}
+
 std::string refusal(const std::string& param, const TuneCases& cases) {
   try {
     parse_tuned_parameters({param}, cases);
@@ -151,7 +187,8 @@ TEST(GridTuner, RefusesAParameterTheLawDoesNotRead) {
     ADD_FAILURE() << "a key of the sliding mode law was accepted for a pid tune";
   } catch (const ScenarioError& e) {
     const std::string what = e.what();
-    EXPECT_NE(what.find("--param controller.smc.surface.lambda=5.0:50.0"), std::string::npos) << what;
+    EXPECT_NE(what.find("--param controller.smc.surface.lambda=5.0:50.0"), std::string::npos)
+        << what;
     EXPECT_NE(what.find("no effect on any of the 2 cases"), std::string::npos) << what;
     EXPECT_NE(what.find("pid"), std::string::npos) << what;
   }
