@@ -169,7 +169,7 @@ TEST(UnitCommissioningMode, ModeMinusOneIsAcceptedAndZeroRefused) {
   Bench b;
   EXPECT_EQ(b.mode(0), ModbusException::illegal_data_value);
   EXPECT_EQ(b.mode(2), ModbusException::illegal_data_value);
-  EXPECT_EQ(b.mode(-3), ModbusException::illegal_data_value);  // -2 is record select
+  EXPECT_EQ(b.mode(-4), ModbusException::illegal_data_value);  // -2 records, -3 force mode
   EXPECT_EQ(b.mode(7), ModbusException::illegal_data_value);   // 6 is homing
   EXPECT_EQ(b.mode(-1), ModbusException::none);
   b.tick();
