@@ -108,6 +108,19 @@ class TwinWithUnitIo {
   const plant::AxisState& state() const { return axis_.state(); }
   double valve_volts() const { return hal_.valve_volts(); }
 
+  // The twin's true air-spring stiffness in its present state, linearized about it:
+  // K = n (p_a A_a^2 / V_a + p_b A_b^2 / V_b), n the twin's polytropic exponent (1 for the
+  // isothermal gas), its own areas and chamber volumes at its position.
+  double air_spring_stiffness_n_per_m() const {
+    const auto& gas = scenario_.axis.gas;
+    const double n = gas.model == plant::ThermoModel::isothermal ? 1.0 : gas.alpha;
+    const auto& s = axis_.state();
+    const double aa = axis_.area_a_m2();
+    const double ab = axis_.area_b_m2();
+    return n * (s.pa_pa * aa * aa / axis_.volume_a_m3(s.x_m) +
+                s.pb_pa * ab * ab / axis_.volume_b_m3(s.x_m));
+  }
+
  private:
   const Scenario& scenario_;
   plant::AxisModel axis_;
@@ -232,11 +245,13 @@ nlohmann::json compare(double identified, double truth) {
 }
 
 nlohmann::json figures_json(const Scenario& scenario, const CommissioningResult& r,
-                            double soft_min_m, double soft_max_m) {
+                            const std::vector<double>& rest_stiffness_n_per_m, double soft_min_m,
+                            double soft_max_m) {
   const auto& f = r.figures;
   std::vector<double> positions;
   for (const auto& p : f.frequency) positions.push_back(p.position_m);
   const nlohmann::json truth = true_axis_values(scenario, positions);
+  const double true_mass_kg = truth["moving_mass_kg"];
   nlohmann::json j;
   j["has_pressure_sensors"] = f.has_pressures;
   j["movement_test_travel_m"] = f.movement_test_travel_m;
@@ -285,12 +300,15 @@ nlohmann::json figures_json(const Scenario& scenario, const CommissioningResult&
   j["max_deceleration_m_s2"] = f.max_deceleration_m_s2;
   nlohmann::json points = nlohmann::json::array();
   for (std::size_t i = 0; i < positions.size(); ++i) {
-    nlohmann::json p =
-        compare(f.frequency[i].natural_frequency_rad_s, truth["natural_frequency_rad_s"][i]);
+    // Truth: the twin's own air spring at rest where the response starts (its pressures
+    // then, linearized) with its true moving mass: the frequency the axis rings at there.
+    // The model's figure with both chambers at mid-pressure is written beside it.
+    const double k_rest = i < rest_stiffness_n_per_m.size() ? rest_stiffness_n_per_m[i] : 0.0;
+    const double wn_rest = k_rest > 0 ? std::sqrt(k_rest / true_mass_kg) : 0.0;
+    nlohmann::json p = compare(f.frequency[i].natural_frequency_rad_s, wn_rest);
+    p["mid_pressure_model"] = truth["natural_frequency_rad_s"][i];
     p["position_m"] = positions[i];
-    if (f.has_pressures)
-      p["stiffness_n_per_m"] =
-          compare(f.frequency[i].stiffness_n_per_m, truth["stiffness_n_per_m"][i]);
+    if (f.has_pressures) p["stiffness_n_per_m"] = compare(f.frequency[i].stiffness_n_per_m, k_rest);
     points.push_back(p);
   }
   j["natural_frequency"] = points;
@@ -380,6 +398,14 @@ IdentifyOutcome run_identify(const Scenario& scenario, TraceSink& trace,
                    static_cast<double>(routine.phase()), static_cast<double>(routine.status()),
                    static_cast<double>(routine.result().error)});
   };
+  // The twin's air spring on the first driving tick of each response (host side, truth).
+  std::vector<double> rest_stiffness(Commissioning::kPoints, 0.0);
+  const auto note_rest = [&] {
+    if (!routine.response_driving()) return;
+    const int point = routine.response_point();
+    if (point >= 0 && point < Commissioning::kPoints && rest_stiffness[point] == 0)
+      rest_stiffness[point] = twin.air_spring_stiffness_n_per_m();
+  };
   auto run_cfg = cfg;
   for (int run = 0; run < std::max(repeat.runs, 1); ++run) {
     if (run > 0) {
@@ -394,6 +420,7 @@ IdentifyOutcome run_identify(const Scenario& scenario, TraceSink& trace,
       }
     }
     routine.start(run_cfg);
+    std::fill(rest_stiffness.begin(), rest_stiffness.end(), 0.0);
     const bool last = run + 1 >= std::max(repeat.runs, 1);
     const auto abort_at = static_cast<std::size_t>(std::llround(repeat.abort_after_s / period_s));
     for (std::size_t k = 0; k < periods; ++k) {
@@ -403,6 +430,7 @@ IdentifyOutcome run_identify(const Scenario& scenario, TraceSink& trace,
       }
       const auto in = twin.read();
       const double u = routine.step(in);
+      note_rest();
       row(in, u);
       if (routine.status() != fw::commissioning::CommissioningStatus::running) break;
       twin.write_and_advance(u);
@@ -421,7 +449,7 @@ IdentifyOutcome run_identify(const Scenario& scenario, TraceSink& trace,
   j["duration_s"] = twin.state().time_s;
   // Figures only from a finished routine: a stopped one has measured nothing further.
   if (r.status == fw::commissioning::CommissioningStatus::done)
-    j["figures"] = figures_json(scenario, r, cfg.soft_min_m, cfg.soft_max_m);
+    j["figures"] = figures_json(scenario, r, rest_stiffness, cfg.soft_min_m, cfg.soft_max_m);
   else
     j["figures"] = {{"movement_test_travel_m", r.figures.movement_test_travel_m}};
   if (r.status == fw::commissioning::CommissioningStatus::done) j["model"] = model_json(r.model);

@@ -80,10 +80,14 @@ struct CommissioningConfig {
   // Positioning between tests.
   Real positioning_speed_m_s = Real(0.04);
   Real positioning_window_m = Real(1e-3);
+  Real positioning_boost_per_s = Real(0.05);
   // Full-command burst at mid-stroke, and the pulse of the free responses.
   Real burst_command = Real(1.0);
   Real burst_s = Real(0.01);
   Real burst_max_travel_m = Real(0.015);
+  Real burst_min_travel_m = Real(0.002);
+  Real burst_max_s = Real(0.1);
+  Real burst_damp_speed_m_s = Real(0.02);
   // The driven responses: a steady speed, fitted over fit_travel_m or fit_time_s.
   Real fit_speed_m_s = Real(0.12);
   Real fit_travel_m = Real(0.015);
@@ -108,8 +112,10 @@ constexpr bool valid(const CommissioningConfig<Real>& c) {
          c.velocity_levels_m_s[1] > c.velocity_levels_m_s[0] &&
          c.velocity_levels_m_s[2] > c.velocity_levels_m_s[1] && c.brake_command > Real(0) &&
          c.brake_command <= Real(1) && c.burst_command > Real(0) && c.burst_command <= Real(1) &&
-         c.positioning_speed_m_s > Real(0) && c.fit_speed_m_s > Real(0) &&
-         c.fit_travel_m > Real(0) && c.fit_time_s > Real(0) && c.timeout_s > Real(0);
+         c.burst_s > Real(0) && c.burst_max_s >= c.burst_s && c.burst_min_travel_m >= Real(0) &&
+         c.positioning_speed_m_s > Real(0) && c.positioning_boost_per_s >= Real(0) &&
+         c.fit_speed_m_s > Real(0) && c.fit_travel_m > Real(0) && c.fit_time_s > Real(0) &&
+         c.timeout_s > Real(0);
 }
 
 template <typename Real = float>
@@ -158,6 +164,11 @@ class Commissioning {
   const CommissioningResult<Real>& result() const { return result_; }
   CommissioningStatus status() const { return result_.status; }
   Phase phase() const { return phase_; }
+  // The response at test position `response_point()` is driving the valve from rest (its
+  // first tick is the rest state the natural frequency is measured from): for a display,
+  // and for the host's truth of that frequency (sim/identify_run.cpp).
+  bool response_driving() const { return phase_ == Phase::response && (sub_ == 1 || sub_ == 2); }
+  int response_point() const { return point_; }
   // Progress 0..100 % for a display: the phase's share of the routine.
   int progress_percent() const { return static_cast<int>(phase_) * 100 / 8; }
 
@@ -295,22 +306,38 @@ class Commissioning {
   // Sub-steps inside a phase share this: positioning to a target, then settling.
   // Returns true once the piston has rested settle_s within the window of `target_m`.
   bool position_to(Real target_m, Real& u) {
+    // Each time it overshot or drifted out, the window widens by its own width (up to 8
+    // times): an axis whose seals stick far above their sliding friction lurches past a
+    // 1 mm window every time; the tests need a position near the target, not on it.
+    const Real window = cfg_.positioning_window_m * static_cast<Real>(1 + retries_);
     const Real e = target_m - x_;
-    if (std::fabs(e) > cfg_.positioning_window_m && !positioned_) {
+    const int side = e > 0 ? 1 : -1;
+    if (approach_side_ != 0 && side != approach_side_ && retries_ < 7) ++retries_;  // crossed it
+    approach_side_ = side;
+    if (std::fabs(e) > window && !positioned_) {
       rest_s_ = 0;
       const Real speed = std::fabs(e) < 10 * cfg_.positioning_window_m
                              ? cfg_.positioning_speed_m_s / 2
                              : cfg_.positioning_speed_m_s;
-      u = command_for_speed(e > 0 ? speed : -speed);
+      // A command the valve does not answer (a breakaway or gain figure taken while the
+      // axis still drifted, after a restart) would hold it short of the target for the
+      // whole phase: while it does not move towards the target at half the speed, the
+      // command grows at positioning_boost_per_s.
+      const Real towards = e > 0 ? v_ : -v_;
+      if (towards < speed / 2)
+        boost_ = std::fmin(boost_ + cfg_.positioning_boost_per_s * dt_, cfg_.test_command_max);
+      u = clamp1(command_for_speed(e > 0 ? speed : -speed) + (e > 0 ? boost_ : -boost_));
       // Close as soon as the remaining way is what the air spring will still carry it.
       if (e * v_ > 0 && std::fabs(e) < std::fabs(v_) * Real(0.01)) u = 0;
       return false;
     }
     positioned_ = true;
+    boost_ = 0;
     u = 0;
     rest_s_ += dt_;
-    if (std::fabs(target_m - x_) > 4 * cfg_.positioning_window_m) {
+    if (std::fabs(target_m - x_) > 4 * window) {
       positioned_ = false;  // drifted or overshot: go again
+      if (retries_ < 7) ++retries_;
       return false;
     }
     return rest_s_ >= cfg_.settle_s;
@@ -319,6 +346,9 @@ class Commissioning {
   void begin_positioning() {
     positioned_ = false;
     rest_s_ = 0;
+    boost_ = 0;
+    retries_ = 0;
+    approach_side_ = 0;
   }
 
   // ---- 1. movement test --------------------------------------------------------------
@@ -518,6 +548,12 @@ class Commissioning {
         sub_ = 1;
         return run_command_;
       case 1: {  // driving at the level's command
+        // A command the valve does not answer (figures taken while the axis still drifted,
+        // after a restart) raises itself until the piston slides; the level keeps the one
+        // it then holds.
+        if (sub_time_s_ == 0 && !accelerating_ && dir * (x_ - x_run_start_) < cfg_.fit_detect_m &&
+            phase_time_s_ > cfg_.settle_s)
+          run_command_ = clamp1(run_command_ + dir * cfg_.positioning_boost_per_s * dt_);
         // The speeding up, from the first slide to the timed stretch: with pressures the
         // force's impulse there against the speed gained (the moving mass, finish()).
         if (!accelerating_ && sub_time_s_ == 0 && dir * (x_ - x_run_start_) >= cfg_.fit_detect_m) {
@@ -689,7 +725,12 @@ class Commissioning {
         sub_time_s_ += dt_;
         f.max_acceleration_m_s2 = std::fmax(f.max_acceleration_m_s2, a_);
         burst_sample();
-        if (sub_time_s_ < cfg_.burst_s && x_ - x_burst_start_ < cfg_.burst_max_travel_m / 2)
+        // A small valve hardly moves a heavy or stiff-sealed axis in burst_s: it goes on
+        // until the piston has travelled burst_min_travel_m (or burst_max_s), so that the
+        // fit sees the motion it needs.
+        if (x_ - x_burst_start_ < cfg_.burst_max_travel_m / 2 &&
+            (sub_time_s_ < cfg_.burst_s ||
+             (x_ - x_burst_start_ < cfg_.burst_min_travel_m && sub_time_s_ < cfg_.burst_max_s)))
           return cfg_.burst_command;
         sub_ = 2;
         return -cfg_.burst_command;
@@ -710,7 +751,14 @@ class Commissioning {
         // The deceleration peak can come a tick after the turn (6 ms estimate).
         f.max_deceleration_m_s2 = std::fmax(f.max_deceleration_m_s2, -a_);
         sub_time_s_ += dt_;
-        if (sub_time_s_ < cfg_.settle_s) return 0;
+        // The full reverse command that stopped it left the chambers far from balance: a
+        // heavy vertical load would fall on a closed valve. A damper (the command for the
+        // opposite of the present speed) holds it until it is at rest.
+        if (sub_time_s_ < cfg_.settle_s || std::fabs(v_) > cfg_.burst_damp_speed_m_s) {
+          if (std::fabs(v_) > cfg_.burst_damp_speed_m_s && sub_time_s_ < cfg_.timeout_s / 2)
+            return command_for_speed(-v_);
+          return 0;
+        }
         point_ = 0;
         begin_positioning();
         enter(Phase::response);
@@ -739,6 +787,8 @@ class Commissioning {
         if (!position_to(centre - dir * cfg_.fit_travel_m / 2, u)) return u;
         pulse_command_ = command_for_speed(dir * cfg_.fit_speed_m_s);
         x_fit_start_ = x_;
+        pa_rest_ = pa_;
+        pb_rest_ = pb_;
         driven_.reset();
         coast_.reset();
         coast_pa_sum_ = coast_pb_sum_ = coast_x_sum_ = 0;
@@ -802,31 +852,55 @@ class Commissioning {
     if (driven_.natural_frequency_squared(w2)) p.natural_frequency_rad_s = std::sqrt(w2);
     if (has_p_) {
       Real k = 0;
-      if (coast_.stiffness_n_per_m(k)) p.stiffness_n_per_m = k * mid_pressure_ratio();
+      if (coast_.stiffness_n_per_m(k)) p.stiffness_n_per_m = k * rest_pressure_ratio();
+      Real m = 0;
+      if (driven_.mass_kg(m)) response_mass_kg_[point_] = m;
     }
   }
 
   // The air spring K = n (p_a A_a^2/V_a + p_b A_b^2/V_b) was measured at the coast's
-  // pressures; the model states it with both chambers at mid-pressure. This ratio brings
-  // the measurement there (the data sheet's geometry, the coast's mean position).
-  Real mid_pressure_ratio() const {
+  // pressures and mean position; the figure is the axis's at rest where the response
+  // started (the frequency it rings at there; the driven transient measures that one
+  // without pressure sensors). This ratio brings the measurement there (the data sheet's
+  // geometry; the polytropic index cancels).
+  Real rest_pressure_ratio() const {
     const int n = coast_.samples();
     if (n == 0) return 1;
-    constexpr Real kPi = Real(3.14159265358979);
-    const auto& m = cfg_.nominal;
     const Real x = coast_x_sum_ / static_cast<Real>(n);
-    const Real area_a = kPi * m.bore_m * m.bore_m / 4;
-    const Real area_b = m.rod_m > 0 ? area_a - kPi * m.rod_m * m.rod_m / 4 : area_a;
-    const Real sa = area_a * area_a / (m.dead_volume_a_m3 + area_a * x);
-    const Real sb = area_b * area_b / (m.dead_volume_b_m3 + area_b * (m.stroke_m - x));
     const Real pa = coast_pa_sum_ / static_cast<Real>(n);
     const Real pb = coast_pb_sum_ / static_cast<Real>(n);
-    const Real mean_pa = (m.supply_pa + m.atmospheric_pa) / 2;
-    const Real measured = pa * sa + pb * sb;
-    return measured > 0 ? mean_pa * (sa + sb) / measured : Real(1);
+    const Real measured = spring_sum(pa, pb, x);
+    return measured > 0 ? spring_sum(pa_rest_, pb_rest_, x_fit_start_) / measured : Real(1);
+  }
+
+  // p_a A_a^2/V_a + p_b A_b^2/V_b at position x (the data sheet's geometry).
+  Real spring_sum(Real pa, Real pb, Real x) const {
+    constexpr Real kPi = Real(3.14159265358979);
+    const auto& m = cfg_.nominal;
+    const Real area_a = kPi * m.bore_m * m.bore_m / 4;
+    const Real area_b = m.rod_m > 0 ? area_a - kPi * m.rod_m * m.rod_m / 4 : area_a;
+    return pa * area_a * area_a / (m.dead_volume_a_m3 + area_a * x) +
+           pb * area_b * area_b / (m.dead_volume_b_m3 + area_b * (m.stroke_m - x));
   }
 
   // ---- 4. the result -----------------------------------------------------------------
+  // The median of the positive values (1 when there is one, 0 when none): `out` is it.
+  static int median_of_positive(const Real (&values)[kPoints], Real& out) {
+    Real v[kPoints];
+    int n = 0;
+    for (const Real x : values)
+      if (x > 0) v[n++] = x;
+    for (int i = 1; i < n; ++i)
+      for (int j = i; j > 0 && v[j - 1] > v[j]; --j) {
+        const Real t = v[j];
+        v[j] = v[j - 1];
+        v[j - 1] = t;
+      }
+    if (n == 0) return 0;
+    out = n % 2 == 1 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
+    return 1;
+  }
+
   void finish() {
     Figures& f = result_.figures;
     const auto& nominal = cfg_.nominal;
@@ -834,16 +908,19 @@ class Commissioning {
     // Without: the mass that makes the model's stiffness ring at the measured frequency.
     // A point without a fit stays 0 (not identified); so does the mass without any, and
     // the model keeps the nominal mass.
+    // With pressures the burst's mass (the strongest acceleration the routine makes);
+    // where its fit fails (a small valve), the median of the responses' driven fits.
     Real sum = 0;
     int n = 0;
-    for (int i = 0; i < kPoints; ++i) {
+    if (has_p_ && burst_mass_kg_ > 0) {
+      sum = burst_mass_kg_;
+      n = 1;
+    } else if (has_p_) {
+      n = median_of_positive(response_mass_kg_, sum);
+    }
+    for (int i = 0; i < kPoints && !has_p_; ++i) {
       const FrequencyPoint<Real>& p = f.frequency[i];
-      if (has_p_) {
-        if (i == 0 && burst_mass_kg_ > 0) {
-          sum += burst_mass_kg_;
-          ++n;
-        }
-      } else if (p.natural_frequency_rad_s > 0) {
+      if (p.natural_frequency_rad_s > 0) {
         const Real k = control::operating_point(nominal, p.position_m).stiffness_n_per_m;
         sum += k / (p.natural_frequency_rad_s * p.natural_frequency_rad_s);
         ++n;
@@ -904,6 +981,9 @@ class Commissioning {
   // Positioning.
   bool positioned_ = false;
   Real rest_s_ = 0;
+  Real boost_ = 0;         // added to the positioning command while it does not move
+  int retries_ = 0;        // overshoots of this positioning
+  int approach_side_ = 0;  // the target's side of the piston at the last tick
   // Movement test.
   Real x_start_ = 0, f_start_ = 0;
   Real pa_start_ = 0, pa_max_ = 0, pa_min_ = 0, pb_start_ = 0, pb_max_ = 0, pb_min_ = 0;
@@ -941,6 +1021,8 @@ class Commissioning {
   Real pulse_command_ = 0, x_fit_start_ = 0;
   Real burst_mass_kg_ = 0;
   Real coast_pa_sum_ = 0, coast_pb_sum_ = 0, coast_x_sum_ = 0;
+  Real pa_rest_ = 0, pb_rest_ = 0;  // at the response's start
+  Real response_mass_kg_[kPoints] = {};
 };
 
 }  // namespace servopneu::fw::commissioning

@@ -15,6 +15,8 @@
 
 #include "sim/campaign.hpp"
 #include "sim/campaign_output.hpp"
+#include "sim/identify_run.hpp"
+#include "sim/trace.hpp"
 
 namespace servopneu::sim {
 namespace {
@@ -148,9 +150,11 @@ TEST(CommissioningCampaign, FaultsDetectedOnAFewTwinsWithin2mm) {
 // (docs/commissioning.md, "Figures"): every fault its right code, and no fault run moves
 // the piston 2 mm: the movement test's pulses stop at the first counts and a damper holds
 // it (largest move 0.80 mm; with the slow ramp before: 6.3 mm here, 37 mm on the 50).
-// Identification: 11 of 12 commissioned, the overlap within 20 % on 11, the velocity gain
-// within 15 % of the twin's steady speed per command on 10; w_n and the mass with
-// pressures (1 each here) do not fall below what was measured.
+// Identification: 12 of 12 commissioned (11 before December 23: twin 10's burst ended in
+// the cap end), the overlap within 20 % on 11, the velocity gain within 15 % of the twin's
+// steady speed per command on 10; w_n (5 here, against the twin's air spring at rest:
+// 1 against the mid-pressure figure) and the mass with pressures (1) do not fall below
+// what was measured.
 TEST(CommissioningCampaign, FirstTwelveOfTheDocumentedCampaignAtTheMeasuredLevels) {
   CampaignOptions o = small_campaign(12, true);
   o.seed = 1;
@@ -171,7 +175,7 @@ TEST(CommissioningCampaign, FirstTwelveOfTheDocumentedCampaignAtTheMeasuredLevel
   const nlohmann::json summary = campaign_summary(r);
   std::size_t commissioned = 0;
   for (const auto& t : r.twins) commissioned += t.done ? 1 : 0;
-  EXPECT_GE(commissioned, 11u);
+  EXPECT_GE(commissioned, 12u);
   const auto within = [&](const std::string& goal) {
     for (const auto& g : summary["goals"])
       if (g["goal"].get<std::string>().rfind(goal, 0) == 0) return g["within"].get<std::size_t>();
@@ -183,8 +187,36 @@ TEST(CommissioningCampaign, FirstTwelveOfTheDocumentedCampaignAtTheMeasuredLevel
               within("mass within 20 % (pressure"));
   EXPECT_GE(within("overlap"), 11u);
   EXPECT_GE(within("velocity gain"), 10u);
-  EXPECT_GE(within("natural frequency"), 1u);
+  EXPECT_GE(within("natural frequency"), 5u);
   EXPECT_GE(within("mass within 20 % (pressure"), 1u);
+}
+
+// Twins of the documented campaign (seed 1) the routine could not commission until
+// December 23: 10 (6.1 kg vertical dsnu25, 1/4 valve, pressure sensors: the burst's full
+// reverse command emptied chamber A and the load fell into the cap end, soft_limit), 30
+// (dgpl25 with 86 N breakaway against 62 N sliding: positioning lurched past its 1 mm window
+// every time until the phase timed out) and 5 (a light vertical dsnu25). And two small-valve
+// twins with pressure sensors whose 10 ms burst gave no mass (16: dgpl25 on M5, 43: 5.6 kg
+// vertical dnc32 on M5; the mass and so w_n = sqrt(K/M) were not identified): the burst now
+// lasts until 2 mm of travel. Each is commissioned, and with pressure sensors the mass is
+// within 20 % and w_n within 10 % at every position.
+TEST(CommissioningCampaign, TwinsThatFailedBeforeAreCommissioned) {
+  const std::string scenario =
+      std::string(SERVOPNEU_SOURCE_DIR) + "/scenarios/commissioning/campaign_twin.toml";
+  for (const std::size_t index : {5u, 10u, 30u, 16u, 43u}) {
+    const TwinDraw draw = draw_twin(1, index);
+    Trace trace(identify_columns());
+    const IdentifyOutcome out = run_identify(load_scenario(scenario, draw.overrides()), trace);
+    ASSERT_EQ(out.result.status, fw::commissioning::CommissioningStatus::done)
+        << "twin " << index << ": " << fw::commissioning::error_text(out.result.error);
+    if (!draw.pressure_sensors) continue;
+    const nlohmann::json& f = out.identified["figures"];
+    EXPECT_LT(std::fabs(f["moving_mass_kg"]["relative_error"].get<double>()), 0.2)
+        << "twin " << index;
+    for (const auto& p : f["natural_frequency"])
+      EXPECT_LT(std::fabs(p["relative_error"].get<double>()), 0.1)
+          << "twin " << index << " at " << p["position_m"];
+  }
 }
 
 }  // namespace

@@ -162,9 +162,12 @@ TEST(IdentifyOnTwin, StartedAgainWhereTheLastRunStopped) {
   }
   // Aborted (halt) in each phase, then started again where the piston came to rest. Before
   // start() reset the last run's intermediates, the restarts after 9 s and 15 s (velocity
-  // runs) failed with identification_failed. One aborted at 18 s still does (open in
-  // docs/commissioning.md).
-  for (const double abort_s : {1.0, 3.0, 6.0, 9.0, 12.0, 15.0}) {
+  // runs) failed with identification_failed. The one aborted at 18 s (the burst's end)
+  // failed too until December 23: the abort left both chambers near supply and the piston
+  // creeping, the second run's breakaway figures came out near zero and its positioning
+  // and run commands (-0.012) stayed inside the overlap until the phase timed out; both
+  // now raise themselves while the piston does not answer.
+  for (const double abort_s : {1.0, 3.0, 6.0, 9.0, 12.0, 15.0, 18.0, 21.0, 24.0}) {
     const Identified r = identify("dsnu25_pressure", {}, IdentifyRepeat{2, 0.5, abort_s});
     EXPECT_EQ(r.out.result.status, CommissioningStatus::done)
         << "aborted at " << abort_s << " s: " << fw::commissioning::error_text(r.out.result.error);
