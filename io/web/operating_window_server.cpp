@@ -363,6 +363,13 @@ void OperatingWindowServer::Impl::command(const httplib::Request& req, httplib::
     r = link.save_parameters();
   } else if (name == "commission") {
     r = link.commission();
+  } else if (name == "home") {
+    r = link.home();
+  } else if (name == "start_record") {
+    const double record = number("record", NAN);
+    r = std::isfinite(record) && record == std::floor(record)
+            ? link.start_record(static_cast<int>(record))
+            : CommandResult{false, "start_record: \"record\" must be a whole number 1-64"};
   } else {
     r = {false, "unknown command '" + name + "'"};
   }

@@ -14,6 +14,7 @@
 #include "firmware/unit/plc/input_registers.hpp"
 #include "firmware/unit/plc/plc_holding.hpp"
 #include "firmware/unit/plc/register_map.hpp"
+#include "firmware/unit/record_objects.hpp"
 
 namespace servopneu::io::web {
 namespace {
@@ -33,6 +34,7 @@ using fw::unit::PlcObjects;
 constexpr std::uint16_t kPlcBase = fw::dictionary::holding::kPlcObjects.first;
 constexpr std::uint16_t kPlcCount = fw::unit::regs::kHoldingPlcCount;
 constexpr std::uint16_t kInputPosition = 2;
+constexpr std::uint16_t kInputErrorCode = 8;  // 0x603F (docs/plc.md)
 // The page's requests never feed the PLC's communication watchdog (docs/operating-window.md).
 constexpr auto kPage = fw::unit::RequestOrigin::local_page;
 // A state change takes one tick per transition; 50 ticks (100 ms) is ample.
@@ -376,31 +378,65 @@ CommandResult UnitLink::halt(bool on) {
   return done(on ? "halted" : "halt released");
 }
 
-CommandResult UnitLink::commission() {
+CommandResult UnitLink::commission() { return start_routine(fw::unit::kModeCommissioning, 0); }
+
+CommandResult UnitLink::home() { return start_routine(fw::unit::kModeHoming, 0); }
+
+CommandResult UnitLink::start_record(int record_number) {
+  constexpr int kRecords = static_cast<int>(fw::unit::kRecordCount);
+  if (record_number < 1 || record_number > kRecords) {
+    return fail("record " + std::to_string(record_number) + " refused: records are 1-" +
+                std::to_string(kRecords) + " (holding 17, record_number)");
+  }
+  return start_routine(fw::unit::kModeRecords, static_cast<std::uint16_t>(record_number));
+}
+
+CommandResult UnitLink::start_routine(std::int16_t mode, std::uint16_t record_number) {
   if (CommandResult r = locked_or_failed(); !r.ok) return r;
+  const bool records = mode == fw::unit::kModeRecords;
+  const std::string what = mode == fw::unit::kModeCommissioning ? "commissioning"
+                           : mode == fw::unit::kModeHoming
+                               ? "homing"
+                               : "record " + std::to_string(record_number);
   fw::unit::Cia402Master master;
   PlcObjects plc;
   MasterProgress progress{};
   int steps = 0;
   std::string error;
-  // The master waits for the routine's end (a minute or so); the page only starts it here
-  // and then follows the commissioning registers.
+  // The master would wait for the routine's end (a commissioning takes a minute or so, a
+  // record chain as long as its moves); the page only starts it here and then follows the
+  // statusword and the unit's registers. Bit 12 may answer at once: a record's acknowledge,
+  // or homing on the current position, which is attained in the tick it starts.
   const auto step = [&](std::uint16_t s, PlcObjects& p) {
-    const MasterProgress m = master.commission(s, p);
-    return m == MasterProgress::busy && master.commissioning_running() ? MasterProgress::done : m;
+    if (records) p.record_number = record_number;
+    const MasterProgress m = master.start_routine(mode, s, p);
+    return m == MasterProgress::busy && master.routine_running() ? MasterProgress::done : m;
   };
-  if (!drive(step, plc, progress, steps, &error)) return fail("commission: " + error);
-  if (progress == MasterProgress::done) return done("commissioning started (mode -1)");
+  if (!drive(step, plc, progress, steps, &error)) return fail(what + ": " + error);
+  if (progress == MasterProgress::done)
+    return done(what + " started (mode " + std::to_string(mode) + ")");
   if (progress == MasterProgress::busy) {
     release_command_bits(master, plc);
-    return fail("the commissioning did not start");
+    return fail("the " + what + " did not start");
   }
   std::uint16_t code = 0;
-  namespace row = fw::commissioning::report_row;
-  if (read_input(fw::commissioning::report_address(row::error), 1, &code, nullptr) && code != 0) {
-    return fail(
-        std::string("commissioning stopped: ") +
-        fw::commissioning::error_text(static_cast<fw::commissioning::CommissioningError>(code)));
+  if (mode == fw::unit::kModeCommissioning) {
+    namespace row = fw::commissioning::report_row;
+    if (read_input(fw::commissioning::report_address(row::error), 1, &code, nullptr) && code != 0)
+      return fail(std::string("commissioning stopped: ") +
+                  fw::commissioning::error_text(
+                      static_cast<fw::commissioning::CommissioningError>(code)));
+  }
+  if (read_input(kInputErrorCode, 1, &code, nullptr) && code != 0) {
+    return fail(what + " refused: fault " + error_code_text(static_cast<fw::unit::ErrorCode>(code)) +
+                "; reset the fault first");
+  }
+  std::uint16_t statusword = 0;
+  if (read_input(kInputStatusword, 1, &statusword, nullptr) &&
+      (statusword & fw::unit::sw::following_error) != 0) {
+    return fail(records ? what + " ended in a record error (statusword bit 13; docs/plc.md "
+                                 "\"Position records\")"
+                        : what + " ended in an error (statusword bit 13; docs/plc.md \"Homing\")");
   }
   return fail("the unit is in Fault: reset the fault first");
 }
@@ -608,7 +644,9 @@ bool written_by_commands(const fw::unit::PlcObjectRow& row) {
     probe([&](PlcObjects& p) { master.quick_stop(statusword, p); });
     probe([&](PlcObjects& p) { master.move(statusword, set_point, p); });
     probe([&](PlcObjects& p) { master.fault_reset(statusword, p); });
-    probe([&](PlcObjects& p) { master.commission(statusword, p); });
+    for (const std::int16_t mode :
+         {fw::unit::kModeCommissioning, fw::unit::kModeHoming, fw::unit::kModeRecords})
+      probe([&](PlcObjects& p) { master.start_routine(mode, statusword, p); });
   }
   return written;
 }

@@ -92,6 +92,11 @@ class UnitLink {
   // Starts the commissioning routine (the CiA 402 master's `commission`: mode -1, enable
   // if needed, controlword bit 4's edge); returns once it runs, or why it did not start.
   CommandResult commission();
+  // Homing (mode 6) with the unit's homing objects (method, speed; docs/plc.md "Homing"),
+  // and record select (mode -2): record_number (1-64) to holding 17, then the same start.
+  // Each returns once the routine runs (or bit 12 answered), or why it did not start.
+  CommandResult home();
+  CommandResult start_record(int record_number);
   bool read_commissioning(CommissioningView& out, std::string* error);
   // Holding 100 = 1: the unit's present set to its store (`serve --params FILE`); waits
   // for the store's verdict (a file write and fsync: up to about 2 s).
@@ -100,6 +105,8 @@ class UnitLink {
  private:
   static constexpr std::uint16_t kInputStatusword = 0;  // input 0, fixed (docs/plc.md)
   CommandResult locked_or_failed();
+  // A routine mode (commissioning, homing, records): the CiA 402 master's start_routine.
+  CommandResult start_routine(std::int16_t mode, std::uint16_t record_number);
   bool read_holding(std::uint16_t address, std::uint16_t count, std::uint16_t* out,
                     std::string* error);
   bool read_input(std::uint16_t address, std::uint16_t count, std::uint16_t* out,

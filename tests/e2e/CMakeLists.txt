@@ -74,6 +74,13 @@ if(TARGET servopneu AND TARGET servopneu::web AND SERVOPNEU_NODE)
   set_tests_properties(e2e.web_commissioning PROPERTIES LABELS e2e TIMEOUT 300
                                                        RESOURCE_LOCK realtime)
 endif()
+# Homing and position records from the page (docs/operating-window.md).
+if(TARGET servopneu AND TARGET servopneu::web AND SERVOPNEU_NODE)
+  add_test(NAME e2e.web_records
+           COMMAND ${SERVOPNEU_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/web_records_test.mjs
+                   $<TARGET_FILE:servopneu> ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(e2e.web_records PROPERTIES LABELS e2e TIMEOUT 300 RESOURCE_LOCK realtime)
+endif()
 if(TARGET servopneu)
   # docs/commissioning.md's walk-through: mode -1 over pymodbus, save, restart, read back.
   add_test(NAME e2e.commissioning_modbus

@@ -9,78 +9,33 @@ restarted with the same --params file and the model read back. Addresses come fr
 usage: commissioning_modbus_test.py SERVOPNEU_BINARY SOURCE_DIR
 """
 import os
-import re
-import struct
-import subprocess
 import sys
 import tempfile
 import time
 import unittest
 
-from pymodbus.client import ModbusTcpClient
-
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from serve_harness import CONTROLWORD, ERROR_CODE, MODE, FAULT_BIT, Serve, Unit, state_of  # noqa: E402
+from serve_harness import CONTROLWORD, ERROR_CODE, MODE, FAULT_BIT, ServeCase  # noqa: E402
 
 BINARY = sys.argv[1]
 SOURCE = sys.argv[2]
 SCENARIO = os.path.join(SOURCE, "scenarios", "commissioning", "dsnu25_pressure.toml")
 ATTAINED, ERROR, REACHED = 1 << 12, 1 << 13, 1 << 10
-PARAMETER_COMMAND = 100
 
 
-def objects():
-    """name -> (address, type) of every object, from the dictionary's own listing."""
-    out = subprocess.run([BINARY, "objects", "--markdown"], check=True, capture_output=True,
-                         text=True).stdout
-    found = {}
-    for m in re.finditer(r"^\| (\d+)(?:-\d+)? \| `([^`]+)` \| (\w+) \|", out, re.M):
-        found[m.group(2)] = (int(m.group(1)), m.group(3))
-    return found
+class CommissioningOverModbus(ServeCase):
+    BINARY = BINARY
 
-
-OBJECTS = objects()
-
-
-def f32(regs):
-    return struct.unpack(">f", struct.pack(">HH", *regs))[0]
-
-
-class CommissioningOverModbus(unittest.TestCase):
     def start_serve(self, params):
-        self.serve = Serve(BINARY, [SCENARIO, "--params", params]).start()
-        self.client = ModbusTcpClient("127.0.0.1", port=self.serve.port, timeout=2)
-        self.assertTrue(self.client.connect())
-        self.unit = Unit(self.client)
-        self.unit.wait(lambda sw: state_of(sw) == "switch_on_disabled", 5, "switch on disabled")
-
-    def stop_serve(self):
-        self.client.close()
-        returncode, err = self.serve.stop()
-        self.assertEqual(returncode, 0, err)
-
-    def input_object(self, name):
-        address, kind = OBJECTS[name]
-        regs = self.unit.input(address, 2 if kind in ("f32", "u32", "i32") else 1)
-        return f32(regs) if kind == "f32" else regs[0]
-
-    def holding_f32(self, name):
-        address, kind = OBJECTS[name]
-        self.assertEqual(kind, "f32", name)
-        return f32(self.unit.holding(address, 2))
-
-    def holding_i32(self, name):
-        address, _ = OBJECTS[name]
-        hi, lo = self.unit.holding(address, 2)
-        return (hi << 16) | lo
+        super().start_serve([SCENARIO, "--params", params])
 
     def test_commission_save_and_restore_the_axis_model(self):
         with tempfile.TemporaryDirectory() as tmp:
             params = os.path.join(tmp, "unit.params")
             self.start_serve(params)
             u = self.unit
-            self.assertEqual(self.holding_i32("axis_model.identified"), 0)
-            nominal_mass = self.holding_f32("axis_model.moving_mass")
+            self.assertEqual(self.objects.get("axis_model.identified"), 0)
+            nominal_mass = self.objects.get("axis_model.moving_mass")
             # Mode 0 is refused, -1 accepted (0xFFFF as an i16).
             r = self.client.write_register(MODE, 0, slave=1)
             self.assertEqual(r.exception_code, 3)
@@ -90,7 +45,7 @@ class CommissioningOverModbus(unittest.TestCase):
             self.assertEqual(sw & (ATTAINED | ERROR | REACHED), REACHED, "not started")
             u.write(CONTROLWORD, [0x1F])  # bit 4 rising: start
             u.write(CONTROLWORD, [0x0F])
-            state_address = OBJECTS["commissioning.state"][0]
+            state_address = self.objects.objects["commissioning.state"][0]
             progress = []
             end = time.monotonic() + 120
             while time.monotonic() < end:
@@ -109,37 +64,32 @@ class CommissioningOverModbus(unittest.TestCase):
             self.assertGreater(len(set(progress)), 4, "progress seen moving")
             self.assertEqual(u.statusword() & (ATTAINED | ERROR), ATTAINED)
             # The identified figures, and the axis model written from them.
-            mass = self.input_object("commissioning.moving_mass_kg")
-            overlap = self.input_object("commissioning.overlap")
+            mass = self.objects.input("commissioning.moving_mass_kg")
+            overlap = self.objects.input("commissioning.overlap")
             self.assertGreater(mass, 0)
             self.assertGreater(overlap, 0)
             for k in range(3):
                 self.assertGreater(
-                    self.input_object(f"commissioning.frequency_{k}.natural_frequency_rad_s"), 0)
-            self.assertEqual(self.holding_i32("axis_model.identified"), 1)
-            self.assertAlmostEqual(self.holding_f32("axis_model.moving_mass"), mass, places=5)
-            self.assertAlmostEqual(self.holding_f32("axis_model.valve_overlap"), overlap, places=6)
+                    self.objects.input(f"commissioning.frequency_{k}.natural_frequency_rad_s"), 0)
+            self.assertEqual(self.objects.get("axis_model.identified"), 1)
+            self.assertAlmostEqual(self.objects.get("axis_model.moving_mass"), mass, places=5)
+            self.assertAlmostEqual(self.objects.get("axis_model.valve_overlap"), overlap, places=6)
             # Written from the identification, not left at the data sheet's value: a
             # measured figure is never bit-identical to it, though it may be close (the
             # routine found 0.19986 kg for the preset's 0.2 kg once).
             self.assertNotEqual(mass, nominal_mass)
             self.assertLess(abs(mass - nominal_mass) / nominal_mass, 0.2)
             # Disable, then save with holding 100.
-            u.write(CONTROLWORD, [0x06])
-            u.wait(lambda s: state_of(s) == "ready_to_switch_on", 2, "ready to switch on")
-            u.write(PARAMETER_COMMAND, [1])
-            end = time.monotonic() + 5
-            while u.holding(PARAMETER_COMMAND)[0] != 0 and time.monotonic() < end:
-                time.sleep(0.05)
-            self.assertEqual(u.holding(PARAMETER_COMMAND)[0], 0, "save did not finish")
+            u.disable()
+            u.save_parameters()
             self.stop_serve()
             self.assertTrue(os.path.getsize(params) > 0)
 
             # A new serve with the same file: the identified model is back.
             self.start_serve(params)
-            self.assertEqual(self.holding_i32("axis_model.identified"), 1)
-            self.assertAlmostEqual(self.holding_f32("axis_model.moving_mass"), mass, places=5)
-            self.assertAlmostEqual(self.holding_f32("axis_model.valve_overlap"), overlap, places=6)
+            self.assertEqual(self.objects.get("axis_model.identified"), 1)
+            self.assertAlmostEqual(self.objects.get("axis_model.moving_mass"), mass, places=5)
+            self.assertAlmostEqual(self.objects.get("axis_model.valve_overlap"), overlap, places=6)
             self.stop_serve()
 
 

@@ -10,80 +10,34 @@ Then docs/plc.md's walk-through (docs/examples/plc_homing_records.py) runs as wr
 usage: plc_homing_records_test.py SERVOPNEU_BINARY SOURCE_DIR
 """
 import os
-import re
-import struct
 import subprocess
 import sys
 import tempfile
 import time
 import unittest
 
-from pymodbus.client import ModbusTcpClient
-
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from serve_harness import (CONTROLWORD, ERROR_CODE, FAULT_BIT, MODE, SETPOINT_ACK,  # noqa: E402
-                           TARGET_REACHED, Serve, Unit, state_of, words)
+                           TARGET_REACHED, ServeCase, words)
 
 BINARY = sys.argv[1]
 SOURCE = sys.argv[2]
 SCRIPT = os.path.join(SOURCE, "docs", "examples", "plc_homing_records.py")
-RECORD_NUMBER, PARAMETER_COMMAND = 17, 100
+RECORD_NUMBER = 17
 HOMING_ERROR = 1 << 13
 
 
-def objects():
-    """Holding addresses by name, from the dictionary's own listing (never by hand)."""
-    out = subprocess.run([BINARY, "objects", "parameters", "--markdown"], check=True,
-                         capture_output=True, text=True).stdout
-    return {m.group(2): int(m.group(1))
-            for m in re.finditer(r"^\| (\d+)(?:-\d+)? \| `([^`]+)` \|", out, re.M)}
+class HomingAndRecords(ServeCase):
+    BINARY = BINARY
 
-
-OBJECTS = objects()
-
-
-def f32_words(value):
-    return list(struct.unpack(">HH", struct.pack(">f", value)))
-
-
-class HomingAndRecords(unittest.TestCase):
     def start_serve(self, params):
-        self.serve = Serve(BINARY, ["--params", params]).start()
-        self.addCleanup(self.kill_serve, self.serve)
-        self.client = ModbusTcpClient("127.0.0.1", port=self.serve.port, timeout=2)
-        self.assertTrue(self.client.connect())
-        self.unit = Unit(self.client)
-        self.unit.wait(lambda sw: state_of(sw) == "switch_on_disabled", 5, "switch on disabled")
-
-    @staticmethod
-    def kill_serve(serve):
-        """A failed check leaves no serve behind."""
-        if serve.proc.poll() is None:
-            serve.proc.kill()
-            serve.proc.communicate()
-
-    def stop_serve(self):
-        self.client.close()
-        returncode, err = self.serve.stop()
-        self.assertEqual(returncode, 0, err)
+        super().start_serve(["--params", params])
 
     def put(self, name, value):
-        self.unit.write(OBJECTS[name], words(value))
+        self.objects.put(name, value)
 
     def get(self, name):
-        hi, lo = self.unit.holding(OBJECTS[name], 2)
-        v = (hi << 16) | lo
-        return v - (1 << 32) if v & 0x80000000 else v
-
-    def disable(self):
-        self.unit.write(CONTROLWORD, [0x06])
-        self.unit.wait(lambda sw: state_of(sw) == "ready_to_switch_on", 2, "ready to switch on")
-
-    def fault_reset(self):
-        self.unit.write(CONTROLWORD, [0x00])
-        self.unit.write(CONTROLWORD, [0x80])
-        self.unit.wait(lambda sw: not sw & FAULT_BIT, 3, "fault cleared")
-        self.unit.write(CONTROLWORD, [0x00])
+        return self.objects.get(name)
 
     def test_home_move_chain_and_persist(self):
         with tempfile.TemporaryDirectory() as tmp:
@@ -92,19 +46,19 @@ class HomingAndRecords(unittest.TestCase):
             u = self.unit
             before_nm = u.position_nm()
             # Required: an absolute move before homing faults, the piston stays.
-            self.disable()
+            self.unit.disable()
             self.put("homing.required", 1)
             self.put("homing.method", -17)
             self.put("homing.offset", 2_000_000)  # the stop is 2 mm
             self.put("homing.search_velocity", 30_000)
-            u.write(OBJECTS["homing.stop_command"], f32_words(0.3))
+            self.put("homing.stop_command", 0.3)
             u.enable()
             u.write(2, words(120_000_000))
             u.write(CONTROLWORD, [0x1F])
             u.wait(lambda sw: sw & FAULT_BIT, 3, "the refusal's fault")
             self.assertEqual(u.input(ERROR_CODE)[0], 0xFF10)
             self.assertLess(abs(u.position_nm() - before_nm), 1_000_000)
-            self.fault_reset()
+            self.unit.fault_reset()
 
             # Homing to the retracted fixed stop: bit 4 held, bits 13/12/10 0/0/0 while it
             # runs, then 0/1/1.
@@ -131,7 +85,7 @@ class HomingAndRecords(unittest.TestCase):
                 self.assertLess(abs(u.reached_position_nm() - target_nm), 200_000)
 
             # A chain of three records.
-            self.disable()
+            self.unit.disable()
             self.put("record.1.target", 60_000_000)
             self.put("record.1.next", 2)
             self.put("record.2.target", 40_000_000)
@@ -161,12 +115,8 @@ class HomingAndRecords(unittest.TestCase):
             self.assertIn(6, seen)
 
             # Saved with holding 100, back after a restart.
-            self.disable()
-            u.write(PARAMETER_COMMAND, [1])
-            end = time.monotonic() + 5
-            while u.holding(PARAMETER_COMMAND)[0] != 0 and time.monotonic() < end:
-                time.sleep(0.05)
-            self.assertEqual(u.holding(PARAMETER_COMMAND)[0], 0, "save did not finish")
+            self.unit.disable()
+            u.save_parameters()
             self.stop_serve()
             self.start_serve(params)
             self.assertEqual(self.get("homing.offset"), 2_000_000)

@@ -1,11 +1,15 @@
 """What the end-to-end tests of `servopneu serve` share: starting and stopping the
-real-time twin on a free loopback port, the register words of docs/plc.md, and a PLC's
-handshakes over any pymodbus client (the module itself needs no pymodbus).
+real-time twin on a free loopback port, the register words of docs/plc.md, the objects by
+name from the dictionary's own listing, a PLC's handshakes over any pymodbus client, and a
+unittest case that runs serve and connects (only ServeCase imports pymodbus).
 """
+import re
 import signal
 import socket
+import struct
 import subprocess
 import time
+import unittest
 
 # Holding registers 0-16 and input registers 0-13 (docs/plc.md "PLC objects").
 CONTROLWORD, MODE, TARGET, POS_WINDOW, POS_WINDOW_TIME, FE_WINDOW, FE_TIMEOUT, WATCHDOG = (
@@ -13,6 +17,7 @@ CONTROLWORD, MODE, TARGET, POS_WINDOW, POS_WINDOW_TIME, FE_WINDOW, FE_TIMEOUT, W
 STATUSWORD, POSITION, FOLLOWING_ERROR, ERROR_CODE = 0, 2, 6, 8
 TARGET_REACHED, SETPOINT_ACK, LIMIT_ACTIVE = 1 << 10, 1 << 12, 1 << 11
 FAULT_BIT = 1 << 3
+PARAMETER_COMMAND = 100  # holding 100: 1 = save the parameter set (docs/plc.md)
 
 
 def free_port():
@@ -29,6 +34,23 @@ def words(value):
 def signed32(hi, lo):
     v = (hi << 16) | lo
     return v - (1 << 32) if v & 0x80000000 else v
+
+
+def f32_words(value):
+    return list(struct.unpack(">HH", struct.pack(">f", value)))
+
+
+def f32_of(regs):
+    return struct.unpack(">f", struct.pack(">HH", *regs))[0]
+
+
+def dictionary_objects(binary):
+    """name -> (address, type) of every object, from `servopneu objects --markdown` (the
+    dictionary's rows), so that no test types an address by hand."""
+    out = subprocess.run([binary, "objects", "--markdown"], check=True, capture_output=True,
+                         text=True).stdout
+    return {m.group(2): (int(m.group(1)), m.group(3))
+            for m in re.finditer(r"^\| (\d+)(?:-\d+)? \| `([^`]+)` \| (\w+) \|", out, re.M)}
 
 
 def state_of(sw):
@@ -119,6 +141,25 @@ class Unit:
         raise AssertionError(f"timed out waiting for {what}; statusword 0x{self.statusword():04x}, "
                              f"position {self.position_nm()} nm")
 
+    def disable(self):
+        self.write(CONTROLWORD, [0x06])
+        self.wait(lambda sw: state_of(sw) == "ready_to_switch_on", 2, "ready to switch on")
+
+    def fault_reset(self):
+        """Controlword 0x00 then 0x80 (bit 7's edge), the fault bit cleared, 0x00 again."""
+        self.write(CONTROLWORD, [0x00])
+        self.write(CONTROLWORD, [0x80])
+        self.wait(lambda sw: not sw & FAULT_BIT, 3, "fault cleared")
+        self.write(CONTROLWORD, [0x00])
+
+    def save_parameters(self, timeout_s=5):
+        """Holding 100 = 1 (disabled), then until the store's verdict: 0 = saved."""
+        self.write(PARAMETER_COMMAND, [1])
+        end = time.monotonic() + timeout_s
+        while self.holding(PARAMETER_COMMAND)[0] != 0 and time.monotonic() < end:
+            time.sleep(0.05)
+        assert self.holding(PARAMETER_COMMAND)[0] == 0, "save did not finish"
+
     def enable(self):
         self.write(CONTROLWORD, [0x06])
         self.wait(lambda sw: state_of(sw) == "ready_to_switch_on", 2, "ready to switch on")
@@ -140,3 +181,69 @@ class Unit:
         self.send_set_point(target_nm, relative)
         if wait_reached:
             return self.wait(lambda sw: sw & TARGET_REACHED, 8, "target reached")
+
+
+class ObjectAccess:
+    """A unit's objects by their dictionary names (dictionary_objects), each read and
+    written in its own type: u16/i16 one register, u32/i32/f32 two, big-endian."""
+
+    WIDE = ("f32", "u32", "i32")
+
+    def __init__(self, unit, objects):
+        self.unit = unit
+        self.objects = objects
+
+    def _read(self, name, space):
+        address, kind = self.objects[name]
+        regs = space(address, 2 if kind in self.WIDE else 1)
+        if kind == "f32":
+            return f32_of(regs)
+        if kind == "i32":
+            return signed32(*regs)
+        if kind == "u32":
+            return (regs[0] << 16) | regs[1]
+        return regs[0] - (1 << 16) if kind == "i16" and regs[0] & 0x8000 else regs[0]
+
+    def get(self, name):
+        """A holding object."""
+        return self._read(name, self.unit.holding)
+
+    def input(self, name):
+        return self._read(name, self.unit.input)
+
+    def put(self, name, value):
+        address, kind = self.objects[name]
+        if kind == "f32":
+            self.unit.write(address, f32_words(value))
+        elif kind in self.WIDE:
+            self.unit.write(address, words(int(value)))
+        else:
+            self.unit.write(address, [int(value) & 0xFFFF])
+
+
+class ServeCase(unittest.TestCase):
+    """A test case that starts `servopneu serve ARGS` and connects a pymodbus client;
+    a failed check leaves no serve behind. BINARY is set by the test script."""
+
+    BINARY = None
+
+    def start_serve(self, args):
+        from pymodbus.client import ModbusTcpClient
+        self.serve = Serve(self.BINARY, args).start()
+        self.addCleanup(self.kill_serve, self.serve)
+        self.client = ModbusTcpClient("127.0.0.1", port=self.serve.port, timeout=2)
+        self.assertTrue(self.client.connect())
+        self.unit = Unit(self.client)
+        self.objects = ObjectAccess(self.unit, dictionary_objects(self.BINARY))
+        self.unit.wait(lambda sw: state_of(sw) == "switch_on_disabled", 5, "switch on disabled")
+
+    @staticmethod
+    def kill_serve(serve):
+        if serve.proc.poll() is None:
+            serve.proc.kill()
+            serve.proc.communicate()
+
+    def stop_serve(self):
+        self.client.close()
+        returncode, err = self.serve.stop()
+        self.assertEqual(returncode, 0, err)

@@ -417,7 +417,7 @@ TEST(UnitCommissioningMode, TheMastersCommissionCommandRunsItToTheResult) {
     progress = master.commission(b.statusword(), plc);
     b.unit.set_plc(plc);
     b.tick();
-    saw_running = saw_running || master.commissioning_running();
+    saw_running = saw_running || master.routine_running();
   }
   EXPECT_TRUE(saw_running);
   ASSERT_EQ(progress, unit::MasterProgress::done) << "error " << b.report_error();

@@ -193,6 +193,9 @@ function wire() {
       command({ command: 'jog_stop' });
     };
   }
+  $('home').onclick = () => command({ command: 'home' });
+  $('record-start').onclick = () => command({ command: 'start_record', record: Number($('record-no').value) });
+  $('record-edit').onclick = () => params.render(`record.${Number($('record-no').value)}`);
   wireStepTest();
   commissioning.wire();
   wireTrigger();

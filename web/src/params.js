@@ -35,18 +35,41 @@ export class ParameterEditor {
     this.render();
   }
 
-  render() {
+  // The editor's groups besides the active law's: the unit's own rows (names without a
+  // dot), then every other block by the name before its last dot (homing, axis_model,
+  // record.1 ... record.64, ...); the other laws' rows are edited with their law active.
+  groups() {
+    const lawPrefixes = this.laws.map((n) => `${n}.`);
+    const names = new Set();
+    for (const p of this.rows) {
+      if (!p.name.includes('.') || lawPrefixes.some((l) => p.name.startsWith(l))) continue;
+      names.add(p.name.slice(0, p.name.lastIndexOf('.')));
+    }
+    return [...names];
+  }
+
+  inGroup(p, group, lawPrefix) {
+    if (group === 'law') return p.name.startsWith(lawPrefix);
+    if (group === 'unit') return !p.name.includes('.');
+    return p.name.startsWith(`${group}.`) && !p.name.slice(group.length + 1).includes('.');
+  }
+
+  // chosen: a group to show ('law', 'unit' or a block name, e.g. 'record.3'); by default
+  // the one the group selector shows.
+  render(chosen) {
     const law = this.row('law_kind');
-    const group = $('param-group') ? $('param-group').value : 'law';
+    const group = chosen || ($('param-group') ? $('param-group').value : 'law');
     const prefix = this.lawPrefix(law.value);
-    const rows = this.rows.filter((p) =>
-      group === 'law' ? p.name.startsWith(prefix) : !p.name.includes('.'));
+    const rows = this.rows.filter((p) => this.inGroup(p, group, prefix));
+    const shortName = (p) => (group === 'law' ? p.name.slice(prefix.length)
+      : group === 'unit' ? p.name : p.name.slice(group.length + 1));
     $('params').innerHTML =
       `<select id="param-group"><option value="law">${this.laws[law.value]} parameters (active law)</option>` +
-      '<option value="unit">unit, estimator, demand</option></select><table>' +
-      // The law's rows without their prefix (the group names the law; the title has it all).
+      '<option value="unit">unit, estimator, demand</option>' +
+      this.groups().map((g) => `<option value="${g}">${g}</option>`).join('') + '</select><table>' +
+      // The rows without their group's prefix (the group names it; the title has it all).
       // Long names break after a dot or an underscore, not inside a word.
-      rows.map((p) => `<tr><td title="${p.name} (holding ${p.address}): ${p.doc}">${breakable(group === 'law' ? p.name.slice(prefix.length) : p.name)}</td>` +
+      rows.map((p) => `<tr><td title="${p.name} (holding ${p.address}): ${p.doc}">${breakable(shortName(p))}</td>` +
         `<td><input data-name="${p.name}" type="text"` +
         ` inputmode="decimal" value="${shownText(p, p.value)}" title="${shownRange(p).text}"></td>` +
         `<td class="unit">${shownUnit(p.unit)}</td>` +

@@ -1,6 +1,6 @@
 #pragma once
 // The PLC's side of CiA 402 (IEC 61800-7-201): what a master writes to drive the unit.
-// "Enable", "move to X", "halt", "quick stop", "fault reset" and "commission" become the
+// "Enable", "move to X", "halt", "quick stop", "fault reset" and "start a routine" (commissioning, homing, records) become the
 // controlword sequence and the set-point handshake (controlword bit 4 up, statusword bit 12
 // answers, bit 4 down), stepped once per tick on the statusword the unit reported. Used by the
 // scenarios' virtual PLC (sim/virtual_plc.cpp) and the operating window's unit link
@@ -182,59 +182,64 @@ class Cia402Master {
     return MasterProgress::busy;
   }
 
-  // Commissioning (mode -1, docs/commissioning.md): mode -1 written, enabled if needed,
-  // then controlword bit 4 rising (low first if it was left high); the statusword of the
-  // next tick is the started routine's: bits 13/12/10 all clear while it runs, and bit 4
-  // drops again. Done once bit 12 (attained) shows the result valid; refused when bit 13
-  // (error) shows, or the unit leaves Operation enabled (a fault, a disable, a quick stop:
-  // each aborts the routine). commissioning_running() tells a caller that only starts it
-  // (and then watches the commissioning registers) that the routine is under way.
-  MasterProgress commission(std::uint16_t statusword, PlcObjects& plc) {
-    if (plc.mode_of_operation != kModeCommissioning) {
-      plc.mode_of_operation = kModeCommissioning;
-      commission_phase_ = CommissionPhase::idle;
+  // A routine mode started by controlword bit 4 (commissioning -1, docs/commissioning.md;
+  // homing 6; record select -2, whose record number holding 17 the caller writes first):
+  // the mode written, enabled if needed, then controlword bit 4 rising (low first if it was
+  // left high); the statusword of the next tick is the started routine's, and bit 4 drops
+  // again. Done once bit 12 shows (commissioning: the result valid; homing: attained;
+  // records: the record acknowledged); refused when bit 13 (error) shows, or the unit leaves
+  // Operation enabled (a fault, a disable, a quick stop: each aborts the routine).
+  // routine_running() tells a caller that only starts it (and then watches the unit's
+  // registers) that the routine is under way: started, bits 12 and 13 still clear.
+  MasterProgress start_routine(std::int16_t mode, std::uint16_t statusword, PlcObjects& plc) {
+    if (plc.mode_of_operation != mode) {
+      plc.mode_of_operation = mode;
+      routine_phase_ = RoutinePhase::idle;
     }
     const bool enabled = decode_drive_state(statusword) == DriveState::operation_enabled;
     const bool attained = (statusword & sw::set_point_acknowledge) != 0;  // bit 12
     const bool error = (statusword & sw::following_error) != 0;           // bit 13
-    switch (commission_phase_) {
-      case CommissionPhase::idle: {
+    switch (routine_phase_) {
+      case RoutinePhase::idle: {
         const MasterProgress e = enable(statusword, plc);
         if (e != MasterProgress::done) return e;
         plc.controlword = static_cast<std::uint16_t>(cw_command::enable_operation);  // bit 4 low
-        commission_phase_ = CommissionPhase::start;
+        routine_phase_ = RoutinePhase::start;
         return MasterProgress::busy;
       }
-      case CommissionPhase::start:
-        if (!enabled) return abandon_commission();
+      case RoutinePhase::start:
+        if (!enabled) return abandon_routine();
         plc.controlword = cw_command::enable_operation | cw::new_set_point;  // the edge
-        commission_phase_ = CommissionPhase::started;
+        routine_phase_ = RoutinePhase::started;
         return MasterProgress::busy;
-      case CommissionPhase::started:
-      case CommissionPhase::running:
-        if (!enabled) return abandon_commission();
+      case RoutinePhase::started:
+      case RoutinePhase::running:
+        if (!enabled) return abandon_routine();
         plc.controlword = cw_command::enable_operation;  // bit 4 down: only its edge counts
-        if (error) return abandon_commission();
+        if (error) return abandon_routine();
         if (attained) {
-          commission_phase_ = CommissionPhase::idle;
+          routine_phase_ = RoutinePhase::idle;
           return MasterProgress::done;
         }
-        commission_phase_ = CommissionPhase::running;
+        routine_phase_ = RoutinePhase::running;
         return MasterProgress::busy;
     }
     return MasterProgress::refused;
   }
-  bool commissioning_running() const { return commission_phase_ == CommissionPhase::running; }
+  MasterProgress commission(std::uint16_t statusword, PlcObjects& plc) {
+    return start_routine(kModeCommissioning, statusword, plc);
+  }
+  bool routine_running() const { return routine_phase_ == RoutinePhase::running; }
 
   // Gives up a fault reset or a handshake under way (the caller timed out): bit 7 or bit 4
   // low again, so that neither is left high for the next command's edge.
   void cancel(PlcObjects& plc) {
     if (reset_phase_ != ResetPhase::idle) plc.controlword = cw_command::disable_voltage;
-    if (move_phase_ != MovePhase::idle || commission_phase_ != CommissionPhase::idle)
+    if (move_phase_ != MovePhase::idle || routine_phase_ != RoutinePhase::idle)
       plc.controlword = static_cast<std::uint16_t>(plc.controlword & ~cw::new_set_point);
     reset_phase_ = ResetPhase::idle;
     move_phase_ = MovePhase::idle;
-    commission_phase_ = CommissionPhase::idle;
+    routine_phase_ = RoutinePhase::idle;
   }
 
   // Whether a set-point handshake is under way (bit 4 high, waiting for bit 12).
@@ -243,14 +248,14 @@ class Cia402Master {
  private:
   enum class ResetPhase : std::uint8_t { idle, edge, wait_cleared };
   enum class MovePhase : std::uint8_t { idle, wait_acknowledge };
-  enum class CommissionPhase : std::uint8_t { idle, start, started, running };
-  MasterProgress abandon_commission() {
-    commission_phase_ = CommissionPhase::idle;
+  enum class RoutinePhase : std::uint8_t { idle, start, started, running };
+  MasterProgress abandon_routine() {
+    routine_phase_ = RoutinePhase::idle;
     return MasterProgress::refused;
   }
   ResetPhase reset_phase_ = ResetPhase::idle;
   MovePhase move_phase_ = MovePhase::idle;
-  CommissionPhase commission_phase_ = CommissionPhase::idle;
+  RoutinePhase routine_phase_ = RoutinePhase::idle;
 };
 
 }  // namespace servopneu::fw::unit
