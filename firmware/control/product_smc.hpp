@@ -13,6 +13,7 @@
 //                                                               air-spring damping
 //   u        = dead_zone_compensate(u_ff + u_smc + creep)       overlap compensation
 //   hold     : u = 0 on the target count                        smc_endgame.hpp
+//              after taking back the force built up at rest    smc_hold_relief.hpp
 //
 // On the line (s = 0) the error decays with the time constant 1/lambda; lambda is
 // bandwidth_ratio times the air-spring frequency at the piston's position, so the law is as
@@ -28,6 +29,7 @@
 #include "firmware/control/smc_braking.hpp"
 #include "firmware/control/smc_endgame.hpp"
 #include "firmware/control/smc_fine_pulse.hpp"
+#include "firmware/control/smc_hold_relief.hpp"
 #include "firmware/control/smc_schedule.hpp"
 #include "firmware/estimation/alpha_beta_gamma.hpp"
 
@@ -40,6 +42,7 @@ struct ProductSmcParams {
   EndgameParams<Real> endgame{};
   BrakingParams<Real> braking{};
   FinePulseParams<Real> fine{};
+  HoldReliefParams<Real> relief{};
   // Off by default: on the quick grid the velocity and friction feed-forward from the
   // nominal model made the piston overshoot (docs/control.md, ablation).
   bool feedforward = false;
@@ -60,9 +63,10 @@ struct ProductSmcParams {
 template <typename Real>
 constexpr bool valid(const ProductSmcParams<Real>& p) {
   return valid(p.model) && valid(p.schedule) && valid(p.endgame) && valid(p.braking) &&
-         valid(p.fine) && p.reaching_gain >= Real(0) && p.reaching_gain < Real(1e3) &&
-         p.approach_speed_m_s > Real(0) && p.approach_speed_m_s < Real(100) &&
-         p.filter_theta >= Real(0) && p.filter_theta <= Real(0.999) && p.overlap_scale >= Real(0) &&
+         valid(p.fine) && valid(p.relief) && p.reaching_gain >= Real(0) &&
+         p.reaching_gain < Real(1e3) && p.approach_speed_m_s > Real(0) &&
+         p.approach_speed_m_s < Real(100) && p.filter_theta >= Real(0) &&
+         p.filter_theta <= Real(0.999) && p.overlap_scale >= Real(0) &&
          p.overlap_scale <= Real(2) && p.overlap_band >= Real(0) && p.overlap_band < Real(1) &&
          p.u_max > Real(0) && p.u_max <= Real(1) && p.friction_speed_m_s > Real(0) &&
          p.friction_speed_m_s < Real(10) && p.reaching_bandwidth_rad_s >= Real(0) &&
@@ -77,7 +81,8 @@ struct ProductSmcSignals {
   Real u_smc = 0;
   Real creep = 0;
   bool holding = false;
-  bool fine = false;  // the pulse fine positioning owns the valve
+  bool fine = false;       // the pulse fine positioning owns the valve
+  bool relieving = false;  // the hold relief (smc_hold_relief.hpp) owns the valve
 };
 
 template <typename Real = float>
@@ -97,6 +102,8 @@ class ProductSmc {
     endgame_.reset();
     fine_.reset();
     fine_engaged_ = false;
+    relief_.reset();
+    was_holding_ = false;
     sig_ = {};
   }
 
@@ -155,17 +162,39 @@ class ProductSmc {
       const bool moving = std::fabs(x.v_m_s) > p.endgame.rest_speed_m_s;
       if (fine_.pulsing() || !moving) {
         const Real pulse = fine_.command();
-        return valve_command(pulse + p.model.valve_overlap * sign(pulse), p.u_max);
+        return track(valve_command(pulse + p.model.valve_overlap * sign(pulse), p.u_max), x.v_m_s,
+                     in.dt_s);
       }
     }
-    if (sig_.holding) return Real(0);
+    if (sig_.holding) return hold_command(in.dt_s);
 
     const Real u = sig_.u_ff + sig_.u_smc + sig_.creep;
     const Real overlap = p.overlap_scale * p.model.valve_overlap;
-    return valve_command(dead_zone_compensate(u, overlap, p.overlap_band), p.u_max);
+    return track(valve_command(dead_zone_compensate(u, overlap, p.overlap_band), p.u_max), x.v_m_s,
+                 in.dt_s);
   }
 
  private:
+  // The hold: the valve at its closed centre, after the relief has taken back the force
+  // built up at rest (smc_hold_relief.hpp).
+  Real hold_command(Real dt_s) {
+    if (!was_holding_) relief_.start(params_.relief);
+    was_holding_ = true;
+    const Real r = relief_.command(params_.relief, dt_s);
+    sig_.relieving = r != Real(0);
+    if (!sig_.relieving) return Real(0);
+    return valve_command(r + params_.model.valve_overlap * sign(r), params_.u_max);
+  }
+
+  // Outside the hold every command sent is counted by the relief while the piston rests.
+  Real track(Real u_out, Real v_m_s, Real dt_s) {
+    was_holding_ = false;
+    sig_.relieving = false;
+    relief_.track(u_out, params_.model.valve_overlap,
+                  std::fabs(v_m_s) <= params_.endgame.rest_speed_m_s, dt_s);
+    return u_out;
+  }
+
   // The fine positioning (smc_fine_pulse.hpp) takes over once the piston has come to rest
   // within near_band after the profile, and keeps the valve until the demand moves or the
   // error leaves the band; the hold still wins on the count. True: it owns the valve.
@@ -190,7 +219,9 @@ class ProductSmc {
   estimation::AlphaBetaGamma<Real> filter_{};
   Endgame<Real> endgame_{};
   FinePulse<Real> fine_{};
+  HoldRelief<Real> relief_{};
   bool fine_engaged_ = false;
+  bool was_holding_ = false;
   ProductSmcSignals<Real> sig_{};
   Real a_d_prev_ = 0;
   bool primed_ = false;

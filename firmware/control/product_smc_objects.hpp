@@ -104,6 +104,14 @@ inline constexpr dictionary::Row<ProductSmcParams<Real>> kProductSmcRows[] = {
                   "a pulse that moves the piston less than this part of its error grows the next"),
     SERVOPNEU_ROW(ProductSmcParams<Real>, 108, "product_smc.fine.band", "counts", f32, 0, 1e6,
                   fine.band_counts, "error within which the pulses act (beyond: the creep)"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 110, "product_smc.relief.enabled", "0/1", i32, 0, 1,
+                  relief.enabled,
+                  "on entering the hold, take back the force built up while the piston rested"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 112, "product_smc.relief.fraction", "-", f32, 0, 2,
+                  relief.fraction,
+                  "part of the command-time beyond the overlap, sent at rest, that is taken back"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 114, "product_smc.relief.amplitude", "u", f32, 0, 1,
+                  relief.amplitude, "reverse command of the relief, beyond the spool overlap"),
 };
 
 }  // namespace servopneu::fw::control

@@ -13,6 +13,7 @@
 #include "firmware/control/smc_braking.hpp"
 #include "firmware/control/smc_endgame.hpp"
 #include "firmware/control/smc_fine_pulse.hpp"
+#include "firmware/control/smc_hold_relief.hpp"
 #include "firmware/control/smc_schedule.hpp"
 
 namespace {
@@ -410,3 +411,67 @@ TEST(ProductSmc, FinePulsesActOnlyWithinTheirBand) {
 }
 
 }  // namespace
+
+TEST(ProductSmcHoldRelief, TakesBackItsFractionOfTheCommandSentAtRest) {
+  c::HoldReliefParams<float> p;
+  p.enabled = true;
+  p.fraction = 0.5f;
+  p.amplitude = 0.05f;
+  c::HoldRelief<float> r;
+  const float overlap = 0.015f;
+  const float dt = 0.002f;
+  // 0.2 s at rest at 0.02 beyond the overlap towards +x: 0.004 command-seconds built.
+  for (int i = 0; i < 100; ++i) r.track(overlap + 0.02f, overlap, true, dt);
+  EXPECT_NEAR(r.built(), 0.004f, 1e-6f);
+  r.start(p);
+  // Half of it back at 0.05: 20 ticks at -0.05, then nothing.
+  float sent = 0;
+  int ticks = 0;
+  for (int i = 0; i < 100; ++i) {
+    const float u = r.command(p, dt);
+    EXPECT_LE(u, 0.0f);
+    EXPECT_GE(u, -p.amplitude);
+    if (u != 0.0f) ++ticks;
+    sent += u * dt;
+  }
+  EXPECT_NEAR(sent, -0.002f, 1e-6f);
+  EXPECT_NEAR(ticks, 20, 1);  // the float remainder may take one more tick
+  EXPECT_FALSE(r.relieving());
+  // Inside the overlap nothing flows: nothing is built; a move starts the count again.
+  r.track(0.5f * overlap, overlap, true, dt);
+  EXPECT_EQ(r.built(), 0.0f);
+  r.track(-(overlap + 0.01f), overlap, true, dt);
+  EXPECT_LT(r.built(), 0.0f);
+  r.track(-(overlap + 0.01f), overlap, false, dt);
+  EXPECT_EQ(r.built(), 0.0f);
+  // Off: the hold starts with nothing to take back.
+  for (int i = 0; i < 100; ++i) r.track(overlap + 0.02f, overlap, true, dt);
+  p.enabled = false;
+  r.start(p);
+  EXPECT_EQ(r.command(p, dt), 0.0f);
+}
+
+TEST(ProductSmc, HoldReliefReversesTheCreepWhenTheHoldBegins) {
+  // 5 counts short at rest after the profile: the creep pushes towards +x for 0.2 s; then
+  // the reading is on the target. The hold starts with a command the other way (beyond the
+  // overlap), and ends at the closed centre. Relief off (the default): the closed centre
+  // at once.
+  EXPECT_FALSE(c::ProductSmcParams<float>{}.relief.enabled);
+  for (const bool enabled : {true, false}) {
+    c::ProductSmc<float> law;
+    law.params().relief.enabled = enabled;
+    for (int i = 0; i < 100; ++i) EXPECT_GT(law.update(at_rest(0.1f, 0.10005f)), 0.0f);
+    const float first = law.update(at_rest(0.10005f, 0.10005f));
+    EXPECT_TRUE(law.signals().holding);
+    if (enabled) {
+      EXPECT_LT(first, -law.params().model.valve_overlap);
+      EXPECT_TRUE(law.signals().relieving);
+    } else {
+      EXPECT_EQ(first, 0.0f);
+    }
+    float last = first;
+    for (int i = 0; i < 500; ++i) last = law.update(at_rest(0.10005f, 0.10005f));
+    EXPECT_EQ(last, 0.0f);
+    EXPECT_FALSE(law.signals().relieving);
+  }
+}
