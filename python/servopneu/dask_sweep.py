@@ -21,6 +21,7 @@ import time
 import uuid
 
 from . import _servopneu as _core
+from .dask_cluster import run_on_cluster
 
 
 def run_chunk(source, base_text, overrides, threads):
@@ -93,33 +94,12 @@ def main(argv=None):
     except _core.ScenarioError as e:
         print(f"servopneu: error: {e}", file=sys.stderr)
         return 2
-    try:
-        from distributed import Client, LocalCluster
-    except ImportError:
-        print("servopneu: error: --dask needs dask.distributed (Debian: apt-get install "
-              "python3-distributed)", file=sys.stderr)
-        return 2
-    cluster = None
-    try:
-        if args.local:
-            cluster = LocalCluster(n_workers=args.local, threads_per_worker=1, processes=True,
-                                   dashboard_address=None)
-            client = Client(cluster)
-        else:
-            client = Client(args.scheduler, timeout="15s")
-        with client:
-            summary = sweep(args.grid, client, out=args.out, chunk_size=args.chunk_size,
-                            threads_per_chunk=args.jobs, progress=True)
-    except OSError as e:
-        print(f"servopneu: error: cannot reach the Dask scheduler {args.scheduler}: {e}",
-              file=sys.stderr)
-        return 2
-    except Exception as e:  # a chunk that failed past its retries, a lost cluster
-        print(f"servopneu: sweep failed: {e}", file=sys.stderr)
-        return 1
-    finally:
-        if cluster is not None:
-            cluster.close()
+    code, summary = run_on_cluster(
+        "sweep", args.scheduler, args.local,
+        lambda client: sweep(args.grid, client, out=args.out, chunk_size=args.chunk_size,
+                             threads_per_chunk=args.jobs, progress=True))
+    if code != 0:
+        return code
     print(f"servopneu: {summary['runs']} runs in {summary['wall_s']:.2f} s on {summary['jobs']} "
           f"Dask worker threads ({summary['runs_per_s']:.1f} runs/s); {summary['passed']} pass "
           f"({100 * summary['pass_rate']:.1f} %: {_core.PASS_CRITERION}); {summary['run_errors']} "

@@ -20,6 +20,7 @@ import sys
 import uuid
 
 from . import _servopneu as _core
+from .dask_cluster import run_on_cluster
 
 
 def evaluate_candidate(source, base_text, case_overrides, cost, threads):
@@ -119,38 +120,19 @@ def main(argv=None):
     except _core.ScenarioError as e:
         print(f"servopneu: error: {e}", file=sys.stderr)
         return 2
-    try:
-        from distributed import Client, LocalCluster
-    except ImportError:
-        print("servopneu: error: --dask needs dask.distributed (Debian: apt-get install "
-              "python3-distributed)", file=sys.stderr)
-        return 2
     progress = "bar" if args.progress or sys.stderr.isatty() else "lines"
-    cluster = None
-    try:
-        if args.local:
-            cluster = LocalCluster(n_workers=args.local, threads_per_worker=1, processes=True,
-                                   dashboard_address=None)
-            client = Client(cluster)
-        else:
-            client = Client(args.scheduler, timeout="15s")
-        with client:
-            print(f"servopneu: tuning {len(args.param)} parameters on {plan.cases} cases of "
-                  f"{args.cases}: {args.generations} generations x {args.population} on "
-                  f"{worker_threads(client)} Dask worker threads", file=sys.stderr, flush=True)
-            per_candidate = args.jobs or 1
-            done = plan.tune(args.out, dask_evaluator(plan, client, per_candidate), progress,
-                             None, worker_threads(client) * per_candidate)
-    except OSError as e:
-        print(f"servopneu: error: cannot reach the Dask scheduler {args.scheduler}: {e}",
-              file=sys.stderr)
-        return 2
-    except Exception as e:  # a task that failed past its retries, a lost cluster, a write
-        print(f"servopneu: tune failed: {e}", file=sys.stderr)
-        return 1
-    finally:
-        if cluster is not None:
-            cluster.close()
+
+    def work(client):
+        print(f"servopneu: tuning {len(args.param)} parameters on {plan.cases} cases of "
+              f"{args.cases}: {args.generations} generations x {args.population} on "
+              f"{worker_threads(client)} Dask worker threads", file=sys.stderr, flush=True)
+        per_candidate = args.jobs or 1
+        return plan.tune(args.out, dask_evaluator(plan, client, per_candidate), progress, None,
+                         worker_threads(client) * per_candidate)
+
+    code, done = run_on_cluster("tune", args.scheduler, args.local, work)
+    if code != 0:
+        return code
     sys.stdout.write(done["report"])
     return 0
 

@@ -9,86 +9,46 @@ docs/plc.md's walk-through (docs/examples/plc_force.py) runs as written.
 usage: plc_force_test.py SERVOPNEU_BINARY SOURCE_DIR
 """
 import os
-import re
-import struct
 import subprocess
 import sys
 import tempfile
 import time
 import unittest
 
-from pymodbus.client import ModbusTcpClient
-
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from serve_harness import (CONTROLWORD, ERROR_CODE, FAULT_BIT, MODE, SETPOINT_ACK,  # noqa: E402
-                           TARGET, TARGET_REACHED, Serve, Unit, signed32, state_of, words)
+                           TARGET, TARGET_REACHED, ServeCase, words)
 
 BINARY = sys.argv[1]
 SOURCE = sys.argv[2]
 SCRIPT = os.path.join(SOURCE, "docs", "examples", "plc_force.py")
 PRESSING = 1 << 14
-
-
-def dictionary_objects():
-    """name -> (address, type) of every holding and input object, from the dictionary's own
-    listing (`servopneu objects --markdown`), so that no address is typed by hand."""
-    out = subprocess.run([BINARY, "objects", "--markdown"], check=True, capture_output=True,
-                         text=True).stdout
-    return {m.group(2): (int(m.group(1)), m.group(3))
-            for m in re.finditer(r"^\| (\d+)(?:-\d+)? \| `([^`]+)` \| (\w+) \|", out, re.M)}
-
-
-def f32_words(value):
-    return list(struct.unpack(">HH", struct.pack(">f", value)))
-
-
-OBJECTS = dictionary_objects()
 SENSORS = ["--set", "sensor.pressure_sensors=true"]
 SPRING = ["--set", "axis.spring_n_per_m=20000", "--set", "axis.spring_rest_position_m=0.08"]
 
 
-class ForceMode(unittest.TestCase):
+class ForceMode(ServeCase):
+    BINARY = BINARY
+
     def start_serve(self, extra):
         tmp = tempfile.TemporaryDirectory()
         self.addCleanup(tmp.cleanup)
-        self.serve = Serve(BINARY, ["--params", os.path.join(tmp.name, "unit.params"), *extra])
-        self.serve.start()
-        self.addCleanup(self.kill_serve, self.serve)
-        self.client = ModbusTcpClient("127.0.0.1", port=self.serve.port, timeout=2)
-        self.assertTrue(self.client.connect())
+        super().start_serve(["--params", os.path.join(tmp.name, "unit.params"), *extra])
         self.addCleanup(self.client.close)
-        self.unit = Unit(self.client)
-        self.unit.wait(lambda sw: state_of(sw) == "switch_on_disabled", 5, "switch on disabled")
-
-    @staticmethod
-    def kill_serve(serve):
-        if serve.proc.poll() is None:
-            serve.proc.kill()
-            serve.proc.communicate()
-
-    def put_f32(self, name, value):
-        self.unit.write(OBJECTS[name][0], f32_words(value))
-
-    def put_i32(self, name, value):
-        self.unit.write(OBJECTS[name][0], words(value))
 
     def signal(self, name):
-        """An input object in its own type (f32, i32 or u16)."""
-        address, kind = OBJECTS[name]
-        regs = self.unit.input(address, 2 if kind in ("f32", "i32") else 1)
-        if kind == "f32":
-            return struct.unpack(">f", struct.pack(">HH", *regs))[0]
-        return signed32(*regs) if kind == "i32" else regs[0]
+        """An input object in its own type."""
+        return self.objects.input(name)
 
     def press(self, target_n, stroke_nm, approach_nm=80_000_000, acknowledged=True):
         """Force objects while disabled, mode -3, approach target, bit 4 handshake (a refused
         press faults in the tick of bit 4: no acknowledge to wait for)."""
         u = self.unit
         u.disable()
-        self.put_f32("force.target", target_n)
-        self.put_f32("force.ramp", 1000.0)
-        self.put_f32("force.window", 4.0)
-        self.put_i32("force.stroke", stroke_nm)
+        self.objects.put("force.target", target_n)
+        self.objects.put("force.ramp", 1000.0)
+        self.objects.put("force.window", 4.0)
+        self.objects.put("force.stroke", stroke_nm)
         u.write(MODE, [(-3) & 0xFFFF])
         u.write(TARGET, words(approach_nm))
         u.enable()

@@ -10,58 +10,31 @@ keys.
 usage: plc_onoff_test.py SERVOPNEU_BINARY SOURCE_DIR
 """
 import os
-import re
 import subprocess
 import sys
 import time
 import unittest
 
-from pymodbus.client import ModbusTcpClient
-
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from serve_harness import CONTROLWORD, TARGET_REACHED, Serve, Unit, state_of  # noqa: E402
+from serve_harness import CONTROLWORD, TARGET_REACHED, ServeCase, state_of  # noqa: E402
 
 BINARY = sys.argv[1]
 SOURCE = sys.argv[2]
 SCENARIO = os.path.join(SOURCE, "scenarios", "robustness", "base", "onoff_move.toml")
 
 
-def objects(section):
-    """Addresses by name, from the dictionary's own listing (never by hand)."""
-    out = subprocess.run([BINARY, "objects", section, "--markdown"], check=True,
-                         capture_output=True, text=True).stdout
-    return {m.group(2): int(m.group(1))
-            for m in re.finditer(r"^\| (\d+)(?:-\d+)? \| `([^`]+)` \|", out, re.M)}
+class OnOffActuator(ServeCase):
+    BINARY = BINARY
 
-
-HOLDING = objects("parameters")
-INPUT = objects("input_objects")
-
-
-class OnOffActuator(unittest.TestCase):
     def setUp(self):
-        self.serve = Serve(BINARY, [SCENARIO]).start()
-        self.addCleanup(self.kill_serve)
-        self.client = ModbusTcpClient("127.0.0.1", port=self.serve.port, timeout=2)
-        self.assertTrue(self.client.connect())
-        self.unit = Unit(self.client)
-        self.unit.wait(lambda sw: state_of(sw) == "switch_on_disabled", 5, "switch on disabled")
-
-    def kill_serve(self):
-        if self.serve.proc.poll() is None:
-            self.serve.proc.kill()
-            self.serve.proc.communicate()
-
-    def get32(self, name):
-        hi, lo = self.unit.holding(HOLDING[name], 2)
-        return (hi << 16) | lo
+        self.start_serve([SCENARIO])
 
     def move_watching_valves(self, target_nm):
         """The set-point handshake, then polls until target reached: the masks seen."""
         u = self.unit
         u.send_set_point(target_nm)
         masks = set()
-        first, last = INPUT["dac_code"], INPUT["onoff_mask"]
+        first, last = self.objects.objects["dac_code"][0], self.objects.objects["onoff_mask"][0]
         end = time.monotonic() + 10
         while time.monotonic() < end:  # as fast as the link answers: pulses last 2-10 ms
             sw = u.statusword()
@@ -74,7 +47,7 @@ class OnOffActuator(unittest.TestCase):
 
     def test_enable_move_and_reach_the_target(self):
         u = self.unit
-        self.assertEqual(self.get32("actuator_kind"), 1)
+        self.assertEqual(self.objects.get("actuator_kind"), 1)
         start_nm = u.position_nm()
         u.enable()
         for target_nm in (start_nm + 10_000_000, start_nm):
@@ -89,7 +62,7 @@ class OnOffActuator(unittest.TestCase):
                                  for m in masks), masks)
         u.write(CONTROLWORD, [0x06])
         u.wait(lambda sw: state_of(sw) == "ready_to_switch_on", 2, "ready to switch on")
-        self.assertEqual(u.input(INPUT["onoff_mask"])[0], 0, "the safe state closes the valves")
+        self.assertEqual(u.input(self.objects.objects["onoff_mask"][0])[0], 0, "the safe state closes the valves")
         self.client.close()
         returncode, err = self.serve.stop()
         self.assertEqual(returncode, 0, err)
