@@ -219,9 +219,19 @@ TEST(ForceModeTwin, AMissingWorkpieceFaultsWithinThePermittedStroke) {
   b.start_press(80'000'000);
   ASSERT_TRUE(b.run_until([&] { return (b.statusword() & kForceActive) != 0; }, 5.0));
   const double x_start = b.axis.state().x_m;
-  ASSERT_TRUE(b.run_until([&] { return (b.statusword() & kFault) != 0; }, 3.0))
+  double v_max_m_s = 0;
+  ASSERT_TRUE(b.run_until(
+      [&] {
+        v_max_m_s = std::fmax(v_max_m_s, std::fabs(b.axis.state().v_m_s));
+        return (b.statusword() & kFault) != 0;
+      },
+      3.0))
       << "no fault, at " << b.axis.state().x_m * 1e3 << " mm";
   const double stroke_at_fault = b.unit.snapshot().force_stroke_nm * 1e-9;
+  // The check runs once per tick on the measured position: the stroke it trips at may
+  // exceed the permitted one by the travel of the tick it is seen in and of the computation
+  // delay before (two ticks at the free travel's top speed), plus one encoder count.
+  const double late_m = 2 * 0.002 * v_max_m_s + 10e-6;
   EXPECT_EQ(b.error_code(), 0xFF20);
   EXPECT_STREQ(unit::error_text(unit::ErrorCode::force_stroke_exceeded),
                "force mode: permitted stroke exceeded (workpiece missing?)");
@@ -229,11 +239,11 @@ TEST(ForceModeTwin, AMissingWorkpieceFaultsWithinThePermittedStroke) {
   double x_max = b.axis.state().x_m;
   b.run_s(1.0, [&] { x_max = std::fmax(x_max, b.axis.state().x_m); });
   std::printf(
-      "# missing workpiece: fault at a stroke of %.3f mm (permitted 15 mm), the piston stopped "
-      "%.2f mm from the press's start\n",
-      stroke_at_fault * 1e3, (x_max - x_start) * 1e3);
+      "# missing workpiece: fault at a stroke of %.3f mm (permitted 15 mm, + %.3f mm for two "
+      "ticks' travel), the piston stopped %.2f mm from the press's start\n",
+      stroke_at_fault * 1e3, late_m * 1e3, (x_max - x_start) * 1e3);
   EXPECT_GT(stroke_at_fault, 0.015);
-  EXPECT_LT(stroke_at_fault, 0.0155);
+  EXPECT_LT(stroke_at_fault, 0.015 + late_m) << "late by more than two ticks' travel";
   EXPECT_LT(x_max - x_start, 0.030);  // stopped: the closed centre's trapped air brakes it
   EXPECT_LT(std::fabs(b.axis.state().v_m_s), 0.01);
 }
