@@ -3,8 +3,8 @@
 //   node tests/e2e/web_records_test.mjs SERVOPNEU_BINARY [OUTPUT_DIR]
 // Through the page only: the Controller panel's "homing" group shows the homing objects and
 // writes one; "Edit record" opens a record's block (every field the unit has), and two
-// records are written there in mm (record 1 absolute, then record 2 relative, chained);
-// Home starts mode 6; Start record 1
+// records are written there in mm (record 1 absolute, then record 2 relative, chained)
+// after Home (mode 6, on the current position) and Disable; Start record 1
 // runs the chain, which passes record 1's target and ends at record 2's with target reached;
 // a record number outside 1-64 is refused with the allowed range. Screenshot
 // OUTPUT_DIR/web_records.png.
@@ -52,9 +52,19 @@ try {
   await setParameter(page, 'homing.method', 37);
   check(await valueOf(page, 'homing.method') === 37, 'homing.method reads back 37 (current position)');
 
-  const start = await api(page, 'api/state');
-  const startMm = start.position_nm * 1e-6;
-  const firstMm = Math.round(startMm + 30);  // the twin starts mid-stroke: 30 mm fits
+  // Homing on the current position (method 37, offset 0): the position there becomes 0 mm,
+  // and the records' absolute targets are in that frame. Records are parameters: written
+  // disabled.
+  const homed = await act(page, '#home');
+  check(/homing started \(mode 6\)/.test(homed), `Home: ${homed}`);
+  await page.waitForFunction(async () => {
+    const s = await (await fetch('api/state')).json();
+    return s.bits.target_reached && Math.abs(s.position_nm) < 20000;
+  }, null, { timeout: 5000 });
+  check(true, 'homed: the position reads 0 mm (within 2 counts)');
+  const disabled = await act(page, '#disable');
+  check(!/refused|failed/i.test(disabled), `Disable: ${disabled}`);
+  const firstMm = 30;  // the twin starts mid-stroke: 30 mm out fits
   const lastMm = firstMm - 12.5;
 
   await openRecord(page, 1);
@@ -70,8 +80,6 @@ try {
   const bad = await page.fill('#record-no', '65').then(() => act(page, '#record-start'));
   check(/record 65 refused: records are 1-64/.test(bad), `record 65 refused: ${bad}`);
 
-  const homed = await act(page, '#home');
-  check(/homing started \(mode 6\)/.test(homed), `Home: ${homed}`);
   await page.fill('#record-no', '1');
   const started = await act(page, '#record-start');
   check(/record 1 started \(mode -2\)/.test(started), `Start record 1: ${started}`);
