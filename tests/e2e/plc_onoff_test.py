@@ -21,6 +21,7 @@ from serve_harness import CONTROLWORD, TARGET_REACHED, ServeCase, state_of  # no
 BINARY = sys.argv[1]
 SOURCE = sys.argv[2]
 SCENARIO = os.path.join(SOURCE, "scenarios", "robustness", "base", "onoff_move.toml")
+SCRIPT = os.path.join(SOURCE, "docs", "examples", "plc_onoff.py")
 
 
 class OnOffActuator(ServeCase):
@@ -62,10 +63,19 @@ class OnOffActuator(ServeCase):
                                  for m in masks), masks)
         u.write(CONTROLWORD, [0x06])
         u.wait(lambda sw: state_of(sw) == "ready_to_switch_on", 2, "ready to switch on")
-        self.assertEqual(u.input(self.objects.objects["onoff_mask"][0])[0], 0, "the safe state closes the valves")
+        mask = u.input(self.objects.objects["onoff_mask"][0])[0]
+        self.assertEqual(mask, 0, "the safe state closes the valves")
         self.client.close()
         returncode, err = self.serve.stop()
         self.assertEqual(returncode, 0, err)
+
+
+    def test_the_walkthrough_script_runs_as_written(self):
+        r = subprocess.run([sys.executable, SCRIPT, "127.0.0.1", str(self.serve.port)],
+                           capture_output=True, text=True, timeout=120)
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        self.assertEqual(r.stdout.count("target reached"), 2, r.stdout)
+        self.assertIn("disabled: valve states 0b0000", r.stdout)
 
 
 class Mismatch(unittest.TestCase):
