@@ -45,7 +45,7 @@ class CommissioningOverModbus(ServeCase):
             self.assertEqual(sw & (ATTAINED | ERROR | REACHED), REACHED, "not started")
             u.write(CONTROLWORD, [0x1F])  # bit 4 rising: start
             u.write(CONTROLWORD, [0x0F])
-            state_address = self.objects.objects["commissioning.state"][0]
+            state_address = self.objects.address("commissioning.state")
             progress = []
             end = time.monotonic() + 120
             while time.monotonic() < end:

@@ -35,7 +35,7 @@ class OnOffActuator(ServeCase):
         u = self.unit
         u.send_set_point(target_nm)
         masks = set()
-        first, last = self.objects.objects["dac_code"][0], self.objects.objects["onoff_mask"][0]
+        first, last = self.objects.address("dac_code"), self.objects.address("onoff_mask")
         end = time.monotonic() + 10
         while time.monotonic() < end:  # as fast as the link answers: pulses last 2-10 ms
             sw = u.statusword()
@@ -63,7 +63,7 @@ class OnOffActuator(ServeCase):
                                  for m in masks), masks)
         u.write(CONTROLWORD, [0x06])
         u.wait(lambda sw: state_of(sw) == "ready_to_switch_on", 2, "ready to switch on")
-        mask = u.input(self.objects.objects["onoff_mask"][0])[0]
+        mask = u.input(self.objects.address("onoff_mask"))[0]
         self.assertEqual(mask, 0, "the safe state closes the valves")
         self.client.close()
         returncode, err = self.serve.stop()

@@ -193,6 +193,9 @@ class ObjectAccess:
         self.unit = unit
         self.objects = objects
 
+    def address(self, name):
+        return self.objects[name][0]
+
     def _read(self, name, space):
         address, kind = self.objects[name]
         regs = space(address, 2 if kind in self.WIDE else 1)
