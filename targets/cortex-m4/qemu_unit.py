@@ -205,9 +205,19 @@ def check_move(client):
     u.write(0, [0x1F])
     wait_for(u, lambda s: s & SETPOINT_ACK, "set-point acknowledge")
     u.write(0, [0x0F])
-    sw = wait_for(u, lambda s: not s & SETPOINT_ACK and s & TARGET_REACHED, "target reached")
-    pos = signed32(*u.input(2, 2))
-    assert abs(pos - 150_000_000) <= 100_000, pos
+    # The statusword and the position from one read (input 0-3), as a PLC latches them: the
+    # unit promises that they agree when bit 10 rises. A position read by a second request
+    # comes some ticks later and may see the piston after a lurch (CI saw 149.64 mm once).
+    end = time.monotonic() + 120
+    while True:
+        sw, _, hi, lo = u.input(0, 4)
+        if not sw & SETPOINT_ACK and sw & TARGET_REACHED:
+            break
+        assert time.monotonic() < end, f"timed out waiting for target reached; statusword 0x{sw:04x}"
+        time.sleep(0.2)
+    pos = signed32(hi, lo)
+    window_nm = signed32(*u.holding(10, 2))
+    assert abs(pos - 150_000_000) <= window_nm, (pos, window_nm)
     print(f"qemu_unit: move 100 -> 150 mm: target reached, statusword 0x{sw:04x}, "
           f"position {pos} nm")
     return pos
