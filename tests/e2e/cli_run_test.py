@@ -189,22 +189,24 @@ class RunCommand(unittest.TestCase):
         self.assert_refused(run("run", path, "--out", self.out), path + ":2:", "nesting deeper")
 
     def test_a_long_run_streams_its_trace_in_bounded_memory(self):
-        # 600 s at 2 ms, 300,001 rows (~75 MB of CSV): held in memory the run peaked at
-        # several times that (over 150 MB); streamed it peaks at 60 MB, of which about 45 MB
-        # still grow with the run's length (a 1 s run peaks at 15 MB: per-sample data kept
-        # outside the trace, not yet found), so the bound sits between the two at 100 MB.
+        # 800 s at 2 ms, 400,001 rows (~100 MB of CSV): held in memory the run would peak at
+        # several times that. Streamed, the peak is the start-up's 11 MB plus the in-memory
+        # copy of the values kept for the figures (TraceFile::kMemoryValues, 32 MB: 699 s
+        # of this trace's 12 columns) and the copy's last reallocation; beyond the copy's
+        # cap the figures read the file back. Measured: 61 MB at 600, 900 and 1200 s alike,
+        # so 800 s runs past the cap and the bound is 80 MB.
         with tempfile.TemporaryFile() as err:
             child = subprocess.Popen([BINARY, "run", PULSE, "--out", self.out,
-                                      "--set", "run.duration_s=600"],
+                                      "--set", "run.duration_s=800"],
                                      stdout=subprocess.DEVNULL, stderr=err)
             _, status, usage = os.wait4(child.pid, 0)
             child.returncode = os.waitstatus_to_exitcode(status)
             err.seek(0)
             self.assertEqual(child.returncode, 0, err.read())
         peak_mb = usage.ru_maxrss / 1024
-        self.assertLess(peak_mb, 100, f"peak RSS {peak_mb:.0f} MB")
+        self.assertLess(peak_mb, 80, f"peak RSS {peak_mb:.0f} MB")
         with open(os.path.join(self.out, "trace.csv")) as f:
-            self.assertEqual(sum(1 for _ in f), 300_002)
+            self.assertEqual(sum(1 for _ in f), 400_002)
         self.assertEqual(sorted(os.listdir(self.out)), ["summary.json", "trace.csv"])
 
     def test_missing_file(self):
