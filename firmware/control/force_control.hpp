@@ -36,6 +36,15 @@ PistonAreas<Real> piston_areas(const PneumaticAxisModel<Real>& m) {
   return areas;
 }
 
+// The largest force the supply can hold in direction `pushing` (+, towards larger
+// positions) or not: one chamber at the supply, the other at the atmosphere. A set value
+// beyond it can never be reached (the loop would saturate with bit 10 never rising).
+template <typename Real>
+Real reachable_force_n(const PneumaticAxisModel<Real>& m, bool pushing) {
+  const PistonAreas<Real> areas = piston_areas(m);
+  return (m.supply_pa - m.atmospheric_pa) * (pushing ? areas.a_m2 : areas.b_m2);
+}
+
 // The force the pressures put on the rod, N (+ towards larger positions).
 template <typename Real>
 Real piston_force_n(const PneumaticAxisModel<Real>& m, Real pa_pa, Real pb_pa) {

@@ -27,7 +27,7 @@ enum class ForceStatus : std::uint8_t {
   holding = 3,          // force loop on, the set value at the target
   interrupted = 4,      // halt, mode change, disable, quick stop or a fault
   stroke_exceeded = 5,  // the piston went beyond force.stroke: fault 0xFF20
-  refused = 6,          // started without pressure readings: fault 0xFF21
+  refused = 6,          // no pressure readings (0xFF21) or the force out of reach (0xFF22)
 };
 
 template <typename Real = float>

@@ -688,12 +688,19 @@ class PositioningUnit {
     t.move_done = !t.halted && demand_.arrived();
   }
 
-  // Without pressure readings there is no force to hold: refused with its own fault, the
-  // approach does not start (false).
+  // Without pressure readings there is no force to hold, and a force beyond the supply's
+  // reach can never be reached: each refused with its own fault, the approach does not
+  // start (false).
   bool start_press(const MoveRequest& request, bool relative, Real target_n) {
     if (!s_.has_pressures) {
       force_.refuse();
       raise(ErrorCode::force_without_pressure_sensors);
+      return false;
+    }
+    if (std::fabs(target_n) >
+        control::reachable_force_n(params_.axis_model.model, target_n >= Real(0))) {
+      force_.refuse();
+      raise(ErrorCode::force_out_of_reach);
       return false;
     }
     if (!relative && homing_blocks()) {

@@ -2,7 +2,8 @@
 // approaches a position, then holds a force from the chamber pressures (the force loop of
 // firmware/control/force_control.hpp) pressing against a spring, against the cylinder's
 // end stop, and into nothing (the workpiece missing: fault 0xFF20 within the permitted
-// stroke), and refuses to press on an axis without pressure sensors (fault 0xFF21).
+// stroke), and refuses to press on an axis without pressure sensors (fault 0xFF21) or with
+// a force beyond the supply's reach (0xFF22).
 // The figures the tests judge are printed (force error, ramp, settle time, stroke).
 #include <gtest/gtest.h>
 
@@ -13,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "firmware/control/force_control.hpp"
 #include "firmware/unit/plc/register_map.hpp"
 #include "sim/loop_step.hpp"
 #include "sim/scenario.hpp"
@@ -265,6 +267,47 @@ TEST(ForceModeTwin, WithoutPressureSensorsAPressIsRefused) {
   b.controlword(0x80);
   b.run_s(0.02);
   EXPECT_EQ(b.statusword() & kFault, 0);
+}
+
+// A force the supply cannot give: (supply - atmosphere) times the pressing side's area from
+// the axis model bounds it (dsnu25 at the scenario's supply: cap side 491 mm^2, rod side
+// 412 mm^2). Beyond it bit 4 faults with 0xFF22 and nothing moves; the other direction's
+// bound is the rod side's.
+TEST(ForceModeTwin, AForceBeyondTheSupplysReachIsRefused) {
+  TwinBench b(with_pressures({}));
+  const auto& model = b.unit.parameters().axis_model.model;
+  const float push_n = fw::control::reachable_force_n(model, true);
+  const float pull_n = fw::control::reachable_force_n(model, false);
+  std::printf("# reach at %.2f bar: push %.1f N, pull %.1f N\n",
+              (model.supply_pa - model.atmospheric_pa) * 1e-5, push_n, pull_n);
+  EXPECT_GT(push_n, pull_n);
+  ASSERT_EQ(b.writef("force.target", push_n + 5.0f), ModbusException::none);
+  ASSERT_TRUE(b.enable());
+  const double x0 = b.axis.state().x_m;
+  b.start_press(80'000'000);
+  b.run_s(0.5);
+  EXPECT_NE(b.statusword() & kFault, 0);
+  EXPECT_EQ(b.error_code(), 0xFF22);
+  EXPECT_STREQ(unit::error_text(unit::ErrorCode::force_out_of_reach),
+               "force mode refused: the force is beyond what the supply can give");
+  EXPECT_EQ(b.unit.snapshot().force_status, 6);
+  EXPECT_LT(std::fabs(b.axis.state().x_m - x0), 0.2e-3);
+  // Pulling, the rod side's smaller area bounds it: a force between the two bounds is
+  // refused that way and accepted pushing.
+  b.controlword(0x00);
+  b.controlword(0x80);
+  ASSERT_EQ(b.writef("force.target", -(pull_n + push_n) / 2), ModbusException::none);
+  ASSERT_TRUE(b.enable());
+  b.start_press(80'000'000);
+  b.run_s(0.1);
+  EXPECT_EQ(b.error_code(), 0xFF22);
+  b.controlword(0x00);
+  b.controlword(0x80);
+  ASSERT_EQ(b.writef("force.target", (pull_n + push_n) / 2), ModbusException::none);
+  ASSERT_TRUE(b.enable());
+  b.start_press(80'000'000);
+  ASSERT_TRUE(b.run_until([&] { return (b.statusword() & kForceActive) != 0; }, 5.0));
+  EXPECT_EQ(b.error_code(), 0);
 }
 
 // A force record in a chain (mode -2): record 1 approaches 80 mm and presses 150 N into

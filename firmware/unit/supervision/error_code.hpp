@@ -33,10 +33,11 @@ enum class ErrorCode : std::uint16_t {
   // is not homed (docs/plc.md "Homing").
   homing_required = 0xFF10,
   // Force mode (mode -3, docs/plc.md "Force mode"): the piston went beyond the permitted
-  // stroke while pressing (the workpiece is missing), and a press started (or running)
-  // without chamber pressure readings.
+  // stroke while pressing (the workpiece is missing), a press started (or running)
+  // without chamber pressure readings, and a press whose force the supply cannot give.
   force_stroke_exceeded = 0xFF20,
   force_without_pressure_sensors = 0xFF21,
+  force_out_of_reach = 0xFF22,
 };
 
 // The unit's error code of a movement-test verdict, or none for a routine error that is
@@ -129,6 +130,13 @@ inline constexpr ErrorInfo kErrorCodes[] = {
      "a press started in mode -3 (or a force record) on an axis that delivers no valid "
      "pressure readings, or the readings lost while pressing; the press does not start",
      "bit 7 edge; fit pressure sensors or use a position mode"},
+    {ErrorCode::force_out_of_reach, "force_out_of_reach",
+     "force mode refused: the force is beyond what the supply can give",
+     FaultReaction::immediate_safe_state,
+     "a press started in mode -3 (or a force record) whose force exceeds (supply - atmosphere) "
+     "times the pressing side's area, from the axis model (axis_model.supply, bore, "
+     "rod); the press does not start",
+     "bit 7 edge; lower force.target (or the record's force) or raise the supply"},
 };
 
 inline constexpr std::size_t kErrorCodeCount = sizeof kErrorCodes / sizeof kErrorCodes[0];
