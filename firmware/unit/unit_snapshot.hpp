@@ -233,15 +233,15 @@ inline constexpr SignalInfo<Real> kSignals[] = {
                            "N",
                            "force actual value: (p_A - p_atm) A_A - (p_B - p_atm) A_B with the "
                            "axis model's areas, 0 without pressure sensors"),
-     [](const UnitSnapshot<Real>& s) { return double(s.force_n); }, 0},
+     [](const UnitSnapshot<Real>& s) { return double(s.force_n); }, signal_view::web},
     {detail::signal_object(dictionary::input::kSignals, 36, "force_reference_n",
                            dictionary::ObjectType::f32, "N",
                            "mode -3: the ramped force set value while pressing"),
-     [](const UnitSnapshot<Real>& s) { return double(s.force_reference_n); }, 0},
-    {detail::signal_object(dictionary::input::kSignals, 38, "force_status",
-                           dictionary::ObjectType::u16, "",
-                           "mode -3: 0 idle, 1 approaching, 2 ramping, 3 holding, 4 interrupted, "
-                           "5 stroke exceeded, 6 refused (no pressure sensors)"),
+     [](const UnitSnapshot<Real>& s) { return double(s.force_reference_n); }, signal_view::web},
+    {detail::signal_object(
+         dictionary::input::kSignals, 38, "force_status", dictionary::ObjectType::u16, "",
+         "mode -3: 0 idle, 1 approaching, 2 ramping, 3 holding, 4 interrupted, "
+         "5 stroke exceeded, 6 refused (no pressure sensors, or the force out of reach)"),
      [](const UnitSnapshot<Real>& s) { return double(s.force_status); }, 0},
     {detail::signal_object(dictionary::input::kSignals, 39, "force_stroke_nm",
                            dictionary::ObjectType::i32, "nm",

@@ -370,6 +370,8 @@ void OperatingWindowServer::Impl::command(const httplib::Request& req, httplib::
     r = std::isfinite(record) && record == std::floor(record)
             ? link.start_record(static_cast<int>(record))
             : CommandResult{false, "start_record: \"record\" must be a whole number 1-64"};
+  } else if (name == "press") {
+    r = link.press(number("position_mm", NAN) * mm);
   } else {
     r = {false, "unknown command '" + name + "'"};
   }

@@ -378,9 +378,13 @@ CommandResult UnitLink::halt(bool on) {
   return done(on ? "halted" : "halt released");
 }
 
-CommandResult UnitLink::commission() { return start_routine(fw::unit::kModeCommissioning, 0); }
+CommandResult UnitLink::commission() {
+  return start_routine(fw::unit::kModeCommissioning, {});
+}
 
-CommandResult UnitLink::home() { return start_routine(fw::unit::kModeHoming, 0); }
+CommandResult UnitLink::home() {
+  return start_routine(fw::unit::kModeHoming, {});
+}
 
 CommandResult UnitLink::start_record(int record_number) {
   constexpr int kRecords = static_cast<int>(fw::unit::kRecordCount);
@@ -388,16 +392,28 @@ CommandResult UnitLink::start_record(int record_number) {
     return fail("record " + std::to_string(record_number) + " refused: records are 1-" +
                 std::to_string(kRecords) + " (holding 17, record_number)");
   }
-  return start_routine(fw::unit::kModeRecords, static_cast<std::uint16_t>(record_number));
+  return start_routine(fw::unit::kModeRecords,
+                       {.record_number = static_cast<std::uint16_t>(record_number)});
 }
 
-CommandResult UnitLink::start_routine(std::int16_t mode, std::uint16_t record_number) {
+CommandResult UnitLink::press(double approach_m) {
+  if (!std::isfinite(approach_m))
+    return fail("press refused: the approach position must be a number (mm)");
+  const double approach_nm = std::round(approach_m * 1e9);
+  if (std::fabs(approach_nm) > 2147483647.0)
+    return fail("press refused: the approach position is beyond holding 2's range");
+  return start_routine(fw::unit::kModeForce,
+                       {.approach_nm = static_cast<std::int32_t>(approach_nm)});
+}
+
+CommandResult UnitLink::start_routine(std::int16_t mode, RoutineStart start) {
   if (CommandResult r = locked_or_failed(); !r.ok) return r;
   const bool records = mode == fw::unit::kModeRecords;
+  const bool force = mode == fw::unit::kModeForce;
   const std::string what = mode == fw::unit::kModeCommissioning ? "commissioning"
-                           : mode == fw::unit::kModeHoming
-                               ? "homing"
-                               : "record " + std::to_string(record_number);
+                           : mode == fw::unit::kModeHoming      ? "homing"
+                           : force                              ? "press"
+                                   : "record " + std::to_string(start.record_number);
   fw::unit::Cia402Master master;
   PlcObjects plc;
   MasterProgress progress{};
@@ -408,7 +424,8 @@ CommandResult UnitLink::start_routine(std::int16_t mode, std::uint16_t record_nu
   // statusword and the unit's registers. Bit 12 may answer at once: a record's acknowledge,
   // or homing on the current position, which is attained in the tick it starts.
   const auto step = [&](std::uint16_t s, PlcObjects& p) {
-    if (records) p.record_number = record_number;
+    if (records) p.record_number = start.record_number;
+    if (force) p.target_position_nm = start.approach_nm;
     const MasterProgress m = master.start_routine(mode, s, p);
     return m == MasterProgress::busy && master.routine_running() ? MasterProgress::done : m;
   };
@@ -423,19 +440,21 @@ CommandResult UnitLink::start_routine(std::int16_t mode, std::uint16_t record_nu
   if (mode == fw::unit::kModeCommissioning) {
     namespace row = fw::commissioning::report_row;
     if (read_input(fw::commissioning::report_address(row::error), 1, &code, nullptr) && code != 0)
-      return fail(std::string("commissioning stopped: ") +
-                  fw::commissioning::error_text(
-                      static_cast<fw::commissioning::CommissioningError>(code)));
+      return fail(
+          std::string("commissioning stopped: ") +
+          fw::commissioning::error_text(static_cast<fw::commissioning::CommissioningError>(code)));
   }
   if (read_input(kInputErrorCode, 1, &code, nullptr) && code != 0) {
-    return fail(what + " refused: fault " + error_code_text(static_cast<fw::unit::ErrorCode>(code)) +
+    return fail(what + " refused: fault " +
+                error_code_text(static_cast<fw::unit::ErrorCode>(code)) +
                 "; reset the fault first");
   }
   std::uint16_t statusword = 0;
   if (read_input(kInputStatusword, 1, &statusword, nullptr) &&
       (statusword & fw::unit::sw::following_error) != 0) {
-    return fail(records ? what + " ended in a record error (statusword bit 13; docs/plc.md "
-                                 "\"Position records\")"
+    return fail(records ? what +
+                              " ended in a record error (statusword bit 13; docs/plc.md "
+                              "\"Position records\")"
                         : what + " ended in an error (statusword bit 13; docs/plc.md \"Homing\")");
   }
   return fail("the unit is in Fault: reset the fault first");
@@ -644,8 +663,8 @@ bool written_by_commands(const fw::unit::PlcObjectRow& row) {
     probe([&](PlcObjects& p) { master.quick_stop(statusword, p); });
     probe([&](PlcObjects& p) { master.move(statusword, set_point, p); });
     probe([&](PlcObjects& p) { master.fault_reset(statusword, p); });
-    for (const std::int16_t mode :
-         {fw::unit::kModeCommissioning, fw::unit::kModeHoming, fw::unit::kModeRecords})
+    for (const std::int16_t mode : {fw::unit::kModeCommissioning, fw::unit::kModeHoming,
+                                    fw::unit::kModeRecords, fw::unit::kModeForce})
       probe([&](PlcObjects& p) { master.start_routine(mode, statusword, p); });
   }
   return written;

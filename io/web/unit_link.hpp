@@ -97,6 +97,9 @@ class UnitLink {
   // Each returns once the routine runs (or bit 12 answered), or why it did not start.
   CommandResult home();
   CommandResult start_record(int record_number);
+  // Force mode (mode -3): the approach position to holding 2, then the same start; the
+  // unit presses with force.target once there (docs/plc.md "Force mode").
+  CommandResult press(double approach_m);
   bool read_commissioning(CommissioningView& out, std::string* error);
   // Holding 100 = 1: the unit's present set to its store (`serve --params FILE`); waits
   // for the store's verdict (a file write and fsync: up to about 2 s).
@@ -105,8 +108,15 @@ class UnitLink {
  private:
   static constexpr std::uint16_t kInputStatusword = 0;  // input 0, fixed (docs/plc.md)
   CommandResult locked_or_failed();
-  // A routine mode (commissioning, homing, records): the CiA 402 master's start_routine.
-  CommandResult start_routine(std::int16_t mode, std::uint16_t record_number);
+  // What a routine's start writes besides the mode: record select's record number
+  // (holding 17), force mode's approach position (holding 2).
+  struct RoutineStart {
+    std::uint16_t record_number = 0;
+    std::int32_t approach_nm = 0;
+  };
+  // A routine mode (commissioning, homing, records, force): the CiA 402 master's
+  // start_routine.
+  CommandResult start_routine(std::int16_t mode, RoutineStart start);
   bool read_holding(std::uint16_t address, std::uint16_t count, std::uint16_t* out,
                     std::string* error);
   bool read_input(std::uint16_t address, std::uint16_t count, std::uint16_t* out,

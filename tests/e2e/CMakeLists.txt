@@ -58,10 +58,11 @@ servopneu_e2e(e2e.plc_force plc_force_test.py WITH_SOURCE REALTIME)
 # reached, the valves pulsing, the safe state closing them) and the refused mismatch.
 servopneu_e2e(e2e.plc_onoff plc_onoff_test.py WITH_SOURCE REALTIME)
 # The operating window (docs/operating-window.md): the page, the commissioning page with
-# backup, restore and the PLC objects, homing and position records from the page.
+# backup, restore and the PLC objects, homing and position records, a press in force mode.
 servopneu_e2e(e2e.web web_test.mjs WEB REALTIME)
 servopneu_e2e(e2e.web_commissioning web_commissioning_test.mjs WEB REALTIME)
 servopneu_e2e(e2e.web_records web_records_test.mjs WEB REALTIME)
+servopneu_e2e(e2e.web_force web_force_test.mjs WEB REALTIME)
 
 if(EXISTS ${PROJECT_SOURCE_DIR}/tests/fuzz/run.sh)
   add_test(NAME fuzz.register_map COMMAND ${PROJECT_SOURCE_DIR}/tests/fuzz/run.sh 30 ${CMAKE_BINARY_DIR}/fuzz)

@@ -196,6 +196,8 @@ function wire() {
   $('home').onclick = () => command({ command: 'home' });
   $('record-start').onclick = () => command({ command: 'start_record', record: Number($('record-no').value) });
   $('record-edit').onclick = () => params.render(`record.${Number($('record-no').value)}`);
+  $('press').onclick = () => command({ command: 'press', position_mm: Number($('press-mm').value) });
+  $('press-edit').onclick = () => params.render('force');
   wireStepTest();
   commissioning.wire();
   wireTrigger();
