@@ -1,7 +1,9 @@
 // servopneu: the command line of the servopneumatic positioning system.
 #include <iostream>
+#include <string>
 
 #include "apps/servopneu/commands.hpp"
+#include "apps/servopneu/serve_handover.hpp"
 
 namespace {
 
@@ -32,7 +34,7 @@ int main(int argc, char** argv) {
   servopneu::app::add_identify_command(app, exit_code);
   servopneu::app::add_campaign_command(app, exit_code);
   servopneu::app::add_objects_command(app, exit_code);
-  servopneu::app::add_serve_command(app, exit_code);
+  servopneu::app::add_serve_listing(app);
   servopneu::app::add_tune_command(app, exit_code);
   servopneu::app::add_sweep_command(app, exit_code);
   servopneu::app::add_report_command(app, exit_code);
@@ -40,6 +42,8 @@ int main(int argc, char** argv) {
     std::cout << app.help();
     return 0;
   }
+  // Its own program (the Modbus, HTTP and TLS libraries load only for it).
+  if (std::string(argv[1]) == "serve") return servopneu::app::hand_over_to_serve(argc, argv);
   if (is_unknown_command(app, argv[1])) {
     std::cerr << "servopneu: error: unknown command '" << argv[1] << "'; the commands are "
               << command_list(app) << " (servopneu --help)\n";
