@@ -1,12 +1,16 @@
 // Sweep throughput on this machine: the thesis robustness grid
-// (scenarios/robustness/default.toml, 2592 closed-loop runs of 1.5 s) on every core with the
-// twin's fixed 250 us steps (today's path, IntegratorParams::long_steps = false) and with the
-// long steps, in the same run: simulated seconds per wall second and the ratio. Accuracy: on
+// (scenarios/robustness/default.toml, 2592 closed-loop runs of 1.5 s) on every core, in the
+// same run: the point path before (each point a full run_scenario: every trace column and
+// the summary, of which the sweep keeps the metrics) against the sweep's path (run_sweep:
+// closed_loop_metrics, the metrics' columns only), whose metrics must be equal bit for bit;
+// then the twin's fixed 250 us steps (IntegratorParams::long_steps = false, the default)
+// against the long steps: simulated seconds per wall second and the ratios. Accuracy: on
 // a sample of the points, the largest position difference of each path's trace to the same
 // run on the reference integrator (Dormand-Prince, rtol 1e-9), and how many sweep verdicts
 // (pass/fail) differ between the two paths over the whole grid. Prints figures; asserts
 // nothing about time.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -47,7 +51,34 @@ int main() {
   const unsigned jobs = sim::default_jobs();
   std::printf("robustness grid: %zu runs, %.0f simulated s, %u threads\n", points.size(),
               simulated_s, jobs);
+  // Before: what run_sweep_point did until the metrics-only path.
+  std::vector<sim::SweepRun> before(points.size());
+  const auto start = std::chrono::steady_clock::now();
+  sim::run_in_parallel(points.size(), jobs, [&](std::size_t i) {
+    try {
+      before[i].metrics =
+          sim::run_scenario(points[i].scenario).summary.value("metrics", nlohmann::json());
+      before[i].failure = sim::failure_reason(before[i].metrics);
+    } catch (const std::exception& e) {
+      before[i].run_error = true;
+      before[i].failure = std::string("run failed: ") + e.what();
+    }
+  });
+  const double before_wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const sim::SweepResult fixed = sim::run_sweep(grid, with_long_steps(points, false), jobs, {});
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (before[i].metrics.dump() != fixed.runs[i].metrics.dump() ||
+        before[i].failure != fixed.runs[i].failure)
+      ++differ;
+  }
+  std::printf("  full runs (before)   %7.2f s wall  %7.0f simulated s per wall s\n", before_wall_s,
+              simulated_s / before_wall_s);
+  std::printf("  metrics path (sweep) %7.2f s wall  %7.0f simulated s per wall s\n", fixed.wall_s,
+              simulated_s / fixed.wall_s);
+  std::printf("  metrics path / full runs: %.2fx faster; points whose metrics differ: %zu of %zu\n",
+              before_wall_s / fixed.wall_s, differ, points.size());
   const sim::SweepResult fast = sim::run_sweep(grid, with_long_steps(points, true), jobs, {});
   std::printf("  fixed steps  %7.2f s wall  %7.0f simulated s per wall s\n", fixed.wall_s,
               simulated_s / fixed.wall_s);

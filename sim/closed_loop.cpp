@@ -1,5 +1,6 @@
 #include "sim/closed_loop.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -31,17 +32,72 @@ const std::vector<std::string>& closed_loop_columns() {
 
 namespace {
 
-// One row of closed_loop_columns(), after the unit's tick and before the twin moves.
+// One row of closed_loop_columns(), after the unit's tick and before the twin moves; `row`
+// is reused from tick to tick (no allocation per row).
 void add_trace_row(TraceSink& trace, const SimUnit& unit, const TwinHal& hal,
-                   const plant::AxisModel& axis) {
+                   const plant::AxisModel& axis, std::vector<double>& row) {
   const auto& snap = unit.snapshot();
   const auto& s = axis.state();
   const auto out = axis.outputs();
-  std::vector<double> row{s.time_s, hal.valve_volts(), s.spool, s.x_m,
-                          s.v_m_s,  out.acceleration_m_s2, s.pa_pa, s.pb_pa};
+  row.assign({s.time_s, hal.valve_volts(), s.spool, s.x_m, s.v_m_s, out.acceleration_m_s2, s.pa_pa,
+              s.pb_pa});
   append_unit_signals(snap, row);
   row.push_back(out.friction_force_n);
   trace.add_row(row);
+}
+
+// What one closed-loop run is made of: the twin, the unit, the virtual PLC.
+struct ClosedLoopRig {
+  explicit ClosedLoopRig(const Scenario& scenario)
+      : axis(scenario.axis), hal(scenario.axis), unit(std::make_unique<SimUnit>()), plc(scenario) {
+    axis.reset_at_rest(scenario.demand.from_m);
+    hal.power_up(axis);
+    configure_unit(scenario, *unit);
+  }
+  plant::AxisModel axis;
+  TwinHal hal;
+  std::unique_ptr<SimUnit> unit;
+  VirtualPlc plc;
+};
+
+// Every period of the run: the PLC's objects in, the unit's tick, row(unit) after it, the
+// twin over the period.
+template <typename Row>
+void run_periods(const Scenario& scenario, ClosedLoopRig& rig, Row&& row) {
+  const double period_s = scenario.run.period_s;
+  const auto periods = static_cast<std::size_t>(std::llround(scenario.run.duration_s / period_s));
+  LoopStep step(*rig.unit, rig.hal, rig.axis, period_s, scenario.controller.computation_delay_s);
+  for (std::size_t k = 0; k < periods; ++k) {
+    const double t_s = static_cast<double>(k) * period_s;
+    const auto plc_objects_in = [&](SimUnit& u) {
+      fw::unit::PlcObjects objects = u.plc();
+      rig.plc.before_tick(t_s, u.snapshot().statusword, objects);
+      u.set_plc(objects);
+    };
+    step(plc_objects_in, row);
+  }
+}
+
+// The move the metrics judge: the last set-point, from the one before it.
+PositioningMetrics measure_run(const Scenario& scenario, const ClosedLoopRig& rig,
+                               const TraceSink& trace) {
+  const auto& points = rig.plc.set_points();
+  MoveWindow move;
+  move.resolution_m = SensorReadout::resolution_of(scenario.axis.sensor);
+  move.band_m =
+      scenario.settling_band_m > 0 ? scenario.settling_band_m : std::max(10e-6, move.resolution_m);
+  move.from_m = points.size() >= 2 ? points[points.size() - 2].second : scenario.demand.from_m;
+  move.start_s = points.empty() ? 0.0 : points.back().first;
+  move.target_m = points.empty() ? scenario.demand.from_m : points.back().second;
+  const double air_nl = rig.axis.state().air_from_supply_kg / kNormalAirDensityKgPerM3 * 1e3;
+  return measure_positioning(trace, move, air_nl);
+}
+
+// The columns measure_positioning reads (metrics.hpp), taken from a full row.
+const std::vector<std::string>& metric_columns() {
+  static const std::vector<std::string> columns{"t_s",   "x_m",   "x_meas_m",    "u",
+                                                "pa_pa", "pb_pa", "y_d_dot_m_s", "y_d_ddot_m_s2"};
+  return columns;
 }
 
 }  // namespace
@@ -50,53 +106,90 @@ nlohmann::json run_closed_loop(const Scenario& scenario, TraceSink& trace) {
   if (trace.columns() != closed_loop_columns())
     throw std::logic_error("run_closed_loop: the trace needs closed_loop_columns()");
   const auto wall_start = std::chrono::steady_clock::now();
-  plant::AxisModel axis(scenario.axis);
-  axis.reset_at_rest(scenario.demand.from_m);
-  TwinHal hal(scenario.axis);
-  hal.power_up(axis);
-  auto unit = std::make_unique<SimUnit>();
-  configure_unit(scenario, *unit);
-  VirtualPlc plc(scenario);
-
-  const double period_s = scenario.run.period_s;
-  const auto periods = static_cast<std::size_t>(std::llround(scenario.run.duration_s / period_s));
-  LoopStep step(*unit, hal, axis, period_s, scenario.controller.computation_delay_s);
-
-  for (std::size_t k = 0; k < periods; ++k) {
-    const double t_s = static_cast<double>(k) * period_s;
-    const auto plc_objects_in = [&](SimUnit& u) {
-      fw::unit::PlcObjects objects = u.plc();
-      plc.before_tick(t_s, u.snapshot().statusword, objects);
-      u.set_plc(objects);
-    };
-    step(plc_objects_in, [&](const SimUnit& u) { add_trace_row(trace, u, hal, axis); });
-  }
+  ClosedLoopRig rig(scenario);
+  std::vector<double> row;
+  row.reserve(closed_loop_columns().size());
+  run_periods(scenario, rig,
+              [&](const SimUnit& u) { add_trace_row(trace, u, rig.hal, rig.axis, row); });
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
-  nlohmann::json summary = summarize_run(scenario, "closed_loop", trace, axis, wall_s);
+  nlohmann::json summary = summarize_run(scenario, "closed_loop", trace, rig.axis, wall_s);
+  summary["metrics"] = measure_run(scenario, rig, trace).to_json();
 
-  // The move the metrics judge: the last set-point, from the one before it.
-  const auto& points = plc.set_points();
-  MoveWindow move;
-  move.resolution_m = SensorReadout::resolution_of(scenario.axis.sensor);
-  move.band_m =
-      scenario.settling_band_m > 0 ? scenario.settling_band_m : std::max(10e-6, move.resolution_m);
-  move.from_m = points.size() >= 2 ? points[points.size() - 2].second : scenario.demand.from_m;
-  move.start_s = points.empty() ? 0.0 : points.back().first;
-  move.target_m = points.empty() ? scenario.demand.from_m : points.back().second;
-  const double air_nl = axis.state().air_from_supply_kg / kNormalAirDensityKgPerM3 * 1e3;
-  summary["metrics"] = measure_positioning(trace, move, air_nl).to_json();
-
-  const auto& snap = unit->snapshot();
+  const auto& snap = rig.unit->snapshot();
   summary["unit"] = {
       {"statusword", snap.statusword},
       {"error_code", static_cast<std::uint16_t>(snap.error_code)},
       {"target_reached", (snap.statusword & (1u << 10)) != 0},
       {"missed_deadlines", snap.timing.missed_deadlines},
   };
-  if (scenario.controller.commission) summary["unit"]["commissioned"] = plc.commissioned();
+  if (scenario.controller.commission) summary["unit"]["commissioned"] = rig.plc.commissioned();
   return summary;
+}
+
+nlohmann::json closed_loop_metrics(const Scenario& scenario) {
+  // The same run as run_closed_loop, keeping only the columns the metrics read (no
+  // friction and acceleration outputs, no summary): the same doubles reach
+  // measure_positioning, so the metrics are the same bit for bit (tests/sim).
+  ClosedLoopRig rig(scenario);
+  std::vector<std::string> unit_columns;
+  append_unit_signal_columns(unit_columns);
+  // Where each kept column comes from: the twin's state or the unit's signals.
+  enum class From { time, position, pressure_a, pressure_b, unit };
+  struct Source {
+    From from;
+    std::size_t unit_index;
+  };
+  std::vector<std::string> kept;
+  std::vector<Source> sources;
+  for (const std::string& name : metric_columns()) {
+    const auto at = std::find(unit_columns.begin(), unit_columns.end(), name);
+    if (name == "t_s")
+      sources.push_back({From::time, 0});
+    else if (name == "x_m")
+      sources.push_back({From::position, 0});
+    else if (name == "pa_pa")
+      sources.push_back({From::pressure_a, 0});
+    else if (name == "pb_pa")
+      sources.push_back({From::pressure_b, 0});
+    else if (at != unit_columns.end())
+      sources.push_back({From::unit, static_cast<std::size_t>(at - unit_columns.begin())});
+    else
+      continue;  // a column this build's trace does not have
+    kept.push_back(name);
+  }
+  Trace trace(kept);
+  trace.reserve_rows(
+      static_cast<std::size_t>(std::llround(scenario.run.duration_s / scenario.run.period_s)));
+  std::vector<double> signals, row(kept.size());
+  signals.reserve(unit_columns.size());
+  run_periods(scenario, rig, [&](const SimUnit& u) {
+    const auto& s = rig.axis.state();
+    signals.clear();
+    append_unit_signals(u.snapshot(), signals);
+    for (std::size_t c = 0; c < sources.size(); ++c) {
+      switch (sources[c].from) {
+        case From::time:
+          row[c] = s.time_s;
+          break;
+        case From::position:
+          row[c] = s.x_m;
+          break;
+        case From::pressure_a:
+          row[c] = s.pa_pa;
+          break;
+        case From::pressure_b:
+          row[c] = s.pb_pa;
+          break;
+        case From::unit:
+          row[c] = signals[sources[c].unit_index];
+          break;
+      }
+    }
+    trace.add_row(row);
+  });
+  return measure_run(scenario, rig, trace).to_json();
 }
 
 RunResult run_closed_loop(const Scenario& scenario) {

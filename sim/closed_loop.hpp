@@ -13,6 +13,9 @@ RunResult run_closed_loop(const Scenario& scenario);
 // the summary and metrics read back; returns the summary.
 nlohmann::json run_closed_loop(const Scenario& scenario, TraceSink& trace);
 const std::vector<std::string>& closed_loop_columns();
+// Only the run's positioning metrics (summary["metrics"] of run_closed_loop, equal bit for
+// bit), without the trace's other columns and the summary: what a sweep point needs.
+nlohmann::json closed_loop_metrics(const Scenario& scenario);
 
 // Open or closed loop, as the scenario says.
 RunResult run_scenario(const Scenario& scenario);

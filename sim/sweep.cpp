@@ -415,8 +415,11 @@ void run_in_parallel(std::size_t count, unsigned jobs, const std::function<void(
 SweepRun run_sweep_point(const Scenario& scenario) {
   SweepRun run;
   try {
-    const RunResult r = run_scenario(scenario);
-    run.metrics = r.summary.value("metrics", nlohmann::json());
+    // A sweep judges closed-loop runs (expand_grid refuses an open-loop base): only the
+    // metrics are computed, not the trace's other columns nor the summary.
+    run.metrics = scenario.closed_loop
+                      ? closed_loop_metrics(scenario)
+                      : run_scenario(scenario).summary.value("metrics", nlohmann::json());
     run.failure = failure_reason(run.metrics);
   } catch (const std::exception& e) {
     run.run_error = true;
