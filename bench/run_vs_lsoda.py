@@ -7,10 +7,16 @@ kernel's accounting of each finished child) of each, their ratio per pair, and t
 position difference between the two traces. Timing depends on the machine's load; the
 ratio of pairs measured side by side is the figure to quote.
 
+Also, in the same pairs, the same `servopneu run` with the libraries that only
+`servopneu serve` needs (those servopneu-serve links beyond servopneu's: libmodbus,
+cpp-httplib, OpenSSL, brotli, zlib) preloaded: the start-up the CLI had while it linked them,
+so the split's gain is measured against its baseline in the same run.
+
 usage: run_vs_lsoda.py SERVOPNEU [RUNS]
 """
 import csv
 import os
+import re
 import statistics
 import subprocess
 import sys
@@ -34,6 +40,30 @@ def timed(argv):
     return wall, usage.ru_utime + usage.ru_stime
 
 
+def linked(binary):
+    out = subprocess.run(["ldd", binary], capture_output=True, text=True, check=True).stdout
+    return {m.group(1): m.group(2) for m in re.finditer(r"^\s*(\S+) => (\S+)", out, re.M)}
+
+
+def serve_only_libraries(servopneu):
+    serve = os.path.join(os.path.dirname(servopneu), "servopneu-serve")
+    if not os.path.exists(serve):
+        return []
+    own = linked(servopneu)
+    return [path for name, path in linked(serve).items() if name not in own]
+
+
+def timed_with(argv, preload):
+    env = dict(os.environ, LD_PRELOAD=":".join(preload))
+    start = time.perf_counter()
+    proc = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
+    _, status, usage = os.wait4(proc.pid, 0)
+    wall = time.perf_counter() - start
+    if os.waitstatus_to_exitcode(status) != 0:
+        sys.exit(f"run_vs_lsoda: {' '.join(argv)} with LD_PRELOAD failed")
+    return wall, usage.ru_utime + usage.ru_stime
+
+
 def column(path, name):
     with open(path, newline="") as f:
         return [float(row[name]) for row in csv.DictReader(f)]
@@ -47,11 +77,15 @@ def main():
                "--out", out, "--set", "input.duration_s=10"]
         py = ["/usr/bin/python3", os.path.join(HERE, "twin_lsoda.py"), "10",
               os.path.join(out, "lsoda.csv")]
+        preload = serve_only_libraries(servopneu)
         timed(cpp)  # warm-up: page cache, dynamic loader
         timed(py)
         pairs = []
+        linked_before = []
         for _ in range(runs):
             pairs.append((timed(cpp), timed(py)))
+            if preload:
+                linked_before.append(timed_with(cpp, preload))
         x_cpp = column(os.path.join(out, "trace.csv"), "x_m")
         x_py = column(os.path.join(out, "lsoda.csv"), "x_m")
     diff_um = max(abs(a - b) for a, b in zip(x_cpp, x_py)) * 1e6
@@ -65,6 +99,11 @@ def main():
     print(f"  python3 + LSODA    {py_wall * 1e3:8.1f} ms wall {py_cpu * 1e3:8.1f} ms cpu")
     print(f"  LSODA / servopneu: {med(p[1][0] / p[0][0] for p in pairs):.1f}x (wall), "
           f"{med(p[1][1] / max(p[0][1], 1e-6) for p in pairs):.1f}x (cpu)")
+    if linked_before:
+        print(f"  servopneu run, serve's libraries preloaded (the link before the split): "
+              f"{med(b[0] for b in linked_before) * 1e3:.1f} ms wall "
+              f"{med(b[1] for b in linked_before) * 1e3:.1f} ms cpu; split / before: "
+              f"{med(b[1] for b in linked_before) / max(cpp_cpu, 1e-6):.2f}x (cpu)")
     print(f"  max |x_servopneu - x_lsoda| over {len(x_cpp)} rows: {diff_um:.3f} um")
 
 

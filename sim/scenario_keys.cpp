@@ -176,10 +176,14 @@ KeySpec points_key(std::string path, std::string unit, std::string help, double 
 const std::vector<KeySpec>& scenario_keys() {
   static const std::vector<KeySpec> keys = [] {
     std::vector<KeySpec> all;
+    // Some 1100 keys: reserved so that building the table, part of every command's start-up,
+    // never moves them to a larger buffer.
+    all.reserve(2048);
     add_plant_keys(all);
     add_run_keys(all);
     add_controller_keys(all);
     add_fault_keys(all);
+    all.shrink_to_fit();
     return all;
   }();
   return keys;

@@ -1,5 +1,6 @@
 #include "sim/trace_file.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <fstream>
 #include <stdexcept>
@@ -11,6 +12,10 @@ TraceFile::TraceFile(std::string path, std::vector<std::string> columns, std::si
     : TraceSink(std::move(columns)), memory_values_(memory_values), file_(std::move(path)) {
   buffer_.reserve(kBufferBytes + 4096);
   append_csv_header(buffer_, this->columns());
+}
+
+void TraceFile::reserve_rows(std::size_t rows) {
+  values_.reserve(std::min(rows * columns().size(), memory_values_));
 }
 
 void TraceFile::append_row(const double* values) {

@@ -21,6 +21,10 @@ class TraceFile final : public TraceSink {
   TraceFile(std::string path, std::vector<std::string> columns,
             std::size_t memory_values = kMemoryValues);
 
+  // The in-memory copy's room for this many rows (within memory_values), taken at once
+  // rather than grown row by row.
+  void reserve_rows(std::size_t rows);
+
   std::size_t rows() const override { return rows_; }
   void for_each_row(const std::function<void(const double* row)>& f) const override;
   // Every row written and on disk, and the file in place at `path`.

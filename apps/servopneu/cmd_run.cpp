@@ -1,6 +1,7 @@
 // `servopneu run SCENARIO.toml --out DIR [--set key=value ...]`: one run on the twin,
 // writing DIR/trace.csv and DIR/summary.json. Bad input writes nothing; a failed run
 // leaves earlier results in DIR as they were.
+#include <cmath>
 #include <iostream>
 #include <memory>
 
@@ -37,6 +38,8 @@ void add_run_command(CLI::App& app, int& exit_code) {
       // appears, with the summary, only once the run is complete.
       sim::ensure_output_dir(options.out_dir);
       sim::TraceFile trace(options.out_dir + "/trace.csv", sim::trace_columns(scenario));
+      trace.reserve_rows(static_cast<std::size_t>(
+          std::llround(scenario.run.duration_s / scenario.run.period_s) + 1));
       const nlohmann::json summary = sim::run_scenario(scenario, trace);
       trace.commit();
       sim::write_file_atomically(options.out_dir + "/summary.json", summary.dump(2) + "\n");
