@@ -45,12 +45,26 @@ double max_x_difference_um(const sim::Scenario& a, const sim::Scenario& b) {
 int main() {
   const std::string path = std::string(SERVOPNEU_SOURCE_DIR) + "/scenarios/robustness/default.toml";
   const sim::Grid grid = sim::load_grid(path);
+  auto clock_start = std::chrono::steady_clock::now();
   const std::vector<sim::SweepPoint> points = sim::expand_grid(grid);
+  const double expand_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
+  // Before: every point read and parsed the base file again (load_scenario).
+  clock_start = std::chrono::steady_clock::now();
+  sim::run_in_parallel(points.size(), sim::default_jobs(), [&](std::size_t i) {
+    (void)sim::load_scenario(grid.base_path, points[i].overrides);
+  });
+  const double reload_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
   double simulated_s = 0.0;
   for (const auto& p : points) simulated_s += p.scenario.run.duration_s;
   const unsigned jobs = sim::default_jobs();
   std::printf("robustness grid: %zu runs, %.0f simulated s, %u threads\n", points.size(),
               simulated_s, jobs);
+  std::printf(
+      "  the grid's points: %.3f s (base parsed once) vs %.3f s loading the base file per point"
+      " (before): %.2fx\n",
+      expand_s, reload_s, reload_s / expand_s);
   // Before: what run_sweep_point did until the metrics-only path.
   std::vector<sim::SweepRun> before(points.size());
   const auto start = std::chrono::steady_clock::now();

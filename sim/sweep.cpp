@@ -20,6 +20,7 @@
 #include "sim/output_files.hpp"
 #include "sim/scenario_error.hpp"
 #include "sim/scenario_keys.hpp"
+#include "sim/scenario_table.hpp"
 #include "sim/toml_file.hpp"
 
 namespace servopneu::sim {
@@ -270,6 +271,9 @@ std::vector<SweepPoint> expand_grid(const Grid& grid) {
     }
   }
 
+  // The base file is read and parsed once; every point applies its overrides to that table
+  // (what load_scenario does per call, and what a Dask worker does per chunk).
+  const toml::table base_root = parse_toml_file(grid.base_path, "scenario");
   const std::size_t count = grid.size();
   std::vector<SweepPoint> points(count);
   const double base_from_mm = base.demand.from_m * 1e3;
@@ -286,7 +290,7 @@ std::vector<SweepPoint> expand_grid(const Grid& grid) {
     }
     point.overrides = overrides_of(grid, point.values, base_from_mm);
     try {
-      point.scenario = load_scenario(grid.base_path, point.overrides);
+      point.scenario = scenario_from_table(grid.base_path, base_root, point.overrides);
     } catch (const ScenarioError& e) {
       throw ScenarioError(grid.file + ": point " + std::to_string(index + 1) + " of " +
                           std::to_string(count) + " (" + point_label(grid, point.values) +
