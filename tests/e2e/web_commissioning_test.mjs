@@ -12,18 +12,11 @@
 // OUTPUT_DIR/web_commissioning.png.
 import { readFileSync, writeFileSync, existsSync, statSync } from 'node:fs';
 import path from 'node:path';
-import { act, check, launchBrowser, root, startServe } from './web_harness.mjs';
+import { act, api, check, launchBrowser, post, root, startServe, valueOf } from './web_harness.mjs';
 
 const [binary, outDir = process.cwd()] = process.argv.slice(2);
 if (!binary) throw new Error('usage: web_commissioning_test.mjs SERVOPNEU_BINARY [OUTPUT_DIR]');
 const scenario = path.join(root, 'scenarios/commissioning/dsnu25_pressure.toml');
-
-const api = (page, p) => page.evaluate(async (q) => (await fetch(q)).json(), p);
-const post = (page, p, body) => page.evaluate(async ([q, b]) => (await fetch(q, {
-  method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify(b),
-})).json(), [p, body]);
-const valueOf = async (page, name) =>
-  (await api(page, 'api/parameters')).parameters.find((p) => p.name === name).value;
 
 async function openPage(browser, url) {
   const page = browser.pages()[0] || (await browser.newPage());

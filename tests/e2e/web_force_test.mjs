@@ -9,23 +9,13 @@
 // text (0xFF22), and a press without an approach position is refused by the page's server.
 // Screenshot OUTPUT_DIR/web_force.png.
 import path from 'node:path';
-import { act, check, launchBrowser, startServe } from './web_harness.mjs';
+import { act, api, check, launchBrowser, post, setParameter, sleep, startServe, valueOf } from './web_harness.mjs';
 
 const [binary, outDir = process.cwd()] = process.argv.slice(2);
 if (!binary) throw new Error('usage: web_force_test.mjs SERVOPNEU_BINARY [OUTPUT_DIR]');
 
 const FORCE_ACTIVE = 1 << 14;
 const REACHED = 1 << 10;
-const api = (page, p) => page.evaluate(async (q) => (await fetch(q)).json(), p);
-const valueOf = async (page, name) =>
-  (await api(page, 'api/parameters')).parameters.find((p) => p.name === name).value;
-const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
-
-async function setParameter(page, name, shown) {
-  await page.fill(`input[data-name="${name}"]`, String(shown));
-  const verdict = await act(page, `button[data-apply="${name}"]`);
-  check(!/refused|error|failed/i.test(verdict), `${name} = ${shown} from the page: ${verdict}`);
-}
 
 async function waitState(page, predicate, what, timeoutS) {
   for (let i = 0; i < timeoutS * 10; ++i) {
@@ -82,9 +72,7 @@ try {
   const refused = await act(page, '#press');
   check(/press refused: fault .*beyond what the supply can give/.test(refused), `1000 N refused: ${refused}`);
   await page.fill('#press-mm', '');
-  const bad = await page.evaluate(async () => (await (await fetch('api/command', {
-    method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify({ command: 'press' }),
-  })).json()).message);
+  const bad = (await post(page, 'api/command', { command: 'press' })).message;
   check(/press refused: the approach position must be a number/.test(bad), `no approach position: ${bad}`);
 } finally {
   await close();

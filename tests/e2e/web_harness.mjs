@@ -104,3 +104,19 @@ export async function act(page, selector) {
   await page.waitForFunction(() => document.getElementById('message').textContent !== '', null, { timeout: 20000 });
   return page.textContent('#message');
 }
+
+// The page's own API, fetched from inside the page (same origin, as the page does it).
+export const api = (page, p) => page.evaluate(async (q) => (await fetch(q)).json(), p);
+export const post = (page, p, body) => page.evaluate(async ([q, b]) => (await fetch(q, {
+  method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify(b),
+})).json(), [p, body]);
+export const valueOf = async (page, name) =>
+  (await api(page, 'api/parameters')).parameters.find((p) => p.name === name).value;
+export const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
+
+// Types a value (in the page's shown unit) into a parameter row and applies it.
+export async function setParameter(page, name, shown) {
+  await page.fill(`input[data-name="${name}"]`, String(shown));
+  const verdict = await act(page, `button[data-apply="${name}"]`);
+  check(!/refused|error|failed/i.test(verdict), `${name} = ${shown} from the page: ${verdict}`);
+}

@@ -9,22 +9,10 @@
 // a record number outside 1-64 is refused with the allowed range. Screenshot
 // OUTPUT_DIR/web_records.png.
 import path from 'node:path';
-import { act, check, launchBrowser, startServe } from './web_harness.mjs';
+import { act, api, check, launchBrowser, setParameter, sleep, startServe, valueOf } from './web_harness.mjs';
 
 const [binary, outDir = process.cwd()] = process.argv.slice(2);
 if (!binary) throw new Error('usage: web_records_test.mjs SERVOPNEU_BINARY [OUTPUT_DIR]');
-
-const api = (page, p) => page.evaluate(async (q) => (await fetch(q)).json(), p);
-const valueOf = async (page, name) =>
-  (await api(page, 'api/parameters')).parameters.find((p) => p.name === name).value;
-const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
-
-// Types a value (in the page's shown unit) into a parameter row and applies it.
-async function setParameter(page, name, shown) {
-  await page.fill(`input[data-name="${name}"]`, String(shown));
-  const verdict = await act(page, `button[data-apply="${name}"]`);
-  check(!/refused|error|failed/i.test(verdict), `${name} = ${shown} from the page: ${verdict}`);
-}
 
 async function openRecord(page, n) {
   await page.fill('#record-no', String(n));
