@@ -17,6 +17,7 @@
 #include <toml++/toml.h>
 
 #include "sim/closed_loop.hpp"
+#include "sim/move_feasibility.hpp"
 #include "sim/output_files.hpp"
 #include "sim/scenario_error.hpp"
 #include "sim/scenario_keys.hpp"
@@ -448,7 +449,7 @@ std::string sweep_csv(const SweepResult& result) {
   for (const auto& axis : axes) out += "," + csv_field(axis.key);
   if (has_step) out += ",demand.to_mm";
   for (const auto& key : metric_keys()) out += "," + key;
-  out += ",pass,failure\n";
+  out += ",pass,failure,feasible\n";
   for (std::size_t i = 0; i < result.points.size(); ++i) {
     const auto& point = result.points[i];
     const auto& run = result.runs[i];
@@ -461,7 +462,8 @@ std::string sweep_csv(const SweepResult& result) {
           "," + (run.metrics.is_object() && run.metrics.contains(key) ? csv_value(run.metrics[key])
                                                                       : std::string());
     out += std::string(",") + (run.failure.empty() ? "true" : "false") + "," +
-           csv_field(run.failure) + "\n";
+           csv_field(run.failure) + "," +
+           (move_feasibility(point.scenario).feasible ? "true" : "false") + "\n";
   }
   return out;
 }
@@ -469,19 +471,26 @@ std::string sweep_csv(const SweepResult& result) {
 nlohmann::json sweep_summary(const SweepResult& result) {
   const auto& grid = result.grid;
   const std::size_t n = result.points.size();
-  std::size_t passed = 0, errors = 0, settled = 0;
+  std::size_t passed = 0, errors = 0, settled = 0, feasible = 0, passed_feasible = 0;
   std::vector<double> error_mm, error_counts, overshoot, settling, after_profile;
   nlohmann::json failing = nlohmann::json::array();
   for (std::size_t i = 0; i < n; ++i) {
     const auto& run = result.runs[i];
     if (run.failure.empty()) ++passed;
     if (run.run_error) ++errors;
+    const MoveFeasibility f = move_feasibility(result.points[i].scenario);
+    if (f.feasible) {
+      ++feasible;
+      if (run.failure.empty()) ++passed_feasible;
+    }
     if (run.failure.empty() == false) {
       nlohmann::json values;
       for (std::size_t a = 0; a < grid.axes.size(); ++a)
         values[grid.axes[a].key] = display_value(result.points[i].values[a]);
-      failing.push_back(
-          {{"index", result.points[i].index}, {"values", values}, {"failure", run.failure}});
+      nlohmann::json row = {
+          {"index", result.points[i].index}, {"values", values}, {"failure", run.failure}};
+      if (!f.feasible) row["infeasible"] = f.reason;
+      failing.push_back(std::move(row));
     }
     if (run.run_error) continue;
     error_mm.push_back(std::abs(metric_or_nan(run.metrics, "final_error_mm")));
@@ -526,6 +535,11 @@ nlohmann::json sweep_summary(const SweepResult& result) {
   out["passed"] = passed;
   out["pass_rate"] = n ? static_cast<double>(passed) / static_cast<double>(n) : 0.0;
   out["pass_criterion"] = kPassCriterion;
+  // The points any controller can make (sim/move_feasibility.hpp) and how many of them pass.
+  out["feasible_runs"] = feasible;
+  out["passed_feasible"] = passed_feasible;
+  out["pass_rate_feasible"] =
+      feasible ? static_cast<double>(passed_feasible) / static_cast<double>(feasible) : 0.0;
   out["run_errors"] = errors;
   out["settled_runs"] = settled;
   out["percentiles"] = {
