@@ -26,6 +26,7 @@
 #include "firmware/control/control_input.hpp"
 #include "firmware/control/control_math.hpp"
 #include "firmware/control/pneumatic_axis_model.hpp"
+#include "firmware/control/smc_aim.hpp"
 #include "firmware/control/smc_braking.hpp"
 #include "firmware/control/smc_endgame.hpp"
 #include "firmware/control/smc_fine_pulse.hpp"
@@ -43,6 +44,7 @@ struct ProductSmcParams {
   BrakingParams<Real> braking{};
   FinePulseParams<Real> fine{};
   HoldReliefParams<Real> relief{};
+  AimParams<Real> aim{};
   // Off by default: on the quick grid the velocity and friction feed-forward from the
   // nominal model made the piston overshoot (docs/control.md, ablation).
   bool feedforward = false;
@@ -58,19 +60,34 @@ struct ProductSmcParams {
   // too much lag for a stiff speed loop (it rings at w_n and runs away), a heavy one
   // leaves w_n low where a stiffer loop is what breaks the friction in time.
   Real reaching_bandwidth_rad_s = Real(300);
+  // Overrun brake: a piston that moves away from the demand (it runs ahead of the profile
+  // or past the target after a breakaway, e * v < 0, faster than the rest speed, more than
+  // a count off) gets this many times the line's speed feedback (-v/K_v) on top, wherever
+  // the end-game's breakaway brake does not already act (during the profile, beyond
+  // near_band). Why: a stick-slip lurch in the primary move carries the piston past the
+  // profile with the force stored above Coulomb friction, and the line's own gain, bounded
+  // by reaching_bandwidth, vents it too slowly (docs/control.md). Scaled down with the
+  // line's gain where reaching_bandwidth bounds it. 0: off.
+  Real overrun_brake_gain = Real(0);
+  // Hold brake: in the hold (valve at its closed centre) a piston that moves faster than
+  // the rest speed has broken away; this many times -v/K_v (through the overlap
+  // compensation) brakes it before it leaves the hold band. 0: off (the closed centre).
+  Real hold_brake_gain = Real(0);
 };
 
 template <typename Real>
 constexpr bool valid(const ProductSmcParams<Real>& p) {
   return valid(p.model) && valid(p.schedule) && valid(p.endgame) && valid(p.braking) &&
-         valid(p.fine) && valid(p.relief) && p.reaching_gain >= Real(0) &&
+         valid(p.fine) && valid(p.relief) && valid(p.aim) && p.reaching_gain >= Real(0) &&
          p.reaching_gain < Real(1e3) && p.approach_speed_m_s > Real(0) &&
          p.approach_speed_m_s < Real(100) && p.filter_theta >= Real(0) &&
          p.filter_theta <= Real(0.999) && p.overlap_scale >= Real(0) &&
          p.overlap_scale <= Real(2) && p.overlap_band >= Real(0) && p.overlap_band < Real(1) &&
          p.u_max > Real(0) && p.u_max <= Real(1) && p.friction_speed_m_s > Real(0) &&
          p.friction_speed_m_s < Real(10) && p.reaching_bandwidth_rad_s >= Real(0) &&
-         p.reaching_bandwidth_rad_s < Real(1e5);
+         p.reaching_bandwidth_rad_s < Real(1e5) && p.overrun_brake_gain >= Real(0) &&
+         p.overrun_brake_gain < Real(1e3) && p.hold_brake_gain >= Real(0) &&
+         p.hold_brake_gain < Real(1e3);
 }
 
 template <typename Real = float>
@@ -103,6 +120,7 @@ class ProductSmc {
     fine_.reset();
     fine_engaged_ = false;
     relief_.reset();
+    aim_.reset();
     was_holding_ = false;
     sig_ = {};
   }
@@ -121,7 +139,11 @@ class ProductSmc {
     fc.theta = p.filter_theta;
     filter_.configure(fc);
     const auto x = filter_.update(y_m, in.dt_s);
-    const Real e = in.y_d_m - x.y_m;
+    const bool demand_at_rest = in.y_d_dot_m_s == Real(0) && in.y_d_ddot_m_s2 == Real(0);
+    // The line aims past the target until the piston gets there (smc_aim.hpp).
+    aim_.update(p.aim, in.y_d_dot_m_s, demand_at_rest, in.e_m - reading_offset_m, x.v_m_s,
+                p.endgame.rest_speed_m_s, in.dt_s);
+    const Real e = in.y_d_m - x.y_m + aim_.offset_m(p.aim, p.endgame.count_m);
     const Real e_dot = in.y_d_dot_m_s - x.v_m_s;
     const Real e_ddot = in.y_d_ddot_m_s2 - x.a_m_s2;
     const Real j_d = in.dt_s > Real(0) ? (in.y_d_ddot_m_s2 - a_d_prev_) / in.dt_s : Real(0);
@@ -149,12 +171,19 @@ class ProductSmc {
       k_s = p.reaching_bandwidth_rad_s / g.natural_frequency_rad_s;
     sig_.u_smc = k_s * sig_.s_m_s * g.u_per_m_s + g.u_per_m_s2 * e_ddot;
 
-    const bool demand_at_rest = in.y_d_dot_m_s == Real(0) && in.y_d_ddot_m_s2 == Real(0);
     endgame_.update(p.endgame, demand_at_rest, in.e_m - reading_offset_m, x.v_m_s, in.dt_s);
     sig_.creep =
         endgame_.creep() -
         (endgame_.braking() ? p.endgame.breakaway_brake_gain * x.v_m_s * g.u_per_m_s : Real(0));
     sig_.holding = endgame_.holding();
+    const bool away = e * x.v_m_s < Real(0) && std::fabs(x.v_m_s) > p.endgame.rest_speed_m_s &&
+                      std::fabs(e) > p.endgame.count_m;
+    // Bounded as the line's gain is (reaching_bandwidth): a light axis near its cap end
+    // rings at w_n and runs away under the full gain (up to 29 mm on product.toml).
+    const Real overrun_gain =
+        p.reaching_gain > Real(0) ? p.overrun_brake_gain * k_s / p.reaching_gain : Real(0);
+    if (overrun_gain > Real(0) && away && !sig_.holding && !endgame_.braking())
+      sig_.creep -= overrun_gain * x.v_m_s * g.u_per_m_s;
     if (fine_step(p, demand_at_rest, in.e_m - reading_offset_m, x.v_m_s, in.dt_s)) {
       // The pulses replace the creep; a piston that moves between them (it broke away) is
       // braked by the line and the breakaway brake as before.
@@ -166,7 +195,15 @@ class ProductSmc {
                      in.dt_s);
       }
     }
-    if (sig_.holding) return hold_command(in.dt_s);
+    if (sig_.holding) {
+      const bool moving = std::fabs(x.v_m_s) > p.endgame.rest_speed_m_s;
+      if (p.hold_brake_gain > Real(0) && moving) {
+        const Real u = -p.hold_brake_gain * x.v_m_s * g.u_per_m_s;
+        const Real overlap = p.overlap_scale * p.model.valve_overlap;
+        return valve_command(dead_zone_compensate(u, overlap, p.overlap_band), p.u_max);
+      }
+      return hold_command(in.dt_s);
+    }
 
     const Real u = sig_.u_ff + sig_.u_smc + sig_.creep;
     const Real overlap = p.overlap_scale * p.model.valve_overlap;
@@ -220,6 +257,7 @@ class ProductSmc {
   Endgame<Real> endgame_{};
   FinePulse<Real> fine_{};
   HoldRelief<Real> relief_{};
+  AimPast<Real> aim_{};
   bool fine_engaged_ = false;
   bool was_holding_ = false;
   ProductSmcSignals<Real> sig_{};

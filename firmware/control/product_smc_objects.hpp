@@ -112,6 +112,20 @@ inline constexpr dictionary::Row<ProductSmcParams<Real>> kProductSmcRows[] = {
                   "part of the command-time beyond the overlap, sent at rest, that is taken back"),
     SERVOPNEU_ROW(ProductSmcParams<Real>, 114, "product_smc.relief.amplitude", "u", f32, 0, 1,
                   relief.amplitude, "reverse command of the relief, beyond the spool overlap"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 116, "product_smc.overrun_brake", "-", f32, 0, 1e3,
+                  overrun_brake_gain,
+                  "extra speed feedback, in multiples of the line's, while the piston moves away "
+                  "from the demand (0 = off)"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 118, "product_smc.hold_brake", "-", f32, 0, 1e3,
+                  hold_brake_gain,
+                  "speed feedback, in multiples of the line's, while the piston moves in the "
+                  "hold (0 = off: the closed centre)"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 120, "product_smc.aim.counts", "counts", f32, 0, 1e4,
+                  aim.aim_counts,
+                  "the primary move's line aims this far past the target until the piston "
+                  "reaches it (0 = off)"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 122, "product_smc.aim.rest_time", "s", f32, 0, 10,
+                  aim.rest_s, "at rest this long after the profile, the line aims at the target"),
 };
 
 }  // namespace servopneu::fw::control

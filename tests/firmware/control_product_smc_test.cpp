@@ -10,6 +10,7 @@
 #include "firmware/control/law_bank.hpp"
 #include "firmware/control/pneumatic_axis_model.hpp"
 #include "firmware/control/product_smc.hpp"
+#include "firmware/control/smc_aim.hpp"
 #include "firmware/control/smc_braking.hpp"
 #include "firmware/control/smc_endgame.hpp"
 #include "firmware/control/smc_fine_pulse.hpp"
@@ -474,4 +475,72 @@ TEST(ProductSmc, HoldReliefReversesTheCreepWhenTheHoldBegins) {
     EXPECT_EQ(last, 0.0f);
     EXPECT_FALSE(law.signals().relieving);
   }
+}
+
+// Readings of a piston that moves at v_m_s from y0_m, one per 2 ms tick, against a demand
+// at rest on y_d_m (after the profile) or moving at y_d_dot_m_s (during it); returns the
+// last command.
+float run_readings(c::ProductSmc<float>& law, float y0_m, float v_m_s, float y_d_m, int ticks,
+                   float y_d_dot_m_s = 0.0f) {
+  float u = 0.0f;
+  for (int k = 0; k < ticks; ++k) {
+    ControlInput<float> in = at_rest(y0_m + v_m_s * 0.002f * static_cast<float>(k),
+                                     y_d_m + y_d_dot_m_s * 0.002f * static_cast<float>(k));
+    in.y_d_dot_m_s = y_d_dot_m_s;
+    u = law.update(in);
+  }
+  return u;
+}
+
+TEST(ProductSmc, HoldBrakeOpposesAPistonThatMovesInTheHold) {
+  // Held on the target count, then the reading drops one count (still inside the exit
+  // band): with the brake the valve pushes back towards +x; without it, the closed centre.
+  for (const float gain : {0.0f, 1.0f}) {
+    c::ProductSmc<float> law;
+    law.params().hold_brake_gain = gain;
+    run_readings(law, 0.1f, 0.0f, 0.100004f, 20);
+    ASSERT_TRUE(law.signals().holding);
+    const float u = law.update(at_rest(0.09999f, 0.100004f));
+    EXPECT_TRUE(law.signals().holding);
+    if (gain == 0.0f)
+      EXPECT_EQ(u, 0.0f);
+    else
+      EXPECT_GT(u, 0.0f);
+  }
+}
+
+TEST(ProductSmc, OverrunBrakeActsOnAPistonThatRunsAheadOfTheProfile) {
+  // A +x profile at 10 mm/s; the piston is 0.3 mm ahead and runs at 50 mm/s: the brake asks
+  // for more reverse command. A piston behind the demand, slower than it, is not braked.
+  auto command = [](float gain, float ahead_m, float v_m_s) {
+    c::ProductSmc<float> law;
+    law.params().overrun_brake_gain = gain;
+    return run_readings(law, 0.1f + ahead_m, v_m_s, 0.1f, 10, 0.01f);
+  };
+  EXPECT_LT(command(2.0f, 0.0003f, 0.05f), command(0.0f, 0.0003f, 0.05f) - 1e-3f);
+  EXPECT_EQ(command(2.0f, -0.0003f, 0.005f), command(0.0f, -0.0003f, 0.005f));
+}
+
+TEST(ProductSmcAim, AimsPastTheTargetUntilThePistonGetsThere) {
+  c::AimParams<float> p;
+  p.aim_counts = 5.0f;
+  p.rest_s = 0.049f;  // 24.5 ticks
+  c::AimPast<float> aim;
+  const float count = 10e-6f, rest = 0.002f, dt = 0.002f;
+  aim.update(p, 0.01f, false, 0.001f, 0.01f, rest, dt);  // a +x move runs
+  EXPECT_FLOAT_EQ(aim.offset_m(p, count), 50e-6f);
+  aim.update(p, 0.0f, true, 0.0002f, 0.005f, rest, dt);  // the profile ended, still short
+  EXPECT_FLOAT_EQ(aim.offset_m(p, count), 50e-6f);
+  aim.update(p, 0.0f, true, -1e-6f, 0.005f, rest, dt);  // past the target: the aim ends
+  EXPECT_EQ(aim.offset_m(p, count), 0.0f);
+  // A -x move that stops short: the aim ends after rest_s at rest.
+  aim.update(p, -0.01f, false, -0.001f, -0.01f, rest, dt);
+  EXPECT_FLOAT_EQ(aim.offset_m(p, count), -50e-6f);
+  for (int k = 0; k < 24; ++k) aim.update(p, 0.0f, true, -0.0003f, 0.0f, rest, dt);
+  EXPECT_FLOAT_EQ(aim.offset_m(p, count), -50e-6f);
+  aim.update(p, 0.0f, true, -0.0003f, 0.0f, rest, dt);
+  EXPECT_EQ(aim.offset_m(p, count), 0.0f);
+  p.aim_counts = 0.0f;  // off
+  aim.update(p, 0.01f, false, 0.001f, 0.01f, rest, dt);
+  EXPECT_EQ(aim.offset_m(p, count), 0.0f);
 }
