@@ -46,8 +46,10 @@ class SweepCommand(unittest.TestCase):
         rows = self.read_rows(self.out)
         self.assertEqual(len(rows), 8)
         expected = ["index", "step_mm", "axis.payload_kg", "axis.inclination_deg",
-                    "run.duration_s", "demand.to_mm", *METRICS, "pass", "failure"]
+                    "run.duration_s", "demand.to_mm", *METRICS, "pass", "failure", "feasible"]
         self.assertEqual(list(rows[0].keys()), expected)
+        # sim/move_feasibility.hpp: the quick grid's moves are all within the supply.
+        self.assertEqual({row["feasible"] for row in rows}, {"true"})
         self.assertEqual([int(row["index"]) for row in rows], list(range(8)))
         # Row-major in file order: the first key varies slowest.
         self.assertEqual([row["step_mm"] for row in rows], ["1.0"] * 4 + ["20.0"] * 4)
