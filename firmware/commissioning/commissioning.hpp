@@ -70,6 +70,13 @@ struct CommissioningConfig {
   Real test_brake_full_m_s = Real(0.05);
   Real test_brake_stop_m_s = Real(0.005);
   Real test_brake_max_s = Real(0.2);
+  // The brake also ends once its command's time integral reaches test_brake_impulse_ratio
+  // times that of the pulse that moved the piston (0: no such end). Air the brake sends
+  // beyond what that pulse sent is stored force: on light vertical axes with the tubing
+  // swapped it threw the piston back up on the closed valve (3.65 mm on a 0.48 kg dnc32
+  // with the speed condition alone). 1.25-1.75 keep every campaign twin (seeds 1 and 2)
+  // within 1.4 mm; 1 lets a 10.7 kg vertical load slide 2.5 mm, 2 throws the dnc32 2.6 mm.
+  Real test_brake_impulse_ratio = Real(1.5);
   Real pressure_change_pa = Real(0.15e5);  // a chamber "responds" beyond this
   // Static ramp at mid-stroke.
   Real static_ramp_per_s = Real(0.01);
@@ -108,7 +115,8 @@ constexpr bool valid(const CommissioningConfig<Real>& c) {
          c.test_pause_s >= Real(0) && c.test_detect_m > Real(0) && c.test_brake_ratio >= Real(0) &&
          c.test_brake_ratio <= Real(4) && c.test_brake_full_m_s > Real(0) &&
          c.test_brake_stop_m_s >= Real(0) && c.test_brake_max_s >= Real(0) &&
-         c.static_ramp_per_s > Real(0) && c.velocity_levels_m_s[0] > Real(0) &&
+         c.test_brake_impulse_ratio >= Real(0) && c.static_ramp_per_s > Real(0) &&
+         c.velocity_levels_m_s[0] > Real(0) &&
          c.velocity_levels_m_s[1] > c.velocity_levels_m_s[0] &&
          c.velocity_levels_m_s[2] > c.velocity_levels_m_s[1] && c.brake_command > Real(0) &&
          c.brake_command <= Real(1) && c.burst_command > Real(0) && c.burst_command <= Real(1) &&
@@ -397,6 +405,9 @@ class Commissioning {
       // travel change them by far less): A up and B down is a positive command feeding A.
       fed_a_pa_ = (pa_ - pa_start_) - (pb_ - pb_start_);
       break_pos_ = u_ramp_;  // a first breakaway figure, for positioning only
+      // The pulse that moved it: its part so far, or all of it when it slid in the pause.
+      pulse_impulse_ = u_ramp_ * (sub_ == 0 ? sub_time_s_ + dt_ : cfg_.test_pulse_s);
+      brake_impulse_ = 0;
       enter(Phase::movement_settle);
       return brake_test_motion();
     }
@@ -422,11 +433,16 @@ class Commissioning {
   // Against the test command (whatever the wiring, that opposes the motion the test
   // caused) while the reading still moves the test's way: the moving pulse mirrored, more
   // the faster it moves; a damper that stops the slide without driving it back hard.
-  Real brake_test_motion() const {
+  Real brake_test_motion() {
     const Real speed = static_cast<Real>(motion_sign_) * v_;
     if (speed <= cfg_.test_brake_stop_m_s) return 0;
+    if (cfg_.test_brake_impulse_ratio > 0 &&
+        brake_impulse_ >= cfg_.test_brake_impulse_ratio * pulse_impulse_)
+      return 0;
     const Real extra = cfg_.test_brake_ratio * std::fmin(speed / cfg_.test_brake_full_m_s, Real(1));
-    return -std::fmin(u_ramp_ * (1 + extra), Real(1));
+    const Real u = std::fmin(u_ramp_ * (1 + extra), Real(1));
+    brake_impulse_ += u * dt_;
+    return -u;
   }
 
   Real movement_settle() {
@@ -991,6 +1007,7 @@ class Commissioning {
   bool moved_ = false;
   int motion_sign_ = 0;
   Real force_change_n_ = 0, fed_a_pa_ = 0;
+  Real pulse_impulse_ = 0, brake_impulse_ = 0;  // time integrals of |u| (s)
   // Static ramp.
   int ramp_dir_ = 1;
   Real x_ramp_start_ = 0;

@@ -219,5 +219,33 @@ TEST(CommissioningCampaign, TwinsThatFailedBeforeAreCommissioned) {
   }
 }
 
+// The two twins of the documented campaign (seed 1) whose swapped tubing threw the piston
+// beyond the 2 mm until the movement test's brake was bounded by the moving pulse's
+// impulse (test_brake_impulse_ratio): 15 (0.48 kg vertical dnc32, 1/4 valve: 3.65 mm) and
+// 38 (0.49 kg vertical dsnu25, 1/4 valve: 2.34 mm), both without pressure sensors; and 0
+// (10.7 kg vertical dsnu25), which a brake ended too early lets slide on (2.5 mm at a ratio
+// of 1). Each is told (direction reversed) with the piston moved less than 1.5 mm.
+TEST(CommissioningCampaign, SwappedTubingOnLightVerticalTwinsMovesLessThan2mm) {
+  const std::string scenario =
+      std::string(SERVOPNEU_SOURCE_DIR) + "/scenarios/commissioning/campaign_twin.toml";
+  for (const std::size_t index : {15u, 38u, 0u}) {
+    std::vector<std::string> overrides = draw_twin(1, index).overrides();
+    overrides.push_back("faults.tubing_swapped=true");
+    Trace trace(identify_columns());
+    const IdentifyOutcome out = run_identify(load_scenario(scenario, overrides), trace);
+    EXPECT_EQ(out.result.error, fw::commissioning::CommissioningError::direction_reversed)
+        << "twin " << index << ": " << fw::commissioning::error_text(out.result.error);
+    const std::size_t x = trace.column_index("x_m");
+    double start = 0, largest = 0;
+    bool first = true;
+    trace.for_each_row([&](const double* row) {
+      if (first) start = row[x];
+      first = false;
+      largest = std::fmax(largest, std::fabs(row[x] - start));
+    });
+    EXPECT_LT(largest, 1.5e-3) << "twin " << index;
+  }
+}
+
 }  // namespace
 }  // namespace servopneu::sim
