@@ -13,7 +13,8 @@
 //      (velocity against command: gain and overlap per direction; with pressures, the force
 //      over each run's speeding up and timed stretch: Coulomb and viscous friction), a full-command
 //      burst at mid-stroke (maximum acceleration and deceleration), and driven responses at three
-//      positions (a constant command from rest: the air-spring natural frequency from the transient
+//      positions (each start approached in the response's own direction; a constant command
+//      from rest: the air-spring natural frequency from the transient
 //      after the breakaway; with pressures the stiffness and the moving mass from the pressure
 //      force);
 //   4. the result: the figures and the nominal model with the identified fields replaced.
@@ -101,6 +102,8 @@ struct CommissioningConfig {
   Real fit_time_s = Real(0.12);
   Real fit_detect_m = Real(0.3e-3);
   Real fit_start_fraction = Real(0.5);
+  // Each response's start is approached from this far short of it (its own direction).
+  Real response_approach_m = Real(0.005);
   Real spool_close_s = Real(0.006);
   Real timeout_s = Real(10);  // any single phase
 };
@@ -123,7 +126,7 @@ constexpr bool valid(const CommissioningConfig<Real>& c) {
          c.burst_s > Real(0) && c.burst_max_s >= c.burst_s && c.burst_min_travel_m >= Real(0) &&
          c.positioning_speed_m_s > Real(0) && c.positioning_boost_per_s >= Real(0) &&
          c.fit_speed_m_s > Real(0) && c.fit_travel_m > Real(0) && c.fit_time_s > Real(0) &&
-         c.timeout_s > Real(0);
+         c.response_approach_m >= Real(0) && c.timeout_s > Real(0);
 }
 
 template <typename Real = float>
@@ -175,7 +178,7 @@ class Commissioning {
   // The response at test position `response_point()` is driving the valve from rest (its
   // first tick is the rest state the natural frequency is measured from): for a display,
   // and for the host's truth of that frequency (sim/identify_run.cpp).
-  bool response_driving() const { return phase_ == Phase::response && (sub_ == 1 || sub_ == 2); }
+  bool response_driving() const { return phase_ == Phase::response && (sub_ == 2 || sub_ == 3); }
   int response_point() const { return point_; }
   // Progress 0..100 % for a display: the phase's share of the routine.
   int progress_percent() const { return static_cast<int>(phase_) * 100 / 8; }
@@ -797,10 +800,27 @@ class Commissioning {
     static constexpr Real kFractions[kPoints] = {Real(0.25), Real(0.5), Real(0.75)};
     const Real dir = kFractions[point_] > Real(0.6) ? Real(-1) : Real(1);
     const Real centre = at_fraction(kFractions[point_]);
+    const Real start_m = centre - dir * cfg_.fit_travel_m / 2;
     Real u = 0;
     switch (sub_) {
-      case 0:
-        if (!position_to(centre - dir * cfg_.fit_travel_m / 2, u)) return u;
+      case 0: {
+        // First response_approach_m short of the start, so that the piston comes to rest
+        // there moving the response's way: the chambers then rest as the driven motion
+        // keeps them (the fed one high), and the driven transient sees the air spring of
+        // the rest state it is compared with.
+        const Real lo = cfg_.soft_min_m + cfg_.end_zone_m / 2;
+        const Real hi = cfg_.soft_max_m - cfg_.end_zone_m / 2;
+        Real before_m = start_m - dir * cfg_.response_approach_m;
+        before_m = before_m < lo ? lo : (before_m > hi ? hi : before_m);
+        if (cfg_.response_approach_m > 0 && dir * (start_m - before_m) > 0 &&
+            !position_to(before_m, u))
+          return u;
+        begin_positioning();
+        sub_ = 1;
+        return 0;
+      }
+      case 1:
+        if (!position_to(start_m, u)) return u;
         pulse_command_ = command_for_speed(dir * cfg_.fit_speed_m_s);
         x_fit_start_ = x_;
         pa_rest_ = pa_;
@@ -808,28 +828,28 @@ class Commissioning {
         driven_.reset();
         coast_.reset();
         coast_pa_sum_ = coast_pb_sum_ = coast_x_sum_ = 0;
-        sub_ = 1;
+        sub_ = 2;
         sub_time_s_ = 0;
         return pulse_command_;
-      case 1:
+      case 2:
         // Past the seals' presliding creep and their Stribeck region, where the bristles'
         // damping would read as extra mass: the fit starts once the piston slides at
         // fit_start_fraction of the speed.
         if (std::fabs(x_ - x_fit_start_) < cfg_.fit_detect_m ||
             dir * v_ < cfg_.fit_start_fraction * cfg_.fit_speed_m_s)
           return pulse_command_;
-        sub_ = 2;
+        sub_ = 3;
         sub_time_s_ = 0;
         [[fallthrough]];
-      case 2:
+      case 3:
         sub_time_s_ += dt_;
         driven_.add(x_, force_, has_p_, dt_);
         if (std::fabs(x_ - x_fit_start_) < cfg_.fit_travel_m && sub_time_s_ < cfg_.fit_time_s)
           return pulse_command_;
-        sub_ = 3;
+        sub_ = 4;
         sub_time_s_ = 0;
         return 0;
-      case 3: {  // coasting; the spool needs a few ms to close
+      case 4: {  // coasting; the spool needs a few ms to close
         sub_time_s_ += dt_;
         if (sub_time_s_ < cfg_.spool_close_s) return 0;
         const bool stopped = coast_.samples() > 2 && dir * v_ <= 0;
@@ -841,7 +861,7 @@ class Commissioning {
           return 0;
         }
         finish_point(centre);
-        sub_ = 4;
+        sub_ = 5;
         sub_time_s_ = 0;
         return 0;
       }

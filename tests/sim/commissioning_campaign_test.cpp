@@ -152,9 +152,9 @@ TEST(CommissioningCampaign, FaultsDetectedOnAFewTwinsWithin2mm) {
 // it (largest move 0.80 mm; with the slow ramp before: 6.3 mm here, 37 mm on the 50).
 // Identification: 12 of 12 commissioned (11 before December 23: twin 10's burst ended in
 // the cap end), the overlap within 20 % on 11, the velocity gain within 15 % of the twin's
-// steady speed per command on 10; w_n (5 here, against the twin's air spring at rest:
-// 1 against the mid-pressure figure) and the mass with pressures (1) do not fall below
-// what was measured.
+// steady speed per command on 10; w_n (6 here since each response's start is approached
+// in its own direction, 5 before; against the twin's air spring at rest: 1 against the
+// mid-pressure figure) and the mass with pressures (1) do not fall below what was measured.
 TEST(CommissioningCampaign, FirstTwelveOfTheDocumentedCampaignAtTheMeasuredLevels) {
   CampaignOptions o = small_campaign(12, true);
   o.seed = 1;
@@ -187,7 +187,7 @@ TEST(CommissioningCampaign, FirstTwelveOfTheDocumentedCampaignAtTheMeasuredLevel
               within("mass within 20 % (pressure"));
   EXPECT_GE(within("overlap"), 11u);
   EXPECT_GE(within("velocity gain"), 10u);
-  EXPECT_GE(within("natural frequency"), 5u);
+  EXPECT_GE(within("natural frequency"), 6u);
   EXPECT_GE(within("mass within 20 % (pressure"), 1u);
 }
 
