@@ -152,9 +152,9 @@ TEST(CommissioningCampaign, FaultsDetectedOnAFewTwinsWithin2mm) {
 // it (largest move 0.80 mm; with the slow ramp before: 6.3 mm here, 37 mm on the 50).
 // Identification: 12 of 12 commissioned (11 before December 23: twin 10's burst ended in
 // the cap end), the overlap within 20 % on 11, the velocity gain within 15 % of the twin's
-// steady speed per command on 10; w_n (5 here, against the twin's air spring at rest:
-// 1 against the mid-pressure figure) and the mass with pressures (1) do not fall below
-// what was measured.
+// steady speed per command on 10; w_n (6 here since each response's start is approached
+// in its own direction, 5 before; against the twin's air spring at rest: 1 against the
+// mid-pressure figure) and the mass with pressures (1) do not fall below what was measured.
 TEST(CommissioningCampaign, FirstTwelveOfTheDocumentedCampaignAtTheMeasuredLevels) {
   CampaignOptions o = small_campaign(12, true);
   o.seed = 1;
@@ -187,7 +187,7 @@ TEST(CommissioningCampaign, FirstTwelveOfTheDocumentedCampaignAtTheMeasuredLevel
               within("mass within 20 % (pressure"));
   EXPECT_GE(within("overlap"), 11u);
   EXPECT_GE(within("velocity gain"), 10u);
-  EXPECT_GE(within("natural frequency"), 5u);
+  EXPECT_GE(within("natural frequency"), 6u);
   EXPECT_GE(within("mass within 20 % (pressure"), 1u);
 }
 
@@ -216,6 +216,34 @@ TEST(CommissioningCampaign, TwinsThatFailedBeforeAreCommissioned) {
     for (const auto& p : f["natural_frequency"])
       EXPECT_LT(std::fabs(p["relative_error"].get<double>()), 0.1)
           << "twin " << index << " at " << p["position_m"];
+  }
+}
+
+// The two twins of the documented campaign (seed 1) whose swapped tubing threw the piston
+// beyond the 2 mm until the movement test's brake was bounded by the moving pulse's
+// impulse (test_brake_impulse_ratio): 15 (0.48 kg vertical dnc32, 1/4 valve: 3.65 mm) and
+// 38 (0.49 kg vertical dsnu25, 1/4 valve: 2.34 mm), both without pressure sensors; and 0
+// (10.7 kg vertical dsnu25), which a brake ended too early lets slide on (2.5 mm at a ratio
+// of 1). Each is told (direction reversed) with the piston moved less than 1.5 mm.
+TEST(CommissioningCampaign, SwappedTubingOnLightVerticalTwinsMovesLessThan2mm) {
+  const std::string scenario =
+      std::string(SERVOPNEU_SOURCE_DIR) + "/scenarios/commissioning/campaign_twin.toml";
+  for (const std::size_t index : {15u, 38u, 0u}) {
+    std::vector<std::string> overrides = draw_twin(1, index).overrides();
+    overrides.push_back("faults.tubing_swapped=true");
+    Trace trace(identify_columns());
+    const IdentifyOutcome out = run_identify(load_scenario(scenario, overrides), trace);
+    EXPECT_EQ(out.result.error, fw::commissioning::CommissioningError::direction_reversed)
+        << "twin " << index << ": " << fw::commissioning::error_text(out.result.error);
+    const std::size_t x = trace.column_index("x_m");
+    double start = 0, largest = 0;
+    bool first = true;
+    trace.for_each_row([&](const double* row) {
+      if (first) start = row[x];
+      first = false;
+      largest = std::fmax(largest, std::fabs(row[x] - start));
+    });
+    EXPECT_LT(largest, 1.5e-3) << "twin " << index;
   }
 }
 
