@@ -70,19 +70,6 @@ constexpr CampaignMove kMoves[] = {
     {100.0, 0.01}, {100.0, -0.01}, {30.0, 10.0}, {170.0, -10.0},
 };
 
-// The twin's true largest excursion from its start over an identification run.
-double max_move_m(const Trace& trace) {
-  const std::size_t x = trace.column_index("x_m");
-  double start = 0, largest = 0;
-  bool first = true;
-  trace.for_each_row([&](const double* row) {
-    if (first) start = row[x];
-    first = false;
-    largest = std::max(largest, std::fabs(row[x] - start));
-  });
-  return largest;
-}
-
 IdentifyOutcome identify(const Scenario& scenario, double& max_move) {
   Trace trace(identify_columns());
   IdentifyOutcome out = run_identify(scenario, trace);
@@ -109,6 +96,18 @@ std::vector<std::string> move_overrides(const TwinDraw& draw, const CampaignMove
 }
 
 }  // namespace
+
+double max_move_m(const Trace& trace) {
+  const std::size_t x = trace.column_index("x_m");
+  double start = 0, largest = 0;
+  bool first = true;
+  trace.for_each_row([&](const double* row) {
+    if (first) start = row[x];
+    first = false;
+    largest = std::max(largest, std::fabs(row[x] - start));
+  });
+  return largest;
+}
 
 std::span<const char* const> campaign_valve_sizes() {
   return kValveSizes;

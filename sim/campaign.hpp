@@ -65,6 +65,9 @@ struct CampaignMove {
 };
 std::span<const CampaignMove> campaign_moves();
 
+// The twin's true largest excursion from its start over a run's trace (column x_m).
+double max_move_m(const Trace& trace);
+
 // The ONE place an identified axis model becomes the unit's: its axis model (the unit
 // copies it into the product law's), marked identified.
 void apply_identified_model(const CommissioningResult& result, UnitParameters& params);

@@ -12,20 +12,11 @@
 // OUTPUT_DIR/web_commissioning.png.
 import { readFileSync, writeFileSync, existsSync, statSync } from 'node:fs';
 import path from 'node:path';
-import { act, api, check, launchBrowser, post, root, startServe, valueOf } from './web_harness.mjs';
+import { act, api, check, launchBrowser, openPage, post, root, startServe, valueOf } from './web_harness.mjs';
 
 const [binary, outDir = process.cwd()] = process.argv.slice(2);
 if (!binary) throw new Error('usage: web_commissioning_test.mjs SERVOPNEU_BINARY [OUTPUT_DIR]');
 const scenario = path.join(root, 'scenarios/commissioning/dsnu25_pressure.toml');
-
-async function openPage(browser, url) {
-  const page = browser.pages()[0] || (await browser.newPage());
-  page.on('pageerror', (e) => console.error(`page error: ${e}`));
-  await page.goto(url);
-  await page.waitForFunction(() => document.getElementById('state').textContent === 'Switch on disabled',
-    null, { timeout: 10000 });
-  return page;
-}
 
 // The page's backup download, as text.
 async function downloadBackup(page) {

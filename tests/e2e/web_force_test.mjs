@@ -9,7 +9,7 @@
 // text (0xFF22), and a press without an approach position is refused by the page's server.
 // Screenshot OUTPUT_DIR/web_force.png.
 import path from 'node:path';
-import { act, api, check, launchBrowser, post, setParameter, sleep, startServe, valueOf } from './web_harness.mjs';
+import { act, api, check, launchBrowser, openPage, post, setParameter, sleep, startServe, valueOf } from './web_harness.mjs';
 
 const [binary, outDir = process.cwd()] = process.argv.slice(2);
 if (!binary) throw new Error('usage: web_force_test.mjs SERVOPNEU_BINARY [OUTPUT_DIR]');
@@ -32,12 +32,7 @@ const serve = await startServe(binary, ['--set', 'sensor.pressure_sensors=true',
   '--set', 'axis.spring_n_per_m=20000', '--set', 'axis.spring_rest_position_m=0.08']);
 const { browser, close } = await launchBrowser();
 try {
-  const page = browser.pages()[0] || (await browser.newPage());
-  page.on('pageerror', (e) => console.error(`page error: ${e}`));
-  await page.goto(serve.url);
-  await page.waitForFunction(() => document.getElementById('state').textContent === 'Switch on disabled',
-    null, { timeout: 10000 });
-  await page.waitForSelector('#param-group', { timeout: 10000 });
+  const page = await openPage(browser, serve.url);
 
   await page.click('#press-edit');
   await page.waitForSelector('input[data-name="force.target"]', { timeout: 5000 });

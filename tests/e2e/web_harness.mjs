@@ -120,3 +120,15 @@ export async function setParameter(page, name, shown) {
   const verdict = await act(page, `button[data-apply="${name}"]`);
   check(!/refused|error|failed/i.test(verdict), `${name} = ${shown} from the page: ${verdict}`);
 }
+
+// The page opened on `url`, once it shows the unit (Switch on disabled) and its parameter
+// editor; page errors go to the log.
+export async function openPage(browser, url) {
+  const page = browser.pages()[0] || (await browser.newPage());
+  page.on('pageerror', (e) => console.error(`page error: ${e}`));
+  await page.goto(url);
+  await page.waitForFunction(() => document.getElementById('state').textContent === 'Switch on disabled',
+    null, { timeout: 10000 });
+  await page.waitForSelector('#param-group', { timeout: 10000 });
+  return page;
+}

@@ -9,7 +9,7 @@
 // a record number outside 1-64 is refused with the allowed range. Screenshot
 // OUTPUT_DIR/web_records.png.
 import path from 'node:path';
-import { act, api, check, launchBrowser, setParameter, sleep, startServe, valueOf } from './web_harness.mjs';
+import { act, api, check, launchBrowser, openPage, setParameter, sleep, startServe, valueOf } from './web_harness.mjs';
 
 const [binary, outDir = process.cwd()] = process.argv.slice(2);
 if (!binary) throw new Error('usage: web_records_test.mjs SERVOPNEU_BINARY [OUTPUT_DIR]');
@@ -27,12 +27,7 @@ async function openRecord(page, n) {
 const serve = await startServe(binary);
 const { browser, close } = await launchBrowser();
 try {
-  const page = browser.pages()[0] || (await browser.newPage());
-  page.on('pageerror', (e) => console.error(`page error: ${e}`));
-  await page.goto(serve.url);
-  await page.waitForFunction(() => document.getElementById('state').textContent === 'Switch on disabled',
-    null, { timeout: 10000 });
-  await page.waitForSelector('#param-group', { timeout: 10000 });
+  const page = await openPage(browser, serve.url);
 
   // The homing objects are a group of the parameter editor.
   await page.selectOption('#param-group', 'homing');

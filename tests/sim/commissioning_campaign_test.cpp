@@ -235,14 +235,7 @@ TEST(CommissioningCampaign, SwappedTubingOnLightVerticalTwinsMovesLessThan2mm) {
     const IdentifyOutcome out = run_identify(load_scenario(scenario, overrides), trace);
     EXPECT_EQ(out.result.error, fw::commissioning::CommissioningError::direction_reversed)
         << "twin " << index << ": " << fw::commissioning::error_text(out.result.error);
-    const std::size_t x = trace.column_index("x_m");
-    double start = 0, largest = 0;
-    bool first = true;
-    trace.for_each_row([&](const double* row) {
-      if (first) start = row[x];
-      first = false;
-      largest = std::fmax(largest, std::fabs(row[x] - start));
-    });
+    const double largest = max_move_m(trace);
     EXPECT_LT(largest, 1.5e-3) << "twin " << index;
   }
 }
