@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <string_view>
 #include <vector>
 
 #include "io/modbus/pdu.hpp"
@@ -60,6 +61,19 @@ std::vector<std::uint16_t> holding_image(Unit& unit) {
     image.insert(image.end(), r, r + 2);
   }
   return image;
+}
+
+// Writing smc.configuration writes its preset into the other smc.* rows (documented on the
+// object, firmware/control/smc_objects.hpp): a write that covers it may change them.
+bool writes_smc_preset(const RegisterRequest& request) {
+  const auto* preset = parameter_named<float>("smc.configuration");
+  return preset != nullptr && request.address <= preset->address + 1u &&
+         request.address + request.count > preset->address;
+}
+bool is_smc_row(std::size_t image_k) {
+  if (image_k <= kPlcCount) return false;
+  const std::string_view name = kParameterTable<float>[(image_k - kPlcCount - 1) / 2].name;
+  return name.starts_with("smc.");
 }
 
 std::size_t image_index(std::uint32_t addr) {
@@ -183,7 +197,8 @@ void exercise(Unit& unit, servopneu::test::FakeAxis& axis, const std::uint8_t* p
           for (std::size_t k = 0; k < before.size(); ++k) {
             const bool written = k >= image_index(request.address) &&
                                  k < image_index(request.address) + request.count;
-            if (!written && k != kPlcCount) check(before[k] == after[k]);
+            const bool preset_row = writes_smc_preset(request) && is_smc_row(k);
+            if (!written && k != kPlcCount && !preset_row) check(before[k] == after[k]);
           }
         }
       }

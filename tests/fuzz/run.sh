@@ -23,6 +23,9 @@ case "$target" in
     printf '\x05\x06\x00\x00\x00\x06\x05\x06\x00\x00\x00\x07\x05\x06\x00\x00\x00\x0f' > "$corpus/enable"
     printf '\x0a\x10\x00\x02\x00\x02\x04\x07\x27\x0e\x07' > "$corpus/write_target"
     printf '\x0a\x10\x00\x6e\x00\x02\x04\x00\x00\x00\x01' > "$corpus/write_param"
+    # smc.configuration = 5 (holding 1601): its preset rewrites other smc.* rows (the crash
+    # a fresh-machine run found in the oracle, 2026-12-23).
+    printf '\x05\x06\x06\x41\x00\x05' > "$corpus/smc_preset"
     ;;
   scenario)
     # The scenario loader with what it reads: the sim's key tables, the twin's parameter
