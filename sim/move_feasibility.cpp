@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <numbers>
 
+#include "plant/cylinder.hpp"
+
 namespace servopneu::sim {
 
 namespace {
@@ -23,12 +25,9 @@ MoveFeasibility move_feasibility(const Scenario& scenario) {
       scenario.demand.kind == DemandKind::sequence)
     return out;
   const plant::AxisParams& a = scenario.axis;
-  const double area_a_m2 = std::numbers::pi * a.cylinder.bore_m * a.cylinder.bore_m / 4.0;
-  const double area_b_m2 =
-      a.cylinder.kind == plant::CylinderKind::rodless
-          ? area_a_m2
-          : std::numbers::pi *
-                (a.cylinder.bore_m * a.cylinder.bore_m - a.cylinder.rod_m * a.cylinder.rod_m) / 4.0;
+  const plant::Cylinder cylinder(a.cylinder);  // the twin's own piston areas
+  const double area_a_m2 = cylinder.area_a_m2();
+  const double area_b_m2 = cylinder.area_b_m2();
   const double p_gauge_pa = a.gas.supply_pressure_pa - a.gas.atmospheric_pressure_pa;
   const double target_m = scenario.demand.to_m;
   // The force the chambers must give to balance the load at the target (towards +x).

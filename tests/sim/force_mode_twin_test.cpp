@@ -98,6 +98,11 @@ struct TwinBench {
     EXPECT_EQ(unit::read_input(unit, 234, 2, r), ModbusException::none);
     return std::bit_cast<float>((std::uint32_t{r[0]} << 16) | r[1]);
   }
+  // Bit 7's rising edge (from controlword 0): the latched fault resets.
+  void fault_reset() {
+    controlword(0x00);
+    controlword(0x80);
+  }
   bool enable() {
     run_s(0.05);
     controlword(0x06);
@@ -263,8 +268,7 @@ TEST(ForceModeTwin, WithoutPressureSensorsAPressIsRefused) {
   EXPECT_LT(std::fabs(b.axis.state().x_m - x0), 0.2e-3);
   EXPECT_EQ(b.force_input(), 0.0f);
   // The fault resets; position modes still run.
-  b.controlword(0x00);
-  b.controlword(0x80);
+  b.fault_reset();
   b.run_s(0.02);
   EXPECT_EQ(b.statusword() & kFault, 0);
 }
@@ -294,15 +298,13 @@ TEST(ForceModeTwin, AForceBeyondTheSupplysReachIsRefused) {
   EXPECT_LT(std::fabs(b.axis.state().x_m - x0), 0.2e-3);
   // Pulling, the rod side's smaller area bounds it: a force between the two bounds is
   // refused that way and accepted pushing.
-  b.controlword(0x00);
-  b.controlword(0x80);
+  b.fault_reset();
   ASSERT_EQ(b.writef("force.target", -(pull_n + push_n) / 2), ModbusException::none);
   ASSERT_TRUE(b.enable());
   b.start_press(80'000'000);
   b.run_s(0.1);
   EXPECT_EQ(b.error_code(), 0xFF22);
-  b.controlword(0x00);
-  b.controlword(0x80);
+  b.fault_reset();
   ASSERT_EQ(b.writef("force.target", (pull_n + push_n) / 2), ModbusException::none);
   ASSERT_TRUE(b.enable());
   b.start_press(80'000'000);
