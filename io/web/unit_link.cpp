@@ -147,52 +147,36 @@ const char* error_code_text(fw::unit::ErrorCode code) {
   return fw::unit::error_text(code);  // the error-code dictionary (error_code.hpp)
 }
 
-bool UnitLink::read_holding(std::uint16_t address, std::uint16_t count, std::uint16_t* out,
-                            std::string* error) {
+bool UnitLink::transact(modbus::RequestKind kind, std::uint16_t address, std::uint16_t count,
+                        const std::uint16_t* values, std::uint16_t* out, std::string* error) {
   modbus::RegisterRequest request;
   request.origin = kPage;
-  request.kind = modbus::RequestKind::read_holding;
+  request.kind = kind;
   request.address = address;
   request.count = count;
+  if (values) std::copy_n(values, count, request.values.begin());
   const modbus::RegisterReply reply = mailbox_.transact(request);
   if (reply.exception != ModbusException::none) {
     if (error) *error = exception_text(reply.exception);
     return false;
   }
-  std::copy_n(reply.values.begin(), count, out);
+  if (out) std::copy_n(reply.values.begin(), count, out);
   return true;
+}
+
+bool UnitLink::read_holding(std::uint16_t address, std::uint16_t count, std::uint16_t* out,
+                            std::string* error) {
+  return transact(modbus::RequestKind::read_holding, address, count, nullptr, out, error);
 }
 
 bool UnitLink::read_input(std::uint16_t address, std::uint16_t count, std::uint16_t* out,
                           std::string* error) {
-  modbus::RegisterRequest request;
-  request.origin = kPage;
-  request.kind = modbus::RequestKind::read_input;
-  request.address = address;
-  request.count = count;
-  const modbus::RegisterReply reply = mailbox_.transact(request);
-  if (reply.exception != ModbusException::none) {
-    if (error) *error = exception_text(reply.exception);
-    return false;
-  }
-  std::copy_n(reply.values.begin(), count, out);
-  return true;
+  return transact(modbus::RequestKind::read_input, address, count, nullptr, out, error);
 }
 
 bool UnitLink::write_holding(std::uint16_t address, std::uint16_t count,
                              const std::uint16_t* values, std::string* error) {
-  modbus::RegisterRequest request;
-  request.origin = kPage;
-  request.kind = modbus::RequestKind::write_holding;
-  request.address = address;
-  request.count = count;
-  std::copy_n(values, count, request.values.begin());
-  const modbus::RegisterReply reply = mailbox_.transact(request);
-  if (reply.exception != ModbusException::none) {
-    if (error) *error = exception_text(reply.exception);
-    return false;
-  }
-  return true;
+  return transact(modbus::RequestKind::write_holding, address, count, values, nullptr, error);
 }
 
 bool UnitLink::read_plc_objects(PlcObjects& plc, std::string* error) {

@@ -117,6 +117,10 @@ class UnitLink {
   // A routine mode (commissioning, homing, records, force): the CiA 402 master's
   // start_routine.
   CommandResult start_routine(std::int16_t mode, RoutineStart start);
+  // One register request through the mailbox, as the page's origin: `values` written
+  // (write requests), `out` filled (read requests); the unit's exception as text in `error`.
+  bool transact(modbus::RequestKind kind, std::uint16_t address, std::uint16_t count,
+                const std::uint16_t* values, std::uint16_t* out, std::string* error);
   bool read_holding(std::uint16_t address, std::uint16_t count, std::uint16_t* out,
                     std::string* error);
   bool read_input(std::uint16_t address, std::uint16_t count, std::uint16_t* out,
