@@ -38,6 +38,8 @@ endfunction()
 
 servopneu_e2e(e2e.cli_run cli_run_test.py WITH_SOURCE)
 servopneu_e2e(e2e.sweep sweep_test.py WITH_SOURCE)
+# scripts/product_targets.py: the default law against its targets, on the quick grid.
+servopneu_e2e(e2e.product_targets product_targets_test.py WITH_SOURCE)
 servopneu_e2e(e2e.report report_test.py WITH_SOURCE)
 servopneu_e2e(e2e.tune tune_test.py WITH_SOURCE)
 servopneu_e2e(e2e.cli_usage cli_usage_test.py WITH_SOURCE TIMEOUT 120)
