@@ -12,6 +12,9 @@ Also, in the same pairs, the same `servopneu run` with the libraries that only
 cpp-httplib, OpenSSL, brotli, zlib) preloaded: the start-up the CLI had while it linked them,
 so the split's gain is measured against its baseline in the same run.
 
+And, in the same pairs, the same run in the fixed 250 us steps (`--set
+integrator.long_steps=false`): the open-loop default is "auto", the long steps (docs/twin.md).
+
 usage: run_vs_lsoda.py SERVOPNEU [RUNS]
 """
 import csv
@@ -80,12 +83,17 @@ def main():
         preload = serve_only_libraries(servopneu)
         timed(cpp)  # warm-up: page cache, dynamic loader
         timed(py)
+        fixed_out = os.path.join(out, "fixed")
+        fixed = cpp[:4] + [fixed_out] + cpp[5:] + ["--set", "integrator.long_steps=false"]
         pairs = []
         linked_before = []
+        fixed_steps = []
         for _ in range(runs):
             pairs.append((timed(cpp), timed(py)))
+            fixed_steps.append(timed(fixed))
             if preload:
                 linked_before.append(timed_with(cpp, preload))
+        x_fixed = column(os.path.join(fixed_out, "trace.csv"), "x_m")
         x_cpp = column(os.path.join(out, "trace.csv"), "x_m")
         x_py = column(os.path.join(out, "lsoda.csv"), "x_m")
     diff_um = max(abs(a - b) for a, b in zip(x_cpp, x_py)) * 1e6
@@ -104,7 +112,13 @@ def main():
               f"{med(b[0] for b in linked_before) * 1e3:.1f} ms wall "
               f"{med(b[1] for b in linked_before) * 1e3:.1f} ms cpu; split / before: "
               f"{med(b[1] for b in linked_before) / max(cpp_cpu, 1e-6):.2f}x (cpu)")
-    print(f"  max |x_servopneu - x_lsoda| over {len(x_cpp)} rows: {diff_um:.3f} um")
+    print(f"  servopneu run, fixed 250 us steps (integrator.long_steps=false): "
+          f"{med(f[0] for f in fixed_steps) * 1e3:.1f} ms wall "
+          f"{med(f[1] for f in fixed_steps) * 1e3:.1f} ms cpu; LSODA / fixed: "
+          f"{med(p[1][0] / f[0] for p, f in zip(pairs, fixed_steps)):.1f}x (wall), "
+          f"{med(p[1][1] / max(f[1], 1e-6) for p, f in zip(pairs, fixed_steps)):.1f}x (cpu)")
+    print(f"  max |x_servopneu - x_lsoda| over {len(x_cpp)} rows: {diff_um:.3f} um "
+          f"(fixed steps: {max(abs(a - b) for a, b in zip(x_fixed, x_py)) * 1e6:.3f} um)")
 
 
 if __name__ == "__main__":

@@ -131,9 +131,10 @@ struct IntegratorParams {
   // the bare dsnu25), each checked by the embedded third-order error estimate against
   // long_step_tolerance (relative, on the reference's component scales); a segment that
   // fails is integrated in fixed steps as before. false (the default): fixed steps only.
-  // Off by default: in closed loop the long steps changed the thesis's fig 9/10 run (it no
+  // Off here: in closed loop the long steps changed the thesis's fig 9/10 run (it no
   // longer settled within one count, where the reference integrator and the fixed steps
-  // settle); scenario key integrator.long_steps, the benchmarks compare both.
+  // settle). A scenario sets it through integrator.long_steps, whose default "auto" turns
+  // it on in open loop only (sim::resolve_long_steps); the benchmarks compare both.
   bool long_steps = false;
   double long_step_tolerance = 1e-5;
   double reference_tolerance = 1e-9;   // relative tolerance of the adaptive reference mode

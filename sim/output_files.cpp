@@ -31,10 +31,8 @@ AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
 }
 
 AtomicFile::~AtomicFile() {
-  if (fd_ >= 0) {
-    ::close(fd_);
-    ::unlink(temporary_.c_str());
-  }
+  if (fd_ >= 0) ::close(fd_);
+  if (!published_) ::unlink(temporary_.c_str());
 }
 
 void AtomicFile::write(std::string_view data) {
@@ -48,18 +46,29 @@ void AtomicFile::write(std::string_view data) {
 }
 
 void AtomicFile::commit() {
+  sync();
+  publish();
+}
+
+void AtomicFile::sync() {
+  if (synced_) return;
   const int fd = fd_;
   fd_ = -1;
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
+  synced_ = true;
+  if (::fsync(fd) != 0) {
     const int err = errno;
-    ::unlink(temporary_.c_str());
+    ::close(fd);
     throw std::runtime_error(temporary_ + ": flush failed: " + std::strerror(err));
   }
-  if (::rename(temporary_.c_str(), path_.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(temporary_.c_str());
-    throw std::runtime_error(path_ + ": cannot replace: " + std::strerror(err));
-  }
+  if (::close(fd) != 0)
+    throw std::runtime_error(temporary_ + ": flush failed: " + std::strerror(errno));
+}
+
+void AtomicFile::publish() {
+  if (!synced_) throw std::logic_error(path_ + ": published before it was synced");
+  if (::rename(temporary_.c_str(), path_.c_str()) != 0)
+    throw std::runtime_error(path_ + ": cannot replace: " + std::strerror(errno));
+  published_ = true;
 }
 
 void write_file_atomically(const std::string& path, const std::string& content) {

@@ -21,8 +21,15 @@ class AtomicFile {
   AtomicFile& operator=(const AtomicFile&) = delete;
 
   void write(std::string_view data);
-  // fsync, close, rename over `path`.
+  // fsync, close, rename over `path`: sync() then publish().
   void commit();
+  // fsync and close the temporary file, which stays under its temporary name (removed if
+  // the writer is destroyed unpublished). Files written together are synced first, each
+  // while the others are still being made, and published last, so that an error on any
+  // of them leaves every earlier result as it was.
+  void sync();
+  // Renames the synced temporary file over `path`.
+  void publish();
   const std::string& path() const { return path_; }
   // Where the bytes written so far are (readable before commit()).
   const std::string& temporary_path() const { return temporary_; }
@@ -31,6 +38,8 @@ class AtomicFile {
   std::string path_;
   std::string temporary_;
   int fd_ = -1;
+  bool synced_ = false;
+  bool published_ = false;
 };
 
 // Atomic replace of dir/name with content. Throws std::runtime_error naming the path.

@@ -222,10 +222,14 @@ void add_plant_keys(std::vector<KeySpec>& keys) {
   num(
       "integrator.fast_step_s", "s", "step of the fast mode", 0, 1e-3,
       [](Scenario& s) -> double& { return s.axis.integrator.fast_step_s; }, true);
-  keys.push_back(
-      bool_key("integrator.long_steps",
-               "fast mode: try each tick in long steps checked by an error estimate (docs/twin.md)",
-               [](Scenario& s) -> bool& { return s.axis.integrator.long_steps; }));
+  keys.push_back(choice_key<LongStepsChoice>(
+      "integrator.long_steps",
+      "fast mode: try each tick in long steps checked by an error estimate; auto: in open "
+      "loop only (docs/twin.md)",
+      {{"auto", LongStepsChoice::automatic},
+       {"true", LongStepsChoice::on},
+       {"false", LongStepsChoice::off}},
+      [](Scenario& s) -> LongStepsChoice& { return s.long_steps; }));
   num("integrator.reference_tolerance", "", "relative tolerance of the reference mode", 1e-14, 1e-3,
       [](Scenario& s) -> double& { return s.axis.integrator.reference_tolerance; });
 

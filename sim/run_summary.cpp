@@ -55,7 +55,12 @@ nlohmann::json summarize_run(const Scenario& scenario, const char* kind, const T
                 {"simulated_s", simulated_s},
                 {"wall_s", wall_s},
                 {"real_time_factor", wall_s > 0 ? simulated_s / wall_s : 0.0},
-                {"integration_steps", axis.integration_steps()}};
+                {"integration_steps", axis.integration_steps()},
+                // What integrator.long_steps (auto: open loop only) came to, and how often
+                // a tick was taken in long steps or refused and redone in fixed steps.
+                {"long_steps", axis.params().integrator.long_steps},
+                {"long_steps_taken", axis.long_steps_taken()},
+                {"long_steps_refused", axis.long_steps_refused()}};
   out["parameters"] = scenario_to_json(scenario);
   return out;
 }

@@ -84,9 +84,12 @@ KeyValue convert(const KeySpec& key, const toml::node& node, const std::string& 
       break;
     }
     case KeyType::choice: {
+      // A choice that includes "true" and "false" (integrator.long_steps: auto, true,
+      // false) also takes TOML's booleans, so `long_steps = true` reads as before.
+      const auto* b = node.as_boolean();
       const auto* s = node.as_string();
-      if (!s) fail(where, key, shown, "wrong type");
-      v.text = s->get();
+      if (!s && !b) fail(where, key, shown, "wrong type");
+      v.text = s ? s->get() : (b->get() ? "true" : "false");
       if (std::find(key.choices.begin(), key.choices.end(), v.text) == key.choices.end())
         fail(where, key, shown, "unknown choice");
       break;
@@ -289,6 +292,7 @@ Scenario scenario_from_table(const std::string& source, const toml::table& root,
   derive_axis_dependent_defaults(scenario, given);
   check_consistency(scenario, given);
   scenario.axis.sensor.seed = scenario.run.seed;
+  resolve_long_steps(scenario);
   return scenario;
 }
 
@@ -300,7 +304,15 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
 Scenario default_closed_loop_scenario(const std::vector<std::string>& overrides) {
   Scenario scenario = scenario_from_table("(built-in defaults)", toml::table{}, overrides);
   scenario.closed_loop = true;
+  resolve_long_steps(scenario);
   return scenario;
+}
+
+void resolve_long_steps(Scenario& scenario) {
+  bool on = !scenario.closed_loop;
+  if (scenario.long_steps == LongStepsChoice::on) on = true;
+  if (scenario.long_steps == LongStepsChoice::off) on = false;
+  scenario.axis.integrator.long_steps = on;
 }
 
 double valve_volts_at(const OpenLoopInput& input, double t_s) {

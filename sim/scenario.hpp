@@ -6,8 +6,8 @@
 #include <utility>
 #include <vector>
 
-#include "firmware/unit/plc/plc_objects.hpp"
 #include "firmware/unit/parameters/unit_parameters.hpp"
+#include "firmware/unit/plc/plc_objects.hpp"
 #include "plant/axis_params.hpp"
 
 namespace servopneu::sim {
@@ -54,16 +54,23 @@ struct ControllerSpec {
   bool commission = false;
 };
 
+// integrator.long_steps: the fast mode's long steps (docs/twin.md) on, off, or chosen by the
+// kind of run. automatic: on in open loop, where they stay below 1 um of the reference
+// integrator and make a run several times faster; off in closed loop, where any change of
+// the twin, however small, can flip a recorded outcome (a settled count, a sweep verdict).
+enum class LongStepsChoice { automatic, on, off };
+
 struct Scenario {
-  std::string source;  // the file it came from, for messages and the summary
-  plant::AxisParams axis;
+  std::string source;      // the file it came from, for messages and the summary
+  plant::AxisParams axis;  // axis.integrator.long_steps follows long_steps (resolve_long_steps)
+  LongStepsChoice long_steps = LongStepsChoice::automatic;
   OpenLoopInput input;
   RunParams run;
   // A closed-loop run has a [controller] or [demand] section.
   bool closed_loop = false;
   ControllerSpec controller;
   DemandSpec demand;
-  double settling_band_m = 0;  // 0 = max(0.01 mm, one sensor count)
+  double settling_band_m = 0;   // 0 = max(0.01 mm, one sensor count)
   double payload_told_kg = -1;  // payload the unit's nominal model is given; < 0: axis.payload_kg
 };
 
@@ -74,6 +81,10 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
 // The built-in closed-loop scenario (the dsnu25 lab axis, the unit's default law), with
 // overrides; what `servopneu serve` runs without a scenario file.
 Scenario default_closed_loop_scenario(const std::vector<std::string>& overrides = {});
+
+// Sets axis.integrator.long_steps from the choice and the kind of run (closed_loop): what
+// loading a scenario does last; call it again after changing either.
+void resolve_long_steps(Scenario& scenario);
 
 // Volts commanded at time t (piecewise constant; before the first point: closed centre).
 double valve_volts_at(const OpenLoopInput& input, double t_s);

@@ -177,13 +177,14 @@ const std::vector<KeySpec>& scenario_keys() {
   static const std::vector<KeySpec> keys = [] {
     std::vector<KeySpec> all;
     // Some 1100 keys: reserved so that building the table, part of every command's start-up,
-    // never moves them to a larger buffer.
+    // never moves them to a larger buffer. Not shrunk afterwards: that moved every key once
+    // more into a second buffer (page faults and copies at every start-up), while the
+    // unused tail of this one is never touched and so costs no memory.
     all.reserve(2048);
     add_plant_keys(all);
     add_run_keys(all);
     add_controller_keys(all);
     add_fault_keys(all);
-    all.shrink_to_fit();
     return all;
   }();
   return keys;

@@ -39,8 +39,13 @@ void TraceFile::flush() const {
 }
 
 void TraceFile::commit() {
+  sync();
+  publish();
+}
+
+void TraceFile::sync() {
   flush();
-  file_.commit();
+  file_.sync();
 }
 
 void TraceFile::for_each_row(const std::function<void(const double* row)>& f) const {

@@ -27,8 +27,11 @@ class TraceFile final : public TraceSink {
 
   std::size_t rows() const override { return rows_; }
   void for_each_row(const std::function<void(const double* row)>& f) const override;
-  // Every row written and on disk, and the file in place at `path`.
+  // Every row written and on disk, and the file in place at `path`: sync() then publish().
   void commit();
+  // Every row written and on disk, still under the temporary name (AtomicFile::sync).
+  void sync();
+  void publish() { file_.publish(); }
 
  private:
   void append_row(const double* values) override;
@@ -36,7 +39,9 @@ class TraceFile final : public TraceSink {
 
   void for_each_row_from_file(const std::function<void(const double* row)>& f) const;
 
-  static constexpr std::size_t kBufferBytes = 1 << 20;
+  // Small enough to stay in cache and be reused: a 1 MB buffer cost a page fault per 4 KB
+  // filled, more than the write itself (perf on a 10 s run).
+  static constexpr std::size_t kBufferBytes = 64 << 10;
   std::size_t memory_values_;
   mutable AtomicFile file_;
   mutable std::string buffer_;

@@ -2,6 +2,7 @@
 // writing DIR/trace.csv and DIR/summary.json. Bad input writes nothing; a failed run
 // leaves earlier results in DIR as they were.
 #include <cmath>
+#include <future>
 #include <iostream>
 #include <memory>
 
@@ -41,8 +42,16 @@ void add_run_command(CLI::App& app, int& exit_code) {
       trace.reserve_rows(static_cast<std::size_t>(
           std::llround(scenario.run.duration_s / scenario.run.period_s) + 1));
       const nlohmann::json summary = sim::run_scenario(scenario, trace);
-      trace.commit();
-      sim::write_file_atomically(options.out_dir + "/summary.json", summary.dump(2) + "\n");
+      // The trace's fsync waits for the disk, not the CPU: it runs while the summary is
+      // formatted, written and synced. Both files are renamed into place only once both
+      // are on disk, so an error in either leaves the earlier results as they were.
+      sim::AtomicFile summary_file(options.out_dir + "/summary.json");
+      auto trace_synced = std::async(std::launch::async, [&trace] { trace.sync(); });
+      summary_file.write(summary.dump(2) + "\n");
+      summary_file.sync();
+      trace_synced.get();
+      trace.publish();
+      summary_file.publish();
       std::cout << "servopneu: " << trace.rows() << " samples written to " << options.out_dir
                 << "\n";
       exit_code = 0;
