@@ -134,7 +134,7 @@ struct IntegratorParams {
   // Off here: in closed loop the long steps changed the thesis's fig 9/10 run (it no
   // longer settled within one count, where the reference integrator and the fixed steps
   // settle). A scenario sets it through integrator.long_steps, whose default "auto" turns
-  // it on in open loop only (sim::resolve_long_steps); the benchmarks compare both.
+  // it on in open-loop runs only (sim::takes_long_steps); the benchmarks compare both.
   bool long_steps = false;
   double long_step_tolerance = 1e-5;
   double reference_tolerance = 1e-9;   // relative tolerance of the adaptive reference mode

@@ -22,7 +22,10 @@ nlohmann::json run_open_loop(const Scenario& scenario, TraceSink& trace) {
   if (trace.columns() != open_loop_columns())
     throw std::logic_error("run_open_loop: the trace needs open_loop_columns()");
   const auto wall_start = std::chrono::steady_clock::now();
-  plant::AxisModel axis(scenario.axis);
+  // No controller in this loop: integrator.long_steps = auto takes the long steps here.
+  plant::AxisParams axis_params = scenario.axis;
+  axis_params.integrator.long_steps = takes_long_steps(scenario, false);
+  plant::AxisModel axis(axis_params);
   axis.reset_at_rest(scenario.input.start_position_m);
   SensorReadout sensor(scenario.axis);
 

@@ -292,7 +292,7 @@ Scenario scenario_from_table(const std::string& source, const toml::table& root,
   derive_axis_dependent_defaults(scenario, given);
   check_consistency(scenario, given);
   scenario.axis.sensor.seed = scenario.run.seed;
-  resolve_long_steps(scenario);
+  scenario.axis.integrator.long_steps = takes_long_steps(scenario, true);
   return scenario;
 }
 
@@ -304,15 +304,19 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
 Scenario default_closed_loop_scenario(const std::vector<std::string>& overrides) {
   Scenario scenario = scenario_from_table("(built-in defaults)", toml::table{}, overrides);
   scenario.closed_loop = true;
-  resolve_long_steps(scenario);
   return scenario;
 }
 
-void resolve_long_steps(Scenario& scenario) {
-  bool on = !scenario.closed_loop;
-  if (scenario.long_steps == LongStepsChoice::on) on = true;
-  if (scenario.long_steps == LongStepsChoice::off) on = false;
-  scenario.axis.integrator.long_steps = on;
+bool takes_long_steps(const Scenario& scenario, bool controller_in_loop) {
+  switch (scenario.long_steps) {
+    case LongStepsChoice::on:
+      return true;
+    case LongStepsChoice::off:
+      return false;
+    case LongStepsChoice::automatic:
+      break;
+  }
+  return !controller_in_loop;
 }
 
 double valve_volts_at(const OpenLoopInput& input, double t_s) {

@@ -55,14 +55,18 @@ struct ControllerSpec {
 };
 
 // integrator.long_steps: the fast mode's long steps (docs/twin.md) on, off, or chosen by the
-// kind of run. automatic: on in open loop, where they stay below 1 um of the reference
-// integrator and make a run several times faster; off in closed loop, where any change of
-// the twin, however small, can flip a recorded outcome (a settled count, a sweep verdict).
+// kind of run. automatic: on only where no controller closes the loop (an open-loop run's
+// valve schedule), where they stay below 1 um of the reference integrator and make a run
+// several times faster; off wherever a controller reads the twin (the unit's closed loop,
+// identification, the campaign, serve, the Python Twin and Unit), where any change of the
+// twin, however small, can flip a recorded outcome (a settled count, a sweep verdict).
 enum class LongStepsChoice { automatic, on, off };
 
 struct Scenario {
-  std::string source;      // the file it came from, for messages and the summary
-  plant::AxisParams axis;  // axis.integrator.long_steps follows long_steps (resolve_long_steps)
+  std::string source;  // the file it came from, for messages and the summary
+  // axis.integrator.long_steps: the value for a run with a controller in the loop
+  // (takes_long_steps(*this, true)); run_open_loop asks again.
+  plant::AxisParams axis;
   LongStepsChoice long_steps = LongStepsChoice::automatic;
   OpenLoopInput input;
   RunParams run;
@@ -82,9 +86,9 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
 // overrides; what `servopneu serve` runs without a scenario file.
 Scenario default_closed_loop_scenario(const std::vector<std::string>& overrides = {});
 
-// Sets axis.integrator.long_steps from the choice and the kind of run (closed_loop): what
-// loading a scenario does last; call it again after changing either.
-void resolve_long_steps(Scenario& scenario);
+// Whether a run of `scenario` takes the long steps: integrator.long_steps = true or false
+// forces it; auto takes them only when no controller is in the loop.
+bool takes_long_steps(const Scenario& scenario, bool controller_in_loop);
 
 // Volts commanded at time t (piecewise constant; before the first point: closed centre).
 double valve_volts_at(const OpenLoopInput& input, double t_s);

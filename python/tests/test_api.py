@@ -167,8 +167,11 @@ def test_run_batch_refuses_mixed_kinds():
 
 # ---- Twin and Unit --------------------------------------------------------------------
 
-def test_twin_stepped_from_python_equals_the_open_loop_run():
-    s = servopneu.load_scenario(PULSE)
+@pytest.mark.parametrize("long_steps", ["true", "false"])
+def test_twin_stepped_from_python_equals_the_open_loop_run(long_steps):
+    # integrator.long_steps = auto takes the long steps in the open-loop run but not in the
+    # Twin (whose caller may close a loop, docs/twin.md): equal when forced either way.
+    s = servopneu.load_scenario(PULSE, [f"integrator.long_steps={long_steps}"])
     reference = servopneu.run(s).trace
     twin = servopneu.Twin(s)
     volts = reference["valve_cmd_v"]

@@ -1,5 +1,6 @@
-// integrator.long_steps: "auto" (the default) takes the fast mode's long steps in open loop
-// only, so that no closed-loop outcome already recorded changes; true and false force it.
+// integrator.long_steps: "auto" (the default) takes the fast mode's long steps only where no
+// controller closes the loop (an open-loop run), so that no outcome of a run with a
+// controller already recorded changes; true and false force it.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -22,37 +23,41 @@ Scenario load(const std::string& text, const std::vector<std::string>& overrides
   return scenario_from_table("test.toml", toml::parse(text), overrides);
 }
 
-TEST(LongStepsChoice, AutoTakesLongStepsInOpenLoopOnly) {
+TEST(LongStepsChoice, AutoTakesLongStepsOnlyWithoutAControllerInTheLoop) {
   const Scenario open = load(kOpenLoop);
   EXPECT_FALSE(open.closed_loop);
   EXPECT_EQ(open.long_steps, LongStepsChoice::automatic);
-  EXPECT_TRUE(open.axis.integrator.long_steps);
+  EXPECT_TRUE(takes_long_steps(open, false));
+  // What identification, the campaign or the Python Twin build from an open-loop file:
+  // their own controller reads the twin, so the fixed steps.
+  EXPECT_FALSE(takes_long_steps(open, true));
+  EXPECT_FALSE(open.axis.integrator.long_steps);
 
   const Scenario closed = load(kClosedLoop);
   EXPECT_TRUE(closed.closed_loop);
-  EXPECT_EQ(closed.long_steps, LongStepsChoice::automatic);
   EXPECT_FALSE(closed.axis.integrator.long_steps);
-
-  // The built-in closed loop (servopneu serve) is closed loop too.
+  // The built-in closed loop (servopneu serve) too.
   EXPECT_FALSE(default_closed_loop_scenario().axis.integrator.long_steps);
 }
 
 TEST(LongStepsChoice, TrueAndFalseForceItEitherWay) {
   EXPECT_TRUE(load(kClosedLoop, {"integrator.long_steps=true"}).axis.integrator.long_steps);
-  EXPECT_FALSE(load(kOpenLoop, {"integrator.long_steps=false"}).axis.integrator.long_steps);
+  EXPECT_TRUE(load(kOpenLoop, {"integrator.long_steps=true"}).axis.integrator.long_steps);
   EXPECT_TRUE(
       default_closed_loop_scenario({"integrator.long_steps=true"}).axis.integrator.long_steps);
-  EXPECT_TRUE(load(kOpenLoop, {"integrator.long_steps=auto"}).axis.integrator.long_steps);
-  EXPECT_FALSE(load(kClosedLoop, {"integrator.long_steps=auto"}).axis.integrator.long_steps);
+  const Scenario off = load(kOpenLoop, {"integrator.long_steps=false"});
+  EXPECT_FALSE(takes_long_steps(off, false));
+  EXPECT_FALSE(off.axis.integrator.long_steps);
+  EXPECT_TRUE(takes_long_steps(load(kOpenLoop, {"integrator.long_steps=auto"}), false));
 }
 
 TEST(LongStepsChoice, FileTakesTomlBooleansAndTheWordAuto) {
   EXPECT_TRUE(load(std::string(kClosedLoop) + "[integrator]\nlong_steps = true\n")
                   .axis.integrator.long_steps);
-  EXPECT_FALSE(load(std::string(kOpenLoop) + "[integrator]\nlong_steps = false\n")
-                   .axis.integrator.long_steps);
-  EXPECT_TRUE(load(std::string(kOpenLoop) + "[integrator]\nlong_steps = \"auto\"\n")
-                  .axis.integrator.long_steps);
+  EXPECT_FALSE(
+      takes_long_steps(load(std::string(kOpenLoop) + "[integrator]\nlong_steps = false\n"), false));
+  EXPECT_TRUE(takes_long_steps(
+      load(std::string(kOpenLoop) + "[integrator]\nlong_steps = \"auto\"\n"), false));
   try {
     load(std::string(kOpenLoop) + "[integrator]\nlong_steps = \"sometimes\"\n");
     FAIL() << "an unknown choice was accepted";
@@ -79,6 +84,12 @@ TEST(LongStepsChoice, SummaryReportsTheStepsTakenInEachKindOfRun) {
   const RunResult closed = run_scenario(load(kClosedLoop));
   EXPECT_FALSE(closed.summary["run"]["long_steps"].get<bool>());
   EXPECT_EQ(closed.summary["run"]["long_steps_taken"].get<long>(), 0);
+
+  const RunResult forced_off = run_scenario(load(kOpenLoop, {"integrator.long_steps=false"}));
+  EXPECT_FALSE(forced_off.summary["run"]["long_steps"].get<bool>());
+  EXPECT_EQ(forced_off.summary["run"]["long_steps_taken"].get<long>(), 0);
+  const RunResult forced_on = run_scenario(load(kClosedLoop, {"integrator.long_steps=true"}));
+  EXPECT_TRUE(forced_on.summary["run"]["long_steps"].get<bool>());
 }
 
 }  // namespace

@@ -79,5 +79,33 @@ TEST_F(TraceFileTest, AnUncommittedTraceLeavesNothing) {
   EXPECT_TRUE(fs::is_empty(dir_));
 }
 
+// servopneu run syncs the trace and the summary first and renames them into place last:
+// a synced file is complete on disk but not yet at its path, and one that is never
+// published (an error in the other file) leaves the earlier result as it was.
+TEST_F(TraceFileTest, ASyncedTraceAppearsWholeOnlyWhenPublished) {
+  const fs::path path = dir_ / "trace.csv";
+  std::ofstream(path) << "earlier result\n";
+  Trace expected({"t_s", "x_m"});
+  {
+    TraceFile trace(path.string(), {"t_s", "x_m"});
+    for (int i = 0; i < 20'000; ++i) trace.add_row({i * 0.002, 0.1 + i * 1e-7});
+    trace.sync();
+    EXPECT_EQ(read(path), "earlier result\n");
+  }
+  EXPECT_EQ(read(path), "earlier result\n");
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()), 1);
+
+  TraceFile trace(path.string(), {"t_s", "x_m"});
+  for (int i = 0; i < 20'000; ++i) {
+    trace.add_row({i * 0.002, 0.1 + i * 1e-7});
+    expected.add_row({i * 0.002, 0.1 + i * 1e-7});
+  }
+  trace.sync();
+  EXPECT_EQ(read(path), "earlier result\n");
+  trace.publish();
+  EXPECT_TRUE(read(path) == expected.to_csv()) << "the published trace is not the whole trace";
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()), 1);
+}
+
 }  // namespace
 }  // namespace servopneu::sim
