@@ -84,9 +84,12 @@ KeyValue convert(const KeySpec& key, const toml::node& node, const std::string& 
       break;
     }
     case KeyType::choice: {
+      // A choice that includes "true" and "false" (integrator.long_steps: auto, true,
+      // false) also takes TOML's booleans, so `long_steps = true` reads as before.
+      const auto* b = node.as_boolean();
       const auto* s = node.as_string();
-      if (!s) fail(where, key, shown, "wrong type");
-      v.text = s->get();
+      if (!s && !b) fail(where, key, shown, "wrong type");
+      v.text = s ? s->get() : (b->get() ? "true" : "false");
       if (std::find(key.choices.begin(), key.choices.end(), v.text) == key.choices.end())
         fail(where, key, shown, "unknown choice");
       break;
@@ -289,6 +292,7 @@ Scenario scenario_from_table(const std::string& source, const toml::table& root,
   derive_axis_dependent_defaults(scenario, given);
   check_consistency(scenario, given);
   scenario.axis.sensor.seed = scenario.run.seed;
+  scenario.axis.integrator.long_steps = takes_long_steps(scenario, true);
   return scenario;
 }
 
@@ -301,6 +305,18 @@ Scenario default_closed_loop_scenario(const std::vector<std::string>& overrides)
   Scenario scenario = scenario_from_table("(built-in defaults)", toml::table{}, overrides);
   scenario.closed_loop = true;
   return scenario;
+}
+
+bool takes_long_steps(const Scenario& scenario, bool controller_in_loop) {
+  switch (scenario.long_steps) {
+    case LongStepsChoice::on:
+      return true;
+    case LongStepsChoice::off:
+      return false;
+    case LongStepsChoice::automatic:
+      break;
+  }
+  return !controller_in_loop;
 }
 
 double valve_volts_at(const OpenLoopInput& input, double t_s) {

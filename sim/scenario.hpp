@@ -6,8 +6,8 @@
 #include <utility>
 #include <vector>
 
-#include "firmware/unit/plc/plc_objects.hpp"
 #include "firmware/unit/parameters/unit_parameters.hpp"
+#include "firmware/unit/plc/plc_objects.hpp"
 #include "plant/axis_params.hpp"
 
 namespace servopneu::sim {
@@ -54,16 +54,27 @@ struct ControllerSpec {
   bool commission = false;
 };
 
+// integrator.long_steps: the fast mode's long steps (docs/twin.md) on, off, or chosen by the
+// kind of run. automatic: on only where no controller closes the loop (an open-loop run's
+// valve schedule), where they stay below 1 um of the reference integrator and make a run
+// several times faster; off wherever a controller reads the twin (the unit's closed loop,
+// identification, the campaign, serve, the Python Twin and Unit), where any change of the
+// twin, however small, can flip a recorded outcome (a settled count, a sweep verdict).
+enum class LongStepsChoice { automatic, on, off };
+
 struct Scenario {
   std::string source;  // the file it came from, for messages and the summary
+  // axis.integrator.long_steps: the value for a run with a controller in the loop
+  // (takes_long_steps(*this, true)); run_open_loop asks again.
   plant::AxisParams axis;
+  LongStepsChoice long_steps = LongStepsChoice::automatic;
   OpenLoopInput input;
   RunParams run;
   // A closed-loop run has a [controller] or [demand] section.
   bool closed_loop = false;
   ControllerSpec controller;
   DemandSpec demand;
-  double settling_band_m = 0;  // 0 = max(0.01 mm, one sensor count)
+  double settling_band_m = 0;   // 0 = max(0.01 mm, one sensor count)
   double payload_told_kg = -1;  // payload the unit's nominal model is given; < 0: axis.payload_kg
 };
 
@@ -74,6 +85,10 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
 // The built-in closed-loop scenario (the dsnu25 lab axis, the unit's default law), with
 // overrides; what `servopneu serve` runs without a scenario file.
 Scenario default_closed_loop_scenario(const std::vector<std::string>& overrides = {});
+
+// Whether a run of `scenario` takes the long steps: integrator.long_steps = true or false
+// forces it; auto takes them only when no controller is in the loop.
+bool takes_long_steps(const Scenario& scenario, bool controller_in_loop);
 
 // Volts commanded at time t (piecewise constant; before the first point: closed centre).
 double valve_volts_at(const OpenLoopInput& input, double t_s);
