@@ -102,6 +102,21 @@ struct CommissioningConfig {
   Real fit_time_s = Real(0.12);
   Real fit_detect_m = Real(0.3e-3);
   Real fit_start_fraction = Real(0.5);
+  // A slow air spring (a heavy axis) rings through less than fit_min_phase_rad of its
+  // oscillation in fit_time_s: the transient's curvature is then hardly seen and the fit
+  // scatters by 10-25 %. Where the fit over fit_time_s gives w_n fit_time_s below it, the
+  // drive goes on up to fit_long_travel_m or fit_long_time_s and the longer fit is used
+  // (0: never). A long drive on a light axis reads its flows' slow settling as the air
+  // spring: only the slow ones get it.
+  Real fit_min_phase_rad = Real(3.6);
+  Real fit_long_travel_m = Real(0.03);
+  Real fit_long_time_s = Real(0.25);
+  // Without pressure sensors: a position whose driven fit's damping rate (c/M + lambda,
+  // the same axis everywhere) is below fit_damping_ratio_min times the median of the
+  // three missed the transient (a light axis whose seals damp it within a few ticks);
+  // its frequency is then the others' scaled by the data sheet's air spring along the
+  // stroke (0: never).
+  Real fit_damping_ratio_min = Real(0.65);
   // Each response's start is approached from this far short of it (its own direction).
   Real response_approach_m = Real(0.005);
   Real spool_close_s = Real(0.006);
@@ -126,7 +141,10 @@ constexpr bool valid(const CommissioningConfig<Real>& c) {
          c.burst_s > Real(0) && c.burst_max_s >= c.burst_s && c.burst_min_travel_m >= Real(0) &&
          c.positioning_speed_m_s > Real(0) && c.positioning_boost_per_s >= Real(0) &&
          c.fit_speed_m_s > Real(0) && c.fit_travel_m > Real(0) && c.fit_time_s > Real(0) &&
-         c.response_approach_m >= Real(0) && c.timeout_s > Real(0);
+         c.fit_min_phase_rad >= Real(0) && c.fit_long_travel_m >= c.fit_travel_m &&
+         c.fit_long_time_s >= c.fit_time_s && c.fit_damping_ratio_min >= Real(0) &&
+         c.fit_damping_ratio_min < Real(1) && c.response_approach_m >= Real(0) &&
+         c.timeout_s > Real(0);
 }
 
 template <typename Real = float>
@@ -827,6 +845,7 @@ class Commissioning {
         pb_rest_ = pb_;
         driven_.reset();
         coast_.reset();
+        long_fit_ = false;
         coast_pa_sum_ = coast_pb_sum_ = coast_x_sum_ = 0;
         sub_ = 2;
         sub_time_s_ = 0;
@@ -841,14 +860,24 @@ class Commissioning {
         sub_ = 3;
         sub_time_s_ = 0;
         [[fallthrough]];
-      case 3:
+      case 3: {
         sub_time_s_ += dt_;
         driven_.add(x_, force_, has_p_, dt_);
-        if (std::fabs(x_ - x_fit_start_) < cfg_.fit_travel_m && sub_time_s_ < cfg_.fit_time_s)
+        const Real travel = std::fabs(x_ - x_fit_start_);
+        if (!long_fit_) {
+          if (travel < cfg_.fit_travel_m && sub_time_s_ < cfg_.fit_time_s) return pulse_command_;
+          // The window's end: a slow air spring gets the longer window (fit_min_phase_rad).
+          Real w2 = 0;
+          long_fit_ = cfg_.fit_min_phase_rad > 0 && driven_.natural_frequency_squared(w2) &&
+                      std::sqrt(w2) * sub_time_s_ < cfg_.fit_min_phase_rad;
+          if (long_fit_) return pulse_command_;
+        } else if (travel < cfg_.fit_long_travel_m && sub_time_s_ < cfg_.fit_long_time_s) {
           return pulse_command_;
+        }
         sub_ = 4;
         sub_time_s_ = 0;
         return 0;
+      }
       case 4: {  // coasting; the spool needs a few ms to close
         sub_time_s_ += dt_;
         if (sub_time_s_ < cfg_.spool_close_s) return 0;
@@ -886,6 +915,8 @@ class Commissioning {
     // samples long); with them w_n = sqrt(K/M) once the mass is known (finish()).
     Real w2 = 0;
     if (driven_.natural_frequency_squared(w2)) p.natural_frequency_rad_s = std::sqrt(w2);
+    Real rate = 0;
+    damping_rate_[point_] = driven_.damping_rate_per_s(rate) ? rate : Real(0);
     if (has_p_) {
       Real k = 0;
       if (coast_.stiffness_n_per_m(k)) p.stiffness_n_per_m = k * rest_pressure_ratio();
@@ -937,9 +968,42 @@ class Commissioning {
     return 1;
   }
 
+  // Without pressure sensors: a position whose damping rate is far below the others'
+  // missed the transient (fit_damping_ratio_min); its frequency becomes the mean of the
+  // others' over the data sheet's air spring there (sqrt of the model's stiffness; the
+  // rest pressures' level is unknown, the shape along the stroke is the geometry's).
+  void replace_missed_transients() {
+    if (has_p_ || !(cfg_.fit_damping_ratio_min > 0)) return;
+    Figures& f = result_.figures;
+    Real median = 0;
+    if (median_of_positive(damping_rate_, median) == 0) return;
+    bool missed[kPoints] = {};
+    Real scale_sum = 0;
+    int good = 0;
+    for (int i = 0; i < kPoints; ++i) {
+      const Real shape = air_spring_shape(f.frequency[i].position_m);
+      missed[i] = damping_rate_[i] < cfg_.fit_damping_ratio_min * median;
+      if (!missed[i] && f.frequency[i].natural_frequency_rad_s > 0 && shape > 0) {
+        scale_sum += f.frequency[i].natural_frequency_rad_s / shape;
+        ++good;
+      }
+    }
+    if (good == 0) return;
+    for (int i = 0; i < kPoints; ++i)
+      if (missed[i])
+        f.frequency[i].natural_frequency_rad_s =
+            scale_sum / static_cast<Real>(good) * air_spring_shape(f.frequency[i].position_m);
+  }
+
+  Real air_spring_shape(Real position_m) const {
+    const Real k = control::operating_point(cfg_.nominal, position_m).stiffness_n_per_m;
+    return k > 0 ? std::sqrt(k) : Real(0);
+  }
+
   void finish() {
     Figures& f = result_.figures;
     const auto& nominal = cfg_.nominal;
+    replace_missed_transients();
     // With pressures: the mass of the driven fits, w_n from the measured stiffness.
     // Without: the mass that makes the model's stiffness ring at the measured frequency.
     // A point without a fit stays 0 (not identified); so does the mass without any, and
@@ -1060,6 +1124,8 @@ class Commissioning {
   Real coast_pa_sum_ = 0, coast_pb_sum_ = 0, coast_x_sum_ = 0;
   Real pa_rest_ = 0, pb_rest_ = 0;  // at the response's start
   Real response_mass_kg_[kPoints] = {};
+  Real damping_rate_[kPoints] = {};  // the driven fits' c/M + lambda (1/s)
+  bool long_fit_ = false;            // this response's drive runs the longer window
 };
 
 }  // namespace servopneu::fw::commissioning

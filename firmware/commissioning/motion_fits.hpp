@@ -84,6 +84,16 @@ class DrivenFit {
     w2 = -p[3] / (S::kTimeScaleS * S::kTimeScaleS);
     return w2 > 0;
   }
+  // The I(y) coefficient of the motion fit, c/M + lambda (1/s): the seals' damping per
+  // mass and the flow's pressure dependence, both properties of the axis that change
+  // little along the stroke. A fit that missed the transient reads it far too low.
+  bool damping_rate_per_s(Real& rate) const {
+    using S = MotionIntegrals<Real>;
+    Real p[5];
+    if (!motion_.solve(p)) return false;
+    rate = -p[4] / S::kTimeScaleS;
+    return true;
+  }
   bool mass_kg(Real& m) const {
     using S = MotionIntegrals<Real>;
     Real p[4];

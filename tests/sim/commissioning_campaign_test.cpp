@@ -7,10 +7,12 @@
 #include <algorithm>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <set>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sim/campaign.hpp"
@@ -237,6 +239,34 @@ TEST(CommissioningCampaign, SwappedTubingOnLightVerticalTwinsMovesLessThan2mm) {
         << "twin " << index << ": " << fw::commissioning::error_text(out.result.error);
     const double largest = max_move_m(trace);
     EXPECT_LT(largest, 1.5e-3) << "twin " << index;
+  }
+}
+
+// Without pressure sensors the natural frequency comes from the driven transient alone
+// (docs/commissioning.md, "December 23, fourth round"). Twins of the documented campaigns
+// that missed 10 % at one position with the fixed 0.12 s window and no check of the fits:
+// seed 1 twins 5, 6, 13 and seed 2 twin 29 (0.28-0.66 kg: the seals damp the air spring
+// within a few ticks, the fit towards the cap read -21 to -56 %; its damping rate c/M +
+// lambda far below the other positions' now marks it, and the others' frequency scaled by
+// the data sheet's air spring replaces it), seed 1 twin 49 and seed 2 twins 26 and 41
+// (7-10 kg: the fixed window saw less than a fifth of a period and scattered by +-24 %;
+// they now get the longer window). Each within 10 % at all three positions.
+TEST(CommissioningCampaign, NaturalFrequencyWithoutPressureSensorsOnLightAndHeavyTwins) {
+  const std::string scenario =
+      std::string(SERVOPNEU_SOURCE_DIR) + "/scenarios/commissioning/campaign_twin.toml";
+  const std::pair<std::uint64_t, std::size_t> twins[] = {{1, 5},  {1, 6},  {1, 13}, {2, 29},
+                                                         {1, 49}, {2, 26}, {2, 41}};
+  for (const auto& [seed, index] : twins) {
+    const TwinDraw draw = draw_twin(seed, index);
+    ASSERT_FALSE(draw.pressure_sensors) << "seed " << seed << " twin " << index;
+    Trace trace(identify_columns());
+    const IdentifyOutcome out = run_identify(load_scenario(scenario, draw.overrides()), trace);
+    ASSERT_EQ(out.result.status, fw::commissioning::CommissioningStatus::done)
+        << "seed " << seed << " twin " << index;
+    for (const auto& p : out.identified["figures"]["natural_frequency"])
+      EXPECT_LT(std::fabs(p["relative_error"].get<double>()), 0.1)
+          << "seed " << seed << " twin " << index << " at " << p["position_m"] << ": "
+          << p["identified"] << " rad/s against " << p["true"];
   }
 }
 
