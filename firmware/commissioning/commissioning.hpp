@@ -14,8 +14,10 @@
 //      over each run's speeding up and timed stretch: Coulomb and viscous friction), a full-command
 //      burst at mid-stroke (maximum acceleration and deceleration), and driven responses at three
 //      positions (each start approached in the response's own direction; a constant command
-//      from rest: the air-spring natural frequency from the transient
-//      after the breakaway; with pressures the stiffness and the moving mass from the pressure
+//      from rest: the air-spring natural frequency from the transient after the breakaway,
+//      over a longer drive on a slow air spring, at half the speed without pressure
+//      sensors, a position whose fit missed the transient taking the others' scaled along
+//      the stroke; with pressures the stiffness and the moving mass from the pressure
 //      force);
 //   4. the result: the figures and the nominal model with the identified fields replaced.
 // Near the soft limits the speed towards them is held low; leaving them ends the routine
@@ -98,6 +100,12 @@ struct CommissioningConfig {
   Real burst_damp_speed_m_s = Real(0.02);
   // The driven responses: a steady speed, fitted over fit_travel_m or fit_time_s.
   Real fit_speed_m_s = Real(0.12);
+  // Without pressure sensors the frequency is the driven transient's alone, and the flow's
+  // pressure dependence (lambda, about proportional to the valve's opening) adds
+  // lambda c/M to the air spring's K/M: the slower drive opens the valve about half as
+  // far and leaves the chambers nearer their rest state (the high-friction dgpl25 twins
+  // read +10 to +25 % at 0.12 m/s, within 8 % at 0.06 m/s).
+  Real fit_speed_without_pressures_m_s = Real(0.06);
   Real fit_travel_m = Real(0.015);
   Real fit_time_s = Real(0.12);
   Real fit_detect_m = Real(0.3e-3);
@@ -115,8 +123,9 @@ struct CommissioningConfig {
   // the same axis everywhere) is below fit_damping_ratio_min times the median of the
   // three missed the transient (a light axis whose seals damp it within a few ticks);
   // its frequency is then the others' scaled by the data sheet's air spring along the
-  // stroke (0: never).
-  Real fit_damping_ratio_min = Real(0.65);
+  // stroke (0: never). On the campaign's light twins the missed fit reads 0.2-0.8 times
+  // the median, the others 0.9-1.1 (0.65 left seed 1's twin 5 at 0.79 unreplaced).
+  Real fit_damping_ratio_min = Real(0.85);
   // Each response's start is approached from this far short of it (its own direction).
   Real response_approach_m = Real(0.005);
   Real spool_close_s = Real(0.006);
@@ -140,11 +149,11 @@ constexpr bool valid(const CommissioningConfig<Real>& c) {
          c.brake_command <= Real(1) && c.burst_command > Real(0) && c.burst_command <= Real(1) &&
          c.burst_s > Real(0) && c.burst_max_s >= c.burst_s && c.burst_min_travel_m >= Real(0) &&
          c.positioning_speed_m_s > Real(0) && c.positioning_boost_per_s >= Real(0) &&
-         c.fit_speed_m_s > Real(0) && c.fit_travel_m > Real(0) && c.fit_time_s > Real(0) &&
-         c.fit_min_phase_rad >= Real(0) && c.fit_long_travel_m >= c.fit_travel_m &&
-         c.fit_long_time_s >= c.fit_time_s && c.fit_damping_ratio_min >= Real(0) &&
-         c.fit_damping_ratio_min < Real(1) && c.response_approach_m >= Real(0) &&
-         c.timeout_s > Real(0);
+         c.fit_speed_m_s > Real(0) && c.fit_speed_without_pressures_m_s > Real(0) &&
+         c.fit_travel_m > Real(0) && c.fit_time_s > Real(0) && c.fit_min_phase_rad >= Real(0) &&
+         c.fit_long_travel_m >= c.fit_travel_m && c.fit_long_time_s >= c.fit_time_s &&
+         c.fit_damping_ratio_min >= Real(0) && c.fit_damping_ratio_min < Real(1) &&
+         c.response_approach_m >= Real(0) && c.timeout_s > Real(0);
 }
 
 template <typename Real = float>
@@ -839,7 +848,7 @@ class Commissioning {
       }
       case 1:
         if (!position_to(start_m, u)) return u;
-        pulse_command_ = command_for_speed(dir * cfg_.fit_speed_m_s);
+        pulse_command_ = command_for_speed(dir * fit_speed_m_s());
         x_fit_start_ = x_;
         pa_rest_ = pa_;
         pb_rest_ = pb_;
@@ -855,7 +864,7 @@ class Commissioning {
         // damping would read as extra mass: the fit starts once the piston slides at
         // fit_start_fraction of the speed.
         if (std::fabs(x_ - x_fit_start_) < cfg_.fit_detect_m ||
-            dir * v_ < cfg_.fit_start_fraction * cfg_.fit_speed_m_s)
+            dir * v_ < cfg_.fit_start_fraction * fit_speed_m_s())
           return pulse_command_;
         sub_ = 3;
         sub_time_s_ = 0;
@@ -906,6 +915,10 @@ class Commissioning {
         enter(Phase::response);
         return 0;
     }
+  }
+
+  Real fit_speed_m_s() const {
+    return has_p_ ? cfg_.fit_speed_m_s : cfg_.fit_speed_without_pressures_m_s;
   }
 
   void finish_point(Real position_m) {

@@ -154,9 +154,10 @@ TEST(CommissioningCampaign, FaultsDetectedOnAFewTwinsWithin2mm) {
 // it (largest move 0.80 mm; with the slow ramp before: 6.3 mm here, 37 mm on the 50).
 // Identification: 12 of 12 commissioned (11 before December 23: twin 10's burst ended in
 // the cap end), the overlap within 20 % on 11, the velocity gain within 15 % of the twin's
-// steady speed per command on 10; w_n (6 here since each response's start is approached
-// in its own direction, 5 before; against the twin's air spring at rest: 1 against the
-// mid-pressure figure) and the mass with pressures (1) do not fall below what was measured.
+// steady speed per command on 10; w_n (12 here since the fourth round of December 23, 6
+// before it, 5 before each response's start was approached in its own direction; against
+// the twin's air spring at rest: 1 against the mid-pressure figure) and the mass with
+// pressures (1) do not fall below what was measured.
 TEST(CommissioningCampaign, FirstTwelveOfTheDocumentedCampaignAtTheMeasuredLevels) {
   CampaignOptions o = small_campaign(12, true);
   o.seed = 1;
@@ -189,7 +190,7 @@ TEST(CommissioningCampaign, FirstTwelveOfTheDocumentedCampaignAtTheMeasuredLevel
               within("mass within 20 % (pressure"));
   EXPECT_GE(within("overlap"), 11u);
   EXPECT_GE(within("velocity gain"), 10u);
-  EXPECT_GE(within("natural frequency"), 6u);
+  EXPECT_GE(within("natural frequency"), 12u);
   EXPECT_GE(within("mass within 20 % (pressure"), 1u);
 }
 
@@ -250,12 +251,16 @@ TEST(CommissioningCampaign, SwappedTubingOnLightVerticalTwinsMovesLessThan2mm) {
 // lambda far below the other positions' now marks it, and the others' frequency scaled by
 // the data sheet's air spring replaces it), seed 1 twin 49 and seed 2 twins 26 and 41
 // (7-10 kg: the fixed window saw less than a fifth of a period and scattered by +-24 %;
-// they now get the longer window). Each within 10 % at all three positions.
+// they now get the longer window), and seed 1 twins 7, 26, 30 and 37 (dgpl25 and a dsnu25
+// with high seal friction: +10 to +41 % at 0.12 m/s, where the flow's pressure dependence
+// adds lambda c/M to K/M; the drive without pressure sensors is now at 0.06 m/s). Each
+// within 10 % at all three positions.
 TEST(CommissioningCampaign, NaturalFrequencyWithoutPressureSensorsOnLightAndHeavyTwins) {
   const std::string scenario =
       std::string(SERVOPNEU_SOURCE_DIR) + "/scenarios/commissioning/campaign_twin.toml";
   const std::pair<std::uint64_t, std::size_t> twins[] = {{1, 5},  {1, 6},  {1, 13}, {2, 29},
-                                                         {1, 49}, {2, 26}, {2, 41}};
+                                                         {1, 49}, {2, 26}, {2, 41}, {1, 7},
+                                                         {1, 26}, {1, 30}, {1, 37}};
   for (const auto& [seed, index] : twins) {
     const TwinDraw draw = draw_twin(seed, index);
     ASSERT_FALSE(draw.pressure_sensors) << "seed " << seed << " twin " << index;
