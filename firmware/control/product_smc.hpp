@@ -11,7 +11,10 @@
 //   u_ff     = (y_d' + jerk_gain*y_d''') / K_v                  feed-forward of the profile
 //   u_smc    = (k_s*s)/K_v + damping_gain*e''                   reaching (linear layer) and
 //                                                               air-spring damping
-//   u        = dead_zone_compensate(u_ff + u_smc + creep)       overlap compensation
+//   u        = dead_zone_compensate(r * (u_ff + u_smc + creep))   overlap compensation, r the
+//                                                               per-direction flow gain from
+//                                                               the chamber pressures
+//                                                               (smc_flow_gain.hpp, off: 1)
 //   hold     : u = 0 on the target count                        smc_endgame.hpp
 //              after taking back the force built up at rest    smc_hold_relief.hpp
 //
@@ -30,6 +33,7 @@
 #include "firmware/control/smc_braking.hpp"
 #include "firmware/control/smc_endgame.hpp"
 #include "firmware/control/smc_fine_pulse.hpp"
+#include "firmware/control/smc_flow_gain.hpp"
 #include "firmware/control/smc_hold_relief.hpp"
 #include "firmware/control/smc_schedule.hpp"
 #include "firmware/estimation/alpha_beta_gamma.hpp"
@@ -45,6 +49,7 @@ struct ProductSmcParams {
   FinePulseParams<Real> fine{};
   HoldReliefParams<Real> relief{};
   AimParams<Real> aim{};
+  FlowGainParams<Real> flow_gain{};
   // Off by default: on the quick grid the velocity and friction feed-forward from the
   // nominal model made the piston overshoot (docs/control.md, ablation).
   bool feedforward = false;
@@ -78,10 +83,10 @@ struct ProductSmcParams {
 template <typename Real>
 constexpr bool valid(const ProductSmcParams<Real>& p) {
   return valid(p.model) && valid(p.schedule) && valid(p.endgame) && valid(p.braking) &&
-         valid(p.fine) && valid(p.relief) && valid(p.aim) && p.reaching_gain >= Real(0) &&
-         p.reaching_gain < Real(1e3) && p.approach_speed_m_s > Real(0) &&
-         p.approach_speed_m_s < Real(100) && p.filter_theta >= Real(0) &&
-         p.filter_theta <= Real(0.999) && p.overlap_scale >= Real(0) &&
+         valid(p.fine) && valid(p.relief) && valid(p.aim) && valid(p.flow_gain) &&
+         p.reaching_gain >= Real(0) && p.reaching_gain < Real(1e3) &&
+         p.approach_speed_m_s > Real(0) && p.approach_speed_m_s < Real(100) &&
+         p.filter_theta >= Real(0) && p.filter_theta <= Real(0.999) && p.overlap_scale >= Real(0) &&
          p.overlap_scale <= Real(2) && p.overlap_band >= Real(0) && p.overlap_band < Real(1) &&
          p.u_max > Real(0) && p.u_max <= Real(1) && p.friction_speed_m_s > Real(0) &&
          p.friction_speed_m_s < Real(10) && p.reaching_bandwidth_rad_s >= Real(0) &&
@@ -97,6 +102,7 @@ struct ProductSmcSignals {
   Real u_ff = 0;
   Real u_smc = 0;
   Real creep = 0;
+  Real flow_scale = 1;  // smc_flow_gain.hpp: factor on the command this tick
   bool holding = false;
   bool fine = false;       // the pulse fine positioning owns the valve
   bool relieving = false;  // the hold relief (smc_hold_relief.hpp) owns the valve
@@ -198,14 +204,14 @@ class ProductSmc {
     if (sig_.holding) {
       const bool moving = std::fabs(x.v_m_s) > p.endgame.rest_speed_m_s;
       if (p.hold_brake_gain > Real(0) && moving) {
-        const Real u = -p.hold_brake_gain * x.v_m_s * g.u_per_m_s;
+        const Real u = with_flow_gain(-p.hold_brake_gain * x.v_m_s * g.u_per_m_s, x.y_m, in);
         const Real overlap = p.overlap_scale * p.model.valve_overlap;
         return valve_command(dead_zone_compensate(u, overlap, p.overlap_band), p.u_max);
       }
       return hold_command(in.dt_s);
     }
 
-    const Real u = sig_.u_ff + sig_.u_smc + sig_.creep;
+    const Real u = with_flow_gain(sig_.u_ff + sig_.u_smc + sig_.creep, x.y_m, in);
     const Real overlap = p.overlap_scale * p.model.valve_overlap;
     return track(valve_command(dead_zone_compensate(u, overlap, p.overlap_band), p.u_max), x.v_m_s,
                  in.dt_s);
@@ -221,6 +227,14 @@ class ProductSmc {
     sig_.relieving = r != Real(0);
     if (!sig_.relieving) return Real(0);
     return valve_command(r + params_.model.valve_overlap * sign(r), params_.u_max);
+  }
+
+  // The command for the nominal axis, rescaled to the speed the valve gives in its
+  // direction at the measured chamber pressures (smc_flow_gain.hpp; 1 without them).
+  Real with_flow_gain(Real u, Real y_m, const ControlInput<Real>& in) {
+    sig_.flow_scale = flow_gain_scale(params_.flow_gain, params_.model, y_m, in.has_pressures,
+                                      in.pa_pa, in.pb_pa, u);
+    return u * sig_.flow_scale;
   }
 
   // Outside the hold every command sent is counted by the relief while the piston rests.

@@ -126,6 +126,13 @@ inline constexpr dictionary::Row<ProductSmcParams<Real>> kProductSmcRows[] = {
                   "reaches it (0 = off)"),
     SERVOPNEU_ROW(ProductSmcParams<Real>, 122, "product_smc.aim.rest_time", "s", f32, 0, 10,
                   aim.rest_s, "at rest this long after the profile, the line aims at the target"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 124, "product_smc.flow_gain.enabled", "0/1", i32, 0, 1,
+                  flow_gain.enabled,
+                  "scale the command by the valve's speed gain in its direction at the measured "
+                  "chamber pressures (needs pressure sensors)"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 126, "product_smc.flow_gain.max_ratio", "-", f32, 1, 100,
+                  flow_gain.max_ratio,
+                  "bound of the per-direction flow gain correction either way"),
 };
 
 }  // namespace servopneu::fw::control

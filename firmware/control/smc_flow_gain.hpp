@@ -1,0 +1,101 @@
+#pragma once
+// Per-direction flow gain from the chamber pressures (product law, product_smc.hpp): the
+// command the law computes for the nominal axis, rescaled by how much speed the valve
+// really gives per unit command in the direction it is sent, at the pressures the
+// chambers are at.
+//
+// Why: the schedule (smc_schedule.hpp) linearizes at the mean pressure in both chambers,
+// which is where a closed-centre valve holds a light load. Under a spring load (2 kN/m,
+// 140 N at 30 mm from the spring's rest) the chambers sit at strongly different pressures:
+// at 30 mm on the dsnu25 at 4 bar, A at 1.3 bar and B at 4.7 bar absolute (docs/control.md,
+// "Spring loads"). A command towards +x then fills A from near atmosphere (choked) and
+// exhausts B from near supply (choked): several times the nominal force rate, so the
+// assisted move lurches and overshoots. A command towards -x fills B, already within
+// 0.3 bar of supply, and exhausts A from 1.3 bar: a fraction of the nominal, so the move
+// against the spring crawls and ends short. With the pressures measured, the force rate of
+// each direction is the model's ISO 6358 flows at those pressures:
+//   +u: K_q+ = n R T (qm(p_s -> p_a) A_a/V_a + qm(p_b -> p_atm) A_b/V_b)
+//   -u: K_q- = n R T (qm(p_s -> p_b) A_b/V_b + qm(p_a -> p_atm) A_a/V_a)
+// and the air-spring stiffness K = n (p_a A_a^2/V_a + p_b A_b^2/V_b). The command is
+// scaled by K_v(nominal)/K_v(direction), K_v = K_q/K, bounded to [1/max_ratio, max_ratio]
+// (a pressure reading at a port that the flow function calls closed, p_a = p_s, must not
+// ask for an unbounded command). Needs the pressure sensors (has_pressures); without them
+// the scale is 1 and the law is the one without this part.
+#include <cmath>
+
+#include "firmware/control/pneumatic_axis_model.hpp"
+
+namespace servopneu::fw::control {
+
+template <typename Real = float>
+struct FlowGainParams {
+  bool enabled = false;      // off: the law as without pressure sensors
+  Real max_ratio = Real(4);  // bound of the correction either way, -
+};
+
+template <typename Real>
+constexpr bool valid(const FlowGainParams<Real>& p) {
+  return p.max_ratio >= Real(1) && p.max_ratio <= Real(100);
+}
+
+template <typename Real = float>
+struct DirectionalSpeedGain {
+  Real plus_m_s = 0;   // K_v for a command towards +x (fills A, exhausts B)
+  Real minus_m_s = 0;  // K_v for a command towards -x (fills B, exhausts A)
+};
+
+// The speed per unit command (beyond the overlap) in each direction at the measured
+// absolute chamber pressures, piston at y_m (clamped into the stroke).
+template <typename Real>
+DirectionalSpeedGain<Real> directional_speed_gain(const PneumaticAxisModel<Real>& m, Real y_m,
+                                                  Real pa_pa, Real pb_pa) {
+  constexpr Real kPi = Real(3.14159265358979);
+  constexpr Real kGasConstant = Real(287);
+  constexpr Real kReferenceDensity = Real(1.185);  // ISO 6358 rho_0, kg/m^3
+  const Real x = y_m < Real(0) ? Real(0) : (y_m > m.stroke_m ? m.stroke_m : y_m);
+  const Real area_a = kPi * m.bore_m * m.bore_m / Real(4);
+  const Real area_b = m.rod_m > Real(0) ? area_a - kPi * m.rod_m * m.rod_m / Real(4) : area_a;
+  const Real volume_a = m.dead_volume_a_m3 + area_a * x;
+  const Real volume_b = m.dead_volume_b_m3 + area_b * (m.stroke_m - x);
+  // A reading outside [p_atm, p_s] (sensor offset, a supply dip) is taken at the bound.
+  const auto bounded = [&](Real p) {
+    return p < m.atmospheric_pa ? m.atmospheric_pa : (p > m.supply_pa ? m.supply_pa : p);
+  };
+  const Real pa = bounded(pa_pa);
+  const Real pb = bounded(pb_pa);
+  const Real b = m.valve_critical_ratio;
+  const Real scale = m.valve_conductance_m3_per_s_pa * kReferenceDensity;
+  const auto flow = [&](Real p_up, Real p_down) {
+    return scale * p_up * detail::iso6358_flow_function(p_down / p_up, b);
+  };
+  const Real n = m.polytropic_index;
+  const Real rt = kGasConstant * m.temperature_k;
+  const Real stiffness = n * (pa * area_a * area_a / volume_a + pb * area_b * area_b / volume_b);
+  const Real rate_plus =
+      n * rt *
+      (flow(m.supply_pa, pa) * area_a / volume_a + flow(pb, m.atmospheric_pa) * area_b / volume_b);
+  const Real rate_minus =
+      n * rt *
+      (flow(m.supply_pa, pb) * area_b / volume_b + flow(pa, m.atmospheric_pa) * area_a / volume_a);
+  return {rate_plus / stiffness, rate_minus / stiffness};
+}
+
+// The factor on a command u of the law (sign: its direction): K_v(nominal at y)/K_v(that
+// direction at the measured pressures), within [1/max_ratio, max_ratio]; 1 when off, without
+// pressures or for u = 0.
+template <typename Real>
+Real flow_gain_scale(const FlowGainParams<Real>& p, const PneumaticAxisModel<Real>& m, Real y_m,
+                     bool has_pressures, Real pa_pa, Real pb_pa, Real u) {
+  if (!p.enabled || !has_pressures || u == Real(0) || !std::isfinite(pa_pa) ||
+      !std::isfinite(pb_pa))
+    return Real(1);
+  const DirectionalSpeedGain<Real> g = directional_speed_gain(m, y_m, pa_pa, pb_pa);
+  const Real kv = u > Real(0) ? g.plus_m_s : g.minus_m_s;
+  const Real kv_nominal = operating_point(m, y_m).velocity_gain_m_s;
+  const Real lo = Real(1) / p.max_ratio;
+  if (!(kv > Real(0))) return p.max_ratio;  // that port is closed: no flow to be had
+  const Real r = kv_nominal / kv;
+  return r < lo ? lo : (r > p.max_ratio ? p.max_ratio : r);
+}
+
+}  // namespace servopneu::fw::control

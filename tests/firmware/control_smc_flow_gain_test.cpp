@@ -1,0 +1,112 @@
+// The product law's per-direction flow gain from the chamber pressures (smc_flow_gain.hpp).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "firmware/control/pneumatic_axis_model.hpp"
+#include "firmware/control/product_smc.hpp"
+#include "firmware/control/smc_flow_gain.hpp"
+
+namespace {
+
+namespace c = servopneu::fw::control;
+using servopneu::fw::ControlInput;
+
+// The dsnu25 at 4 bar gauge held at 30 mm against a 2 kN/m spring relaxed at 100 mm (140 N
+// towards +x): the chamber pressures the twin settles at (docs/control.md, "Spring loads").
+c::PneumaticAxisModel<float> four_bar() {
+  c::PneumaticAxisModel<float> m;
+  m.supply_pa = 5.013e5f;
+  return m;
+}
+constexpr float kSpringPa = 1.31e5f;
+constexpr float kSpringPb = 4.73e5f;
+
+TEST(ProductSmcFlowGain, AtTheMeanPressureTheTwoDirectionsAverageToTheNominalGain) {
+  const auto m = four_bar();
+  const float mean = (m.supply_pa + m.atmospheric_pa) / 2.0f;
+  for (float y : {0.02f, 0.1f, 0.18f}) {
+    const auto g = c::directional_speed_gain(m, y, mean, mean);
+    const float nominal = c::operating_point(m, y).velocity_gain_m_s;
+    EXPECT_NEAR((g.plus_m_s + g.minus_m_s) / 2.0f, nominal, 1e-3f * nominal) << y;
+  }
+}
+
+TEST(ProductSmcFlowGain, ASpringLoadMakesTheAssistedDirectionFastAndTheOpposedOneSlow) {
+  const auto m = four_bar();
+  const float y = 0.03f;
+  const float nominal = c::operating_point(m, y).velocity_gain_m_s;
+  const auto g = c::directional_speed_gain(m, y, kSpringPa, kSpringPb);
+  // +x fills A from near atmosphere and exhausts B from near supply: both choked.
+  EXPECT_GT(g.plus_m_s, 1.5f * nominal);
+  // -x fills B within 0.3 bar of supply and exhausts A from 1.3 bar.
+  EXPECT_LT(g.minus_m_s, 0.5f * nominal);
+
+  c::FlowGainParams<float> p;
+  p.enabled = true;
+  p.max_ratio = 100.0f;
+  const float up = c::flow_gain_scale(p, m, y, true, kSpringPa, kSpringPb, 0.1f);
+  const float down = c::flow_gain_scale(p, m, y, true, kSpringPa, kSpringPb, -0.1f);
+  EXPECT_NEAR(up, nominal / g.plus_m_s, 1e-4f);
+  EXPECT_NEAR(down, nominal / g.minus_m_s, 1e-3f * down);
+  // Bounded either way.
+  p.max_ratio = 1.5f;
+  EXPECT_FLOAT_EQ(c::flow_gain_scale(p, m, y, true, kSpringPa, kSpringPb, 0.1f), 1.0f / 1.5f);
+  EXPECT_FLOAT_EQ(c::flow_gain_scale(p, m, y, true, kSpringPa, kSpringPb, -0.1f), 1.5f);
+}
+
+TEST(ProductSmcFlowGain, OneWhenOffWithoutPressuresOrWithoutACommand) {
+  const auto m = four_bar();
+  c::FlowGainParams<float> p;
+  EXPECT_FLOAT_EQ(c::flow_gain_scale(p, m, 0.03f, true, kSpringPa, kSpringPb, 0.1f), 1.0f);
+  p.enabled = true;
+  EXPECT_FLOAT_EQ(c::flow_gain_scale(p, m, 0.03f, false, kSpringPa, kSpringPb, 0.1f), 1.0f);
+  EXPECT_FLOAT_EQ(c::flow_gain_scale(p, m, 0.03f, true, kSpringPa, kSpringPb, 0.0f), 1.0f);
+  EXPECT_FLOAT_EQ(c::flow_gain_scale(p, m, 0.03f, true, NAN, kSpringPb, 0.1f), 1.0f);
+  // A chamber read at supply (its filling port closed) asks for the bound, not infinity.
+  const float s = c::flow_gain_scale(p, m, 0.03f, true, m.supply_pa, m.supply_pa, -0.1f);
+  EXPECT_TRUE(std::isfinite(s));
+  EXPECT_LE(s, p.max_ratio);
+  c::FlowGainParams<float> bad;
+  bad.max_ratio = 0.5f;
+  EXPECT_FALSE(c::valid(bad));
+}
+
+// The law's command, beyond the overlap compensation, is the one without the part times the
+// direction's scale.
+TEST(ProductSmc, FlowGainScalesTheCommandByItsDirectionAtTheMeasuredPressures) {
+  for (float target : {0.035f, 0.025f}) {
+    auto run = [&](bool enabled) {
+      c::ProductSmc<float> law;
+      law.params().model = four_bar();
+      law.params().fine.enabled = false;
+      law.params().flow_gain.enabled = enabled;
+      law.params().flow_gain.max_ratio = 4.0f;
+      ControlInput<float> in;
+      in.y_m = 0.03f;
+      in.y_d_m = target;
+      in.e_m = target - in.y_m;
+      in.has_pressures = true;
+      in.pa_pa = kSpringPa;
+      in.pb_pa = kSpringPb;
+      const float u = law.update(in);
+      return std::make_pair(u, law.signals().flow_scale);
+    };
+    const auto [u_off, scale_off] = run(false);
+    const auto [u_on, scale] = run(true);
+    EXPECT_FLOAT_EQ(scale_off, 1.0f);
+    c::ProductSmcParams<float> p;
+    const float overlap = p.overlap_scale * p.model.valve_overlap;
+    const float dir = target > 0.03f ? 1.0f : -1.0f;
+    // Beyond the band where the overlap compensation blends in, with and without the part.
+    ASSERT_GT(std::fabs(u_off) - overlap, p.overlap_band);
+    ASSERT_GT(std::fabs(u_on) - overlap, p.overlap_band);
+    EXPECT_NEAR(u_on - dir * overlap, scale * (u_off - dir * overlap), 1e-5f) << target;
+    if (dir > 0)
+      EXPECT_LT(scale, 0.7f);  // assisted by the spring: less command
+    else
+      EXPECT_GT(scale, 2.0f);  // against the spring: more command
+  }
+}
+
+}  // namespace
