@@ -127,6 +127,7 @@ class ProductSmc {
     fine_engaged_ = false;
     relief_.reset();
     aim_.reset();
+    pressures_.reset();
     was_holding_ = false;
     sig_ = {};
   }
@@ -145,6 +146,7 @@ class ProductSmc {
     fc.theta = p.filter_theta;
     filter_.configure(fc);
     const auto x = filter_.update(y_m, in.dt_s);
+    pressures_.update(p.flow_gain, in.has_pressures, in.pa_pa, in.pb_pa, in.dt_s);
     const bool demand_at_rest = in.y_d_dot_m_s == Real(0) && in.y_d_ddot_m_s2 == Real(0);
     // The line aims past the target until the piston gets there (smc_aim.hpp).
     aim_.update(p.aim, in.y_d_dot_m_s, demand_at_rest, in.e_m - reading_offset_m, x.v_m_s,
@@ -204,14 +206,14 @@ class ProductSmc {
     if (sig_.holding) {
       const bool moving = std::fabs(x.v_m_s) > p.endgame.rest_speed_m_s;
       if (p.hold_brake_gain > Real(0) && moving) {
-        const Real u = with_flow_gain(-p.hold_brake_gain * x.v_m_s * g.u_per_m_s, x.y_m, in);
+        const Real u = with_flow_gain(-p.hold_brake_gain * x.v_m_s * g.u_per_m_s, x.y_m);
         const Real overlap = p.overlap_scale * p.model.valve_overlap;
         return valve_command(dead_zone_compensate(u, overlap, p.overlap_band), p.u_max);
       }
       return hold_command(in.dt_s);
     }
 
-    const Real u = with_flow_gain(sig_.u_ff + sig_.u_smc + sig_.creep, x.y_m, in);
+    const Real u = with_flow_gain(sig_.u_ff + sig_.u_smc + sig_.creep, x.y_m);
     const Real overlap = p.overlap_scale * p.model.valve_overlap;
     return track(valve_command(dead_zone_compensate(u, overlap, p.overlap_band), p.u_max), x.v_m_s,
                  in.dt_s);
@@ -231,9 +233,9 @@ class ProductSmc {
 
   // The command for the nominal axis, rescaled to the speed the valve gives in its
   // direction at the measured chamber pressures (smc_flow_gain.hpp; 1 without them).
-  Real with_flow_gain(Real u, Real y_m, const ControlInput<Real>& in) {
-    sig_.flow_scale = flow_gain_scale(params_.flow_gain, params_.model, y_m, in.has_pressures,
-                                      in.pa_pa, in.pb_pa, u);
+  Real with_flow_gain(Real u, Real y_m) {
+    sig_.flow_scale = flow_gain_scale(params_.flow_gain, params_.model, y_m, pressures_.valid(),
+                                      pressures_.pa_pa(), pressures_.pb_pa(), u);
     return u * sig_.flow_scale;
   }
 
@@ -272,6 +274,7 @@ class ProductSmc {
   FinePulse<Real> fine_{};
   HoldRelief<Real> relief_{};
   AimPast<Real> aim_{};
+  FlowGainPressures<Real> pressures_{};
   bool fine_engaged_ = false;
   bool was_holding_ = false;
   ProductSmcSignals<Real> sig_{};

@@ -133,6 +133,9 @@ inline constexpr dictionary::Row<ProductSmcParams<Real>> kProductSmcRows[] = {
     SERVOPNEU_ROW(ProductSmcParams<Real>, 126, "product_smc.flow_gain.max_ratio", "-", f32, 1, 100,
                   flow_gain.max_ratio,
                   "bound of the per-direction flow gain correction either way"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 128, "product_smc.flow_gain.filter_time", "s", f32, 0, 10,
+                  flow_gain.filter_s,
+                  "time constant of the low-pass on the pressures the flow gain is taken from"),
 };
 
 }  // namespace servopneu::fw::control

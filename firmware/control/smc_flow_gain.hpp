@@ -23,6 +23,7 @@
 // the scale is 1 and the law is the one without this part.
 #include <cmath>
 
+#include "firmware/control/control_math.hpp"
 #include "firmware/control/pneumatic_axis_model.hpp"
 
 namespace servopneu::fw::control {
@@ -31,11 +32,19 @@ template <typename Real = float>
 struct FlowGainParams {
   bool enabled = false;      // off: the law as without pressure sensors
   Real max_ratio = Real(4);  // bound of the correction either way, -
+  // Time constant of the low-pass on the pressures the scale is taken from: the load's
+  // asymmetry is quasi-static, the swings of a move at the air-spring frequency are not,
+  // and a scale that follows them feeds them back. With pressure sensors, 0 / 0.05 / 0.2 /
+  // 1 s passed 89.2 / 89.6 / 89.2 / 89.8 % on product.toml, 74.5 / 77.8 / 78.9 / 78.9 % on
+  // the perturbed twins, 95.8 / 97.9 / 97.9 / 89.6 % on the quick grid and 85.1 / 84.0 /
+  // 85.9 / 83.2 % on the long moves (docs/control.md, "Spring loads").
+  Real filter_s = Real(0.2);
 };
 
 template <typename Real>
 constexpr bool valid(const FlowGainParams<Real>& p) {
-  return p.max_ratio >= Real(1) && p.max_ratio <= Real(100);
+  return p.max_ratio >= Real(1) && p.max_ratio <= Real(100) && p.filter_s >= Real(0) &&
+         p.filter_s <= Real(10);
 }
 
 template <typename Real = float>
@@ -97,5 +106,38 @@ Real flow_gain_scale(const FlowGainParams<Real>& p, const PneumaticAxisModel<Rea
   const Real r = kv_nominal / kv;
   return r < lo ? lo : (r > p.max_ratio ? p.max_ratio : r);
 }
+
+// The chamber pressures the scale is taken from: the readings low-passed with filter_s,
+// primed with the first reading (after reset, or after ticks without pressures).
+template <typename Real = float>
+class FlowGainPressures {
+ public:
+  void reset() { primed_ = false; }
+
+  void update(const FlowGainParams<Real>& p, bool has_pressures, Real pa_pa, Real pb_pa,
+              Real dt_s) {
+    if (!has_pressures || !std::isfinite(pa_pa) || !std::isfinite(pb_pa)) {
+      primed_ = false;
+      return;
+    }
+    if (!primed_) {
+      pa_pa_ = pa_pa;
+      pb_pa_ = pb_pa;
+      primed_ = true;
+      return;
+    }
+    pa_pa_ = lowpass_step(pa_pa_, pa_pa, dt_s, p.filter_s);
+    pb_pa_ = lowpass_step(pb_pa_, pb_pa, dt_s, p.filter_s);
+  }
+
+  bool valid() const { return primed_; }
+  Real pa_pa() const { return pa_pa_; }
+  Real pb_pa() const { return pb_pa_; }
+
+ private:
+  bool primed_ = false;
+  Real pa_pa_ = 0;
+  Real pb_pa_ = 0;
+};
 
 }  // namespace servopneu::fw::control

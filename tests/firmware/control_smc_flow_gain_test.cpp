@@ -110,3 +110,50 @@ TEST(ProductSmc, FlowGainScalesTheCommandByItsDirectionAtTheMeasuredPressures) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(ProductSmcFlowGain, PressuresArePrimedThenLowPassed) {
+  c::FlowGainParams<float> p;
+  p.filter_s = 0.2f;
+  c::FlowGainPressures<float> f;
+  EXPECT_FALSE(f.valid());
+  f.update(p, true, 2e5f, 4e5f, 0.002f);
+  ASSERT_TRUE(f.valid());
+  EXPECT_FLOAT_EQ(f.pa_pa(), 2e5f);
+  EXPECT_FLOAT_EQ(f.pb_pa(), 4e5f);
+  // A step of 1 bar in A: after one time constant about 63 % of it.
+  for (int i = 0; i < 100; ++i) f.update(p, true, 3e5f, 4e5f, 0.002f);
+  EXPECT_NEAR(f.pa_pa(), 2e5f + 0.632f * 1e5f, 0.01e5f);
+  EXPECT_FLOAT_EQ(f.pb_pa(), 4e5f);
+  // Without a reading the estimate is dropped and the next reading primes it again.
+  f.update(p, false, 0.0f, 0.0f, 0.002f);
+  EXPECT_FALSE(f.valid());
+  f.update(p, true, 1.5e5f, 4.5e5f, 0.002f);
+  EXPECT_FLOAT_EQ(f.pa_pa(), 1.5e5f);
+}
+
+// The law takes the scale from the filtered pressures: a swing of the readings for one tick
+// (a move at the air-spring frequency) leaves it almost where the held load put it.
+TEST(ProductSmc, FlowGainFollowsTheFilteredPressuresNotOneTicksSwing) {
+  c::ProductSmc<float> law;
+  law.params().model = four_bar();
+  law.params().fine.enabled = false;
+  law.params().flow_gain.enabled = true;
+  ControlInput<float> in;
+  in.y_m = 0.03f;
+  in.y_d_m = 0.025f;
+  in.e_m = in.y_d_m - in.y_m;
+  in.has_pressures = true;
+  in.pa_pa = kSpringPa;
+  in.pb_pa = kSpringPb;
+  law.update(in);
+  const float held = law.signals().flow_scale;
+  EXPECT_GT(held, 2.0f);
+  in.pa_pa = kSpringPb;  // the chambers swapped for one tick
+  in.pb_pa = kSpringPa;
+  law.update(in);
+  EXPECT_NEAR(law.signals().flow_scale, held, 0.1f * held);
+}
+
+}  // namespace
