@@ -30,7 +30,9 @@ namespace servopneu::fw::control {
 
 template <typename Real = float>
 struct FlowGainParams {
-  bool enabled = false;      // off: the law as without pressure sensors
+  // On by default: it acts only where the pressures are read (scale 1 without them), and
+  // with pressure sensors it passed more moves on all four product grids.
+  bool enabled = true;
   Real max_ratio = Real(4);  // bound of the correction either way, -
   // Time constant of the low-pass on the pressures the scale is taken from: the load's
   // asymmetry is quasi-static, the swings of a move at the air-spring frequency are not,
