@@ -284,10 +284,10 @@ class Commissioning {
   }
 
   Real pressure_force_n(Real pa, Real pb) const {
-    constexpr Real kPi = Real(3.14159265358979);
     const auto& m = cfg_.nominal;
-    const Real area_a = kPi * m.bore_m * m.bore_m / 4;
-    const Real area_b = m.rod_m > 0 ? area_a - kPi * m.rod_m * m.rod_m / 4 : area_a;
+    const auto areas = control::piston_areas(m);
+    const Real area_a = areas.a_m2;
+    const Real area_b = areas.b_m2;
     return pa * area_a - pb * area_b - m.atmospheric_pa * (area_a - area_b);
   }
 
@@ -955,10 +955,10 @@ class Commissioning {
 
   // p_a A_a^2/V_a + p_b A_b^2/V_b at position x (the data sheet's geometry).
   Real spring_sum(Real pa, Real pb, Real x) const {
-    constexpr Real kPi = Real(3.14159265358979);
     const auto& m = cfg_.nominal;
-    const Real area_a = kPi * m.bore_m * m.bore_m / 4;
-    const Real area_b = m.rod_m > 0 ? area_a - kPi * m.rod_m * m.rod_m / 4 : area_a;
+    const auto areas = control::piston_areas(m);
+    const Real area_a = areas.a_m2;
+    const Real area_b = areas.b_m2;
     return pa * area_a * area_a / (m.dead_volume_a_m3 + area_a * x) +
            pb * area_b * area_b / (m.dead_volume_b_m3 + area_b * (m.stroke_m - x));
   }

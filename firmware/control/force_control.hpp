@@ -21,21 +21,6 @@
 
 namespace servopneu::fw::control {
 
-template <typename Real = float>
-struct PistonAreas {
-  Real a_m2 = 0;  // cap side
-  Real b_m2 = 0;  // rod side (= a for a rodless cylinder)
-};
-
-template <typename Real>
-PistonAreas<Real> piston_areas(const PneumaticAxisModel<Real>& m) {
-  constexpr Real kPi = Real(3.14159265358979);
-  PistonAreas<Real> areas;
-  areas.a_m2 = kPi * m.bore_m * m.bore_m / Real(4);
-  areas.b_m2 = m.rod_m > Real(0) ? areas.a_m2 - kPi * m.rod_m * m.rod_m / Real(4) : areas.a_m2;
-  return areas;
-}
-
 // The largest force the supply can hold in direction `pushing` (+, towards larger
 // positions) or not: one chamber at the supply, the other at the atmosphere. A set value
 // beyond it can never be reached (the loop would saturate with bit 10 never rising).

@@ -74,15 +74,31 @@ Real iso6358_flow_function(Real r, Real b) {
 
 }  // namespace detail
 
+// The piston's two effective areas (the rod takes its cross-section from the rod side).
+template <typename Real = float>
+struct PistonAreas {
+  Real a_m2 = 0;  // cap side
+  Real b_m2 = 0;  // rod side (= a for a rodless cylinder)
+};
+
+template <typename Real>
+PistonAreas<Real> piston_areas(const PneumaticAxisModel<Real>& m) {
+  constexpr Real kPi = Real(3.14159265358979);
+  PistonAreas<Real> areas;
+  areas.a_m2 = kPi * m.bore_m * m.bore_m / Real(4);
+  areas.b_m2 = m.rod_m > Real(0) ? areas.a_m2 - kPi * m.rod_m * m.rod_m / Real(4) : areas.a_m2;
+  return areas;
+}
+
 // The linearized axis at piston position y_m (clamped into the stroke).
 template <typename Real>
 AxisOperatingPoint<Real> operating_point(const PneumaticAxisModel<Real>& m, Real y_m) {
-  constexpr Real kPi = Real(3.14159265358979);
   constexpr Real kGasConstant = Real(287);
   constexpr Real kReferenceDensity = Real(1.185);  // ISO 6358 rho_0, kg/m^3
   const Real x = y_m < Real(0) ? Real(0) : (y_m > m.stroke_m ? m.stroke_m : y_m);
-  const Real area_a = kPi * m.bore_m * m.bore_m / Real(4);
-  const Real area_b = m.rod_m > Real(0) ? area_a - kPi * m.rod_m * m.rod_m / Real(4) : area_a;
+  const PistonAreas<Real> areas = piston_areas(m);
+  const Real area_a = areas.a_m2;
+  const Real area_b = areas.b_m2;
   const Real volume_a = m.dead_volume_a_m3 + area_a * x;
   const Real volume_b = m.dead_volume_b_m3 + area_b * (m.stroke_m - x);
   const Real mean_pa = (m.supply_pa + m.atmospheric_pa) / Real(2);

@@ -38,11 +38,9 @@ template <typename Real>
 Real stopping_speed_m_s(const BrakingParams<Real>& p, const PneumaticAxisModel<Real>& m, Real e_m,
                         Real natural_frequency_rad_s) {
   if (!p.enabled) return Real(INFINITY);
-  constexpr Real kPi = Real(3.14159265358979);
-  const Real area_a = kPi * m.bore_m * m.bore_m / Real(4);
-  const Real area_b = m.rod_m > Real(0) ? area_a - kPi * m.rod_m * m.rod_m / Real(4) : area_a;
+  const PistonAreas<Real> areas = piston_areas(m);
   // A move towards +x (e > 0) is braked by chamber B.
-  const Real area = e_m > Real(0) ? area_b : area_a;
+  const Real area = e_m > Real(0) ? areas.b_m2 : areas.a_m2;
   const Real a = p.decel_fraction * (m.supply_pa - m.atmospheric_pa) * area / m.moving_mass_kg;
   const Real t_r =
       natural_frequency_rad_s > Real(0) ? p.reaction_periods / natural_frequency_rad_s : Real(0);

@@ -58,6 +58,8 @@ TEST(ProductSmcFlowGain, ASpringLoadMakesTheAssistedDirectionFastAndTheOpposedOn
 TEST(ProductSmcFlowGain, OneWhenOffWithoutPressuresOrWithoutACommand) {
   const auto m = four_bar();
   c::FlowGainParams<float> p;
+  EXPECT_TRUE(p.enabled);  // on by default: it acts only where the pressures are read
+  p.enabled = false;
   EXPECT_FLOAT_EQ(c::flow_gain_scale(p, m, 0.03f, true, kSpringPa, kSpringPb, 0.1f), 1.0f);
   p.enabled = true;
   EXPECT_FLOAT_EQ(c::flow_gain_scale(p, m, 0.03f, false, kSpringPa, kSpringPb, 0.1f), 1.0f);
