@@ -70,7 +70,9 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/tests/fuzz/run.sh)
   add_test(NAME fuzz.register_map COMMAND ${PROJECT_SOURCE_DIR}/tests/fuzz/run.sh 30 ${CMAKE_BINARY_DIR}/fuzz)
   # The fuzzer saturates a core for its 30 s: it never overlaps the tests that run the
   # real-time twin against wall-clock deadlines.
-  set_tests_properties(fuzz.register_map PROPERTIES LABELS fuzz TIMEOUT 300 RESOURCE_LOCK realtime)
+  # The time limits cover the ASan build before the 30 s: the operating window's sources
+  # took over 300 s to build on 2 cores busy with other builds.
+  set_tests_properties(fuzz.register_map PROPERTIES LABELS fuzz TIMEOUT 600 RESOURCE_LOCK realtime)
   # The scenario loader (TOML reader, keys, the unit's parameter checks): 30 s of fuzzing
   # after an ASan build of the loader's sources (kept while they do not change).
   add_test(NAME fuzz.scenario
@@ -78,5 +80,5 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/tests/fuzz/run.sh)
   set_tests_properties(fuzz.scenario PROPERTIES LABELS fuzz TIMEOUT 600 RESOURCE_LOCK realtime)
   add_test(NAME fuzz.http_api
            COMMAND ${PROJECT_SOURCE_DIR}/tests/fuzz/run.sh 30 ${CMAKE_BINARY_DIR}/fuzz http_api)
-  set_tests_properties(fuzz.http_api PROPERTIES LABELS fuzz TIMEOUT 300 RESOURCE_LOCK realtime)
+  set_tests_properties(fuzz.http_api PROPERTIES LABELS fuzz TIMEOUT 900 RESOURCE_LOCK realtime)
 endif()
