@@ -26,9 +26,11 @@ where the target says so. The targets:
                          its approach)
   perturbed twins        the sweep's pass criterion, goal >= 95 %
 
-usage: product_targets.py SERVOPNEU OUT_DIR [--jobs N] [--quick]
-  --quick   product_quick.toml instead of product.toml and product_long.toml (a check
-            that the script works, not the figures)
+usage: product_targets.py SERVOPNEU OUT_DIR [--jobs N] [--quick] [--pressure-sensors]
+  --quick             product_quick.toml instead of product.toml and product_long.toml (a
+                      check that the script works, not the figures)
+  --pressure-sensors  every axis with the chamber pressure sensors (a product option the
+                      law uses: product_smc.flow_gain)
 Writes OUT_DIR/<sweep>/ (each sweep's runs.csv and summary.json), OUT_DIR/targets.json
 and OUT_DIR/targets.md (the table, also printed). Exit 0 when every sweep ran, whatever
 the figures; 2 on bad arguments or a failed sweep.
@@ -53,8 +55,8 @@ def fail(message):
     sys.exit(2)
 
 
-def grid_copy(grid_name, out_dir, extra_line):
-    """The grid with its base made absolute (the copy lives elsewhere) and one key added."""
+def grid_copy(grid_name, out_dir, extra_lines):
+    """The grid with its base made absolute (the copy lives elsewhere) and keys added."""
     source = os.path.join(GRIDS, grid_name)
     lines = []
     with open(source) as f:
@@ -65,18 +67,17 @@ def grid_copy(grid_name, out_dir, extra_line):
             lines.append(line)
     if not any(line.strip() == "[grid]" for line in lines):
         fail(f"{source}: no [grid] table")
-    if extra_line:
-        lines.append(extra_line + "\n")
+    lines += [line + "\n" for line in extra_lines]
     path = os.path.join(out_dir, grid_name)
     with open(path, "w") as f:
         f.writelines(lines)
     return path
 
 
-def sweep(servopneu, grid_name, out_dir, jobs, extra_line, label):
+def sweep(servopneu, grid_name, out_dir, jobs, extra_lines, label):
     folder = os.path.join(out_dir, label)
     os.makedirs(folder, exist_ok=True)
-    grid = grid_copy(grid_name, folder, extra_line)
+    grid = grid_copy(grid_name, folder, extra_lines)
     result = subprocess.run([servopneu, "sweep", grid, "--out", os.path.join(folder, "sweep"),
                              "--jobs", str(jobs)], capture_output=True, text=True)
     if result.returncode != 0:
@@ -166,7 +167,7 @@ def pct(x):
     return "n/a" if math.isnan(x) else f"{100.0 * x:.1f} %"
 
 
-def table(f, grids):
+def table(f, grids, pressure_note):
     s95 = f["settled_after_profile_p95_s"]
     s95_text = "never (more than 5 % never settle)" if math.isinf(s95) else f"{s95:.2f} s"
     rows = [
@@ -188,7 +189,7 @@ def table(f, grids):
     if f["perturbed_points"]:
         rows.append((f"perturbed twins pass ({f['perturbed_points']} points)", ">= 95 %",
                      pct(f["perturbed_pass_rate"])))
-    lines = [f"Grids: {', '.join(grids)}; {f['points']} points per sensor "
+    lines = [f"Grids: {', '.join(grids)}{pressure_note}; {f['points']} points per sensor "
              f"({f['infeasible_points']} ask more force than the supply gives).", "",
              "| target | goal | measured |", "|---|---|---|"]
     lines += [f"| {a} | {b} | {c} |" for a, b, c in rows]
@@ -201,6 +202,8 @@ def main():
     parser.add_argument("out_dir")
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     parser.add_argument("--quick", action="store_true")
+    parser.add_argument("--pressure-sensors", action="store_true",
+                        help="every axis with chamber pressure sensors (a product option)")
     args = parser.parse_args()
     if not os.access(args.servopneu, os.X_OK):
         fail(f"{args.servopneu}: not an executable")
@@ -208,17 +211,20 @@ def main():
         fail(f"--jobs {args.jobs}: must be at least 1")
     os.makedirs(args.out_dir, exist_ok=True)
     grids = ["product_quick.toml"] if args.quick else ["product.toml", "product_long.toml"]
+    pressures = ['"sensor.pressure_sensors" = [true]'] if args.pressure_sensors else []
     rows_by_sensor = {}
     for sensor in SENSORS:
         rows = []
         for grid in grids:
             rows += sweep(args.servopneu, grid, args.out_dir, args.jobs,
-                          f'"sensor.kind" = ["{sensor}"]', f"{grid[:-5]}_{sensor}")
+                          [f'"sensor.kind" = ["{sensor}"]'] + pressures, f"{grid[:-5]}_{sensor}")
         rows_by_sensor[sensor] = rows
     perturbed = [] if args.quick else sweep(args.servopneu, "product_perturbed.toml",
-                                            args.out_dir, args.jobs, "", "product_perturbed")
+                                            args.out_dir, args.jobs, pressures,
+                                            "product_perturbed")
     f = figures(rows_by_sensor, perturbed)
-    text = table(f, grids + ([] if args.quick else ["product_perturbed.toml"]))
+    text = table(f, grids + ([] if args.quick else ["product_perturbed.toml"]),
+                 ", every axis with pressure sensors" if args.pressure_sensors else "")
     with open(os.path.join(args.out_dir, "targets.json"), "w") as out:
         json.dump(f, out, indent=2, allow_nan=True)
     with open(os.path.join(args.out_dir, "targets.md"), "w") as out:
