@@ -14,7 +14,9 @@
 //   u        = dead_zone_compensate(r * (u_ff + u_smc + creep))   overlap compensation, r the
 //                                                               per-direction flow gain from
 //                                                               the chamber pressures
-//                                                               (smc_flow_gain.hpp, off: 1)
+//                                                               (smc_flow_gain.hpp, off: 1),
+//                                                               without them learned from
+//                                                               v/u (smc_speed_gain_learner)
 //   hold     : u = 0 on the target count                        smc_endgame.hpp
 //              after taking back the force built up at rest    smc_hold_relief.hpp
 //
@@ -36,6 +38,7 @@
 #include "firmware/control/smc_flow_gain.hpp"
 #include "firmware/control/smc_hold_relief.hpp"
 #include "firmware/control/smc_schedule.hpp"
+#include "firmware/control/smc_speed_gain_learner.hpp"
 #include "firmware/estimation/alpha_beta_gamma.hpp"
 
 namespace servopneu::fw::control {
@@ -50,6 +53,8 @@ struct ProductSmcParams {
   HoldReliefParams<Real> relief{};
   AimParams<Real> aim{};
   FlowGainParams<Real> flow_gain{};
+  // Without pressure sensors: the same per-direction scale learned from v/u while sliding.
+  SpeedGainLearnerParams<Real> learned_gain{};
   // Off by default: on the quick grid the velocity and friction feed-forward from the
   // nominal model made the piston overshoot (docs/control.md, ablation).
   bool feedforward = false;
@@ -84,7 +89,7 @@ template <typename Real>
 constexpr bool valid(const ProductSmcParams<Real>& p) {
   return valid(p.model) && valid(p.schedule) && valid(p.endgame) && valid(p.braking) &&
          valid(p.fine) && valid(p.relief) && valid(p.aim) && valid(p.flow_gain) &&
-         p.reaching_gain >= Real(0) && p.reaching_gain < Real(1e3) &&
+         valid(p.learned_gain) && p.reaching_gain >= Real(0) && p.reaching_gain < Real(1e3) &&
          p.approach_speed_m_s > Real(0) && p.approach_speed_m_s < Real(100) &&
          p.filter_theta >= Real(0) && p.filter_theta <= Real(0.999) && p.overlap_scale >= Real(0) &&
          p.overlap_scale <= Real(2) && p.overlap_band >= Real(0) && p.overlap_band < Real(1) &&
@@ -128,11 +133,21 @@ class ProductSmc {
     relief_.reset();
     aim_.reset();
     pressures_.reset();
+    learner_.reset();
     was_holding_ = false;
     sig_ = {};
   }
 
   Real update(const ControlInput<Real>& in) {
+    const Real u_out = compute(in);
+    // What the valve gave per unit command this tick, for the learned gain (no pressures).
+    learner_.update(params_.learned_gain, params_.flow_gain.max_ratio, learn_v_m_s_, learn_a_m_s2_,
+                    learn_kv_m_s_, params_.model.valve_overlap, learn_sliding_, u_out, in.dt_s);
+    return u_out;
+  }
+
+ private:
+  Real compute(const ControlInput<Real>& in) {
     const Params& p = params_;
     // The middle of the reading's count (smc_endgame.hpp): errors are taken from there.
     const Real reading_offset_m = p.endgame.reading_offset_counts * p.endgame.count_m;
@@ -184,6 +199,10 @@ class ProductSmc {
         endgame_.creep() -
         (endgame_.braking() ? p.endgame.breakaway_brake_gain * x.v_m_s * g.u_per_m_s : Real(0));
     sig_.holding = endgame_.holding();
+    learn_v_m_s_ = x.v_m_s;
+    learn_a_m_s2_ = x.a_m_s2;
+    learn_kv_m_s_ = g.u_per_m_s > Real(0) ? Real(1) / g.u_per_m_s : Real(0);
+    learn_sliding_ = !sig_.holding && std::fabs(e) > p.endgame.near_band_m;
     const bool away = e * x.v_m_s < Real(0) && std::fabs(x.v_m_s) > p.endgame.rest_speed_m_s &&
                       std::fabs(e) > p.endgame.count_m;
     // Bounded as the line's gain is (reaching_bandwidth): a light axis near its cap end
@@ -219,7 +238,6 @@ class ProductSmc {
                  in.dt_s);
   }
 
- private:
   // The hold: the valve at its closed centre, after the relief has taken back the force
   // built up at rest (smc_hold_relief.hpp).
   Real hold_command(Real dt_s) {
@@ -234,8 +252,10 @@ class ProductSmc {
   // The command for the nominal axis, rescaled to the speed the valve gives in its
   // direction at the measured chamber pressures (smc_flow_gain.hpp; 1 without them).
   Real with_flow_gain(Real u, Real y_m) {
-    sig_.flow_scale = flow_gain_scale(params_.flow_gain, params_.model, y_m, pressures_.valid(),
-                                      pressures_.pa_pa(), pressures_.pb_pa(), u);
+    const bool measured = params_.flow_gain.enabled && pressures_.valid();
+    sig_.flow_scale = measured ? flow_gain_scale(params_.flow_gain, params_.model, y_m, true,
+                                                 pressures_.pa_pa(), pressures_.pb_pa(), u)
+                               : learner_.scale(params_.learned_gain, u);
     return u * sig_.flow_scale;
   }
 
@@ -275,6 +295,11 @@ class ProductSmc {
   HoldRelief<Real> relief_{};
   AimPast<Real> aim_{};
   FlowGainPressures<Real> pressures_{};
+  SpeedGainLearner<Real> learner_{};
+  Real learn_v_m_s_ = 0;
+  Real learn_a_m_s2_ = 0;
+  Real learn_kv_m_s_ = 0;
+  bool learn_sliding_ = false;
   bool fine_engaged_ = false;
   bool was_holding_ = false;
   ProductSmcSignals<Real> sig_{};

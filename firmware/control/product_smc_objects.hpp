@@ -136,6 +136,19 @@ inline constexpr dictionary::Row<ProductSmcParams<Real>> kProductSmcRows[] = {
     SERVOPNEU_ROW(ProductSmcParams<Real>, 128, "product_smc.flow_gain.filter_time", "s", f32, 0, 10,
                   flow_gain.filter_s,
                   "time constant of the low-pass on the pressures the flow gain is taken from"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 130, "product_smc.learned_gain.enabled", "0/1", i32, 0, 1,
+                  learned_gain.enabled,
+                  "without pressure readings, scale the command by the speed gain per direction "
+                  "learned from v/u while sliding"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 132, "product_smc.learned_gain.learn_time", "s", f32, 0,
+                  10, learned_gain.learn_time_s,
+                  "forgetting time constant of the learned speed gain over sliding samples"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 134, "product_smc.learned_gain.max_accel", "m/s^2", f32,
+                  0, 1e3, learned_gain.max_accel_m_s2,
+                  "a speed sample counts only below this acceleration (quasi-steady)"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 136, "product_smc.learned_gain.min_command", "-", f32, 0,
+                  1, learned_gain.min_command,
+                  "a speed sample counts only with the command this far beyond the overlap"),
 };
 
 }  // namespace servopneu::fw::control

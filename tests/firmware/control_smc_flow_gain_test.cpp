@@ -58,6 +58,7 @@ TEST(ProductSmcFlowGain, ASpringLoadMakesTheAssistedDirectionFastAndTheOpposedOn
 TEST(ProductSmcFlowGain, OneWhenOffWithoutPressuresOrWithoutACommand) {
   const auto m = four_bar();
   c::FlowGainParams<float> p;
+  p.enabled = false;  // (on by default since fd9e43f)
   EXPECT_FLOAT_EQ(c::flow_gain_scale(p, m, 0.03f, true, kSpringPa, kSpringPb, 0.1f), 1.0f);
   p.enabled = true;
   EXPECT_FLOAT_EQ(c::flow_gain_scale(p, m, 0.03f, false, kSpringPa, kSpringPb, 0.1f), 1.0f);
