@@ -16,6 +16,8 @@
 // over the stroke (the dead volumes are small), with payload (w_n ~ 1/sqrt(M)) and supply.
 #include <cmath>
 
+#include "firmware/control/control_math.hpp"
+
 namespace servopneu::fw::control {
 
 template <typename Real = float>
@@ -118,6 +120,43 @@ AxisOperatingPoint<Real> operating_point(const PneumaticAxisModel<Real>& m, Real
                           (area_a / volume_a + area_b / volume_b);
   op.velocity_gain_m_s = op.force_rate_n_per_s / op.stiffness_n_per_m;
   return op;
+}
+
+// The force's dynamics per the axis model at measured pressures (pa, pb) and position y:
+// dF/dt = K_q u - K v with K_q per direction (force control, the law's flow gain).
+template <typename Real = float>
+struct ForcePlant {
+  Real rate_up_n_s = 0;    // K_q for u > 0 (supply -> A, B -> exhaust)
+  Real rate_down_n_s = 0;  // K_q for u < 0 (supply -> B, A -> exhaust), as a magnitude
+  Real stiffness_n_per_m = 0;
+};
+
+template <typename Real>
+ForcePlant<Real> force_plant(const PneumaticAxisModel<Real>& m, Real y_m, Real pa_pa, Real pb_pa) {
+  constexpr Real kGasConstant = Real(287);
+  constexpr Real kReferenceDensity = Real(1.185);  // ISO 6358 rho_0, kg/m^3
+  const PistonAreas<Real> areas = piston_areas(m);
+  const Real x = clamp(y_m, Real(0), m.stroke_m);
+  const Real volume_a = m.dead_volume_a_m3 + areas.a_m2 * x;
+  const Real volume_b = m.dead_volume_b_m3 + areas.b_m2 * (m.stroke_m - x);
+  // Pressures kept inside [atmosphere, supply]: a sensor's noise beyond them is no flow.
+  const Real pa = clamp(pa_pa, m.atmospheric_pa, m.supply_pa);
+  const Real pb = clamp(pb_pa, m.atmospheric_pa, m.supply_pa);
+  const Real b = m.valve_critical_ratio;
+  const Real c = m.valve_conductance_m3_per_s_pa * kReferenceDensity;
+  const auto in = [&](Real p) {
+    return c * m.supply_pa * detail::iso6358_flow_function(p / m.supply_pa, b);
+  };
+  const auto out = [&](Real p) {
+    return c * p * detail::iso6358_flow_function(m.atmospheric_pa / p, b);
+  };
+  const Real nrt = m.polytropic_index * kGasConstant * m.temperature_k;
+  ForcePlant<Real> plant;
+  plant.rate_up_n_s = nrt * (areas.a_m2 * in(pa) / volume_a + areas.b_m2 * out(pb) / volume_b);
+  plant.rate_down_n_s = nrt * (areas.a_m2 * out(pa) / volume_a + areas.b_m2 * in(pb) / volume_b);
+  plant.stiffness_n_per_m = m.polytropic_index * (pa * areas.a_m2 * areas.a_m2 / volume_a +
+                                                  pb * areas.b_m2 * areas.b_m2 / volume_b);
+  return plant;
 }
 
 }  // namespace servopneu::fw::control

@@ -60,35 +60,9 @@ struct DirectionalSpeedGain {
 template <typename Real>
 DirectionalSpeedGain<Real> directional_speed_gain(const PneumaticAxisModel<Real>& m, Real y_m,
                                                   Real pa_pa, Real pb_pa) {
-  constexpr Real kPi = Real(3.14159265358979);
-  constexpr Real kGasConstant = Real(287);
-  constexpr Real kReferenceDensity = Real(1.185);  // ISO 6358 rho_0, kg/m^3
-  const Real x = y_m < Real(0) ? Real(0) : (y_m > m.stroke_m ? m.stroke_m : y_m);
-  const Real area_a = kPi * m.bore_m * m.bore_m / Real(4);
-  const Real area_b = m.rod_m > Real(0) ? area_a - kPi * m.rod_m * m.rod_m / Real(4) : area_a;
-  const Real volume_a = m.dead_volume_a_m3 + area_a * x;
-  const Real volume_b = m.dead_volume_b_m3 + area_b * (m.stroke_m - x);
-  // A reading outside [p_atm, p_s] (sensor offset, a supply dip) is taken at the bound.
-  const auto bounded = [&](Real p) {
-    return p < m.atmospheric_pa ? m.atmospheric_pa : (p > m.supply_pa ? m.supply_pa : p);
-  };
-  const Real pa = bounded(pa_pa);
-  const Real pb = bounded(pb_pa);
-  const Real b = m.valve_critical_ratio;
-  const Real scale = m.valve_conductance_m3_per_s_pa * kReferenceDensity;
-  const auto flow = [&](Real p_up, Real p_down) {
-    return scale * p_up * detail::iso6358_flow_function(p_down / p_up, b);
-  };
-  const Real n = m.polytropic_index;
-  const Real rt = kGasConstant * m.temperature_k;
-  const Real stiffness = n * (pa * area_a * area_a / volume_a + pb * area_b * area_b / volume_b);
-  const Real rate_plus =
-      n * rt *
-      (flow(m.supply_pa, pa) * area_a / volume_a + flow(pb, m.atmospheric_pa) * area_b / volume_b);
-  const Real rate_minus =
-      n * rt *
-      (flow(m.supply_pa, pb) * area_b / volume_b + flow(pa, m.atmospheric_pa) * area_a / volume_a);
-  return {rate_plus / stiffness, rate_minus / stiffness};
+  const ForcePlant<Real> plant = force_plant(m, y_m, pa_pa, pb_pa);
+  return {plant.rate_up_n_s / plant.stiffness_n_per_m,
+          plant.rate_down_n_s / plant.stiffness_n_per_m};
 }
 
 // The factor on a command u of the law (sign: its direction): K_v(nominal at y)/K_v(that
