@@ -54,6 +54,21 @@ TEST(ProductSmcLearnedGain, IgnoresAcceleratingRestingAndOverlapSamples) {
   EXPECT_FLOAT_EQ(l.rho_plus(), 1.0f);  // not sliding (end-game, hold)
 }
 
+// A NaN acceleration or command (a failed sensor read, a law gone wrong) is no sample: the
+// learned gain, and with it the command's scale, stays finite.
+TEST(ProductSmcLearnedGain, ANanAccelerationOrCommandIsNoSample) {
+  c::SpeedGainLearnerParams<float> p;
+  c::SpeedGainLearner<float> l;
+  l.reset();
+  slide(l, p, 0.1f, 2.0f, NAN, 200);
+  EXPECT_FLOAT_EQ(l.rho_plus(), 1.0f);
+  for (int i = 0; i < 200; ++i) l.update(p, kMaxRatio, 0.3f, 0.0f, kKv, kOverlap, true, NAN, kDt);
+  EXPECT_TRUE(std::isfinite(l.rho_plus()));
+  EXPECT_TRUE(std::isfinite(l.rho_minus()));
+  EXPECT_TRUE(std::isfinite(l.scale(p, 0.1f)));
+  EXPECT_TRUE(std::isfinite(l.scale(p, -0.1f)));
+}
+
 TEST(ProductSmcLearnedGain, TakesTheCommandSentTwoTicksBefore) {
   c::SpeedGainLearnerParams<float> p;
   c::SpeedGainLearner<float> l;
