@@ -79,8 +79,7 @@ Real flow_gain_scale(const FlowGainParams<Real>& p, const PneumaticAxisModel<Rea
   const Real kv_nominal = operating_point(m, y_m).velocity_gain_m_s;
   const Real lo = Real(1) / p.max_ratio;
   if (!(kv > Real(0))) return p.max_ratio;  // that port is closed: no flow to be had
-  const Real r = kv_nominal / kv;
-  return r < lo ? lo : (r > p.max_ratio ? p.max_ratio : r);
+  return clamp(kv_nominal / kv, lo, p.max_ratio);
 }
 
 // The chamber pressures the scale is taken from: the readings low-passed with filter_s,

@@ -60,14 +60,12 @@ class SpeedGainLearner {
     if (!p.enabled || !sliding || !(kv_nominal_m_s > Real(0)) || !std::isfinite(v_m_s)) return;
     const Real u_eff = u_then > Real(0) ? u_then - overlap : u_then + overlap;
     if (u_then == Real(0) || u_eff * u_then <= Real(0) || std::fabs(u_eff) < p.min_command) return;
-    // A NaN acceleration or command is no sample (the comparisons below would let it pass).
+    // A NaN acceleration or command is no sample (a plain ">" test would let it pass).
     if (!(std::fabs(a_m_s2) <= p.max_accel_m_s2) || !(v_m_s * u_eff > Real(0))) return;
-    Real sample = v_m_s / (kv_nominal_m_s * u_eff);
+    const Real sample = v_m_s / (kv_nominal_m_s * u_eff);
     if (!std::isfinite(sample)) return;
-    const Real lo = Real(1) / max_ratio;
-    sample = sample < lo ? lo : (sample > max_ratio ? max_ratio : sample);
     Real& rho = u_eff > Real(0) ? rho_plus_ : rho_minus_;
-    rho = lowpass_step(rho, sample, dt_s, p.learn_time_s);
+    rho = lowpass_step(rho, clamp(sample, Real(1) / max_ratio, max_ratio), dt_s, p.learn_time_s);
   }
 
   // The factor on a command u of the law (sign: its direction): 1/rho of that direction.
