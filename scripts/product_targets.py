@@ -42,7 +42,6 @@ import math
 import os
 import subprocess
 import sys
-import tomllib
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 GRIDS = os.path.join(ROOT, "scenarios", "robustness")
@@ -84,20 +83,7 @@ def sweep(servopneu, grid_name, out_dir, jobs, extra_lines, label):
         fail(f"sweep of {grid_name} ({label}) failed ({result.returncode}): "
              f"{result.stderr.strip()}")
     with open(os.path.join(folder, "sweep", "runs.csv")) as f:
-        rows = list(csv.DictReader(f))
-    base = base_scenario(grid_name)
-    for row in rows:
-        start_s = float(row.get("demand.at_s") or base["demand"]["at_s"])
-        duration_s = float(row.get("run.duration_s") or base["run"]["duration_s"])
-        row["hold_phase_start_s"] = start_s + 0.7 * (duration_s - start_s)
-    return rows
-
-
-def base_scenario(grid_name):
-    with open(os.path.join(GRIDS, grid_name), "rb") as f:
-        base = tomllib.load(f)["sweep"]["base"]
-    with open(os.path.join(GRIDS, base), "rb") as f:
-        return tomllib.load(f)
+        return list(csv.DictReader(f))
 
 
 def number(row, key):
@@ -132,7 +118,7 @@ def figures(rows_by_sensor, perturbed):
     count_mm = COUNT_MM["incremental"]
     settled_before_hold = [
         r for r in inc if r["settled"] == "true" and number(r, "profile_end_s") +
-        number(r, "settled_after_profile_s") <= r["hold_phase_start_s"]]
+        number(r, "settled_after_profile_s") <= number(r, "hold_start_s")]
     up_to_100 = [r for r in inc if step_mm(r) <= 100.0 + 1e-9]
     after = [number(r, "settled_after_profile_s") if r["settled"] == "true" else math.inf
              for r in up_to_100]

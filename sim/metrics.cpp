@@ -28,6 +28,7 @@ nlohmann::json PositioningMetrics::to_json() const {
           {"settled", settled},
           {"profile_end_s", profile_end_s},
           {"settled_after_profile_s", number_or_null(settled_after_profile_s)},
+          {"hold_start_s", hold_start_s},
           {"hold_peak_to_peak_mm", hold_peak_to_peak_mm},
           {"valve_reversals_per_s", valve_reversals_per_s},
           {"min_exhaust_pressure_bar", number_or_null(min_exhaust_pressure_bar)},
@@ -160,6 +161,7 @@ PositioningMetrics measure_positioning(const TraceSink& trace, const MoveWindow&
     }
     ++i;
   });
+  m.hold_start_s = t_hold_first;
   m.hold_peak_to_peak_mm = (hi - lo) * 1e3;
   const double hold_s = t_last - t_hold_first;
   m.valve_reversals_per_s = hold_s > 0 ? reversals / hold_s : 0.0;

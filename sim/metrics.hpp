@@ -28,6 +28,8 @@ struct PositioningMetrics {
   // From profile_end_s until |target - x| stays within the band (0 if it already was);
   // NaN if never settled. What a PLC waits for after its profile, whatever the move's size.
   double settled_after_profile_s = 0;
+  // The hold phase: from hold_start_s (the first sample in it) to the end of the run.
+  double hold_start_s = 0;
   double hold_peak_to_peak_mm = 0;      // true position over the hold phase (limit cycles)
   double valve_reversals_per_s = 0;     // sign changes of u in the hold phase (chattering)
   double min_exhaust_pressure_bar = 0;  // exhausting chamber, during the move

@@ -326,19 +326,15 @@ std::string display_value(const std::string& toml_text) {
 }
 
 const std::vector<std::string>& metric_keys() {
-  static const std::vector<std::string> keys = {"final_error_mm",
-                                                "final_error_counts",
-                                                "overshoot_mm",
-                                                "rise_time_s",
-                                                "settling_time_s",
-                                                "settled",
-                                                "profile_end_s",
-                                                "settled_after_profile_s",
-                                                "hold_peak_to_peak_mm",
-                                                "valve_reversals_per_s",
-                                                "min_exhaust_pressure_bar",
-                                                "air_consumption_nl",
-                                                "max_abs_u"};
+  static const std::vector<std::string> keys = {
+      "final_error_mm",        "final_error_counts",
+      "overshoot_mm",          "rise_time_s",
+      "settling_time_s",       "settled",
+      "profile_end_s",         "settled_after_profile_s",
+      "hold_start_s",          "hold_peak_to_peak_mm",
+      "valve_reversals_per_s", "min_exhaust_pressure_bar",
+      "air_consumption_nl",    "max_abs_u",
+  };
   return keys;
 }
 

@@ -17,7 +17,7 @@ SOURCE = os.path.abspath(sys.argv[2])
 QUICK = os.path.join(SOURCE, "scenarios", "robustness", "quick.toml")
 METRICS = ["final_error_mm", "final_error_counts", "overshoot_mm", "rise_time_s",
            "settling_time_s", "settled", "profile_end_s", "settled_after_profile_s",
-           "hold_peak_to_peak_mm", "valve_reversals_per_s", "min_exhaust_pressure_bar",
+           "hold_start_s", "hold_peak_to_peak_mm", "valve_reversals_per_s", "min_exhaust_pressure_bar",
            "air_consumption_nl", "max_abs_u"]
 
 

@@ -126,6 +126,7 @@ TEST(PositioningMetrics, EveryFigureOnAHandMadeTrace) {
   EXPECT_NEAR(m.settling_time_s, 1.375 - 0.25, kExact);  // first sample of the good stay
   // Hold phase: the last 30 % of the 1.75 s after the start begins at 1.475 s, so its
   // first sample is the one at 1.5 s: x from 99.7 to 100.8 mm, 2 reversals in 0.5 s.
+  EXPECT_EQ(m.hold_start_s, 1.5);
   EXPECT_NEAR(m.hold_peak_to_peak_mm, 1.1, kExact);
   EXPECT_NEAR(m.valve_reversals_per_s, 4.0, kExact);
   // Chamber B from the start to the settling sample, both included.
