@@ -39,6 +39,9 @@ void OnOffValves::command(std::uint8_t mask, double t_s) {
 }
 
 double OnOffValves::evaluate(const Segment& segment, double t_s) const {
+  // A valve at rest where it was commanded (always so on an axis with a proportional valve):
+  // both forms below come to the target exactly, without an exp per valve and tick.
+  if (segment.start_opening == segment.target) return segment.target;
   const double elapsed_s = std::max(t_s - segment.start_s, 0.0);
   if (ramp_) {
     const double step = elapsed_s / rise_s_;

@@ -1,7 +1,9 @@
 #include "sim/scenario.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <sstream>
 
@@ -277,10 +279,15 @@ Scenario scenario_from_table(const std::string& source, const toml::table& root,
 
   Scenario scenario;
   scenario.source = source;
-  for (const auto& key : scenario_keys()) {
-    const auto it = given.find(key.path);
-    if (it != given.end()) key.apply(scenario, it->second.value);
-  }
+  // In the table's order (a preset before the keys it presets), the given keys only: their
+  // places in the table, rather than a look-up in `given` for each of the table's keys.
+  std::vector<std::pair<const KeySpec*, const KeyValue*>> in_table_order;
+  in_table_order.reserve(given.size());
+  for (const auto& [path, pending] : given)
+    in_table_order.emplace_back(find_scenario_key(path), &pending.value);
+  std::sort(in_table_order.begin(), in_table_order.end(),
+            [](const auto& a, const auto& b) { return std::less<>()(a.first, b.first); });
+  for (const auto& [key, value] : in_table_order) key->apply(scenario, *value);
   for (const auto& [key_path, pending] : given) {
     if (key_path.starts_with("controller.") || key_path.starts_with("demand."))
       scenario.closed_loop = true;

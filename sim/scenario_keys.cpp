@@ -4,6 +4,8 @@
 #include <map>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
+#include <unordered_map>
 
 namespace servopneu::sim {
 
@@ -191,9 +193,17 @@ const std::vector<KeySpec>& scenario_keys() {
 }
 
 const KeySpec* find_scenario_key(const std::string& path) {
-  for (const auto& k : scenario_keys())
-    if (k.path == path) return &k;
-  return nullptr;
+  // Every key of a file, every --set and every grid point's override is looked up here: an
+  // index beside the table rather than a walk through its some 1100 paths (the first key of
+  // a path wins, as the walk found it).
+  static const std::unordered_map<std::string_view, const KeySpec*> index = [] {
+    std::unordered_map<std::string_view, const KeySpec*> paths;
+    paths.reserve(2 * scenario_keys().size());
+    for (const auto& k : scenario_keys()) paths.emplace(k.path, &k);
+    return paths;
+  }();
+  const auto it = index.find(path);
+  return it == index.end() ? nullptr : it->second;
 }
 
 std::vector<std::string> closest_scenario_keys(const std::string& path, std::size_t count) {

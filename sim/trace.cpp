@@ -1,6 +1,8 @@
 #include "sim/trace.hpp"
 
+#include <bit>
 #include <charconv>
+#include <cstring>
 #include <stdexcept>
 
 namespace servopneu::sim {
@@ -36,6 +38,27 @@ void append_csv_row(std::string& out, const double* values, std::size_t count) {
   out += '\n';
 }
 
+void CsvRowWriter::append(std::string& out, const double* values, std::size_t count) {
+  if (last_.size() != count) last_.assign(count, Cell{});
+  // At most 24 characters per value (the shortest form of any double) and a separator.
+  row_.resize(count * (sizeof(Cell::text) + 1) + 1);
+  char* p = row_.data();
+  for (std::size_t c = 0; c < count; ++c) {
+    if (c) *p++ = ',';
+    Cell& cell = last_[c];
+    const auto bits = std::bit_cast<std::uint64_t>(values[c]);
+    if (cell.size == 0 || cell.bits != bits) {
+      const auto result = std::to_chars(cell.text, cell.text + sizeof cell.text, values[c]);
+      cell.size = static_cast<std::uint32_t>(result.ptr - cell.text);
+      cell.bits = bits;
+    }
+    std::memcpy(p, cell.text, cell.size);
+    p += cell.size;
+  }
+  *p++ = '\n';
+  out.append(row_.data(), p);
+}
+
 void Trace::append_row(const double* values) {
   data_.insert(data_.end(), values, values + columns().size());
 }
@@ -57,7 +80,8 @@ std::string Trace::to_csv() const {
   out.reserve(data_.size() * 12 + 256);
   append_csv_header(out, columns());
   const std::size_t width = columns().size();
-  for (std::size_t r = 0; r < rows(); ++r) append_csv_row(out, data_.data() + r * width, width);
+  CsvRowWriter writer;
+  for (std::size_t r = 0; r < rows(); ++r) writer.append(out, data_.data() + r * width, width);
   return out;
 }
 

@@ -4,6 +4,7 @@
 // (trace_file.hpp) streams them to disk in bounded memory. Figures that need a second
 // look at the rows (metrics.hpp, run_summary.hpp) read them back with for_each_row.
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <initializer_list>
 #include <string>
@@ -44,6 +45,26 @@ class TraceSink {
 // compared bit for bit.
 void append_csv_header(std::string& out, const std::vector<std::string>& columns);
 void append_csv_row(std::string& out, const double* values, std::size_t count);
+
+// append_csv_row's text, row after row, remembering each column's last value and its text: a
+// value equal bit for bit to the one above it is copied rather than formatted again. The
+// shortest round-trip form (std::to_chars) is the largest part of writing a trace (42 % of a
+// 10 s open-loop run's instructions), and a quarter of an open-loop trace's values, half of a
+// closed-loop one's, repeat the row above (the valve command, the quantized sensor, the
+// status words, the setpoint at rest). The same bytes as append_csv_row.
+class CsvRowWriter {
+ public:
+  void append(std::string& out, const double* values, std::size_t count);
+
+ private:
+  struct Cell {
+    std::uint64_t bits = 0;
+    std::uint32_t size = 0;  // 0: nothing formatted yet
+    char text[32];
+  };
+  std::vector<Cell> last_;
+  std::string row_;
+};
 
 class Trace final : public TraceSink {
  public:

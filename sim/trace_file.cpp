@@ -20,7 +20,7 @@ void TraceFile::reserve_rows(std::size_t rows) {
 
 void TraceFile::append_row(const double* values) {
   const std::size_t width = columns().size();
-  append_csv_row(buffer_, values, width);
+  csv_.append(buffer_, values, width);
   ++rows_;
   if (!spilled_) {
     if (values_.size() + width <= memory_values_) {

@@ -45,6 +45,7 @@ class TraceFile final : public TraceSink {
   std::size_t memory_values_;
   mutable AtomicFile file_;
   mutable std::string buffer_;
+  CsvRowWriter csv_;
   std::size_t rows_ = 0;
   std::vector<double> values_;  // every row's values while within kMemoryValues
   bool spilled_ = false;        // beyond it: read back from the file

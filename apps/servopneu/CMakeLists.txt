@@ -9,6 +9,15 @@ endif()
 add_executable(servopneu ${SERVOPNEU_APP_SOURCES})
 target_include_directories(servopneu PRIVATE ${SERVOPNEU_ROOT_apps})
 target_link_libraries(servopneu PRIVATE servopneu::sim CLI11::CLI11 servopneu_warnings)
+# A `servopneu run` is a short process: the C++ runtime linked into it (libstdc++ and
+# libgcc's unwinder, GCC's documented -static-lib* options; glibc stays shared) spares the
+# dynamic loader the relocation of libstdc++.so's symbols at every start (docs/twin.md,
+# whole process). Off for packagers who want every C++ program on the shared runtime; the
+# long-running servopneu-serve and the Python module always use the shared one.
+option(SERVOPNEU_STATIC_CXX_RUNTIME "Link the servopneu CLI with -static-libstdc++ -static-libgcc" ON)
+if(SERVOPNEU_STATIC_CXX_RUNTIME AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_link_options(servopneu PRIVATE -static-libstdc++ -static-libgcc)
+endif()
 
 # `servopneu-serve`: `servopneu serve` execs it from the same folder (serve_handover.cpp).
 if(TARGET servopneu::modbus AND TARGET servopneu::web)
