@@ -15,6 +15,10 @@ so the split's gain is measured against its baseline in the same run.
 And, in the same pairs, the same run in the fixed 250 us steps (`--set
 integrator.long_steps=false`): the open-loop default is "auto", the long steps (docs/twin.md).
 
+And the start-up alone, in the same pairs: `servopneu --help` (the dynamic loader, the
+runtime's and the command line's set-up, no scenario) against `/bin/true` (a process that
+only starts and exits), the floor under any whole-process figure.
+
 usage: run_vs_lsoda.py SERVOPNEU [RUNS]
 """
 import csv
@@ -88,9 +92,11 @@ def main():
         pairs = []
         linked_before = []
         fixed_steps = []
+        start_up = []
         for _ in range(runs):
             pairs.append((timed(cpp), timed(py)))
             fixed_steps.append(timed(fixed))
+            start_up.append((timed([servopneu, "--help"]), timed(["/bin/true"])))
             if preload:
                 linked_before.append(timed_with(cpp, preload))
         x_fixed = column(os.path.join(fixed_out, "trace.csv"), "x_m")
@@ -117,6 +123,10 @@ def main():
           f"{med(f[1] for f in fixed_steps) * 1e3:.1f} ms cpu; LSODA / fixed: "
           f"{med(p[1][0] / f[0] for p, f in zip(pairs, fixed_steps)):.1f}x (wall), "
           f"{med(p[1][1] / max(f[1], 1e-6) for p, f in zip(pairs, fixed_steps)):.1f}x (cpu)")
+    print(f"  start-up: servopneu --help {med(u[0][0] for u in start_up) * 1e3:.1f} ms wall "
+          f"{med(u[0][1] for u in start_up) * 1e3:.1f} ms cpu; /bin/true "
+          f"{med(u[1][0] for u in start_up) * 1e3:.1f} ms wall "
+          f"{med(u[1][1] for u in start_up) * 1e3:.1f} ms cpu")
     print(f"  max |x_servopneu - x_lsoda| over {len(x_cpp)} rows: {diff_um:.3f} um "
           f"(fixed steps: {max(abs(a - b) for a, b in zip(x_fixed, x_py)) * 1e6:.3f} um)")
 

@@ -7,6 +7,8 @@
 #include <string_view>
 #include <unordered_map>
 
+#include "sim/prefault.hpp"
+
 namespace servopneu::sim {
 
 namespace {
@@ -183,6 +185,7 @@ const std::vector<KeySpec>& scenario_keys() {
     // more into a second buffer (page faults and copies at every start-up), while the
     // unused tail of this one is never touched and so costs no memory.
     all.reserve(2048);
+    prefault_for_writing(all.data(), 1200 * sizeof(KeySpec));
     add_plant_keys(all);
     add_run_keys(all);
     add_controller_keys(all);

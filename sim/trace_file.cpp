@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "sim/prefault.hpp"
+
 namespace servopneu::sim {
 
 TraceFile::TraceFile(std::string path, std::vector<std::string> columns, std::size_t memory_values)
@@ -16,6 +18,7 @@ TraceFile::TraceFile(std::string path, std::vector<std::string> columns, std::si
 
 void TraceFile::reserve_rows(std::size_t rows) {
   values_.reserve(std::min(rows * columns().size(), memory_values_));
+  prefault_for_writing(values_.data(), values_.capacity() * sizeof(double));
 }
 
 void TraceFile::append_row(const double* values) {
