@@ -23,21 +23,44 @@ std::string command_list(CLI::App& app) {
   return list;
 }
 
+struct Command {
+  const char* name;
+  void (*add)(CLI::App&, int&);
+};
+
+void add_serve_listing(CLI::App& app, int&) {
+  servopneu::app::add_serve_listing(app);
+}
+
+// In the order `servopneu --help` lists them.
+constexpr Command kCommands[] = {{"run", servopneu::app::add_run_command},
+                                 {"keys", servopneu::app::add_keys_command},
+                                 {"identify", servopneu::app::add_identify_command},
+                                 {"campaign", servopneu::app::add_campaign_command},
+                                 {"objects", servopneu::app::add_objects_command},
+                                 {"serve", add_serve_listing},
+                                 {"tune", servopneu::app::add_tune_command},
+                                 {"sweep", servopneu::app::add_sweep_command},
+                                 {"report", servopneu::app::add_report_command}};
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"servopneu: servopneumatic positioning on a physics twin", "servopneu"};
   app.require_subcommand(1);
   int exit_code = 0;
-  servopneu::app::add_run_command(app, exit_code);
-  servopneu::app::add_keys_command(app, exit_code);
-  servopneu::app::add_identify_command(app, exit_code);
-  servopneu::app::add_campaign_command(app, exit_code);
-  servopneu::app::add_objects_command(app, exit_code);
-  servopneu::app::add_serve_listing(app);
-  servopneu::app::add_tune_command(app, exit_code);
-  servopneu::app::add_sweep_command(app, exit_code);
-  servopneu::app::add_report_command(app, exit_code);
+  // A command named exactly registers alone: setting up every command's options was a third
+  // of the start-up's own instructions (callgrind, docs/twin.md), and a command's parse, help
+  // and errors concern only its own options. Anything else (no command, --help, a
+  // misspelling) sees them all.
+  const Command* named = nullptr;
+  for (const Command& command : kCommands)
+    if (argc >= 2 && std::string(argv[1]) == command.name) named = &command;
+  if (named != nullptr) {
+    named->add(app, exit_code);
+  } else {
+    for (const Command& command : kCommands) command.add(app, exit_code);
+  }
   if (argc < 2) {
     std::cout << app.help();
     return 0;
