@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "sim/prefault.hpp"
+
 namespace servopneu::sim {
 
 TraceFile::TraceFile(std::string path, std::vector<std::string> columns, std::size_t memory_values)
@@ -16,11 +18,12 @@ TraceFile::TraceFile(std::string path, std::vector<std::string> columns, std::si
 
 void TraceFile::reserve_rows(std::size_t rows) {
   values_.reserve(std::min(rows * columns().size(), memory_values_));
+  prefault_for_writing(values_.data(), values_.capacity() * sizeof(double));
 }
 
 void TraceFile::append_row(const double* values) {
   const std::size_t width = columns().size();
-  append_csv_row(buffer_, values, width);
+  csv_.append(buffer_, values, width);
   ++rows_;
   if (!spilled_) {
     if (values_.size() + width <= memory_values_) {
