@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "plant/axis_params.hpp"
+#include "sim/move_feasibility.hpp"
 #include "sim/scenario_error.hpp"
 #include "sim/sweep.hpp"
 #include "sim/trace.hpp"
@@ -77,10 +78,23 @@ IdentifyOutcome identify(const Scenario& scenario, double& max_move) {
   return out;
 }
 
+constexpr CampaignOracle kOracles[] = {
+    {"true", "true parameters (mass, K_v, overlap, friction)",
+     oracle_mass | oracle_velocity_gain | oracle_overlap | oracle_friction},
+    {"true_valve", "true parameters, the twin's own valve conductance",
+     oracle_mass | oracle_conductance | oracle_overlap | oracle_friction},
+    {"true_mass", "identified, the mass true", oracle_mass},
+    {"identified_true_valve", "identified, the twin's own valve conductance", oracle_conductance},
+    {"true_velocity_gain", "identified, K_v true", oracle_velocity_gain},
+    {"true_overlap", "identified, the overlap true", oracle_overlap},
+    {"true_friction", "identified, the friction true", oracle_friction},
+};
+
 // One move judged as a sweep judges its points (the same run, the same pass criterion).
 MoveOutcome run_move(const Scenario& scenario) {
   SweepRun run = run_sweep_point(scenario);
   MoveOutcome m;
+  m.feasible = move_feasibility(scenario).feasible;
   m.metrics = std::move(run.metrics);
   m.failure = std::move(run.failure);
   m.pass = m.failure.empty();
@@ -117,6 +131,30 @@ std::span<const CampaignFault> campaign_faults() {
 }
 std::span<const CampaignMove> campaign_moves() {
   return kMoves;
+}
+std::span<const CampaignOracle> campaign_oracles() {
+  return kOracles;
+}
+
+CommissioningResult oracle_result(const CommissioningResult& identified,
+                                  const nlohmann::json& identified_json, const Scenario& twin,
+                                  unsigned fields) {
+  CommissioningResult r = identified;
+  if (r.status != fw::commissioning::CommissioningStatus::done) return r;
+  auto& m = r.model;
+  if (fields & oracle_mass) m.moving_mass_kg = twin.axis.moving_mass_total_kg();
+  if (fields & oracle_overlap) m.valve_overlap = twin.axis.valve.proportional.overlap;
+  if (fields & oracle_friction) m.friction_n = twin.axis.friction.coulomb_n;
+  if (fields & oracle_conductance) {
+    m.valve_conductance_m3_per_s_pa =
+        twin.axis.valve.proportional.sonic_conductance_max_m3_per_s_pa;
+  } else if (fields & oracle_velocity_gain) {
+    // K_v is linear in the conductance (operating_point()): scale it to the twin's steady gain.
+    const nlohmann::json& kv = identified_json["figures"]["velocity_gain_m_s"];
+    const double truth = kv.value("true", 0.0), measured = kv.value("identified", 0.0);
+    if (truth > 0 && measured > 0) m.valve_conductance_m3_per_s_pa *= truth / measured;
+  }
+  return r;
 }
 
 std::vector<std::string> TwinDraw::overrides() const {
@@ -225,31 +263,45 @@ CampaignResult run_campaign(const CampaignOptions& options, const CampaignProgre
       },
       progress.identify);
 
-  // 2. The default law on every twin, with its identified model and with the nominal one.
+  // 2. The default law on every twin, with its identified model and with the nominal one
+  // (and with --oracle the diagnostic models: slots 2 and on).
   if (options.law) {
     const std::size_t moves = std::size(kMoves);
+    const std::size_t oracles = options.oracle ? std::size(kOracles) : 0;
+    const std::size_t models = 2 + oracles;
     for (auto& t : result.twins) {
       t.moves_identified.resize(moves);
       t.moves_nominal.resize(moves);
+      t.moves_oracle.assign(oracles, std::vector<MoveOutcome>(moves));
     }
     run_in_parallel(
-        n * moves * 2, options.jobs,
+        n * moves * models, options.jobs,
         [&](std::size_t task) {
-          TwinOutcome& t = result.twins[task / (moves * 2)];
-          const std::size_t move = (task / 2) % moves;
-          const bool identified = task % 2 == 0;
+          TwinOutcome& t = result.twins[task / (moves * models)];
+          const std::size_t move = (task / models) % moves;
+          const std::size_t model = task % models;
           Scenario scenario =
               load_scenario(options.move_scenario, move_overrides(t.draw, kMoves[move]));
-          if (identified) {
-            if (!t.done) {
-              t.moves_identified[move].failure = "not commissioned";
-              return;
-            }
-            apply_identified_model(t.result, scenario.controller.unit);
-            t.moves_identified[move] = run_move(scenario);
-          } else {
+          if (model == 1) {
             t.moves_nominal[move] = run_move(scenario);
+            return;
           }
+          MoveOutcome& slot =
+              model == 0 ? t.moves_identified[move] : t.moves_oracle[model - 2][move];
+          if (!t.done) {
+            slot.failure = "not commissioned";
+            slot.feasible = move_feasibility(scenario).feasible;
+            return;
+          }
+          if (model == 0) {
+            apply_identified_model(t.result, scenario.controller.unit);
+          } else {
+            const Scenario twin = load_scenario(options.twin_scenario, t.draw.overrides());
+            apply_identified_model(
+                oracle_result(t.result, t.identified, twin, kOracles[model - 2].fields),
+                scenario.controller.unit);
+          }
+          slot = run_move(scenario);
         },
         progress.moves);
   }

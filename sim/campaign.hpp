@@ -72,12 +72,44 @@ double max_move_m(const Trace& trace);
 // copies it into the product law's), marked identified.
 void apply_identified_model(const CommissioningResult& result, UnitParameters& params);
 
+// A diagnostic of the campaign only (`--oracle`), never what the unit has: the law on the
+// twin's identified model with some of its figures replaced by the twin's truth, so that
+// the pass rate tells whether the identification or the law limits it. "true" replaces all
+// of them: an upper bound on what any identification can give this law. The truth is the
+// identification's own (sim/identify_run.cpp): the twin's moving mass, valve overlap and
+// Coulomb friction, and its steady speed per command (the valve conductance scaled so that
+// the model's K_v is it) or its own valve conductance (oracle_conductance).
+enum OracleField : unsigned {
+  oracle_mass = 1u,
+  oracle_velocity_gain = 2u,
+  oracle_overlap = 4u,
+  oracle_friction = 8u,
+  // The twin's own valve conductance instead of the one that gives the steady K_v: the
+  // model's linearized K_v (both chambers at mid-pressure) is then about 37 % above what the
+  // twin delivers per command in steady motion, but its force rate K_q is the twin's.
+  oracle_conductance = 16u,
+};
+struct CampaignOracle {
+  const char* name;   // in campaign.json and campaign.csv
+  const char* label;  // in campaign.md
+  unsigned fields;    // OracleField bits set to the truth
+};
+std::span<const CampaignOracle> campaign_oracles();
+
+// `identified` with the oracle's fields set to the twin's truth (`identified_json`: the
+// twin's identified.json, whose velocity_gain_m_s.true is the steady gain). An unfinished
+// routine is returned unchanged.
+CommissioningResult oracle_result(const CommissioningResult& identified,
+                                  const nlohmann::json& identified_json, const Scenario& twin,
+                                  unsigned fields);
+
 struct CampaignOptions {
   std::size_t twins = 50;
   std::uint64_t seed = 1;
   unsigned jobs = 0;  // 0 = all cores
   bool faults = true;
   bool law = true;
+  bool oracle = false;  // also the law on the diagnostic models (campaign_oracles())
   std::string twin_scenario = "scenarios/commissioning/campaign_twin.toml";
   std::string move_scenario = "scenarios/robustness/base/product_move.toml";
 };
@@ -90,6 +122,9 @@ struct FaultOutcome {
 
 struct MoveOutcome {
   bool pass = false;
+  // Whether any controller can make the move on this twin (sim/move_feasibility.hpp: the
+  // supply's force against load and friction); judged on the twin's truth, a label only.
+  bool feasible = true;
   std::string failure;  // empty = pass
   nlohmann::json metrics;
 };
@@ -105,6 +140,7 @@ struct TwinOutcome {
   std::vector<FaultOutcome> faults;  // per campaign_faults()
   std::vector<MoveOutcome> moves_identified;  // per campaign_moves()
   std::vector<MoveOutcome> moves_nominal;
+  std::vector<std::vector<MoveOutcome>> moves_oracle;  // per campaign_oracles(), with --oracle
 };
 
 struct CampaignResult {

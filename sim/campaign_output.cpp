@@ -73,6 +73,55 @@ std::size_t passes(const std::vector<MoveOutcome>& moves) {
       std::count_if(moves.begin(), moves.end(), [](const MoveOutcome& m) { return m.pass; }));
 }
 
+std::size_t feasible_passes(const std::vector<MoveOutcome>& moves) {
+  return static_cast<std::size_t>(std::count_if(
+      moves.begin(), moves.end(), [](const MoveOutcome& m) { return m.pass && m.feasible; }));
+}
+
+// The moves any controller can make (judged on the twin's truth; the same for every model).
+std::size_t feasible_moves(const TwinOutcome& t) {
+  return static_cast<std::size_t>(std::count_if(t.moves_nominal.begin(), t.moves_nominal.end(),
+                                                [](const MoveOutcome& m) { return m.feasible; }));
+}
+
+// One axis model's moves over all twins: passes, and passes among the feasible moves.
+nlohmann::json law_rates(const std::vector<TwinOutcome>& twins,
+                         const std::vector<MoveOutcome>& (*moves_of)(const TwinOutcome&,
+                                                                     std::size_t),
+                         std::size_t which) {
+  std::size_t moves = 0, pass = 0, feasible = 0, pass_feasible = 0;
+  for (const auto& t : twins) {
+    const auto& m = moves_of(t, which);
+    moves += m.size();
+    pass += passes(m);
+    feasible += feasible_moves(t);
+    pass_feasible += feasible_passes(m);
+  }
+  const auto rate = [](std::size_t a, std::size_t b) {
+    return b ? static_cast<double>(a) / static_cast<double>(b) : 0.0;
+  };
+  return {{"moves", moves},
+          {"pass", pass},
+          {"pass_rate", rate(pass, moves)},
+          {"feasible_moves", feasible},
+          {"pass_feasible", pass_feasible},
+          {"pass_rate_feasible", rate(pass_feasible, feasible)}};
+}
+
+const std::vector<MoveOutcome>& identified_moves(const TwinOutcome& t, std::size_t) {
+  return t.moves_identified;
+}
+const std::vector<MoveOutcome>& nominal_moves(const TwinOutcome& t, std::size_t) {
+  return t.moves_nominal;
+}
+const std::vector<MoveOutcome>& oracle_moves(const TwinOutcome& t, std::size_t k) {
+  return t.moves_oracle[k];
+}
+
+bool ran_oracles(const CampaignResult& result) {
+  return !result.twins.empty() && !result.twins[0].moves_oracle.empty();
+}
+
 }  // namespace
 
 const std::vector<CampaignFigure>& campaign_figures() {
@@ -84,6 +133,7 @@ const std::vector<CampaignFigure>& campaign_figures() {
       {"natural_frequency_1_rad_s", "natural_frequency", 0, false},
       {"natural_frequency_2_rad_s", "natural_frequency", 1, false},
       {"natural_frequency_3_rad_s", "natural_frequency", 2, false},
+      {"valve_conductance_m3_per_s_pa", "valve_conductance_m3_per_s_pa", -1, false},
       {"breakaway_friction_n", "breakaway_friction_n", -1, false},
       {"coulomb_friction_n", "coulomb_friction_n", -1, true},
       {"viscous_friction_n_s_per_m", "viscous_friction_n_s_per_m", -1, true},
@@ -125,8 +175,11 @@ const std::vector<std::string>& campaign_columns() {
       for (const char* part : {"_code", "_detected", "_max_move_mm"}) c.push_back(name + part);
     }
     c.push_back("moves");
+    c.push_back("moves_feasible");
     c.push_back("law_pass_identified");
     c.push_back("law_pass_nominal");
+    // Diagnostic (--oracle; empty without it): the law on the truth-replaced models.
+    for (const auto& o : campaign_oracles()) c.push_back(std::string("law_pass_oracle_") + o.name);
     return c;
   }();
   return columns;
@@ -167,8 +220,12 @@ std::string campaign_csv(const CampaignResult& result) {
       }
     }
     row.push_back(std::to_string(t.moves_nominal.size()));
+    row.push_back(std::to_string(feasible_moves(t)));
     row.push_back(std::to_string(passes(t.moves_identified)));
     row.push_back(std::to_string(passes(t.moves_nominal)));
+    for (std::size_t k = 0; k < campaign_oracles().size(); ++k)
+      row.push_back(k < t.moves_oracle.size() ? std::to_string(passes(t.moves_oracle[k]))
+                                              : std::string());
     for (std::size_t i = 0; i < row.size(); ++i) out += (i ? "," : "") + row[i];
     out += "\n";
   }
@@ -247,22 +304,90 @@ nlohmann::json campaign_summary(const CampaignResult& result) {
   }
   s["faults"] = faults;
 
-  std::size_t moves = 0, pass_id = 0, pass_nom = 0;
-  for (const auto& t : twins) {
-    moves += t.moves_nominal.size();
-    pass_id += passes(t.moves_identified);
-    pass_nom += passes(t.moves_nominal);
-  }
+  const nlohmann::json id = law_rates(twins, identified_moves, 0);
+  const nlohmann::json nom = law_rates(twins, nominal_moves, 0);
   s["law"] = {{"law", "product_smc"},
               {"criterion", kPassCriterion},
               {"moves_per_twin", campaign_moves().size()},
-              {"moves", moves},
-              {"pass_identified", pass_id},
-              {"pass_rate_identified", moves ? static_cast<double>(pass_id) / moves : 0.0},
-              {"pass_nominal", pass_nom},
-              {"pass_rate_nominal", moves ? static_cast<double>(pass_nom) / moves : 0.0}};
+              {"moves", id["moves"]},
+              {"feasible_moves", nom["feasible_moves"]},
+              {"pass_identified", id["pass"]},
+              {"pass_rate_identified", id["pass_rate"]},
+              {"pass_identified_feasible", id["pass_feasible"]},
+              {"pass_rate_identified_feasible", id["pass_rate_feasible"]},
+              {"pass_nominal", nom["pass"]},
+              {"pass_rate_nominal", nom["pass_rate"]},
+              {"pass_nominal_feasible", nom["pass_feasible"]},
+              {"pass_rate_nominal_feasible", nom["pass_rate_feasible"]}};
+  if (ran_oracles(result)) {
+    nlohmann::json oracles = nlohmann::json::array();
+    for (std::size_t k = 0; k < campaign_oracles().size(); ++k) {
+      nlohmann::json o = law_rates(twins, oracle_moves, k);
+      o["model"] = campaign_oracles()[k].name;
+      o["label"] = campaign_oracles()[k].label;
+      oracles.push_back(o);
+    }
+    s["law"]["oracle"] = {
+        {"note",
+         "diagnostic of the campaign only: the law given (some of) the twin's true parameters, "
+         "never what the unit has; \"true\" is an upper bound on what identification can give"},
+        {"models", oracles}};
+  }
   return s;
 }
+
+namespace {
+
+// Per twin where the law missed a move on its identified model: which identified figure is
+// off, and how the law does once each is the truth (the --oracle diagnostic).
+std::string failed_twins_markdown(const CampaignResult& result) {
+  std::string md =
+      "\n### Twins where the law missed a move on the identified model\n\n| # | preset | mass kg "
+      "| valve | incl. | p | mass err | K_v err | w_n err (worst) | feasible | identified | "
+      "nominal";
+  for (const auto& o : campaign_oracles()) md += std::string(" | ") + o.name;
+  md += " | failures (identified) |\n|---|---|---|---|---|---|---|---|---|---|---|---";
+  for (std::size_t k = 0; k < campaign_oracles().size(); ++k) md += "|---";
+  md += "|---|\n";
+  for (const auto& t : result.twins) {
+    if (passes(t.moves_identified) == t.moves_identified.size()) continue;
+    const auto& d = t.draw;
+    const auto err = [&](const char* name) {
+      const auto r = relative_error(t, figure_named(name));
+      return r ? num(100 * *r, "%+.0f") + " %" : std::string("-");
+    };
+    const auto kv = [&] {
+      if (!t.done || !t.identified.contains("figures")) return std::string("-");
+      const auto& j = t.identified["figures"]["velocity_gain_m_s"];
+      return j["relative_error"].is_number()
+                 ? num(100 * j["relative_error"].get<double>(), "%+.0f") + " %"
+                 : std::string("-");
+    };
+    double worst_wn = 0;
+    for (const char* name :
+         {"natural_frequency_1_rad_s", "natural_frequency_2_rad_s", "natural_frequency_3_rad_s"})
+      if (const auto r = relative_error(t, figure_named(name)))
+        if (std::fabs(*r) > std::fabs(worst_wn)) worst_wn = *r;
+    std::string failures;
+    for (std::size_t m = 0; m < t.moves_identified.size(); ++m) {
+      if (t.moves_identified[m].pass) continue;
+      const auto& move = campaign_moves()[m];
+      failures += num(move.from_mm, "%g") + (move.step_mm > 0 ? "+" : "") +
+                  num(move.step_mm, "%g") + ": " + t.moves_identified[m].failure + "; ";
+    }
+    md += "| " + std::to_string(d.index) + " | " + d.preset + " | " + num(d.moving_mass_kg) +
+          " | " + d.valve_size + " | " + num(d.inclination_deg) + " | " +
+          (d.pressure_sensors ? "yes" : "no") + " | " + err("moving_mass_kg") + " | " + kv() +
+          " | " + num(100 * worst_wn, "%+.0f") + " % | " + std::to_string(feasible_moves(t)) +
+          " | " + std::to_string(passes(t.moves_identified)) + " | " +
+          std::to_string(passes(t.moves_nominal));
+    for (const auto& o : t.moves_oracle) md += " | " + std::to_string(passes(o));
+    md += " | " + failures + " |\n";
+  }
+  return md;
+}
+
+}  // namespace
 
 std::string campaign_markdown(const CampaignResult& result, const nlohmann::json& s) {
   std::string md = "# Commissioning campaign\n\n";
@@ -298,13 +423,36 @@ std::string campaign_markdown(const CampaignResult& result, const nlohmann::json
   md += "\n## The default law (product_smc) on the twins\n\n" +
         std::to_string(law["moves_per_twin"].get<std::size_t>()) +
         " moves per twin; pass: " + law["criterion"].get<std::string>() +
-        ".\n\n| axis model | moves | pass | rate |\n"
-        "|---|---|---|---|\n";
-  md += "| identified (each twin its own) | " + law["moves"].dump() + " | " +
-        law["pass_identified"].dump() + " | " + pct(law["pass_rate_identified"].get<double>()) +
-        " |\n";
-  md += "| nominal (data sheet, uncommissioned) | " + law["moves"].dump() + " | " +
-        law["pass_nominal"].dump() + " | " + pct(law["pass_rate_nominal"].get<double>()) + " |\n";
+        ".\n\n| axis model | moves | pass | rate | feasible moves | pass | rate over feasible "
+        "|\n|---|---|---|---|---|---|---|\n";
+  const auto law_row = [&](const std::string& label, std::size_t pass, double rate,
+                           std::size_t pass_feasible, double rate_feasible) {
+    md += "| " + label + " | " + law["moves"].dump() + " | " + std::to_string(pass) + " | " +
+          pct(rate) + " | " + law["feasible_moves"].dump() + " | " + std::to_string(pass_feasible) +
+          " | " + pct(rate_feasible) + " |\n";
+  };
+  law_row("identified (each twin its own)", law["pass_identified"].get<std::size_t>(),
+          law["pass_rate_identified"].get<double>(),
+          law["pass_identified_feasible"].get<std::size_t>(),
+          law["pass_rate_identified_feasible"].get<double>());
+  law_row("nominal (data sheet, uncommissioned)", law["pass_nominal"].get<std::size_t>(),
+          law["pass_rate_nominal"].get<double>(), law["pass_nominal_feasible"].get<std::size_t>(),
+          law["pass_rate_nominal_feasible"].get<double>());
+  if (law.contains("oracle"))
+    for (const auto& o : law["oracle"]["models"])
+      law_row("diagnostic: " + o["label"].get<std::string>(), o["pass"].get<std::size_t>(),
+              o["pass_rate"].get<double>(), o["pass_feasible"].get<std::size_t>(),
+              o["pass_rate_feasible"].get<double>());
+  md +=
+      "\nA move is feasible when the supply's force can bring the piston to the target and hold "
+      "it there against its load and friction (sim/move_feasibility.hpp, on the twin's truth).";
+  if (law.contains("oracle"))
+    md +=
+        " The diagnostic rows are the campaign's only: the law on the twin's identified model "
+        "with the named figures replaced by the twin's truth (never what the unit has; the "
+        "true-parameter row is an upper bound on what identification can give this law).";
+  md += "\n";
+  if (ran_oracles(result)) md += failed_twins_markdown(result);
   md +=
       "\n## Every twin\n\n| # | preset | mass kg | friction | valve | bar | incl. | p | status | "
       "mass err | overlap err | K_v+ err | K_v- err | w_n errs | faults | law id/nom |\n"
@@ -359,8 +507,13 @@ void write_campaign(const std::string& dir, const CampaignResult& result) {
            {"step_mm", move.step_mm},
            {"identified", t.moves_identified[m].failure.empty() ? std::string("pass")
                                                                 : t.moves_identified[m].failure},
-           {"nominal", t.moves_nominal[m].failure.empty() ? std::string("pass")
-                                                          : t.moves_nominal[m].failure}});
+           {"nominal",
+            t.moves_nominal[m].failure.empty() ? std::string("pass") : t.moves_nominal[m].failure},
+           {"feasible", t.moves_nominal[m].feasible}});
+      for (std::size_t k = 0; k < t.moves_oracle.size(); ++k)
+        moves.back()[std::string("oracle_") + campaign_oracles()[k].name] =
+            t.moves_oracle[k][m].failure.empty() ? std::string("pass")
+                                                 : t.moves_oracle[k][m].failure;
     }
     j["moves"] = moves;
     twins.push_back(j);

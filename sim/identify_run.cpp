@@ -296,6 +296,10 @@ nlohmann::json figures_json(const Scenario& scenario, const CommissioningResult&
         {{"command", f.command_negative[i]}, {"velocity_m_s", f.velocity_negative_m_s[i]}});
   }
   j["velocity_levels"] = levels;
+  // The model's valve conductance against the twin's own (its valve size's).
+  j["valve_conductance_m3_per_s_pa"] =
+      compare(r.model.valve_conductance_m3_per_s_pa,
+              scenario.axis.valve.proportional.sonic_conductance_max_m3_per_s_pa);
   j["max_acceleration_m_s2"] = f.max_acceleration_m_s2;
   j["max_deceleration_m_s2"] = f.max_deceleration_m_s2;
   nlohmann::json points = nlohmann::json::array();

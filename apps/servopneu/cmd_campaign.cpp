@@ -1,4 +1,5 @@
-// `servopneu campaign --twins N --seed S --out DIR [--jobs J] [--no-faults] [--no-law]`:
+// `servopneu campaign --twins N --seed S --out DIR [--jobs J] [--no-faults] [--no-law]
+// [--oracle]`:
 // the commissioning routine on N twins with seeded random parameters, each also with the
 // installation faults, then the default law on each with its identified and with the
 // nominal model (docs/commissioning.md, "Campaign"). Writes DIR/campaign.csv,
@@ -31,6 +32,9 @@ void add_campaign_command(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   cmd->add_flag("--no-faults", no_faults, "skip the installation-fault cases");
   cmd->add_flag("--no-law", no_law, "skip the law's moves");
+  cmd->add_flag("--oracle", options.oracle,
+                "diagnostic: also the law on the identified model with figures replaced by the "
+                "twin's truth (never what the unit has)");
   cmd->callback([&exit_code] {
     options.faults = !no_faults;
     options.law = !no_law;
@@ -52,10 +56,20 @@ void add_campaign_command(CLI::App& app, int& exit_code) {
                     f["fault"].get<std::string>().c_str(), f["detected"].dump().c_str(),
                     f["twins"].dump().c_str(), f["max_move_mm"].get<double>());
       const auto& law = s["law"];
-      if (law["moves"].get<std::size_t>() > 0)
-        std::printf("  product_smc pass: identified model %.1f %%, nominal model %.1f %%\n",
-                    100 * law["pass_rate_identified"].get<double>(),
-                    100 * law["pass_rate_nominal"].get<double>());
+      if (law["moves"].get<std::size_t>() > 0) {
+        std::printf(
+            "  product_smc pass: identified model %.1f %%, nominal model %.1f %% (over the %s "
+            "feasible moves: %.1f %%, %.1f %%)\n",
+            100 * law["pass_rate_identified"].get<double>(),
+            100 * law["pass_rate_nominal"].get<double>(), law["feasible_moves"].dump().c_str(),
+            100 * law["pass_rate_identified_feasible"].get<double>(),
+            100 * law["pass_rate_nominal_feasible"].get<double>());
+        if (law.contains("oracle"))
+          for (const auto& o : law["oracle"]["models"])
+            std::printf("  diagnostic, %s: %.1f %% (feasible %.1f %%)\n",
+                        o["label"].get<std::string>().c_str(), 100 * o["pass_rate"].get<double>(),
+                        100 * o["pass_rate_feasible"].get<double>());
+      }
       exit_code = 0;
     } catch (const sim::ScenarioError& e) {
       std::cerr << "servopneu: error: " << e.what() << "\n";

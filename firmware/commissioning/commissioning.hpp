@@ -28,6 +28,7 @@
 
 #include "firmware/commissioning/commissioning_result.hpp"
 #include "firmware/commissioning/motion_fits.hpp"
+#include "firmware/commissioning/steady_flow.hpp"
 #include "firmware/control/pneumatic_axis_model.hpp"
 
 namespace servopneu::fw::commissioning {
@@ -126,6 +127,13 @@ struct CommissioningConfig {
   // stroke (0: never). On the campaign's light twins the missed fit reads 0.2-0.8 times
   // the median, the others 0.9-1.1 (0.65 left seed 1's twin 5 at 0.79 unreplaced).
   Real fit_damping_ratio_min = Real(0.85);
+  // The valve conductance of the model from the steady motion of both directions
+  // (steady_flow.hpp), instead of the one that gives the mid-pressure linearization the
+  // measured K_v (about a third below the valve's own); and without pressure sensors the
+  // mass from the rest air spring of that steady motion instead of the mid-pressure one
+  // (30-40 % low). false: the earlier figures (for comparison).
+  bool steady_flow_conductance = true;
+  bool rest_air_spring_mass = true;
   // Each response's start is approached from this far short of it (its own direction).
   Real response_approach_m = Real(0.005);
   Real spool_close_s = Real(0.006);
@@ -930,6 +938,7 @@ class Commissioning {
     if (driven_.natural_frequency_squared(w2)) p.natural_frequency_rad_s = std::sqrt(w2);
     Real rate = 0;
     damping_rate_[point_] = driven_.damping_rate_per_s(rate) ? rate : Real(0);
+    response_start_m_[point_] = x_fit_start_;
     if (has_p_) {
       Real k = 0;
       if (coast_.stiffness_n_per_m(k)) p.stiffness_n_per_m = k * rest_pressure_ratio();
@@ -1013,12 +1022,66 @@ class Commissioning {
     return k > 0 ? std::sqrt(k) : Real(0);
   }
 
+  // The direction each response drives (towards the middle of the range).
+  static int response_direction(int point) { return point == kPoints - 1 ? -1 : 1; }
+
+  // Without pressure sensors: the mass that makes the air spring the chambers rest at ring
+  // at the measured frequency. The approach in the response's own direction leaves them at
+  // that direction's steady-motion pressures (steady_flow.hpp, from the measured K_v and the
+  // conductance), which sit well above mid-pressure in the fed chamber: the data sheet's
+  // mid-pressure air spring put the mass 30-40 % low. The median over the positions.
+  Real mass_from_rest_air_spring(Real conductance) const {
+    const Figures& f = result_.figures;
+    const auto& m = cfg_.nominal;
+    Real masses[kPoints] = {};
+    for (int i = 0; i < kPoints; ++i) {
+      const Real w = f.frequency[i].natural_frequency_rad_s;
+      const int dir = response_direction(i);
+      const Real kv = dir > 0 ? f.velocity_gain_positive_m_s : f.velocity_gain_negative_m_s;
+      const auto p = steady_pressures(m, kv, dir, conductance);
+      if (!(w > 0) || !p.valid) continue;
+      const Real k = m.polytropic_index * spring_sum(p.pa_pa, p.pb_pa, response_start_m_[i]);
+      masses[i] = k / (w * w);
+    }
+    Real mass = 0;
+    return median_of_positive(masses, mass) ? mass : Real(0);
+  }
+
   void finish() {
     Figures& f = result_.figures;
     const auto& nominal = cfg_.nominal;
     replace_missed_transients();
+    const auto mid = control::operating_point(nominal, at_fraction(Real(0.5)));
+    // Breakaway friction: from the pressures, else the force the ramp built beyond the
+    // overlap: K_q (u_b - u_0)^2 / (2 r) each way (a linear ramp from zero at rate r). That
+    // one counts from the force the piston rested with, which stiction leaves anywhere in
+    // +-F_static: a rough figure (docs/commissioning.md).
+    if (has_p_) {
+      // F_break = F_load +- F_static: the load cancels in the difference.
+      f.breakaway_friction_n = (force_break_pos_ - force_break_neg_) / 2;
+    } else {
+      const Real ov = f.overlap;
+      const Real kq =
+          (f.velocity_gain_positive_m_s + f.velocity_gain_negative_m_s) / 2 * mid.stiffness_n_per_m;
+      const Real r = cfg_.static_ramp_per_s / (1 - ov);
+      const Real up = std::fmax((break_pos_ - zero_pos_) / (1 - ov), Real(0));
+      const Real un = std::fmax((break_neg_ + zero_neg_) / (1 - ov), Real(0));
+      f.breakaway_friction_n = kq * (up * up + un * un) / (2 * r) / 2;
+    }
+    // The valve's conductance from the steady motion of both directions: their pressure
+    // forces differ by twice the sliding friction (with pressures Coulomb and viscous at the
+    // middle level's speed, else the breakaway figure; the difference is steep in the
+    // conductance, so the rough friction costs little). 0: no solution (the mid-pressure
+    // scaling below is used).
+    const Real sliding_n =
+        f.coulomb_friction_n > 0
+            ? f.coulomb_friction_n + f.viscous_friction_n_s_per_m * cfg_.velocity_levels_m_s[1]
+            : f.breakaway_friction_n;
+    conductance_ = conductance_from_steady_motion(nominal, f.velocity_gain_positive_m_s,
+                                                  f.velocity_gain_negative_m_s, sliding_n);
     // With pressures: the mass of the driven fits, w_n from the measured stiffness.
-    // Without: the mass that makes the model's stiffness ring at the measured frequency.
+    // Without: the mass that makes the rest air spring ring at the measured frequency (the
+    // data sheet's mid-pressure one where the conductance has no solution).
     // A point without a fit stays 0 (not identified); so does the mass without any, and
     // the model keeps the nominal mass.
     // With pressures the burst's mass (the strongest acceleration the routine makes);
@@ -1030,8 +1093,11 @@ class Commissioning {
       n = 1;
     } else if (has_p_) {
       n = median_of_positive(response_mass_kg_, sum);
+    } else if (conductance_ > 0 && cfg_.rest_air_spring_mass) {
+      sum = mass_from_rest_air_spring(conductance_);
+      n = sum > 0 ? 1 : 0;
     }
-    for (int i = 0; i < kPoints && !has_p_; ++i) {
+    for (int i = 0; i < kPoints && !has_p_ && n == 0; ++i) {
       const FrequencyPoint<Real>& p = f.frequency[i];
       if (p.natural_frequency_rad_s > 0) {
         const Real k = control::operating_point(nominal, p.position_m).stiffness_n_per_m;
@@ -1046,31 +1112,17 @@ class Commissioning {
         if (p.stiffness_n_per_m > 0)
           p.natural_frequency_rad_s = std::sqrt(p.stiffness_n_per_m / f.moving_mass_kg);
 
-    // Breakaway friction: from the pressures, else the force the ramp built beyond the
-    // overlap: K_q (u_b - u_0)^2 / (2 r) each way (a linear ramp from zero at rate r). That
-    // one counts from the force the piston rested with, which stiction leaves anywhere in
-    // +-F_static: a rough figure (docs/commissioning.md).
-    const auto mid = control::operating_point(nominal, at_fraction(Real(0.5)));
-    if (has_p_) {
-      // F_break = F_load +- F_static: the load cancels in the difference.
-      f.breakaway_friction_n = (force_break_pos_ - force_break_neg_) / 2;
-    } else {
-      const Real ov = f.overlap;
-      const Real kq =
-          (f.velocity_gain_positive_m_s + f.velocity_gain_negative_m_s) / 2 * mid.stiffness_n_per_m;
-      const Real r = cfg_.static_ramp_per_s / (1 - ov);
-      const Real up = std::fmax((break_pos_ - zero_pos_) / (1 - ov), Real(0));
-      const Real un = std::fmax((break_neg_ + zero_neg_) / (1 - ov), Real(0));
-      f.breakaway_friction_n = kq * (up * up + un * un) / (2 * r) / 2;
-    }
-
     control::PneumaticAxisModel<Real>& m = result_.model;
     if (f.moving_mass_kg > 0) m.moving_mass_kg = f.moving_mass_kg;
     m.valve_overlap = f.overlap;
     m.friction_n = f.coulomb_friction_n > 0 ? f.coulomb_friction_n : f.breakaway_friction_n;
-    // The valve conductance that gives the model the measured velocity gain at mid-stroke.
+    // The valve conductance of the steady motion; without a solution the one that gives
+    // the model's mid-pressure linearization the measured velocity gain (about a third low).
     const Real kv = (f.velocity_gain_positive_m_s + f.velocity_gain_negative_m_s) / 2;
-    if (mid.velocity_gain_m_s > 0) m.valve_conductance_m3_per_s_pa *= kv / mid.velocity_gain_m_s;
+    if (conductance_ > 0 && cfg_.steady_flow_conductance)
+      m.valve_conductance_m3_per_s_pa = conductance_;
+    else if (mid.velocity_gain_m_s > 0)
+      m.valve_conductance_m3_per_s_pa *= kv / mid.velocity_gain_m_s;
     if (!control::valid(m)) return fail(CommissioningError::identification_failed);
     result_.status = CommissioningStatus::done;
     phase_ = Phase::finished;
@@ -1137,8 +1189,10 @@ class Commissioning {
   Real coast_pa_sum_ = 0, coast_pb_sum_ = 0, coast_x_sum_ = 0;
   Real pa_rest_ = 0, pb_rest_ = 0;  // at the response's start
   Real response_mass_kg_[kPoints] = {};
-  Real damping_rate_[kPoints] = {};  // the driven fits' c/M + lambda (1/s)
-  bool long_fit_ = false;            // this response's drive runs the longer window
+  Real damping_rate_[kPoints] = {};      // the driven fits' c/M + lambda (1/s)
+  Real response_start_m_[kPoints] = {};  // where each driven response started from rest
+  Real conductance_ = 0;                 // from the steady motion (0: no solution)
+  bool long_fit_ = false;                // this response's drive runs the longer window
 };
 
 }  // namespace servopneu::fw::commissioning

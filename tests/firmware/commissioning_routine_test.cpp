@@ -93,7 +93,12 @@ TEST(CommissioningRoutine, HealthyAxisWithPressuresIsIdentified) {
 TEST(CommissioningRoutine, HealthyAxisWithoutPressuresIsIdentified) {
   CommissioningTestPlant plant = healthy(false);
   RoutineRun r;
-  const auto cfg = config_for(plant);
+  auto cfg = config_for(plant);
+  // This fixture's air spring is the data sheet's mid-pressure one whatever its chambers
+  // hold (the linearized axis): the rest air spring of the steady flows, which the twin and
+  // a real axis have (tests/sim/commissioning_campaign_test.cpp), is not its truth, and
+  // would read its mass 25 % high. The mid-pressure path is what this plant checks.
+  cfg.rest_air_spring_mass = false;
   run(plant, r, cfg);
   const auto& res = r.routine.result();
   ASSERT_EQ(res.status, CommissioningStatus::done) << fw::commissioning::error_text(res.error);

@@ -277,3 +277,107 @@ TEST(CommissioningCampaign, NaturalFrequencyWithoutPressureSensorsOnLightAndHeav
 
 }  // namespace
 }  // namespace servopneu::sim
+
+namespace servopneu::sim {
+namespace {
+
+// December 24: without pressure sensors the mass is the rest air spring's over the measured
+// natural frequency, the chambers resting at the steady-motion pressures of the response's
+// direction (firmware/commissioning/steady_flow.hpp), and the valve conductance is the one
+// whose steady motion both ways gives the measured K_v and friction. Seed 1 twins 3, 6, 13,
+// 15, 34, 45 (dnc32 and dsnu25, 0.3-6.6 kg, horizontal and vertical, M5 to 1/4 valves) read
+// the mass 29-35 % low with the data sheet's mid-pressure air spring and the conductance
+// 33-38 % low with the mid-pressure scaling; each within 20 % and 10 % now.
+TEST(CommissioningCampaign, MassWithoutPressureSensorsAndConductanceFromSteadyMotion) {
+  const std::string scenario =
+      std::string(SERVOPNEU_SOURCE_DIR) + "/scenarios/commissioning/campaign_twin.toml";
+  for (const std::size_t index : {3u, 6u, 13u, 15u, 34u, 45u}) {
+    const TwinDraw draw = draw_twin(1, index);
+    ASSERT_FALSE(draw.pressure_sensors) << "twin " << index;
+    Trace trace(identify_columns());
+    const IdentifyOutcome out = run_identify(load_scenario(scenario, draw.overrides()), trace);
+    ASSERT_EQ(out.result.status, fw::commissioning::CommissioningStatus::done) << "twin " << index;
+    const nlohmann::json& f = out.identified["figures"];
+    EXPECT_LT(std::fabs(f["moving_mass_kg"]["relative_error"].get<double>()), 0.2)
+        << "twin " << index << ": " << f["moving_mass_kg"];
+    EXPECT_LT(std::fabs(f["valve_conductance_m3_per_s_pa"]["relative_error"].get<double>()), 0.1)
+        << "twin " << index << ": " << f["valve_conductance_m3_per_s_pa"];
+  }
+}
+
+// The diagnostic models of `campaign --oracle` (never the unit's): each replaces exactly
+// its fields of the identified model by the twin's truth.
+TEST(CommissioningCampaign, OracleModelsReplaceTheirFieldsByTheTruth) {
+  const std::string twin_file =
+      std::string(SERVOPNEU_SOURCE_DIR) + "/scenarios/commissioning/campaign_twin.toml";
+  const TwinDraw draw = draw_twin(1, 3);
+  const Scenario twin = load_scenario(twin_file, draw.overrides());
+  Trace trace(identify_columns());
+  const IdentifyOutcome out = run_identify(twin, trace);
+  ASSERT_EQ(out.result.status, fw::commissioning::CommissioningStatus::done);
+  const auto& id = out.result.model;
+  const auto& axis = twin.axis;
+  const auto all =
+      oracle_result(out.result, out.identified, twin,
+                    oracle_mass | oracle_overlap | oracle_friction | oracle_conductance);
+  EXPECT_DOUBLE_EQ(all.model.moving_mass_kg, axis.moving_mass_total_kg());
+  EXPECT_DOUBLE_EQ(all.model.valve_overlap, axis.valve.proportional.overlap);
+  EXPECT_DOUBLE_EQ(all.model.friction_n, axis.friction.coulomb_n);
+  EXPECT_DOUBLE_EQ(all.model.valve_conductance_m3_per_s_pa,
+                   axis.valve.proportional.sonic_conductance_max_m3_per_s_pa);
+  const auto mass = oracle_result(out.result, out.identified, twin, oracle_mass);
+  EXPECT_DOUBLE_EQ(mass.model.moving_mass_kg, axis.moving_mass_total_kg());
+  EXPECT_DOUBLE_EQ(mass.model.valve_overlap, id.valve_overlap);
+  EXPECT_DOUBLE_EQ(mass.model.valve_conductance_m3_per_s_pa, id.valve_conductance_m3_per_s_pa);
+  // K_v true: the conductance scaled by the twin's steady gain over the identified one.
+  const auto kv = oracle_result(out.result, out.identified, twin, oracle_velocity_gain);
+  const auto& g = out.identified["figures"]["velocity_gain_m_s"];
+  EXPECT_NEAR(kv.model.valve_conductance_m3_per_s_pa / id.valve_conductance_m3_per_s_pa,
+              g["true"].get<double>() / g["identified"].get<double>(), 1e-12);
+  EXPECT_DOUBLE_EQ(kv.model.moving_mass_kg, id.moving_mass_kg);
+  // Every oracle has a distinct name and at least one field.
+  std::set<std::string> names;
+  for (const auto& o : campaign_oracles()) {
+    EXPECT_NE(o.fields, 0u) << o.name;
+    EXPECT_TRUE(names.insert(o.name).second) << o.name;
+  }
+}
+
+// One twin with the law: every model's eight moves are judged, the summary has the
+// diagnostic rates beside the identified and nominal ones, and the feasible moves are
+// counted (seed 1 twin 0, a 10.7 kg vertical dsnu25).
+TEST(CommissioningCampaign, OracleAndFeasibilityInTheSummary) {
+  CampaignOptions o = small_campaign(1, false);
+  o.seed = 1;
+  o.law = true;
+  o.oracle = true;
+  const CampaignResult r = run_campaign(o);
+  ASSERT_EQ(r.twins.size(), 1u);
+  const auto& t = r.twins[0];
+  ASSERT_EQ(t.moves_oracle.size(), campaign_oracles().size());
+  for (const auto& moves : t.moves_oracle) EXPECT_EQ(moves.size(), campaign_moves().size());
+  const nlohmann::json s = campaign_summary(r);
+  const auto& law = s["law"];
+  EXPECT_EQ(law["moves"].get<std::size_t>(), campaign_moves().size());
+  std::size_t feasible = 0;
+  for (const auto& m : t.moves_nominal) feasible += m.feasible ? 1 : 0;
+  EXPECT_EQ(law["feasible_moves"].get<std::size_t>(), feasible);
+  ASSERT_TRUE(law.contains("oracle"));
+  ASSERT_EQ(law["oracle"]["models"].size(), campaign_oracles().size());
+  for (std::size_t k = 0; k < campaign_oracles().size(); ++k) {
+    const auto& m = law["oracle"]["models"][k];
+    EXPECT_EQ(m["model"].get<std::string>(), campaign_oracles()[k].name);
+    std::size_t pass = 0;
+    for (const auto& move : t.moves_oracle[k]) pass += move.pass ? 1 : 0;
+    EXPECT_EQ(m["pass"].get<std::size_t>(), pass);
+  }
+  EXPECT_NE(campaign_markdown(r, s).find("diagnostic: true parameters"), std::string::npos);
+  // Without --oracle nothing of it is run or written.
+  o.oracle = false;
+  const CampaignResult plain = run_campaign(o);
+  EXPECT_TRUE(plain.twins[0].moves_oracle.empty());
+  EXPECT_FALSE(campaign_summary(plain)["law"].contains("oracle"));
+}
+
+}  // namespace
+}  // namespace servopneu::sim
