@@ -81,6 +81,12 @@ struct CommissioningConfig {
   // with the speed condition alone). 1.25-1.75 keep every campaign twin (seeds 1 and 2)
   // within 1.4 mm; 1 lets a 10.7 kg vertical load slide 2.5 mm, 2 throws the dnc32 2.6 mm.
   Real test_brake_impulse_ratio = Real(1.5);
+  // Thrown back after the brake (the reading moves against the test's way): the brake's
+  // air beyond the moving pulse's is stored force, which dropped a 6.8 kg vertical load
+  // 2.7 mm below its start on the closed valve (seed 3 twin 42, reversed sensor). A damper
+  // with the test command's sign then returns up to test_return_ratio times that excess
+  // (0: none), so that the net air sent comes back towards zero.
+  Real test_return_ratio = Real(1.0);
   Real pressure_change_pa = Real(0.15e5);  // a chamber "responds" beyond this
   // Static ramp at mid-stroke.
   Real static_ramp_per_s = Real(0.01);
@@ -150,7 +156,8 @@ constexpr bool valid(const CommissioningConfig<Real>& c) {
          c.test_pause_s >= Real(0) && c.test_detect_m > Real(0) && c.test_brake_ratio >= Real(0) &&
          c.test_brake_ratio <= Real(4) && c.test_brake_full_m_s > Real(0) &&
          c.test_brake_stop_m_s >= Real(0) && c.test_brake_max_s >= Real(0) &&
-         c.test_brake_impulse_ratio >= Real(0) && c.static_ramp_per_s > Real(0) &&
+         c.test_brake_impulse_ratio >= Real(0) && c.test_return_ratio >= Real(0) &&
+         c.test_return_ratio <= Real(2) && c.static_ramp_per_s > Real(0) &&
          c.velocity_levels_m_s[0] > Real(0) &&
          c.velocity_levels_m_s[1] > c.velocity_levels_m_s[0] &&
          c.velocity_levels_m_s[2] > c.velocity_levels_m_s[1] && c.brake_command > Real(0) &&
@@ -446,6 +453,7 @@ class Commissioning {
       // The pulse that moved it: its part so far, or all of it when it slid in the pause.
       pulse_impulse_ = u_ramp_ * (sub_ == 0 ? sub_time_s_ + dt_ : cfg_.test_pulse_s);
       brake_impulse_ = 0;
+      return_impulse_ = 0;
       enter(Phase::movement_settle);
       return brake_test_motion();
     }
@@ -473,6 +481,17 @@ class Commissioning {
   // the faster it moves; a damper that stops the slide without driving it back hard.
   Real brake_test_motion() {
     const Real speed = static_cast<Real>(motion_sign_) * v_;
+    if (speed < -cfg_.test_brake_stop_m_s) {
+      // Thrown back: return the brake's excess air, the same damper mirrored.
+      const Real owed =
+          cfg_.test_return_ratio * (brake_impulse_ - pulse_impulse_) - return_impulse_;
+      if (!(owed > 0)) return 0;
+      const Real extra =
+          cfg_.test_brake_ratio * std::fmin(-speed / cfg_.test_brake_full_m_s, Real(1));
+      const Real u = std::fmin(std::fmin(u_ramp_ * (1 + extra), Real(1)), owed / dt_);
+      return_impulse_ += u * dt_;
+      return u;
+    }
     if (speed <= cfg_.test_brake_stop_m_s) return 0;
     if (cfg_.test_brake_impulse_ratio > 0 &&
         brake_impulse_ >= cfg_.test_brake_impulse_ratio * pulse_impulse_)
@@ -1156,7 +1175,7 @@ class Commissioning {
   bool moved_ = false;
   int motion_sign_ = 0;
   Real force_change_n_ = 0, fed_a_pa_ = 0;
-  Real pulse_impulse_ = 0, brake_impulse_ = 0;  // time integrals of |u| (s)
+  Real pulse_impulse_ = 0, brake_impulse_ = 0, return_impulse_ = 0;  // integrals of |u| (s)
   // Static ramp.
   int ramp_dir_ = 1;
   Real x_ramp_start_ = 0;

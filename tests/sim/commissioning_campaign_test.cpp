@@ -381,3 +381,33 @@ TEST(CommissioningCampaign, OracleAndFeasibilityInTheSummary) {
 
 }  // namespace
 }  // namespace servopneu::sim
+
+namespace servopneu::sim {
+namespace {
+
+// Seed 3 twin 42 (6.8 kg vertical dsnu25, 1/4 valve, no pressure sensors) with a reversed
+// sensor: the brake stopped the first lift at 0.5 mm, and the air it had sent beyond the
+// moving pulse's dropped the load 2.7 mm below its start on the closed valve. The damper
+// that returns that excess when the reading turns back (test_return_ratio) holds it within
+// 1 mm; the code is still direction_reversed. Seed 1 twins 0 and 15 (the heavy and the
+// light vertical ones of the brake's bound) stay below 1.5 mm with it.
+TEST(CommissioningCampaign, AHeavyVerticalLoadIsNotDroppedAfterTheMovementTestsBrake) {
+  const std::string scenario =
+      std::string(SERVOPNEU_SOURCE_DIR) + "/scenarios/commissioning/campaign_twin.toml";
+  const std::pair<std::uint64_t, std::size_t> twins[] = {{3, 42}, {1, 0}, {1, 15}};
+  for (const auto& [seed, index] : twins) {
+    for (const char* fault : {"faults.sensor_reversed=true", "faults.tubing_swapped=true"}) {
+      std::vector<std::string> overrides = draw_twin(seed, index).overrides();
+      overrides.push_back(fault);
+      Trace trace(identify_columns());
+      const IdentifyOutcome out = run_identify(load_scenario(scenario, overrides), trace);
+      EXPECT_EQ(out.result.error, fw::commissioning::CommissioningError::direction_reversed)
+          << "seed " << seed << " twin " << index << " " << fault;
+      EXPECT_LT(max_move_m(trace), seed == 3 ? 1e-3 : 1.5e-3)
+          << "seed " << seed << " twin " << index << " " << fault;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace servopneu::sim
