@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "plant/axis_model.hpp"
+#include "sim/axis_model_json.hpp"
 #include "sim/loop_step.hpp"
 #include "sim/metrics.hpp"
 #include "sim/run_summary.hpp"
@@ -125,6 +126,11 @@ nlohmann::json run_closed_loop(const Scenario& scenario, TraceSink& trace) {
       {"missed_deadlines", snap.timing.missed_deadlines},
   };
   if (scenario.controller.commission) summary["unit"]["commissioned"] = rig.plc.commissioned();
+  // The model the unit scheduled on at the end: the data sheet's where the scenario left the
+  // rows at their defaults (parameters shows the scenario's rows), or the identified one.
+  const auto& model = rig.unit->parameters().axis_model;
+  summary["unit"]["axis_model"] = axis_model_json(model.model);
+  summary["unit"]["axis_model"]["identified"] = model.identified != 0;
   return summary;
 }
 

@@ -7,6 +7,7 @@
 #include "firmware/unit/axis_io.hpp"
 #include "plant/axis_model.hpp"
 #include "plant/valve_sizes.hpp"
+#include "sim/axis_model_json.hpp"
 #include "sim/twin_hal.hpp"
 
 namespace servopneu::sim {
@@ -319,19 +320,6 @@ nlohmann::json figures_json(const Scenario& scenario, const CommissioningResult&
   return j;
 }
 
-nlohmann::json model_json(const Model& m) {
-  return {{"moving_mass_kg", m.moving_mass_kg},
-          {"valve_overlap", m.valve_overlap},
-          {"friction_n", m.friction_n},
-          {"valve_conductance_m3_per_s_pa", m.valve_conductance_m3_per_s_pa},
-          {"bore_m", m.bore_m},
-          {"rod_m", m.rod_m},
-          {"stroke_m", m.stroke_m},
-          {"dead_volume_a_m3", m.dead_volume_a_m3},
-          {"dead_volume_b_m3", m.dead_volume_b_m3},
-          {"supply_pa", m.supply_pa}};
-}
-
 }  // namespace
 
 fw::commissioning::CommissioningConfig<IdentifyReal> commissioning_config(
@@ -456,7 +444,8 @@ IdentifyOutcome run_identify(const Scenario& scenario, TraceSink& trace,
     j["figures"] = figures_json(scenario, r, rest_stiffness, cfg.soft_min_m, cfg.soft_max_m);
   else
     j["figures"] = {{"movement_test_travel_m", r.figures.movement_test_travel_m}};
-  if (r.status == fw::commissioning::CommissioningStatus::done) j["model"] = model_json(r.model);
+  if (r.status == fw::commissioning::CommissioningStatus::done)
+    j["model"] = axis_model_json(r.model);
   out.identified = j;
   return out;
 }

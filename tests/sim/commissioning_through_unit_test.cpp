@@ -26,6 +26,7 @@ TEST(CommissioningThroughUnit, CommissionsThenMovesOnTheIdentifiedModel) {
   const auto& unit = r.summary["unit"];
   EXPECT_EQ(unit["commissioned"], true);
   EXPECT_EQ(unit["error_code"], 0);
+  EXPECT_EQ(unit["axis_model"]["identified"], true);
   // The move after the routine reached its target.
   const auto x = r.trace.column("x_m");
   EXPECT_NEAR(x.back(), 0.150, 0.5e-3);
@@ -43,6 +44,19 @@ TEST(CommissioningThroughUnit, SwappedTubingFaultsAndNothingMoves) {
   double excursion = 0;
   for (const double xi : x) excursion = std::fmax(excursion, std::fabs(xi - x.front()));
   EXPECT_LT(excursion, 2e-3);
+}
+
+// The summary reports the model the unit scheduled on, not the scenario's rows (left at the
+// firmware's defaults, the dsnu25's): on a dnc32 the data sheet's bore until commissioned.
+TEST(CommissioningThroughUnit, TheSummaryReportsTheDataSheetModelUntilCommissioned) {
+  const Scenario scenario = load_scenario(
+      std::string(SERVOPNEU_SOURCE_DIR) + "/scenarios/commissioning/dnc32_pressure.toml",
+      {"run.duration_s=0.1"});
+  const RunResult r = run_closed_loop(scenario);
+  const auto& model = r.summary["unit"]["axis_model"];
+  EXPECT_EQ(model["identified"], false);
+  EXPECT_NEAR(model["bore_m"].get<double>(), 0.032, 1e-6);
+  EXPECT_NEAR(model["supply_pa"].get<double>(), 6e5 + 101300, 1.0);
 }
 
 }  // namespace
