@@ -33,6 +33,7 @@
 #include "firmware/control/pneumatic_axis_model.hpp"
 #include "firmware/control/smc_aim.hpp"
 #include "firmware/control/smc_braking.hpp"
+#include "firmware/control/smc_breakaway_pulse.hpp"
 #include "firmware/control/smc_endgame.hpp"
 #include "firmware/control/smc_fine_pulse.hpp"
 #include "firmware/control/smc_flow_gain.hpp"
@@ -55,6 +56,8 @@ struct ProductSmcParams {
   FlowGainParams<Real> flow_gain{};
   // Without pressure sensors: the same per-direction scale learned from v/u while sliding.
   SpeedGainLearnerParams<Real> learned_gain{};
+  // One reverse pulse when a piston that rested near the target breaks away.
+  BreakawayPulseParams<Real> breakaway_pulse{};
   // Off by default: on the quick grid the velocity and friction feed-forward from the
   // nominal model made the piston overshoot (docs/control.md, ablation).
   bool feedforward = false;
@@ -89,9 +92,10 @@ template <typename Real>
 constexpr bool valid(const ProductSmcParams<Real>& p) {
   return valid(p.model) && valid(p.schedule) && valid(p.endgame) && valid(p.braking) &&
          valid(p.fine) && valid(p.relief) && valid(p.aim) && valid(p.flow_gain) &&
-         valid(p.learned_gain) && p.reaching_gain >= Real(0) && p.reaching_gain < Real(1e3) &&
-         p.approach_speed_m_s > Real(0) && p.approach_speed_m_s < Real(100) &&
-         p.filter_theta >= Real(0) && p.filter_theta <= Real(0.999) && p.overlap_scale >= Real(0) &&
+         valid(p.learned_gain) && valid(p.breakaway_pulse) && p.reaching_gain >= Real(0) &&
+         p.reaching_gain < Real(1e3) && p.approach_speed_m_s > Real(0) &&
+         p.approach_speed_m_s < Real(100) && p.filter_theta >= Real(0) &&
+         p.filter_theta <= Real(0.999) && p.overlap_scale >= Real(0) &&
          p.overlap_scale <= Real(2) && p.overlap_band >= Real(0) && p.overlap_band < Real(1) &&
          p.u_max > Real(0) && p.u_max <= Real(1) && p.friction_speed_m_s > Real(0) &&
          p.friction_speed_m_s < Real(10) && p.reaching_bandwidth_rad_s >= Real(0) &&
@@ -109,8 +113,9 @@ struct ProductSmcSignals {
   Real creep = 0;
   Real flow_scale = 1;  // smc_flow_gain.hpp: factor on the command this tick
   bool holding = false;
-  bool fine = false;       // the pulse fine positioning owns the valve
-  bool relieving = false;  // the hold relief (smc_hold_relief.hpp) owns the valve
+  bool fine = false;             // the pulse fine positioning owns the valve
+  bool relieving = false;        // the hold relief (smc_hold_relief.hpp) owns the valve
+  bool breakaway_pulse = false;  // the breakaway pulse (smc_breakaway_pulse.hpp) owns the valve
 };
 
 template <typename Real = float>
@@ -134,6 +139,7 @@ class ProductSmc {
     aim_.reset();
     pressures_.reset();
     learner_.reset();
+    breakaway_pulse_.reset();
     was_holding_ = false;
     sig_ = {};
   }
@@ -193,6 +199,11 @@ class ProductSmc {
         k_s * g.natural_frequency_rad_s > p.reaching_bandwidth_rad_s)
       k_s = p.reaching_bandwidth_rad_s / g.natural_frequency_rad_s;
     sig_.u_smc = k_s * sig_.s_m_s * g.u_per_m_s + g.u_per_m_s2 * e_ddot;
+    // What the reaching bandwidth leaves of the speed loop's gain (bound of the learned gain).
+    const Real loop_rad_s = k_s * g.natural_frequency_rad_s;
+    const Real loop_headroom = p.reaching_bandwidth_rad_s > Real(0) && loop_rad_s > Real(0)
+                                   ? p.reaching_bandwidth_rad_s / loop_rad_s
+                                   : p.flow_gain.max_ratio;
 
     endgame_.update(p.endgame, demand_at_rest, in.e_m - reading_offset_m, x.v_m_s, in.dt_s);
     sig_.creep =
@@ -211,6 +222,20 @@ class ProductSmc {
         p.reaching_gain > Real(0) ? p.overrun_brake_gain * k_s / p.reaching_gain : Real(0);
     if (overrun_gain > Real(0) && away && !sig_.holding && !endgame_.braking())
       sig_.creep -= overrun_gain * x.v_m_s * g.u_per_m_s;
+    // A piston that rested near the target and breaks away gets one reverse pulse, through
+    // the hold too: the hold would close the valve as the lurch passes the target.
+    const bool endgame_acts = p.endgame.enabled && demand_at_rest &&
+                              std::fabs(in.e_m - reading_offset_m) <= p.endgame.near_band_m;
+    breakaway_pulse_.update(p.breakaway_pulse, endgame_acts, in.e_m - reading_offset_m, x.v_m_s,
+                            p.endgame.rest_speed_m_s,
+                            g.u_per_n_s > Real(0) ? Real(1) / g.u_per_n_s : Real(0),
+                            p.model.friction_n, in.dt_s);
+    sig_.breakaway_pulse = breakaway_pulse_.pulsing();
+    if (sig_.breakaway_pulse) {
+      const Real pulse = breakaway_pulse_.command(p.breakaway_pulse);
+      const Real overlap = p.overlap_scale * p.model.valve_overlap;
+      return track(valve_command(pulse + overlap * sign(pulse), p.u_max), x.v_m_s, in.dt_s);
+    }
     if (fine_step(p, demand_at_rest, in.e_m - reading_offset_m, x.v_m_s, in.dt_s)) {
       // The pulses replace the creep; a piston that moves between them (it broke away) is
       // braked by the line and the breakaway brake as before.
@@ -225,14 +250,15 @@ class ProductSmc {
     if (sig_.holding) {
       const bool moving = std::fabs(x.v_m_s) > p.endgame.rest_speed_m_s;
       if (p.hold_brake_gain > Real(0) && moving) {
-        const Real u = with_flow_gain(-p.hold_brake_gain * x.v_m_s * g.u_per_m_s, x.y_m);
+        const Real u =
+            with_flow_gain(-p.hold_brake_gain * x.v_m_s * g.u_per_m_s, x.y_m, loop_headroom);
         const Real overlap = p.overlap_scale * p.model.valve_overlap;
         return valve_command(dead_zone_compensate(u, overlap, p.overlap_band), p.u_max);
       }
       return hold_command(in.dt_s);
     }
 
-    const Real u = with_flow_gain(sig_.u_ff + sig_.u_smc + sig_.creep, x.y_m);
+    const Real u = with_flow_gain(sig_.u_ff + sig_.u_smc + sig_.creep, x.y_m, loop_headroom);
     const Real overlap = p.overlap_scale * p.model.valve_overlap;
     return track(valve_command(dead_zone_compensate(u, overlap, p.overlap_band), p.u_max), x.v_m_s,
                  in.dt_s);
@@ -251,11 +277,11 @@ class ProductSmc {
 
   // The command for the nominal axis, rescaled to the speed the valve gives in its
   // direction at the measured chamber pressures (smc_flow_gain.hpp; 1 without them).
-  Real with_flow_gain(Real u, Real y_m) {
+  Real with_flow_gain(Real u, Real y_m, Real loop_headroom) {
     const bool measured = params_.flow_gain.enabled && pressures_.valid();
     sig_.flow_scale = measured ? flow_gain_scale(params_.flow_gain, params_.model, y_m, true,
                                                  pressures_.pa_pa(), pressures_.pb_pa(), u)
-                               : learner_.scale(params_.learned_gain, u);
+                               : learner_.scale(params_.learned_gain, u, loop_headroom);
     return u * sig_.flow_scale;
   }
 
@@ -296,6 +322,7 @@ class ProductSmc {
   AimPast<Real> aim_{};
   FlowGainPressures<Real> pressures_{};
   SpeedGainLearner<Real> learner_{};
+  BreakawayPulse<Real> breakaway_pulse_{};
   Real learn_v_m_s_ = 0;
   Real learn_a_m_s2_ = 0;
   Real learn_kv_m_s_ = 0;

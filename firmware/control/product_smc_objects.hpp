@@ -149,6 +149,28 @@ inline constexpr dictionary::Row<ProductSmcParams<Real>> kProductSmcRows[] = {
     SERVOPNEU_ROW(ProductSmcParams<Real>, 136, "product_smc.learned_gain.min_command", "-", f32, 0,
                   1, learned_gain.min_command,
                   "a speed sample counts only with the command this far beyond the overlap"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 138, "product_smc.breakaway_pulse.enabled", "0/1", i32, 0,
+                  1, breakaway_pulse.enabled,
+                  "one reverse valve pulse when a piston that rested near the target breaks away"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 140, "product_smc.breakaway_pulse.trigger_speed", "m/s",
+                  f32, 0, 10, breakaway_pulse.trigger_speed_m_s,
+                  "speed estimate above which a piston that rested has broken away"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 142, "product_smc.breakaway_pulse.force_fraction", "-",
+                  f32, 0, 10, breakaway_pulse.force_fraction,
+                  "force the pulse takes back, as a fraction of the model's seal friction"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 144, "product_smc.breakaway_pulse.amplitude", "u", f32, 0,
+                  1, breakaway_pulse.amplitude, "pulse command beyond the overlap compensation"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 146, "product_smc.breakaway_pulse.max_time", "s", f32, 0,
+                  1, breakaway_pulse.max_s, "bound of the pulse's length"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 148, "product_smc.breakaway_pulse.band", "m", f32, 0, 10,
+                  breakaway_pulse.band_m, "error within which a breakaway gets the pulse"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 150, "product_smc.endgame.hold_on_crossing", "0/1", i32,
+                  0, 1, endgame.hold_on_crossing,
+                  "hold only once the reading has crossed the target (not on the count before it)"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 152, "product_smc.learned_gain.upscale_bandwidth_factor",
+                  "-", f32, 0, 100, learned_gain.upscale_bandwidth_factor,
+                  "bound of the learned upscale, in multiples of what the reaching bandwidth "
+                  "leaves of the loop gain (0 = none)"),
 };
 
 }  // namespace servopneu::fw::control

@@ -30,6 +30,15 @@ struct EndgameParams {
   Real reading_offset_counts = Real(0.5);
   Real hold_enter_counts = Real(0.5);
   Real hold_exit_counts = Real(1.2);
+  // Hold only once the reading has crossed the target: with reading_offset 0.5 the readings
+  // one below the target and the target itself are both within hold_enter (|e| = 0.5), and
+  // the first one an approach reaches leaves the piston just inside the far edge of the
+  // one-count window (from below at target - 1 count + the overlap, from above at target +
+  // 1 count - that), where a micrometre of drift in the hold takes it out. The crossing
+  // between the two readings is the target itself: held just past it the piston is
+  // within a fraction of a count. The side an approach comes from is that of the last
+  // error outside hold_enter (at the end-game's start, its error). 0: hold on either.
+  bool hold_on_crossing = false;
   Real accept_counts = Real(1);       // within this and at rest for accept_time: hold too
   Real accept_time_s = Real(50);      // off: one count off never counts as settled
   Real rest_speed_m_s = Real(0.002);  // |v| below: at rest
@@ -68,6 +77,8 @@ class Endgame {
     creep_ = 0;
     rest_s_ = 0;
     braking_ = false;
+    side_ = 0;
+    started_ = false;
   }
 
   // demand_at_rest: the profile has ended. e_m from the reading, v_m_s the speed estimate.
@@ -79,14 +90,24 @@ class Endgame {
     const Real abs_e_counts = std::fabs(e_m) / p.count_m;
     const bool at_rest = std::fabs(v_m_s) <= p.rest_speed_m_s;
     rest_s_ = at_rest && abs_e_counts <= p.accept_counts ? rest_s_ + dt_s : Real(0);
+    // The side the piston comes from (hold_on_crossing).
+    if (!started_ || abs_e_counts > p.hold_enter_counts) side_ = sign(e_m);
+    started_ = true;
     if (holding_) {
       if (abs_e_counts > p.hold_exit_counts) holding_ = false;
     } else {
       // A piston still running towards the target is caught where it will stop.
       const Real lead_e = e_m - v_m_s * p.stop_lead_s;
-      const bool will_stop_on_count = std::fabs(lead_e) / p.count_m <= p.hold_enter_counts ||
-                                      (lead_e * e_m < Real(0) && abs_e_counts <= p.accept_counts);
-      if (abs_e_counts <= p.hold_enter_counts || will_stop_on_count || rest_s_ >= p.accept_time_s)
+      const bool crossed = !p.hold_on_crossing || side_ == Real(0) || sign(e_m) != side_;
+      // Within hold_enter the prediction does not stand for the crossing (a count's step
+      // makes the speed estimate jump, and with it the predicted stop).
+      const bool lead_crossed =
+          crossed || (abs_e_counts > p.hold_enter_counts && sign(lead_e) != side_);
+      const bool will_stop_on_count =
+          lead_crossed && (std::fabs(lead_e) / p.count_m <= p.hold_enter_counts ||
+                           (lead_e * e_m < Real(0) && abs_e_counts <= p.accept_counts));
+      if ((crossed && abs_e_counts <= p.hold_enter_counts) || will_stop_on_count ||
+          rest_s_ >= p.accept_time_s)
         holding_ = true;
     }
     braking_ = false;
@@ -114,6 +135,8 @@ class Endgame {
   Real creep_ = 0;
   Real rest_s_ = 0;
   bool braking_ = false;
+  Real side_ = 0;  // sign of the error the piston comes from (hold_on_crossing)
+  bool started_ = false;
 };
 
 }  // namespace servopneu::fw::control

@@ -29,12 +29,19 @@ struct SpeedGainLearnerParams {
   Real learn_time_s = Real(0.05);   // forgetting time constant over sliding samples, s
   Real max_accel_m_s2 = Real(0.5);  // quasi-steady sample: |a| below this, m/s^2
   Real min_command = Real(0.01);    // |u_eff| beyond the overlap a sample needs, -
+  // Bound of the learned upscale (a direction slower than the model, 1/rho > 1): at most
+  // this times what the reaching bandwidth leaves of the speed loop's gain,
+  // reaching_bandwidth / (k_s w_n), and at least 1 (product_smc.hpp). Where k_s is already
+  // bounded by the air-spring frequency (the light axes near their ends) a raised command
+  // is loop gain that rings at w_n. 0: no bound (max_ratio only).
+  Real upscale_bandwidth_factor = Real(0);
 };
 
 template <typename Real>
 constexpr bool valid(const SpeedGainLearnerParams<Real>& p) {
   return p.learn_time_s >= Real(0) && p.learn_time_s <= Real(10) && p.max_accel_m_s2 >= Real(0) &&
-         p.max_accel_m_s2 <= Real(1e3) && p.min_command >= Real(0) && p.min_command <= Real(1);
+         p.max_accel_m_s2 <= Real(1e3) && p.min_command >= Real(0) && p.min_command <= Real(1) &&
+         p.upscale_bandwidth_factor >= Real(0) && p.upscale_bandwidth_factor <= Real(100);
 }
 
 template <typename Real = float, int LagTicks = 2>
@@ -69,9 +76,15 @@ class SpeedGainLearner {
   }
 
   // The factor on a command u of the law (sign: its direction): 1/rho of that direction.
-  Real scale(const SpeedGainLearnerParams<Real>& p, Real u) const {
+  // loop_headroom: reaching_bandwidth / (k_s w_n) this tick (upscale_bandwidth_factor).
+  Real scale(const SpeedGainLearnerParams<Real>& p, Real u, Real loop_headroom = Real(1e6)) const {
     if (!p.enabled || u == Real(0)) return Real(1);
-    return Real(1) / (u > Real(0) ? rho_plus_ : rho_minus_);
+    const Real r = Real(1) / (u > Real(0) ? rho_plus_ : rho_minus_);
+    if (p.upscale_bandwidth_factor > Real(0) && r > Real(1)) {
+      const Real bound = p.upscale_bandwidth_factor * loop_headroom;
+      if (r > bound) return bound > Real(1) ? bound : Real(1);
+    }
+    return r;
   }
 
   Real rho_plus() const { return rho_plus_; }
