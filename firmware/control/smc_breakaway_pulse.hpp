@@ -23,7 +23,7 @@ namespace servopneu::fw::control {
 
 template <typename Real = float>
 struct BreakawayPulseParams {
-  // On by default: with and without pressure sensors it passed 25 more of the 7,632 runs of
+  // On by default: with and without pressure sensors it passed 24 more of the 6,432 runs of
   // the four product grids (docs/control.md, "Breakaway pulse").
   bool enabled = true;
   // The speed estimate above which a piston that rested has broken away; above the
