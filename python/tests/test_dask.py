@@ -44,14 +44,16 @@ def local_sweep(grid, out):
 
 
 def slow_grid(tmp_path):
-    """48 runs of 2 s: chunks long enough to kill a worker while it runs one."""
+    """48 runs of 20 s: chunks long enough to kill a worker while it runs one (runs of 2 s
+    in chunks of 6 took some 15 ms a chunk, so a kill 50 ms after one was seen running
+    could come after every chunk had ended, and the test then failed with nothing lost)."""
     grid = tmp_path / "slow.toml"
     base = scenario_path("robustness", "base", "step.toml")
     grid.write_text(f'[sweep]\nbase = "{base}"\nlaw = "smc_fig17_18"\n\n[grid]\n'
                     'step_mm = [1.0, 5.0, 10.0, 20.0]\n'
                     '"axis.payload_kg" = [0.0, 0.5, 1.0, 2.0]\n'
                     '"axis.inclination_deg" = [0.0, 45.0, 90.0]\n'
-                    '"run.duration_s" = [2.0]\n')
+                    '"run.duration_s" = [20.0]\n')
     return str(grid)
 
 
@@ -76,7 +78,7 @@ def test_a_worker_killed_mid_sweep_loses_no_point(client, tmp_path):
     grid = slow_grid(tmp_path)
     from servopneu.dask_sweep import run_chunk
     plan = servopneu.SweepPlan(grid)
-    bounds = [(b, min(b + 6, len(plan))) for b in range(0, len(plan), 6)]
+    bounds = [(b, min(b + 12, len(plan))) for b in range(0, len(plan), 12)]
     futures = [client.submit(run_chunk, plan.base_path, plan.base_text, plan.overrides(b, e), 1,
                              pure=False) for b, e in bounds]
     pids = client.run(os.getpid)
