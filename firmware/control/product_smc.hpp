@@ -231,10 +231,10 @@ class ProductSmc {
                             g.u_per_n_s > Real(0) ? Real(1) / g.u_per_n_s : Real(0),
                             p.model.friction_n, in.dt_s);
     sig_.breakaway_pulse = breakaway_pulse_.pulsing();
+    const Real overlap = p.overlap_scale * p.model.valve_overlap;
     if (sig_.breakaway_pulse) {
-      const Real pulse = breakaway_pulse_.command(p.breakaway_pulse);
-      const Real overlap = p.overlap_scale * p.model.valve_overlap;
-      return track(valve_command(pulse + overlap * sign(pulse), p.u_max), x.v_m_s, in.dt_s);
+      return track(beyond_overlap(breakaway_pulse_.command(p.breakaway_pulse), overlap), x.v_m_s,
+                   in.dt_s);
     }
     if (fine_step(p, demand_at_rest, in.e_m - reading_offset_m, x.v_m_s, in.dt_s)) {
       // The pulses replace the creep; a piston that moves between them (it broke away) is
@@ -242,9 +242,7 @@ class ProductSmc {
       sig_.creep -= endgame_.creep();
       const bool moving = std::fabs(x.v_m_s) > p.endgame.rest_speed_m_s;
       if (fine_.pulsing() || !moving) {
-        const Real pulse = fine_.command();
-        return track(valve_command(pulse + p.model.valve_overlap * sign(pulse), p.u_max), x.v_m_s,
-                     in.dt_s);
+        return track(beyond_overlap(fine_.command(), p.model.valve_overlap), x.v_m_s, in.dt_s);
       }
     }
     if (sig_.holding) {
@@ -252,14 +250,12 @@ class ProductSmc {
       if (p.hold_brake_gain > Real(0) && moving) {
         const Real u =
             with_flow_gain(-p.hold_brake_gain * x.v_m_s * g.u_per_m_s, x.y_m, loop_headroom);
-        const Real overlap = p.overlap_scale * p.model.valve_overlap;
         return valve_command(dead_zone_compensate(u, overlap, p.overlap_band), p.u_max);
       }
       return hold_command(in.dt_s);
     }
 
     const Real u = with_flow_gain(sig_.u_ff + sig_.u_smc + sig_.creep, x.y_m, loop_headroom);
-    const Real overlap = p.overlap_scale * p.model.valve_overlap;
     return track(valve_command(dead_zone_compensate(u, overlap, p.overlap_band), p.u_max), x.v_m_s,
                  in.dt_s);
   }
@@ -272,7 +268,13 @@ class ProductSmc {
     const Real r = relief_.command(params_.relief, dt_s);
     sig_.relieving = r != Real(0);
     if (!sig_.relieving) return Real(0);
-    return valve_command(r + params_.model.valve_overlap * sign(r), params_.u_max);
+    return beyond_overlap(r, params_.model.valve_overlap);
+  }
+
+  // A command beyond the spool's overlap (a pulse, the relief) with the overlap added in its
+  // direction, so that it acts on the chambers as given.
+  Real beyond_overlap(Real u, Real overlap) const {
+    return valve_command(u + overlap * sign(u), params_.u_max);
   }
 
   // The command for the nominal axis, rescaled to the speed the valve gives in its
