@@ -16,6 +16,8 @@
 #include <string_view>
 #include <vector>
 
+#include "firmware/dictionary/address_blocks.hpp"
+#include "firmware/unit/plc/input_registers.hpp"
 #include "io/modbus/pdu.hpp"
 #include "tests/firmware/unit_test_bench.hpp"
 
@@ -90,8 +92,8 @@ constexpr std::uint32_t kMaxRead = 125;
 constexpr std::uint32_t kMaxWrite = 123;
 
 // The documented maps (docs/plc.md): holding 0-17, 100 and two per parameter object;
-// input 0-13 (PLC status), 100-117 (health), 200-232 (signals), 400-481 (fault
-// history) or 600-679 (commissioning), one block per request.
+// input: the registers of the input objects (walked from their tables, not the map's own
+// per-block ranges), one block per request.
 bool holding_mapped(std::uint32_t addr, std::uint32_t count) {
   for (std::uint32_t a = addr; a < addr + count; ++a) {
     const bool mapped = a < kPlcCount || a == 100 || parameter_of(a) >= 0;
@@ -99,10 +101,25 @@ bool holding_mapped(std::uint32_t addr, std::uint32_t count) {
   }
   return true;
 }
+
+// Whether an input object covers register `addr`.
+bool input_object_at(std::uint32_t addr) {
+  bool found = false;
+  detail::for_each_input_object<float>([&](const servopneu::fw::dictionary::ObjectInfo& o) {
+    const std::uint32_t first = o.address;
+    found |= addr >= first && addr < first + servopneu::fw::dictionary::register_count(o.type);
+  });
+  return found;
+}
+
 bool input_mapped(std::uint32_t addr, std::uint32_t count) {
-  const std::uint32_t end = addr + count;
-  return end <= 14 || (addr >= 100 && end <= 118) || (addr >= 200 && end <= 233) ||
-         (addr >= 400 && end <= 482) || (addr >= 600 && end <= 680);
+  namespace dictionary = servopneu::fw::dictionary;
+  const dictionary::AddressBlock* block = dictionary::block_of(dictionary::kInputBlocks, addr);
+  for (std::uint32_t a = addr; a < addr + count; ++a) {
+    if (!input_object_at(a) || dictionary::block_of(dictionary::kInputBlocks, a) != block)
+      return false;
+  }
+  return true;
 }
 
 std::uint16_t be16(const std::uint8_t* p) {
@@ -240,8 +257,15 @@ void exercise_limits() {
     request(0x03, end - count, count);
   }
   for (const std::uint32_t count : {1u, 17u, 18u, 19u}) request(0x10, 0, count);
-  for (const std::uint32_t count : {13u, 14u, 15u}) request(0x04, 0, count);
-  for (const std::uint32_t count : {17u, 18u, 19u}) request(0x04, 100, count);
+  // Each input block read to the last register its objects use, and one further.
+  for (const auto* block : servopneu::fw::dictionary::kInputBlocks) {
+    std::uint32_t used = block->first;
+    while (input_object_at(used)) ++used;
+    const std::uint32_t count = used - block->first;
+    for (const std::uint32_t n : {count - 1, count, count + 1}) request(0x04, block->first, n);
+    request(0x04, used - 2, 2);
+    request(0x04, used - 1, 2);
+  }
   request(0x03, end - 1, 2);
   request(0x06, end, 0);
   request(0x06, 18, 0);
