@@ -34,13 +34,8 @@ AxisDynamics::AxisDynamics(const AxisParams& params)
       tubing_swapped_(params.wiring.tubing_swapped),
       atm_pa_(params.gas.atmospheric_pressure_pa) {}
 
-double AxisDynamics::pneumatic_force_n(double pa_pa, double pb_pa) const {
-  const double aa = cylinder_.area_a_m2();
-  const double ab = cylinder_.area_b_m2();
-  return pa_pa * aa - pb_pa * ab - atm_pa_ * (aa - ab);
-}
-
-ValvePathConductances AxisDynamics::conductances(double t_s, double spool) const {
+// Inline: evaluate calls it four times a step (4.6 % of a sweep's time as a call of its own).
+inline ValvePathConductances AxisDynamics::conductances(double t_s, double spool) const {
   ValvePathConductances c = actuator_ == ActuatorKind::onoff ? onoff_.conductances(t_s)
                                                              : proportional_.conductances(spool);
   if (tubing_swapped_) {  // the valve's A paths feed chamber B and the B paths chamber A

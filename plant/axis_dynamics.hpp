@@ -69,7 +69,12 @@ class AxisDynamics {
   void project(StateVector& s) const;
 
   // Pneumatic force p_a*A_a - p_b*A_b - p_atm*(A_a - A_b).
-  double pneumatic_force_n(double pa_pa, double pb_pa) const;
+  // Inline: the derivative evaluates it at every stage (1 % of a sweep as a call of its own).
+  double pneumatic_force_n(double pa_pa, double pb_pa) const {
+    const double aa = cylinder_.area_a_m2();
+    const double ab = cylinder_.area_b_m2();
+    return pa_pa * aa - pb_pa * ab - atm_pa_ * (aa - ab);
+  }
 
   const Cylinder& cylinder() const { return cylinder_; }
   const Load& load() const { return load_; }
