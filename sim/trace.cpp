@@ -52,7 +52,10 @@ void CsvRowWriter::append(std::string& out, const double* values, std::size_t co
       cell.size = static_cast<std::uint32_t>(result.ptr - cell.text);
       cell.bits = bits;
     }
-    std::memcpy(p, cell.text, cell.size);
+    // The whole buffer (the text is at most 24 characters and row_ has room for every cell's
+    // buffer): a fixed-size copy is two vector moves inline, not a call to memcpy for every
+    // value (8 % of a run's samples).
+    std::memcpy(p, cell.text, sizeof cell.text);
     p += cell.size;
   }
   *p++ = '\n';
