@@ -34,6 +34,8 @@
 #include "firmware/control/smc_aim.hpp"
 #include "firmware/control/smc_braking.hpp"
 #include "firmware/control/smc_breakaway_pulse.hpp"
+#include "firmware/control/smc_crawl.hpp"
+#include "firmware/control/smc_creep_pause.hpp"
 #include "firmware/control/smc_endgame.hpp"
 #include "firmware/control/smc_fine_pulse.hpp"
 #include "firmware/control/smc_flow_gain.hpp"
@@ -58,6 +60,10 @@ struct ProductSmcParams {
   SpeedGainLearnerParams<Real> learned_gain{};
   // One reverse pulse when a piston that rested near the target breaks away.
   BreakawayPulseParams<Real> breakaway_pulse{};
+  // Closed centre while the piston creeps towards the target near it (smc_creep_pause.hpp).
+  CreepPauseParams<Real> creep_pause{};
+  // After the profile the line asks for at least a crawl speed (smc_crawl.hpp).
+  CrawlParams<Real> crawl{};
   // Off by default: on the quick grid the velocity and friction feed-forward from the
   // nominal model made the piston overshoot (docs/control.md, ablation).
   bool feedforward = false;
@@ -92,10 +98,10 @@ template <typename Real>
 constexpr bool valid(const ProductSmcParams<Real>& p) {
   return valid(p.model) && valid(p.schedule) && valid(p.endgame) && valid(p.braking) &&
          valid(p.fine) && valid(p.relief) && valid(p.aim) && valid(p.flow_gain) &&
-         valid(p.learned_gain) && valid(p.breakaway_pulse) && p.reaching_gain >= Real(0) &&
-         p.reaching_gain < Real(1e3) && p.approach_speed_m_s > Real(0) &&
-         p.approach_speed_m_s < Real(100) && p.filter_theta >= Real(0) &&
-         p.filter_theta <= Real(0.999) && p.overlap_scale >= Real(0) &&
+         valid(p.learned_gain) && valid(p.breakaway_pulse) && valid(p.creep_pause) &&
+         valid(p.crawl) && p.reaching_gain >= Real(0) && p.reaching_gain < Real(1e3) &&
+         p.approach_speed_m_s > Real(0) && p.approach_speed_m_s < Real(100) &&
+         p.filter_theta >= Real(0) && p.filter_theta <= Real(0.999) && p.overlap_scale >= Real(0) &&
          p.overlap_scale <= Real(2) && p.overlap_band >= Real(0) && p.overlap_band < Real(1) &&
          p.u_max > Real(0) && p.u_max <= Real(1) && p.friction_speed_m_s > Real(0) &&
          p.friction_speed_m_s < Real(10) && p.reaching_bandwidth_rad_s >= Real(0) &&
@@ -116,6 +122,7 @@ struct ProductSmcSignals {
   bool fine = false;             // the pulse fine positioning owns the valve
   bool relieving = false;        // the hold relief (smc_hold_relief.hpp) owns the valve
   bool breakaway_pulse = false;  // the breakaway pulse (smc_breakaway_pulse.hpp) owns the valve
+  bool creep_pause = false;      // the creep pause (smc_creep_pause.hpp) closes the valve
 };
 
 template <typename Real = float>
@@ -140,6 +147,7 @@ class ProductSmc {
     pressures_.reset();
     learner_.reset();
     breakaway_pulse_.reset();
+    creep_pause_.reset();
     was_holding_ = false;
     sig_ = {};
   }
@@ -184,7 +192,12 @@ class ProductSmc {
     // axis can still stop on the target (smc_braking.hpp).
     const Real v_stop = stopping_speed_m_s(p.braking, p.model, e, g.natural_frequency_rad_s);
     const Real v_bound = v_stop < p.approach_speed_m_s ? v_stop : p.approach_speed_m_s;
-    const Real approach = clamp(g.lambda_per_s * e, -v_bound, v_bound);
+    Real approach = clamp(g.lambda_per_s * e, -v_bound, v_bound);
+    // After the profile, at least the crawl speed towards the target (smc_crawl.hpp).
+    const Real crawl_m_s = demand_at_rest
+                               ? sign(e) * crawl_speed_m_s(p.crawl, p.model, e, p.endgame.count_m)
+                               : Real(0);
+    if (std::fabs(crawl_m_s) > std::fabs(approach)) approach = crawl_m_s;
     sig_.s_m_s = e_dot + approach;
     // Friction feed-forward: the seal friction must be built up as a pressure force before
     // the piston follows the demand (F_c tanh(v_d/v_s)); its rate is a command.
@@ -205,10 +218,21 @@ class ProductSmc {
                                    ? p.reaching_bandwidth_rad_s / loop_rad_s
                                    : p.flow_gain.max_ratio;
 
-    endgame_.update(p.endgame, demand_at_rest, in.e_m - reading_offset_m, x.v_m_s, in.dt_s);
-    sig_.creep =
-        endgame_.creep() -
-        (endgame_.braking() ? p.endgame.breakaway_brake_gain * x.v_m_s * g.u_per_m_s : Real(0));
+    // The pause from the last tick's hold state: it freezes the creep before it is updated.
+    const bool creeping = p.endgame.enabled && demand_at_rest && !endgame_.holding() &&
+                          std::fabs(in.e_m - reading_offset_m) <= p.endgame.near_band_m;
+    creep_pause_.update(p.creep_pause, creeping, in.e_m - reading_offset_m, x.v_m_s,
+                        p.endgame.count_m, in.dt_s);
+    sig_.creep_pause = creep_pause_.pausing();
+    // A crawling piston is caught where friction stops it (smc_crawl.hpp).
+    EndgameParams<Real> endgame = p.endgame;
+    endgame.stop_lead_s = crawl_stop_lead_s(p.crawl, p.model, x.v_m_s, p.endgame.stop_lead_s);
+    endgame_.update(endgame, demand_at_rest, in.e_m - reading_offset_m, x.v_m_s, in.dt_s,
+                    creep_pause_.pausing());
+    // The breakaway brake acts on the speed above the crawl's.
+    sig_.creep = endgame_.creep() - (endgame_.braking() ? p.endgame.breakaway_brake_gain *
+                                                              (x.v_m_s - crawl_m_s) * g.u_per_m_s
+                                                        : Real(0));
     sig_.holding = endgame_.holding();
     learn_v_m_s_ = x.v_m_s;
     learn_a_m_s2_ = x.a_m_s2;
@@ -255,6 +279,7 @@ class ProductSmc {
       return hold_command(in.dt_s);
     }
 
+    if (sig_.creep_pause) return track(Real(0), x.v_m_s, in.dt_s);
     const Real u = with_flow_gain(sig_.u_ff + sig_.u_smc + sig_.creep, x.y_m, loop_headroom);
     return track(valve_command(dead_zone_compensate(u, overlap, p.overlap_band), p.u_max), x.v_m_s,
                  in.dt_s);
@@ -325,6 +350,7 @@ class ProductSmc {
   FlowGainPressures<Real> pressures_{};
   SpeedGainLearner<Real> learner_{};
   BreakawayPulse<Real> breakaway_pulse_{};
+  CreepPause<Real> creep_pause_{};
   Real learn_v_m_s_ = 0;
   Real learn_a_m_s2_ = 0;
   Real learn_kv_m_s_ = 0;

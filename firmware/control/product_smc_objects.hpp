@@ -171,6 +171,24 @@ inline constexpr dictionary::Row<ProductSmcParams<Real>> kProductSmcRows[] = {
                   "-", f32, 0, 100, learned_gain.upscale_bandwidth_factor,
                   "bound of the learned upscale, in multiples of what the reaching bandwidth "
                   "leaves of the loop gain (0 = none)"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 154, "product_smc.creep_pause.enabled", "0/1", i32, 0, 1,
+                  creep_pause.enabled,
+                  "closed centre while the piston creeps towards the target after the profile"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 156, "product_smc.creep_pause.window", "s", f32, 0, 10,
+                  creep_pause.window_s,
+                  "closed centre this long after each count the reading advances"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 158, "product_smc.creep_pause.max_speed", "m/s", f32, 0,
+                  10, creep_pause.max_speed_m_s, "the pause acts only below this speed estimate"),
+    SERVOPNEU_ROW(
+        ProductSmcParams<Real>, 160, "product_smc.crawl.enabled", "0/1", i32, 0, 1, crawl.enabled,
+        "after the profile the line asks for at least the crawl speed towards the target"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 162, "product_smc.crawl.speed", "m/s", f32, 0, 10,
+                  crawl.speed_m_s, "the crawl speed (above the seal's Stribeck region)"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 164, "product_smc.crawl.decel_fraction", "-", f32, 0, 100,
+                  crawl.decel_fraction,
+                  "deceleration that stops a crawling piston, as a fraction of the model's F_c/M"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 166, "product_smc.crawl.band", "counts", f32, 0, 1e6,
+                  crawl.band_counts, "no crawl floor within this many counts of the target"),
 };
 
 }  // namespace servopneu::fw::control

@@ -82,7 +82,9 @@ class Endgame {
   }
 
   // demand_at_rest: the profile has ended. e_m from the reading, v_m_s the speed estimate.
-  void update(const EndgameParams<Real>& p, bool demand_at_rest, Real e_m, Real v_m_s, Real dt_s) {
+  // creep_frozen: the creep keeps its value this tick (smc_creep_pause.hpp).
+  void update(const EndgameParams<Real>& p, bool demand_at_rest, Real e_m, Real v_m_s, Real dt_s,
+              bool creep_frozen = false) {
     if (!p.enabled || !demand_at_rest) {
       reset();
       return;
@@ -118,6 +120,7 @@ class Endgame {
     braking_ = p.breakaway_brake_gain > Real(0) && std::fabs(v_m_s) > p.rest_speed_m_s;
     const Real direction = sign(e_m);
     if (creep_ * direction < Real(0)) creep_ = 0;  // the error changed sign
+    if (creep_frozen) return;
     // Once the piston breaks away, the force that freed it is taken back at once: what
     // is left of it would carry the piston on past the target (the stick-slip lurch).
     const bool moving_towards = v_m_s * direction > p.rest_speed_m_s;
