@@ -34,6 +34,7 @@
 #include "firmware/control/smc_aim.hpp"
 #include "firmware/control/smc_braking.hpp"
 #include "firmware/control/smc_breakaway_pulse.hpp"
+#include "firmware/control/smc_creep_schedule.hpp"
 #include "firmware/control/smc_endgame.hpp"
 #include "firmware/control/smc_fine_pulse.hpp"
 #include "firmware/control/smc_flow_gain.hpp"
@@ -58,6 +59,8 @@ struct ProductSmcParams {
   SpeedGainLearnerParams<Real> learned_gain{};
   // One reverse pulse when a piston that rested near the target breaks away.
   BreakawayPulseParams<Real> breakaway_pulse{};
+  // The creep scaled to the model's valve force rate (smc_creep_schedule.hpp).
+  CreepScheduleParams<Real> creep_schedule{};
   // Off by default: on the quick grid the velocity and friction feed-forward from the
   // nominal model made the piston overshoot (docs/control.md, ablation).
   bool feedforward = false;
@@ -73,6 +76,9 @@ struct ProductSmcParams {
   // too much lag for a stiff speed loop (it rings at w_n and runs away), a heavy one
   // leaves w_n low where a stiffer loop is what breaks the friction in time.
   Real reaching_bandwidth_rad_s = Real(300);
+  // The reaching bandwidth is lowered in proportion for a model valve of a larger
+  // conductance than this (smc_schedule.hpp, bounded_reaching_gain()), m^3/(s Pa); 0: not.
+  Real reaching_bandwidth_conductance = Real(0);
   // Overrun brake: a piston that moves away from the demand (it runs ahead of the profile
   // or past the target after a breakaway, e * v < 0, faster than the rest speed, more than
   // a count off) gets this many times the line's speed feedback (-v/K_v) on top, wherever
@@ -92,14 +98,15 @@ template <typename Real>
 constexpr bool valid(const ProductSmcParams<Real>& p) {
   return valid(p.model) && valid(p.schedule) && valid(p.endgame) && valid(p.braking) &&
          valid(p.fine) && valid(p.relief) && valid(p.aim) && valid(p.flow_gain) &&
-         valid(p.learned_gain) && valid(p.breakaway_pulse) && p.reaching_gain >= Real(0) &&
-         p.reaching_gain < Real(1e3) && p.approach_speed_m_s > Real(0) &&
-         p.approach_speed_m_s < Real(100) && p.filter_theta >= Real(0) &&
-         p.filter_theta <= Real(0.999) && p.overlap_scale >= Real(0) &&
+         valid(p.learned_gain) && valid(p.breakaway_pulse) && valid(p.creep_schedule) &&
+         p.reaching_gain >= Real(0) && p.reaching_gain < Real(1e3) &&
+         p.approach_speed_m_s > Real(0) && p.approach_speed_m_s < Real(100) &&
+         p.filter_theta >= Real(0) && p.filter_theta <= Real(0.999) && p.overlap_scale >= Real(0) &&
          p.overlap_scale <= Real(2) && p.overlap_band >= Real(0) && p.overlap_band < Real(1) &&
          p.u_max > Real(0) && p.u_max <= Real(1) && p.friction_speed_m_s > Real(0) &&
          p.friction_speed_m_s < Real(10) && p.reaching_bandwidth_rad_s >= Real(0) &&
-         p.reaching_bandwidth_rad_s < Real(1e5) && p.overrun_brake_gain >= Real(0) &&
+         p.reaching_bandwidth_rad_s < Real(1e5) && p.reaching_bandwidth_conductance >= Real(0) &&
+         p.reaching_bandwidth_conductance < Real(1) && p.overrun_brake_gain >= Real(0) &&
          p.overrun_brake_gain < Real(1e3) && p.hold_brake_gain >= Real(0) &&
          p.hold_brake_gain < Real(1e3);
 }
@@ -194,10 +201,9 @@ class ProductSmc {
     sig_.u_ff = p.feedforward ? in.y_d_dot_m_s * g.u_per_m_s + j_d * g.u_per_m_s3 +
                                     friction_rate_n_s * g.u_per_n_s
                               : Real(0);
-    Real k_s = p.reaching_gain;
-    if (p.reaching_bandwidth_rad_s > Real(0) &&
-        k_s * g.natural_frequency_rad_s > p.reaching_bandwidth_rad_s)
-      k_s = p.reaching_bandwidth_rad_s / g.natural_frequency_rad_s;
+    const Real k_s = bounded_reaching_gain(
+        p.reaching_gain, g.natural_frequency_rad_s, p.reaching_bandwidth_rad_s,
+        p.reaching_bandwidth_conductance, p.model.valve_conductance_m3_per_s_pa);
     sig_.u_smc = k_s * sig_.s_m_s * g.u_per_m_s + g.u_per_m_s2 * e_ddot;
     // What the reaching bandwidth leaves of the speed loop's gain (bound of the learned gain).
     const Real loop_rad_s = k_s * g.natural_frequency_rad_s;
@@ -206,8 +212,9 @@ class ProductSmc {
                                    : p.flow_gain.max_ratio;
 
     endgame_.update(p.endgame, demand_at_rest, in.e_m - reading_offset_m, x.v_m_s, in.dt_s);
+    const Real creep = endgame_.creep() * creep_gain(p.creep_schedule, g.u_per_n_s);
     sig_.creep =
-        endgame_.creep() -
+        creep -
         (endgame_.braking() ? p.endgame.breakaway_brake_gain * x.v_m_s * g.u_per_m_s : Real(0));
     sig_.holding = endgame_.holding();
     learn_v_m_s_ = x.v_m_s;
@@ -239,7 +246,7 @@ class ProductSmc {
     if (fine_step(p, demand_at_rest, in.e_m - reading_offset_m, x.v_m_s, in.dt_s)) {
       // The pulses replace the creep; a piston that moves between them (it broke away) is
       // braked by the line and the breakaway brake as before.
-      sig_.creep -= endgame_.creep();
+      sig_.creep -= creep;
       const bool moving = std::fabs(x.v_m_s) > p.endgame.rest_speed_m_s;
       if (fine_.pulsing() || !moving) {
         return track(beyond_overlap(fine_.command(), p.model.valve_overlap), x.v_m_s, in.dt_s);

@@ -171,6 +171,17 @@ inline constexpr dictionary::Row<ProductSmcParams<Real>> kProductSmcRows[] = {
                   "-", f32, 0, 100, learned_gain.upscale_bandwidth_factor,
                   "bound of the learned upscale, in multiples of what the reaching bandwidth "
                   "leaves of the loop gain (0 = none)"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 180, "product_smc.creep_schedule.enabled", "0/1", i32, 0,
+                  1, creep_schedule.enabled,
+                  "scale the end-game's creep by the model valve's force rate (small valves)"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 182, "product_smc.creep_schedule.reference_force_rate",
+                  "N/s", f32, 0, 1e9, creep_schedule.reference_force_rate_n_s,
+                  "force rate per unit command the creep's rate and bound were set for"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 184, "product_smc.creep_schedule.max_gain", "-", f32, 1,
+                  1000, creep_schedule.max_gain, "bound of the creep's scale"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 186, "product_smc.reaching_bandwidth_conductance",
+                  "m^3/(s Pa), 0 = off", f32, 0, 1, reaching_bandwidth_conductance,
+                  "valve conductance above which the reaching bandwidth is lowered in proportion"),
 };
 
 }  // namespace servopneu::fw::control

@@ -53,4 +53,24 @@ ScheduledGains<Real> scheduled_gains(const ScheduleParams<Real>& p,
   return g;
 }
 
+// The speed loop's gain k_s (product_smc.hpp) bounded by the air-spring frequency w_n at the
+// piston: k_s w_n <= reaching_bandwidth (0: no bound), that bound lowered in proportion for
+// a valve larger than the reference one: reaching_bandwidth * min(1, reference / C), C the
+// model's valve conductance (reference_conductance 0: not lowered). Why: on the
+// commissioning campaign's twins the speed loop of the axes with the 1/4 valve (twice the
+// conductance of the 1/8-HF the bound was set on) rang at 25-35 Hz and ran into an end
+// (light dnc32 and dsnu25 near the cap, and a 3.5 kg dnc32 with w_n 36-54 rad/s: not a
+// matter of w_n), where half the bound held them (docs/commissioning.md, "campaign law
+// pass"). The smaller valves keep the bound as it was.
+template <typename Real>
+Real bounded_reaching_gain(Real k_s, Real natural_frequency_rad_s, Real reaching_bandwidth_rad_s,
+                           Real reference_conductance, Real conductance) {
+  const Real wn = natural_frequency_rad_s;
+  if (!(wn > Real(0)) || !(reaching_bandwidth_rad_s > Real(0))) return k_s;
+  Real bandwidth = reaching_bandwidth_rad_s;
+  if (reference_conductance > Real(0) && conductance > reference_conductance)
+    bandwidth *= reference_conductance / conductance;
+  return k_s * wn > bandwidth ? bandwidth / wn : k_s;
+}
+
 }  // namespace servopneu::fw::control
