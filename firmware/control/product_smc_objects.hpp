@@ -189,6 +189,17 @@ inline constexpr dictionary::Row<ProductSmcParams<Real>> kProductSmcRows[] = {
                   "deceleration that stops a crawling piston, as a fraction of the model's F_c/M"),
     SERVOPNEU_ROW(ProductSmcParams<Real>, 166, "product_smc.crawl.band", "counts", f32, 0, 1e6,
                   crawl.band_counts, "no crawl floor within this many counts of the target"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 180, "product_smc.creep_schedule.enabled", "0/1", i32, 0,
+                  1, creep_schedule.enabled,
+                  "scale the end-game's creep by the model valve's force rate (small valves)"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 182, "product_smc.creep_schedule.reference_force_rate",
+                  "N/s", f32, 0, 1e9, creep_schedule.reference_force_rate_n_s,
+                  "force rate per unit command the creep's rate and bound were set for"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 184, "product_smc.creep_schedule.max_gain", "-", f32, 1,
+                  1000, creep_schedule.max_gain, "bound of the creep's scale"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 186, "product_smc.reaching_bandwidth_conductance",
+                  "m^3/(s Pa), 0 = off", f32, 0, 1, reaching_bandwidth_conductance,
+                  "valve conductance above which the reaching bandwidth is lowered in proportion"),
 };
 
 }  // namespace servopneu::fw::control
