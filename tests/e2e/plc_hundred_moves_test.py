@@ -32,9 +32,9 @@ SEED = int(os.environ.get("SERVOPNEU_PLC_SEED", "9"))
 REACHED_AFTER_END_S = 1.0
 HOLD_CHECK_S = 0.3
 LONG_MOVE_NM, LONG_HOLD_CHECK_S = 100_000_000, 1.0   # the long moves: a longer look at the hold
-# The goal is all of them. What the product law achieves today on this sequence is 64 of
-# 100 (two runs; the PLC's timing varies the starts, so the count varies by a few):
-# docs/plc.md "What a PLC can expect". The test fails below 50 of 100 and prints the
+# The goal is all of them. What the product law achieves on this sequence is in docs/plc.md
+# "What a PLC can expect" (85-91 of 100 in December 2026; the PLC's timing varies the
+# starts, so the count varies by a few). The test fails below 50 of 100 and prints the
 # shortfall against the goal in every run.
 REQUIRED_PASSES = MOVES // 2
 TICK_S = 0.002             # the built-in scenario's run.period_s
