@@ -236,8 +236,8 @@ class ProductSmc {
     endgame.stop_lead_s = crawl_stop_lead_s(p.crawl, p.model, x.v_m_s, p.endgame.stop_lead_s);
     endgame_.update(endgame, demand_at_rest, in.e_m - reading_offset_m, x.v_m_s, in.dt_s,
                     creep_pause_.pausing());
-    // The breakaway brake acts on the speed above the crawl's.
-    // The creep scaled to the model valve's force rate (smc_creep_schedule.hpp).
+    // The creep scaled to the model valve's force rate (smc_creep_schedule.hpp); the
+    // breakaway brake acts on the speed above the crawl's.
     const Real creep = endgame_.creep() * creep_gain(p.creep_schedule, g.u_per_n_s);
     sig_.creep = creep - (endgame_.braking()
                               ? p.endgame.breakaway_brake_gain * (x.v_m_s - crawl_m_s) * g.u_per_m_s
