@@ -84,7 +84,11 @@ struct ProductSmcParams {
   Real reaching_bandwidth_rad_s = Real(300);
   // The reaching bandwidth is lowered in proportion for a model valve of a larger
   // conductance than this (smc_schedule.hpp, bounded_reaching_gain()), m^3/(s Pa); 0: not.
-  Real reaching_bandwidth_conductance = Real(0);
+  // The nominal model's valve (the MPYE-5-1/8-HF the bandwidth was set on): on the
+  // commissioning campaign's twins the bound halved the moves that ran away by more than
+  // 3 mm on seed 1 (12 -> 5) and passed 4 more moves; seed 2 13 of 14 and the same pass
+  // rate; the product grids, on the nominal model, are unchanged (docs/commissioning.md).
+  Real reaching_bandwidth_conductance = PneumaticAxisModel<Real>{}.valve_conductance_m3_per_s_pa;
   // Overrun brake: a piston that moves away from the demand (it runs ahead of the profile
   // or past the target after a breakaway, e * v < 0, faster than the rest speed, more than
   // a count off) gets this many times the line's speed feedback (-v/K_v) on top, wherever

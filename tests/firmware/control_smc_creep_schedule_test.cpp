@@ -3,6 +3,8 @@
 // (smc_schedule.hpp).
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "firmware/control/pneumatic_axis_model.hpp"
 #include "firmware/control/product_smc.hpp"
 #include "firmware/control/smc_creep_schedule.hpp"
@@ -63,6 +65,30 @@ TEST(ProductSmc, CreepOfASmallValveBuildsTheNominalForceRate) {
   const float scheduled = command_after_rest(true, 0.2f) - overlap_u;
   EXPECT_GT(plain, 0.0f);
   EXPECT_GT(scheduled, plain + 4 * 0.015f);
+}
+
+// The speed loop's term of the law while the demand runs away from a resting piston.
+float reaching_term(float valve_scale, bool bounded) {
+  c::ProductSmc<float> law;
+  law.params().model.valve_conductance_m3_per_s_pa *= valve_scale;
+  if (!bounded) law.params().reaching_bandwidth_conductance = 0.0f;
+  ControlInput<float> in;
+  in.y_m = 0.1f;
+  in.y_d_m = 0.1f;
+  in.y_d_dot_m_s = 0.05f;
+  in.dt_s = 0.002f;
+  law.update(in);
+  return law.signals().u_smc;
+}
+
+TEST(ProductSmc, TheDefaultLowersTheReachingGainForALargerModelValveOnly) {
+  // The nominal valve and a smaller one keep the gain; a model valve of twice the
+  // conductance gets half the bandwidth by default.
+  EXPECT_FLOAT_EQ(reaching_term(1.0f, true), reaching_term(1.0f, false));
+  EXPECT_FLOAT_EQ(reaching_term(0.5f, true), reaching_term(0.5f, false));
+  EXPECT_NEAR(reaching_term(2.0f, true), 0.5f * reaching_term(2.0f, false),
+              1e-3f * std::fabs(reaching_term(2.0f, false)));
+  EXPECT_NE(reaching_term(2.0f, false), 0.0f);
 }
 
 }  // namespace
