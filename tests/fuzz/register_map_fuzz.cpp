@@ -102,14 +102,18 @@ bool holding_mapped(std::uint32_t addr, std::uint32_t count) {
   return true;
 }
 
-// Whether an input object covers register `addr`.
+// Whether an input object covers register `addr`: the objects' registers, marked once
+// (a request asks for up to 125 registers, each would otherwise walk every object).
 bool input_object_at(std::uint32_t addr) {
-  bool found = false;
-  detail::for_each_input_object<float>([&](const servopneu::fw::dictionary::ObjectInfo& o) {
-    const std::uint32_t first = o.address;
-    found |= addr >= first && addr < first + servopneu::fw::dictionary::register_count(o.type);
-  });
-  return found;
+  static const std::vector<bool> covered = [] {
+    std::vector<bool> marks(1u << 16, false);
+    detail::for_each_input_object<float>([&](const servopneu::fw::dictionary::ObjectInfo& o) {
+      for (std::uint32_t i = 0; i < servopneu::fw::dictionary::register_count(o.type); ++i)
+        marks[std::uint32_t{o.address} + i] = true;
+    });
+    return marks;
+  }();
+  return addr < covered.size() && covered[addr];
 }
 
 bool input_mapped(std::uint32_t addr, std::uint32_t count) {
