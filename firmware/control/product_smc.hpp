@@ -178,6 +178,7 @@ class ProductSmc {
     // The middle of the reading's count (smc_endgame.hpp): errors are taken from there.
     const Real reading_offset_m = p.endgame.reading_offset_counts * p.endgame.count_m;
     const Real y_m = in.y_m + reading_offset_m;
+    const Real e_reading_m = in.e_m - reading_offset_m;
     if (!primed_) {
       filter_.reset(y_m);
       a_d_prev_ = in.y_d_ddot_m_s2;
@@ -189,8 +190,11 @@ class ProductSmc {
     const auto x = filter_.update(y_m, in.dt_s);
     pressures_.update(p.flow_gain, in.has_pressures, in.pa_pa, in.pb_pa, in.dt_s);
     const bool demand_at_rest = in.y_d_dot_m_s == Real(0) && in.y_d_ddot_m_s2 == Real(0);
+    // After the profile, near enough the target for the end-game's parts to act.
+    const bool near_target_at_rest =
+        p.endgame.enabled && demand_at_rest && std::fabs(e_reading_m) <= p.endgame.near_band_m;
     // The line aims past the target until the piston gets there (smc_aim.hpp).
-    aim_.update(p.aim, in.y_d_dot_m_s, demand_at_rest, in.e_m - reading_offset_m, x.v_m_s,
+    aim_.update(p.aim, in.y_d_dot_m_s, demand_at_rest, e_reading_m, x.v_m_s,
                 p.endgame.rest_speed_m_s, in.dt_s);
     const Real e = in.y_d_m - x.y_m + aim_.offset_m(p.aim, p.endgame.count_m);
     const Real e_dot = in.y_d_dot_m_s - x.v_m_s;
@@ -230,16 +234,13 @@ class ProductSmc {
                                    : p.flow_gain.max_ratio;
 
     // The pause from the last tick's hold state: it freezes the creep before it is updated.
-    const bool creeping = p.endgame.enabled && demand_at_rest && !endgame_.holding() &&
-                          std::fabs(in.e_m - reading_offset_m) <= p.endgame.near_band_m;
-    creep_pause_.update(p.creep_pause, creeping, in.e_m - reading_offset_m, x.v_m_s,
-                        p.endgame.count_m, in.dt_s);
+    const bool creeping = near_target_at_rest && !endgame_.holding();
+    creep_pause_.update(p.creep_pause, creeping, e_reading_m, x.v_m_s, p.endgame.count_m, in.dt_s);
     sig_.creep_pause = creep_pause_.pausing();
     // A crawling piston is caught where friction stops it (smc_crawl.hpp).
     EndgameParams<Real> endgame = p.endgame;
     endgame.stop_lead_s = crawl_stop_lead_s(p.crawl, p.model, x.v_m_s, p.endgame.stop_lead_s);
-    endgame_.update(endgame, demand_at_rest, in.e_m - reading_offset_m, x.v_m_s, in.dt_s,
-                    creep_pause_.pausing());
+    endgame_.update(endgame, demand_at_rest, e_reading_m, x.v_m_s, in.dt_s, creep_pause_.pausing());
     // The creep scaled to the model valve's force rate (smc_creep_schedule.hpp); the
     // breakaway brake acts on the speed above the crawl's.
     const Real creep = endgame_.creep() * creep_gain(p.creep_schedule, g.u_per_n_s);
@@ -261,19 +262,16 @@ class ProductSmc {
       sig_.creep -= overrun_gain * x.v_m_s * g.u_per_m_s;
     // A piston that rested near the target and breaks away gets one reverse pulse, through
     // the hold too: the hold would close the valve as the lurch passes the target.
-    const bool endgame_acts = p.endgame.enabled && demand_at_rest &&
-                              std::fabs(in.e_m - reading_offset_m) <= p.endgame.near_band_m;
-    breakaway_pulse_.update(p.breakaway_pulse, endgame_acts, in.e_m - reading_offset_m, x.v_m_s,
-                            p.endgame.rest_speed_m_s,
-                            g.u_per_n_s > Real(0) ? Real(1) / g.u_per_n_s : Real(0),
-                            p.model.friction_n, in.dt_s);
+    breakaway_pulse_.update(
+        p.breakaway_pulse, near_target_at_rest, e_reading_m, x.v_m_s, p.endgame.rest_speed_m_s,
+        g.u_per_n_s > Real(0) ? Real(1) / g.u_per_n_s : Real(0), p.model.friction_n, in.dt_s);
     sig_.breakaway_pulse = breakaway_pulse_.pulsing();
     const Real overlap = p.overlap_scale * p.model.valve_overlap;
     if (sig_.breakaway_pulse) {
       return track(beyond_overlap(breakaway_pulse_.command(p.breakaway_pulse), overlap), x.v_m_s,
                    in.dt_s);
     }
-    if (fine_step(p, demand_at_rest, in.e_m - reading_offset_m, x.v_m_s, in.dt_s)) {
+    if (fine_step(p, demand_at_rest, e_reading_m, x.v_m_s, in.dt_s)) {
       // The pulses replace the creep; a piston that moves between them (it broke away) is
       // braked by the line and the breakaway brake as before.
       sig_.creep -= creep;
