@@ -29,7 +29,7 @@ inline constexpr AddressBlock kPva{"pva", 2000, 2099};
 inline constexpr AddressBlock kAdaptiveStr{"adaptive_str", 2100, 2199};
 inline constexpr AddressBlock kFuzzyPd{"fuzzy_pd", 2200, 2399};
 inline constexpr AddressBlock kNeuralRbf{"neural_rbf", 2400, 2499};
-inline constexpr AddressBlock kProductSmc{"product_smc", 2500, 2699};
+inline constexpr AddressBlock kProductSmc{"product_smc", 2500, 2999};
 // Reserved for the objects the open work adds; listed so that nothing else takes them.
 inline constexpr AddressBlock kCommissioning{"commissioning", 3000, 3499};
 inline constexpr AddressBlock kHoming{"homing", 3500, 3599};
