@@ -75,7 +75,8 @@ std::string refusal(const std::string& source, const UnitParameters& params) {
 // The unit's axis model (the product law schedules on it) as the data sheet gives it, until
 // commissioning measures it: the data of the scenario's preset (geometry, moving mass,
 // valve), the payload and the supply the scenario states; and the product law's count of
-// its sensor. Never the twin's overridden parameters (friction, another valve): those are
+// its sensor; the load it carries (spring, inclination) as the scenario states it. Never the
+// twin's overridden parameters (friction, another valve): those are
 // what the law must withstand. A row the scenario sets itself (any value other than the
 // firmware default) stays, and so does an identified model (axis_model.identified = 1).
 void fill_nominal_model(const Scenario& scenario, UnitParameters& params) {
@@ -91,6 +92,14 @@ void fill_nominal_model(const Scenario& scenario, UnitParameters& params) {
   // The incremental encoders count floor(x/count), the SSI transducer rounds.
   fill(law.endgame.reading_offset_counts, defaults.endgame.reading_offset_counts,
        scenario.axis.sensor.kind == plant::PositionSensorKind::absolute_ssi ? 0.0 : 0.5);
+  // The load the unit is told (a spring, the inclination), as the payload is told: the
+  // scenario's nominal values; a row the scenario sets itself stays.
+  const auto& load = scenario.axis.load;
+  fill(law.load.spring_n_per_m, defaults.load.spring_n_per_m, load.spring_n_per_m);
+  fill(law.load.spring_rest_position_m, defaults.load.spring_rest_position_m,
+       load.spring_rest_position_m);
+  fill(law.load.spring_preload_n, defaults.load.spring_preload_n, load.spring_preload_n);
+  fill(law.load.inclination_deg, defaults.load.inclination_deg, load.inclination_deg);
   if (params.axis_model.identified != 0) return;
   auto& m = params.axis_model.model;
   const fw::unit::AxisModelParams<float> model_defaults{};

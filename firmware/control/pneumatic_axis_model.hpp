@@ -159,4 +159,35 @@ ForcePlant<Real> force_plant(const PneumaticAxisModel<Real>& m, Real y_m, Real p
   return plant;
 }
 
+// The load the axis carries besides its moving mass, as the unit is told it (the user
+// declares it as the payload is declared; the unit's setup fills it from the scenario's
+// nominal values): a spring with preload and the axis's inclination. The product law
+// predicts from it the chamber pressures a closed-centre valve holds the piston with
+// (smc_load_pressures.hpp). Zero: no spring, horizontal (the model without a load).
+template <typename Real = float>
+struct AxisLoad {
+  Real spring_n_per_m = 0;          // spring rate, pushes towards -x as x grows
+  Real spring_rest_position_m = 0;  // piston position where the spring force is the preload
+  Real spring_preload_n = 0;        // spring force at the rest position (towards -x)
+  Real inclination_deg = 0;         // 0 horizontal, 90 vertical with the rod up
+};
+
+template <typename Real>
+constexpr bool valid(const AxisLoad<Real>& l) {
+  return l.spring_n_per_m >= Real(0) && l.spring_n_per_m < Real(1e7) &&
+         l.spring_rest_position_m > Real(-10) && l.spring_rest_position_m < Real(10) &&
+         l.spring_preload_n > Real(-1e6) && l.spring_preload_n < Real(1e6) &&
+         l.inclination_deg >= Real(-90) && l.inclination_deg <= Real(90);
+}
+
+// The declared load's force on the piston along +x at y_m: gravity on the model's moving
+// mass (payload included) and the spring, -(preload + k (y - y_rest)).
+template <typename Real>
+Real load_force_n(const PneumaticAxisModel<Real>& m, const AxisLoad<Real>& l, Real y_m) {
+  constexpr Real kGravity = Real(9.80665);
+  constexpr Real kDegree = Real(3.14159265358979) / Real(180);
+  const Real gravity_n = -m.moving_mass_kg * kGravity * std::sin(l.inclination_deg * kDegree);
+  return gravity_n - (l.spring_preload_n + l.spring_n_per_m * (y_m - l.spring_rest_position_m));
+}
+
 }  // namespace servopneu::fw::control

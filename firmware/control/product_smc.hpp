@@ -15,8 +15,8 @@
 //                                                               per-direction flow gain from
 //                                                               the chamber pressures
 //                                                               (smc_flow_gain.hpp, off: 1),
-//                                                               without them learned from
-//                                                               v/u (smc_speed_gain_learner)
+//                                                               without them from the load
+//                                                               (smc_load_pressures) and v/u
 //   hold     : u = 0 on the target count                        smc_endgame.hpp
 //              after taking back the force built up at rest    smc_hold_relief.hpp
 //
@@ -41,6 +41,7 @@
 #include "firmware/control/smc_fine_pulse.hpp"
 #include "firmware/control/smc_flow_gain.hpp"
 #include "firmware/control/smc_hold_relief.hpp"
+#include "firmware/control/smc_load_pressures.hpp"
 #include "firmware/control/smc_schedule.hpp"
 #include "firmware/control/smc_speed_gain_learner.hpp"
 #include "firmware/estimation/alpha_beta_gamma.hpp"
@@ -67,6 +68,10 @@ struct ProductSmcParams {
   CrawlParams<Real> crawl{};
   // The creep scaled to the model's valve force rate (smc_creep_schedule.hpp).
   CreepScheduleParams<Real> creep_schedule{};
+  // The load the axis carries (spring, inclination), as the unit is told it, and the flow
+  // gain per direction predicted from it without pressure sensors (smc_load_pressures.hpp).
+  AxisLoad<Real> load{};
+  LoadPressuresParams<Real> load_flow_gain{};
   // Off by default: on the quick grid the velocity and friction feed-forward from the
   // nominal model made the piston overshoot (docs/control.md, ablation).
   bool feedforward = false;
@@ -109,10 +114,10 @@ constexpr bool valid(const ProductSmcParams<Real>& p) {
   return valid(p.model) && valid(p.schedule) && valid(p.endgame) && valid(p.braking) &&
          valid(p.fine) && valid(p.relief) && valid(p.aim) && valid(p.flow_gain) &&
          valid(p.learned_gain) && valid(p.breakaway_pulse) && valid(p.creep_pause) &&
-         valid(p.crawl) && valid(p.creep_schedule) && p.reaching_gain >= Real(0) &&
-         p.reaching_gain < Real(1e3) && p.approach_speed_m_s > Real(0) &&
-         p.approach_speed_m_s < Real(100) && p.filter_theta >= Real(0) &&
-         p.filter_theta <= Real(0.999) && p.overlap_scale >= Real(0) &&
+         valid(p.crawl) && valid(p.creep_schedule) && valid(p.load) && valid(p.load_flow_gain) &&
+         p.reaching_gain >= Real(0) && p.reaching_gain < Real(1e3) &&
+         p.approach_speed_m_s > Real(0) && p.approach_speed_m_s < Real(100) &&
+         p.filter_theta >= Real(0) && p.filter_theta <= Real(0.999) && p.overlap_scale >= Real(0) &&
          p.overlap_scale <= Real(2) && p.overlap_band >= Real(0) && p.overlap_band < Real(1) &&
          p.u_max > Real(0) && p.u_max <= Real(1) && p.friction_speed_m_s > Real(0) &&
          p.friction_speed_m_s < Real(10) && p.reaching_bandwidth_rad_s >= Real(0) &&
@@ -167,8 +172,12 @@ class ProductSmc {
   Real update(const ControlInput<Real>& in) {
     const Real u_out = compute(in);
     // What the valve gave per unit command this tick, for the learned gain (no pressures).
+    // On top of the load's prediction it learns what is left: the predicted gain is its nominal.
+    const Real kv_m_s = params_.load_flow_gain.learned_on_top
+                            ? learn_kv_m_s_ / load_scale(learn_y_m_, u_out)
+                            : learn_kv_m_s_;
     learner_.update(params_.learned_gain, params_.flow_gain.max_ratio, learn_v_m_s_, learn_a_m_s2_,
-                    learn_kv_m_s_, params_.model.valve_overlap, learn_sliding_, u_out, in.dt_s);
+                    kv_m_s, params_.model.valve_overlap, learn_sliding_, u_out, in.dt_s);
     return u_out;
   }
 
@@ -249,6 +258,7 @@ class ProductSmc {
                               : Real(0));
     sig_.holding = endgame_.holding();
     learn_v_m_s_ = x.v_m_s;
+    learn_y_m_ = x.y_m;
     learn_a_m_s2_ = x.a_m_s2;
     learn_kv_m_s_ = g.u_per_m_s > Real(0) ? Real(1) / g.u_per_m_s : Real(0);
     learn_sliding_ = !sig_.holding && std::fabs(e) > p.endgame.near_band_m;
@@ -317,10 +327,27 @@ class ProductSmc {
   // direction at the measured chamber pressures (smc_flow_gain.hpp; 1 without them).
   Real with_flow_gain(Real u, Real y_m, Real loop_headroom) {
     const bool measured = params_.flow_gain.enabled && pressures_.valid();
-    sig_.flow_scale = measured ? flow_gain_scale(params_.flow_gain, params_.model, y_m, true,
-                                                 pressures_.pa_pa(), pressures_.pb_pa(), u)
-                               : learner_.scale(params_.learned_gain, u, loop_headroom);
+    if (measured) {
+      sig_.flow_scale = flow_gain_scale(params_.flow_gain, params_.model, y_m, true,
+                                        pressures_.pa_pa(), pressures_.pb_pa(), u);
+      return u * sig_.flow_scale;
+    }
+    // Without pressures: predicted from the declared load (smc_load_pressures.hpp), which
+    // replaces the learned gain or has it learn what is left.
+    const LoadPressuresParams<Real>& lp = params_.load_flow_gain;
+    const bool predicted = lp.enabled && load_declared(params_.load);
+    const Real learned = predicted && !lp.learned_on_top
+                             ? Real(1)
+                             : learner_.scale(params_.learned_gain, u, loop_headroom);
+    const Real bound = params_.flow_gain.max_ratio;
+    sig_.flow_scale = clamp(load_scale(y_m, u, loop_headroom) * learned, Real(1) / bound, bound);
     return u * sig_.flow_scale;
+  }
+
+  // The flow gain's factor on u predicted from the declared load (1 without one).
+  Real load_scale(Real y_m, Real u, Real loop_headroom = Real(1e6)) const {
+    return load_flow_gain_scale(params_.load_flow_gain, params_.load, params_.model,
+                                params_.flow_gain.max_ratio, y_m, u, loop_headroom);
   }
 
   // Outside the hold every command sent is counted by the relief while the piston rests.
@@ -365,6 +392,7 @@ class ProductSmc {
   Real learn_v_m_s_ = 0;
   Real learn_a_m_s2_ = 0;
   Real learn_kv_m_s_ = 0;
+  Real learn_y_m_ = 0;
   bool learn_sliding_ = false;
   bool fine_engaged_ = false;
   bool was_holding_ = false;
