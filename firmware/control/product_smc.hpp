@@ -263,7 +263,10 @@ class ProductSmc {
     // A piston that rested near the target and breaks away gets one reverse pulse, through
     // the hold too: the hold would close the valve as the lurch passes the target.
     breakaway_pulse_.update(
-        p.breakaway_pulse, near_target_at_rest, e_reading_m, x.v_m_s, p.endgame.rest_speed_m_s,
+        p.breakaway_pulse,
+        breakaway_pulse_active(p.breakaway_pulse, near_target_at_rest, p.endgame.enabled,
+                               in.y_d_dot_m_s, e_reading_m, p.endgame.near_band_m),
+        e_reading_m, x.v_m_s, p.endgame.rest_speed_m_s,
         g.u_per_n_s > Real(0) ? Real(1) / g.u_per_n_s : Real(0), p.model.friction_n, in.dt_s);
     sig_.breakaway_pulse = breakaway_pulse_.pulsing();
     const Real overlap = p.overlap_scale * p.model.valve_overlap;

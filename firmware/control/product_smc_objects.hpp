@@ -200,6 +200,12 @@ inline constexpr dictionary::Row<ProductSmcParams<Real>> kProductSmcRows[] = {
     SERVOPNEU_ROW(ProductSmcParams<Real>, 186, "product_smc.reaching_bandwidth_conductance",
                   "m^3/(s Pa), 0 = off", f32, 0, 1, reaching_bandwidth_conductance,
                   "valve conductance above which the reaching bandwidth is lowered in proportion"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 240, "product_smc.breakaway_pulse.profile_speed",
+                  "m/s, 0 = off", f32, 0, 10, breakaway_pulse.profile_speed_m_s,
+                  "the pulse also during a profile slower than this, near the target"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 242, "product_smc.breakaway_pulse.side_from_rest", "0/1",
+                  i32, 0, 1, breakaway_pulse.side_from_rest,
+                  "a breakaway is judged by the error's side while the piston rested"),
 };
 
 }  // namespace servopneu::fw::control

@@ -28,14 +28,30 @@ struct BreakawayPulseParams {
   bool enabled = true;
   // The speed estimate above which a piston that rested has broken away; above the
   // pre-sliding creep and a count's step in the speed estimate (5 mm/s), below the
-  // lurch's (50-80 mm/s).
-  Real trigger_speed_m_s = Real(0.015);
+  // lurch's (50-80 mm/s). 8 mm/s since 2026-12-24 (was 15): the light axes' lurch lasts
+  // 8-10 ms and the estimate passes 8 mm/s a tick before 15, so the pulse reaches the
+  // chambers a tick earlier; full grids 86.1 -> 86.4 % pass (88.6 -> 89.3 % with pressure
+  // sensors), serve's hundred moves offline 1404 -> 1459 of 1600 (docs/control.md,
+  // "Breakaway pulse: earlier trigger").
+  Real trigger_speed_m_s = Real(0.008);
   // Only within this error: farther off, a lurch towards the target is progress, and
   // pulses there turn the approach into a crawl of small breakaways.
   Real band_m = Real(0.0005);
   Real force_fraction = Real(0.3);  // force taken back, as a fraction of model.friction_n
   Real amplitude = Real(0.1);       // command beyond the overlap compensation, -
   Real max_s = Real(0.01);          // bound of the pulse's length, s
+  // Also during a profile slower than this (a move of a few counts to a few tenths of a
+  // millimetre, from rest), within near_band: such a move's lurch starts while its short
+  // profile still runs (docs/control.md, "Breakaway pulse in small moves"). 0: only after
+  // the profile.
+  Real profile_speed_m_s = Real(0);
+  // The breakaway is judged by the side the error had while the piston rested, not by the
+  // error when the speed estimate passes trigger_speed: a piston that rested a count or two
+  // short has crossed the target by then (the estimate needs a tick or two), and a pulse
+  // asked "towards the target" only never came for the small moves' lurches (0.02 mm move
+  // on serve's axis: rested at +18 um, crossed at 0.042 s, the estimate at 30 mm/s at 0.044 s
+  // with the error 65 um the other way; docs/control.md, "Breakaway pulse in small moves").
+  bool side_from_rest = false;
 };
 
 template <typename Real>
@@ -43,7 +59,20 @@ constexpr bool valid(const BreakawayPulseParams<Real>& p) {
   return p.trigger_speed_m_s >= Real(0) && p.trigger_speed_m_s < Real(10) && p.band_m >= Real(0) &&
          p.band_m < Real(10) && p.force_fraction >= Real(0) && p.force_fraction <= Real(10) &&
          p.amplitude >= Real(0) && p.amplitude <= Real(1) && p.max_s >= Real(0) &&
-         p.max_s <= Real(1);
+         p.max_s <= Real(1) && p.profile_speed_m_s >= Real(0) && p.profile_speed_m_s < Real(10);
+}
+
+// Whether the pulse watches this tick: after the profile near the target (the end-game's
+// condition), or during a slow profile near it (profile_speed_m_s).
+template <typename Real>
+constexpr bool breakaway_pulse_active(const BreakawayPulseParams<Real>& p, bool near_target_at_rest,
+                                      bool endgame_enabled, Real demand_speed_m_s, Real e_m,
+                                      Real near_band_m) {
+  if (near_target_at_rest) return true;
+  const Real speed = demand_speed_m_s < Real(0) ? -demand_speed_m_s : demand_speed_m_s;
+  const Real error = e_m < Real(0) ? -e_m : e_m;
+  return endgame_enabled && p.profile_speed_m_s > Real(0) && speed <= p.profile_speed_m_s &&
+         error <= near_band_m;
 }
 
 template <typename Real = float>
@@ -53,6 +82,7 @@ class BreakawayPulse {
     armed_ = false;
     remaining_s_ = 0;
     direction_ = 0;
+    rest_side_ = 0;
   }
 
   // One tick. active: the end-game acts (the profile has ended, the error within near_band);
@@ -71,11 +101,13 @@ class BreakawayPulse {
     }
     if (std::fabs(v_m_s) <= rest_speed_m_s) {
       armed_ = true;  // at rest: the next breakaway is a stick-slip lurch
+      rest_side_ = sign(e_m);
       return;
     }
     // A breakaway towards the target (a count's jitter back and forth is none: a pulse
     // towards the target would itself break the seal free).
-    const bool towards = e_m * v_m_s > Real(0) && std::fabs(e_m) <= p.band_m;
+    const Real side = p.side_from_rest ? rest_side_ : e_m;
+    const bool towards = side * v_m_s > Real(0) && std::fabs(e_m) <= p.band_m;
     if (!armed_ || !towards || !(std::fabs(v_m_s) > p.trigger_speed_m_s) ||
         !(force_rate_n_s > Real(0)) || !(p.amplitude > Real(0)))
       return;
@@ -95,6 +127,7 @@ class BreakawayPulse {
   bool armed_ = false;
   Real remaining_s_ = 0;
   Real direction_ = 0;
+  Real rest_side_ = 0;  // sign of the error while the piston last rested (side_from_rest)
 };
 
 }  // namespace servopneu::fw::control
