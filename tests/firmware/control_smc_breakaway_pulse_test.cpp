@@ -72,6 +72,42 @@ TEST(ProductSmcBreakawayPulse, NoPulseAwayFromTheTargetBeyondItsBandUnarmedOrOff
   EXPECT_FALSE(b.pulsing());
 }
 
+TEST(ProductSmcBreakawayPulse, SideFromRestPulsesALurchThatHasCrossedTheTarget) {
+  // At rest a count short; by the time the speed estimate passes the trigger the reading
+  // is past the target. Judged by the error's side at rest the lurch gets its pulse; by
+  // the error at the trigger (the default) it does not.
+  const float short_m = 10e-6f;
+  for (const bool side_from_rest : {true, false}) {
+    c::BreakawayPulseParams<float> p;
+    p.side_from_rest = side_from_rest;
+    c::BreakawayPulse<float> b;
+    tick(b, p, short_m, 0.0f);
+    tick(b, p, -5.0f * short_m, kLurch);  // crossed, still running the way it broke away
+    EXPECT_EQ(b.pulsing(), side_from_rest);
+    if (side_from_rest) {
+      EXPECT_FLOAT_EQ(b.command(p), -p.amplitude);
+    }
+    c::BreakawayPulse<float> back;  // a piston that moves back away from the target: none
+    tick(back, p, short_m, 0.0f);
+    tick(back, p, 2.0f * short_m, -kLurch);
+    EXPECT_FALSE(back.pulsing());
+  }
+}
+
+TEST(ProductSmcBreakawayPulse, ProfileSpeedWatchesSlowProfilesNearTheTargetOnly) {
+  c::BreakawayPulseParams<float> p;
+  const float near_band = 1e-3f;
+  EXPECT_TRUE(c::breakaway_pulse_active(p, true, true, 0.0f, kError, near_band));
+  EXPECT_FALSE(c::breakaway_pulse_active(p, false, true, 0.001f, kError, near_band));  // off
+  p.profile_speed_m_s = 0.02f;
+  EXPECT_TRUE(c::breakaway_pulse_active(p, false, true, 0.01f, kError, near_band));
+  EXPECT_TRUE(c::breakaway_pulse_active(p, false, true, -0.01f, -kError, near_band));
+  EXPECT_FALSE(c::breakaway_pulse_active(p, false, true, 0.05f, kError, near_band));  // fast
+  EXPECT_FALSE(c::breakaway_pulse_active(p, false, true, 0.01f, 2e-3f, near_band));   // far
+  EXPECT_FALSE(
+      c::breakaway_pulse_active(p, false, false, 0.01f, kError, near_band));  // no end-game
+}
+
 ControlInput<float> reading(float y_m, float y_d_m) {
   ControlInput<float> in;
   in.y_m = y_m;
@@ -102,6 +138,27 @@ TEST(ProductSmc, BreakawayPulseOwnsTheValveThroughTheHold) {
     } else {
       EXPECT_FALSE(pulsed);
     }
+  }
+}
+
+TEST(ProductSmc, BreakawayPulseDuringASlowProfileWithProfileSpeed) {
+  // A small move: the demand still runs at 5 mm/s when the piston, at rest 0.2 mm short,
+  // breaks away. Only with profile_speed does the pulse come before the profile's end.
+  for (const float profile_speed : {0.02f, 0.0f}) {
+    c::ProductSmc<float> law;
+    law.params().breakaway_pulse.profile_speed_m_s = profile_speed;
+    const float target = 0.1f;
+    auto in = reading(target - kError, target);
+    in.y_d_dot_m_s = 0.005f;
+    for (int i = 0; i < 100; ++i) law.update(in);
+    bool pulsed = false;
+    for (int i = 1; i <= 3 && !pulsed; ++i) {
+      in = reading(target - kError + i * 0.05e-3f, target);
+      in.y_d_dot_m_s = 0.005f;
+      law.update(in);
+      pulsed = law.signals().breakaway_pulse;
+    }
+    EXPECT_EQ(pulsed, profile_speed > 0.0f);
   }
 }
 
