@@ -10,7 +10,7 @@ and the count varies by a few from one day to the next as it does there.
 
 usage: PYTHONPATH=build/python plc_day_offline.py [--days N] [--set NAME=VALUE ...] [-v]
   --set   a unit parameter by its dictionary name (docs/plc.md), e.g.
-          product_smc.breakaway_pulse.trigger_speed=0.015
+          product_smc.breakaway_pulse.trigger_count_allowance=0 (the trigger of before)
 Prints each day's count and the total; -v lists the failed moves."""
 import argparse
 import importlib.util

@@ -262,8 +262,10 @@ class ProductSmc {
       sig_.creep -= overrun_gain * x.v_m_s * g.u_per_m_s;
     // A piston that rested near the target and breaks away gets one reverse pulse, through
     // the hold too: the hold would close the valve as the lurch passes the target.
+    BreakawayPulseParams<Real> pulse = p.breakaway_pulse;
+    pulse.trigger_speed_m_s = breakaway_trigger_speed(pulse, p.endgame.count_m, in.dt_s);
     breakaway_pulse_.update(
-        p.breakaway_pulse,
+        pulse,
         breakaway_pulse_active(p.breakaway_pulse, near_target_at_rest, p.endgame.enabled,
                                in.y_d_dot_m_s, e_reading_m, p.endgame.near_band_m),
         e_reading_m, x.v_m_s, p.endgame.rest_speed_m_s,

@@ -206,6 +206,10 @@ inline constexpr dictionary::Row<ProductSmcParams<Real>> kProductSmcRows[] = {
     SERVOPNEU_ROW(ProductSmcParams<Real>, 242, "product_smc.breakaway_pulse.side_from_rest", "0/1",
                   i32, 0, 1, breakaway_pulse.side_from_rest,
                   "a breakaway is judged by the error's side while the piston rested"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 244,
+                  "product_smc.breakaway_pulse.trigger_count_allowance", "counts per tick", f32, 0,
+                  100, breakaway_pulse.trigger_count_allowance,
+                  "the trigger lowered by this many sensor counts per tick"),
 };
 
 }  // namespace servopneu::fw::control

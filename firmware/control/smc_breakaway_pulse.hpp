@@ -28,12 +28,16 @@ struct BreakawayPulseParams {
   bool enabled = true;
   // The speed estimate above which a piston that rested has broken away; above the
   // pre-sliding creep and a count's step in the speed estimate (5 mm/s), below the
-  // lurch's (50-80 mm/s). 8 mm/s since 2026-12-24 (was 15): the light axes' lurch lasts
-  // 8-10 ms and the estimate passes 8 mm/s a tick before 15, so the pulse reaches the
-  // chambers a tick earlier; full grids 86.1 -> 86.4 % pass (88.6 -> 89.3 % with pressure
-  // sensors), serve's hundred moves offline 1404 -> 1459 of 1600 (docs/control.md,
-  // "Breakaway pulse: earlier trigger").
-  Real trigger_speed_m_s = Real(0.008);
+  // lurch's (50-80 mm/s).
+  Real trigger_speed_m_s = Real(0.015);
+  // Lowered by this many of the sensor's counts per tick (trigger_speed minus
+  // allowance * count / dt, breakaway_trigger_speed()): a coarse count makes the speed
+  // estimate trail a lurch's start, and the 10 ms lurch of a light axis was seen a tick
+  // late. 1.4 (since 2026-12-24): 8 mm/s with the 0.01 mm encoder (full grids 86.1 ->
+  // 86.4 % pass, serve's hundred moves offline 1404 -> 1459 of 1600), 14.3 mm/s with the
+  // 1 um transducer, where 8 mm/s ended more moves in a limit cycle (docs/control.md,
+  // "The PLC's hundred moves"). 0: trigger_speed for every sensor.
+  Real trigger_count_allowance = Real(1.4);
   // Only within this error: farther off, a lurch towards the target is progress, and
   // pulses there turn the approach into a crawl of small breakaways.
   Real band_m = Real(0.0005);
@@ -42,7 +46,7 @@ struct BreakawayPulseParams {
   Real max_s = Real(0.01);          // bound of the pulse's length, s
   // Also during a profile slower than this (a move of a few counts to a few tenths of a
   // millimetre, from rest), within near_band: such a move's lurch starts while its short
-  // profile still runs (docs/control.md, "Breakaway pulse in small moves"). 0: only after
+  // profile still runs (docs/control.md, "The PLC's hundred moves"). 0: only after
   // the profile.
   Real profile_speed_m_s = Real(0);
   // The breakaway is judged by the side the error had while the piston rested, not by the
@@ -50,7 +54,7 @@ struct BreakawayPulseParams {
   // short has crossed the target by then (the estimate needs a tick or two), and a pulse
   // asked "towards the target" only never came for the small moves' lurches (0.02 mm move
   // on serve's axis: rested at +18 um, crossed at 0.042 s, the estimate at 30 mm/s at 0.044 s
-  // with the error 65 um the other way; docs/control.md, "Breakaway pulse in small moves").
+  // with the error 65 um the other way; docs/control.md, "The PLC's hundred moves").
   bool side_from_rest = false;
 };
 
@@ -59,7 +63,18 @@ constexpr bool valid(const BreakawayPulseParams<Real>& p) {
   return p.trigger_speed_m_s >= Real(0) && p.trigger_speed_m_s < Real(10) && p.band_m >= Real(0) &&
          p.band_m < Real(10) && p.force_fraction >= Real(0) && p.force_fraction <= Real(10) &&
          p.amplitude >= Real(0) && p.amplitude <= Real(1) && p.max_s >= Real(0) &&
-         p.max_s <= Real(1) && p.profile_speed_m_s >= Real(0) && p.profile_speed_m_s < Real(10);
+         p.max_s <= Real(1) && p.profile_speed_m_s >= Real(0) && p.profile_speed_m_s < Real(10) &&
+         p.trigger_count_allowance >= Real(0) && p.trigger_count_allowance < Real(100);
+}
+
+// The trigger for a sensor of count_m at the tick dt_s (trigger_count_allowance), at least 0.
+template <typename Real>
+constexpr Real breakaway_trigger_speed(const BreakawayPulseParams<Real>& p, Real count_m,
+                                       Real dt_s) {
+  const Real lowered = dt_s > Real(0)
+                           ? p.trigger_speed_m_s - p.trigger_count_allowance * count_m / dt_s
+                           : p.trigger_speed_m_s;
+  return lowered > Real(0) ? lowered : Real(0);
 }
 
 // Whether the pulse watches this tick: after the profile near the target (the end-game's

@@ -94,6 +94,16 @@ TEST(ProductSmcBreakawayPulse, SideFromRestPulsesALurchThatHasCrossedTheTarget) 
   }
 }
 
+TEST(ProductSmcBreakawayPulse, TriggerLoweredByTheCountAllowance) {
+  c::BreakawayPulseParams<float> p;
+  // 15 mm/s less 1.4 counts per 2 ms tick: 8 mm/s with a 10 um count, 14.3 with 1 um.
+  EXPECT_NEAR(c::breakaway_trigger_speed(p, 10e-6f, kDt), 0.008f, 1e-6f);
+  EXPECT_NEAR(c::breakaway_trigger_speed(p, 1e-6f, kDt), 0.0143f, 1e-6f);
+  EXPECT_FLOAT_EQ(c::breakaway_trigger_speed(p, 1e-3f, kDt), 0.0f);  // never below 0
+  p.trigger_count_allowance = 0.0f;
+  EXPECT_FLOAT_EQ(c::breakaway_trigger_speed(p, 10e-6f, kDt), p.trigger_speed_m_s);
+}
+
 TEST(ProductSmcBreakawayPulse, ProfileSpeedWatchesSlowProfilesNearTheTargetOnly) {
   c::BreakawayPulseParams<float> p;
   const float near_band = 1e-3f;
