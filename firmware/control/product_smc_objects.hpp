@@ -229,6 +229,16 @@ inline constexpr dictionary::Row<ProductSmcParams<Real>> kProductSmcRows[] = {
                   load_flow_gain.upscale_bandwidth_factor,
                   "bound of the predicted upscale, in multiples of what the reaching bandwidth "
                   "leaves of the loop gain (0 = none)"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 240, "product_smc.breakaway_pulse.profile_speed",
+                  "m/s, 0 = off", f32, 0, 10, breakaway_pulse.profile_speed_m_s,
+                  "the pulse also during a profile slower than this, near the target"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 242, "product_smc.breakaway_pulse.side_from_rest", "0/1",
+                  i32, 0, 1, breakaway_pulse.side_from_rest,
+                  "a breakaway is judged by the error's side while the piston rested"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 244,
+                  "product_smc.breakaway_pulse.trigger_count_allowance", "counts per tick", f32, 0,
+                  100, breakaway_pulse.trigger_count_allowance,
+                  "the trigger lowered by this many sensor counts per tick"),
 };
 
 }  // namespace servopneu::fw::control
