@@ -41,6 +41,7 @@
 #include "firmware/control/smc_fine_pulse.hpp"
 #include "firmware/control/smc_flow_gain.hpp"
 #include "firmware/control/smc_hold_relief.hpp"
+#include "firmware/control/smc_ring_guard.hpp"
 #include "firmware/control/smc_schedule.hpp"
 #include "firmware/control/smc_speed_gain_learner.hpp"
 #include "firmware/estimation/alpha_beta_gamma.hpp"
@@ -67,6 +68,8 @@ struct ProductSmcParams {
   CrawlParams<Real> crawl{};
   // The creep scaled to the model's valve force rate (smc_creep_schedule.hpp).
   CreepScheduleParams<Real> creep_schedule{};
+  // The reaching bandwidth lowered while the command rings (smc_ring_guard.hpp).
+  RingGuardParams<Real> ring_guard{};
   // Off by default: on the quick grid the velocity and friction feed-forward from the
   // nominal model made the piston overshoot (docs/control.md, ablation).
   bool feedforward = false;
@@ -109,10 +112,10 @@ constexpr bool valid(const ProductSmcParams<Real>& p) {
   return valid(p.model) && valid(p.schedule) && valid(p.endgame) && valid(p.braking) &&
          valid(p.fine) && valid(p.relief) && valid(p.aim) && valid(p.flow_gain) &&
          valid(p.learned_gain) && valid(p.breakaway_pulse) && valid(p.creep_pause) &&
-         valid(p.crawl) && valid(p.creep_schedule) && p.reaching_gain >= Real(0) &&
-         p.reaching_gain < Real(1e3) && p.approach_speed_m_s > Real(0) &&
-         p.approach_speed_m_s < Real(100) && p.filter_theta >= Real(0) &&
-         p.filter_theta <= Real(0.999) && p.overlap_scale >= Real(0) &&
+         valid(p.crawl) && valid(p.creep_schedule) && valid(p.ring_guard) &&
+         p.reaching_gain >= Real(0) && p.reaching_gain < Real(1e3) &&
+         p.approach_speed_m_s > Real(0) && p.approach_speed_m_s < Real(100) &&
+         p.filter_theta >= Real(0) && p.filter_theta <= Real(0.999) && p.overlap_scale >= Real(0) &&
          p.overlap_scale <= Real(2) && p.overlap_band >= Real(0) && p.overlap_band < Real(1) &&
          p.u_max > Real(0) && p.u_max <= Real(1) && p.friction_speed_m_s > Real(0) &&
          p.friction_speed_m_s < Real(10) && p.reaching_bandwidth_rad_s >= Real(0) &&
@@ -135,6 +138,7 @@ struct ProductSmcSignals {
   bool relieving = false;        // the hold relief (smc_hold_relief.hpp) owns the valve
   bool breakaway_pulse = false;  // the breakaway pulse (smc_breakaway_pulse.hpp) owns the valve
   bool creep_pause = false;      // the creep pause (smc_creep_pause.hpp) closes the valve
+  Real bandwidth_factor = 1;     // the ring guard's factor on the reaching bandwidth
 };
 
 template <typename Real = float>
@@ -160,12 +164,15 @@ class ProductSmc {
     learner_.reset();
     breakaway_pulse_.reset();
     creep_pause_.reset();
+    ring_guard_.reset();
     was_holding_ = false;
     sig_ = {};
   }
 
   Real update(const ControlInput<Real>& in) {
+    line_command_ = false;
     const Real u_out = compute(in);
+    ring_guard_.update(params_.ring_guard, u_out, line_command_, in.dt_s);
     // What the valve gave per unit command this tick, for the learned gain (no pressures).
     learner_.update(params_.learned_gain, params_.flow_gain.max_ratio, learn_v_m_s_, learn_a_m_s2_,
                     learn_kv_m_s_, params_.model.valve_overlap, learn_sliding_, u_out, in.dt_s);
@@ -223,14 +230,16 @@ class ProductSmc {
     sig_.u_ff = p.feedforward ? in.y_d_dot_m_s * g.u_per_m_s + j_d * g.u_per_m_s3 +
                                     friction_rate_n_s * g.u_per_n_s
                               : Real(0);
-    const Real k_s = bounded_reaching_gain(
-        p.reaching_gain, g.natural_frequency_rad_s, p.reaching_bandwidth_rad_s,
-        p.reaching_bandwidth_conductance, p.model.valve_conductance_m3_per_s_pa);
+    sig_.bandwidth_factor = ring_guard_.factor();
+    const Real bandwidth_rad_s = p.reaching_bandwidth_rad_s * sig_.bandwidth_factor;
+    const Real k_s = bounded_reaching_gain(p.reaching_gain, g.natural_frequency_rad_s,
+                                           bandwidth_rad_s, p.reaching_bandwidth_conductance,
+                                           p.model.valve_conductance_m3_per_s_pa);
     sig_.u_smc = k_s * sig_.s_m_s * g.u_per_m_s + g.u_per_m_s2 * e_ddot;
     // What the reaching bandwidth leaves of the speed loop's gain (bound of the learned gain).
     const Real loop_rad_s = k_s * g.natural_frequency_rad_s;
-    const Real loop_headroom = p.reaching_bandwidth_rad_s > Real(0) && loop_rad_s > Real(0)
-                                   ? p.reaching_bandwidth_rad_s / loop_rad_s
+    const Real loop_headroom = bandwidth_rad_s > Real(0) && loop_rad_s > Real(0)
+                                   ? bandwidth_rad_s / loop_rad_s
                                    : p.flow_gain.max_ratio;
 
     // The pause from the last tick's hold state: it freezes the creep before it is updated.
@@ -292,6 +301,10 @@ class ProductSmc {
 
     if (sig_.creep_pause) return track(Real(0), x.v_m_s, in.dt_s);
     const Real u = with_flow_gain(sig_.u_ff + sig_.u_smc + sig_.creep, x.y_m, loop_headroom);
+    // The end-game's hunt near the target (creep, lurch, brake) is no ring of the loop: on
+    // the high-friction axes it swings the command as widely, and their stiffness is what
+    // frees them (smc_ring_guard.hpp).
+    line_command_ = !near_target_at_rest;
     return track(valve_command(dead_zone_compensate(u, overlap, p.overlap_band), p.u_max), x.v_m_s,
                  in.dt_s);
   }
@@ -362,6 +375,8 @@ class ProductSmc {
   SpeedGainLearner<Real> learner_{};
   BreakawayPulse<Real> breakaway_pulse_{};
   CreepPause<Real> creep_pause_{};
+  RingGuard<Real> ring_guard_{};
+  bool line_command_ = false;  // this tick's command is the line's (the ring guard counts it)
   Real learn_v_m_s_ = 0;
   Real learn_a_m_s2_ = 0;
   Real learn_kv_m_s_ = 0;

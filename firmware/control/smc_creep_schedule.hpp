@@ -11,6 +11,12 @@
 // the rest of the move (docs/commissioning.md, "campaign law pass"). The creep is scaled by
 // reference_force_rate / K_q(y), so that it builds the force at the rate it was set for on
 // the nominal axis; bounded to [1, max_gain]: a larger valve keeps the creep as it was.
+// Not on the on/off valves (the unit's actuator_kind 1 sets pulsed_actuator): their
+// modulator turns the creep into pulses of at least its minimum width, so a faster creep
+// reaches the first pulse sooner but builds no finer force; measured on 2026-12-24
+// (docs/onoff.md's grids, docs/commissioning.md "campaign law pass, the ring guard") the
+// schedule passed 59 of onoff.toml's 96 moves against 62 without it, and 282 against 293
+// of a wider on/off grid of 576.
 #include "firmware/control/control_math.hpp"
 
 namespace servopneu::fw::control {
@@ -22,6 +28,8 @@ struct CreepScheduleParams {
   // axis the creep's rate and bound were set on, N/s.
   Real reference_force_rate_n_s = Real(28646);
   Real max_gain = Real(20);  // bound of the scale, -
+  // Set by the unit from its actuator (not a parameter object): true on the on/off valves.
+  bool pulsed_actuator = false;
 };
 
 template <typename Real>
@@ -34,7 +42,7 @@ constexpr bool valid(const CreepScheduleParams<Real>& p) {
 // rate per unit command at the piston (smc_schedule.hpp); 1 when off or without a model.
 template <typename Real>
 Real creep_gain(const CreepScheduleParams<Real>& p, Real u_per_n_s) {
-  if (!p.enabled || !(u_per_n_s > Real(0))) return Real(1);
+  if (!p.enabled || p.pulsed_actuator || !(u_per_n_s > Real(0))) return Real(1);
   return clamp(p.reference_force_rate_n_s * u_per_n_s, Real(1), p.max_gain);
 }
 

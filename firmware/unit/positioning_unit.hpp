@@ -475,6 +475,10 @@ class PositioningUnit {
   void apply_parameters(const UnitParameters<Real>& p) {
     params_ = p;
     params_.law.product_smc.model = p.axis_model.model;
+    // The creep's schedule by the valve's force rate is for the proportional valve only
+    // (smc_creep_schedule.hpp).
+    params_.law.product_smc.creep_schedule.pulsed_actuator =
+        p.actuator.kind == drivers::ActuatorKind::onoff;
     estimator_.configure(p.estimator);
     estimator_primed_ = false;
     io_.configure(p.valve, p.ssi);

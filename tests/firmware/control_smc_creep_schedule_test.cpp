@@ -38,6 +38,10 @@ TEST(ProductSmcCreepSchedule, OneOnTheNominalAxisLargerForASmallValve) {
   off.enabled = false;
   EXPECT_EQ(c::creep_gain(off, u_per_n_s(small, small.stroke_m / 2)), 1.0f);
   EXPECT_EQ(c::creep_gain(p, 0.0f), 1.0f);
+  // The on/off valves' modulator (the unit sets pulsed_actuator): 1.
+  c::CreepScheduleParams<float> pulsed;
+  pulsed.pulsed_actuator = true;
+  EXPECT_EQ(c::creep_gain(pulsed, u_per_n_s(small, small.stroke_m / 2)), 1.0f);
 }
 
 // The command after resting 0.5 mm short of the target for 0.4 s after the profile.
