@@ -6,6 +6,7 @@
 #include "firmware/control/pneumatic_axis_model.hpp"
 #include "firmware/control/product_smc.hpp"
 #include "firmware/control/smc_flow_gain.hpp"
+#include "tests/firmware/axis_model_fixtures.hpp"
 
 namespace {
 
@@ -15,9 +16,7 @@ using servopneu::fw::ControlInput;
 // The dsnu25 at 4 bar gauge held at 30 mm against a 2 kN/m spring relaxed at 100 mm (140 N
 // towards +x): the chamber pressures the twin settles at (docs/control.md, "Spring loads").
 c::PneumaticAxisModel<float> four_bar() {
-  c::PneumaticAxisModel<float> m;
-  m.supply_pa = 5.013e5f;
-  return m;
+  return servopneu::test::dsnu25_at_four_bar();
 }
 constexpr float kSpringPa = 1.31e5f;
 constexpr float kSpringPb = 4.73e5f;

@@ -9,6 +9,7 @@
 #include "firmware/control/product_smc.hpp"
 #include "firmware/control/smc_flow_gain.hpp"
 #include "firmware/control/smc_load_pressures.hpp"
+#include "tests/firmware/axis_model_fixtures.hpp"
 
 namespace {
 
@@ -17,9 +18,7 @@ using servopneu::fw::ControlInput;
 
 // The dsnu25 at 4 bar gauge with the product grid's spring: 2 kN/m relaxed at 100 mm.
 c::PneumaticAxisModel<float> four_bar() {
-  c::PneumaticAxisModel<float> m;
-  m.supply_pa = 5.013e5f;
-  return m;
+  return servopneu::test::dsnu25_at_four_bar();
 }
 c::AxisLoad<float> grid_spring() {
   c::AxisLoad<float> l;
