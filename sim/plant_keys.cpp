@@ -70,6 +70,11 @@ void add_plant_keys(std::vector<KeySpec>& keys) {
       [](Scenario& s) -> double& { return s.axis.load.inclination_deg; });
   num("axis.spring_n_per_m", "N/m", "spring load stiffness", 0, 1e6,
       [](Scenario& s) -> double& { return s.axis.load.spring_n_per_m; });
+  // A spring the unit is told otherwise (the robustness of a law set up for another load).
+  num("axis.spring_told_n_per_m", "N/m, -1 = axis.spring_n_per_m",
+      "spring rate the unit is told (product_smc.load.*); 0: told of no spring, nor its preload; "
+      "the twin carries axis.spring_n_per_m",
+      -1, 1e6, [](Scenario& s) -> double& { return s.spring_told_n_per_m; });
   num("axis.spring_preload_n", "N", "spring force at spring_rest_position_m (+ pushes to -x)", -1e5,
       1e5, [](Scenario& s) -> double& { return s.axis.load.spring_preload_n; });
   num("axis.spring_rest_position_m", "m", "position where the spring force equals the preload", -10,

@@ -76,6 +76,7 @@ struct Scenario {
   DemandSpec demand;
   double settling_band_m = 0;   // 0 = max(0.01 mm, one sensor count)
   double payload_told_kg = -1;  // payload the unit's nominal model is given; < 0: axis.payload_kg
+  double spring_told_n_per_m = -1;  // spring rate the unit is told; < 0: axis.spring_n_per_m
 };
 
 // Reads `path`, applies the overrides ("section.key=value", TOML value syntax; bare words

@@ -94,11 +94,16 @@ void fill_nominal_model(const Scenario& scenario, UnitParameters& params) {
        scenario.axis.sensor.kind == plant::PositionSensorKind::absolute_ssi ? 0.0 : 0.5);
   // The load the unit is told (a spring, the inclination), as the payload is told: the
   // scenario's nominal values; a row the scenario sets itself stays.
+  // A spring the scenario tells otherwise (axis.spring_told_n_per_m, 0: none) is the
+  // robustness case, as axis.payload_told_kg is for the payload.
   const auto& load = scenario.axis.load;
-  fill(law.load.spring_n_per_m, defaults.load.spring_n_per_m, load.spring_n_per_m);
+  const bool told_of_no_spring = scenario.spring_told_n_per_m == 0;
+  fill(law.load.spring_n_per_m, defaults.load.spring_n_per_m,
+       scenario.spring_told_n_per_m < 0 ? load.spring_n_per_m : scenario.spring_told_n_per_m);
   fill(law.load.spring_rest_position_m, defaults.load.spring_rest_position_m,
-       load.spring_rest_position_m);
-  fill(law.load.spring_preload_n, defaults.load.spring_preload_n, load.spring_preload_n);
+       told_of_no_spring ? 0.0 : load.spring_rest_position_m);
+  fill(law.load.spring_preload_n, defaults.load.spring_preload_n,
+       told_of_no_spring ? 0.0 : load.spring_preload_n);
   fill(law.load.inclination_deg, defaults.load.inclination_deg, load.inclination_deg);
   if (params.axis_model.identified != 0) return;
   auto& m = params.axis_model.model;

@@ -31,6 +31,21 @@ TEST(UnitSetupLoad, ARowTheScenarioSetsIsWhatTheUnitIsTold) {
   EXPECT_FLOAT_EQ(unit.parameters().law.product_smc.load.spring_n_per_m, 1000.0f);
 }
 
+TEST(UnitSetupLoad, ASpringTheUnitIsToldOtherwiseIsWhatItKnows) {
+  SimUnit told_another;
+  configure_unit(
+      default_closed_loop_scenario({"axis.spring_n_per_m=2000", "axis.spring_told_n_per_m=1000"}),
+      told_another);
+  EXPECT_FLOAT_EQ(told_another.parameters().law.product_smc.load.spring_n_per_m, 1000.0f);
+  SimUnit told_none;
+  configure_unit(
+      default_closed_loop_scenario({"axis.spring_n_per_m=2000", "axis.spring_preload_n=5",
+                                    "axis.spring_rest_position_m=0.1", "axis.inclination_deg=0",
+                                    "axis.spring_told_n_per_m=0"}),
+      told_none);
+  EXPECT_FALSE(fw::control::load_declared(told_none.parameters().law.product_smc.load));
+}
+
 TEST(UnitSetupLoad, AHorizontalAxisWithoutASpringDeclaresNoLoad) {
   const Scenario s = default_closed_loop_scenario({"axis.inclination_deg=0"});
   SimUnit unit;
