@@ -96,13 +96,8 @@ TEST(ProductSmc, FlowGainScalesTheCommandByItsDirectionAtTheMeasuredPressures) {
     const auto [u_off, scale_off] = run(false);
     const auto [u_on, scale] = run(true);
     EXPECT_FLOAT_EQ(scale_off, 1.0f);
-    c::ProductSmcParams<float> p;
-    const float overlap = p.overlap_scale * p.model.valve_overlap;
     const float dir = target > 0.03f ? 1.0f : -1.0f;
-    // Beyond the band where the overlap compensation blends in, with and without the part.
-    ASSERT_GT(std::fabs(u_off) - overlap, p.overlap_band);
-    ASSERT_GT(std::fabs(u_on) - overlap, p.overlap_band);
-    EXPECT_NEAR(u_on - dir * overlap, scale * (u_off - dir * overlap), 1e-5f) << target;
+    servopneu::test::expect_scaled_beyond_overlap(u_off, u_on, scale, dir, target);
     if (dir > 0)
       EXPECT_LT(scale, 0.7f);  // assisted by the spring: less command
     else
