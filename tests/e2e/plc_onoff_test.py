@@ -7,6 +7,15 @@ the unit's valve states (input onoff_mask) pulse; the DAC stays at its closed ce
 serve whose unit drives the other valve than the twin has is refused at start, naming the
 keys.
 
+The unit serves the scenario's axis with a 5 kg payload (`--set axis.payload_kg=5`). The
+unloaded dsnu25 on these valves can hunt in a stick-slip limit cycle long after a move: a
+2 ms pulse of a 2/2 valve changes the chamber force by more than the seal's static-Coulomb
+band (docs/onoff.md). Offline, the return move started at 150 phases of the hold after the
+first one (2 ms apart) raised bit 10 within 10 s in 145 of them (one at 12.7 s); with 5 kg
+in all of 100 (the slowest 4.2 s), and the first move in all of 60 start phases with both
+payloads. This test is the PLC's view of the actuator; its accuracy is the grid's
+(scenarios/robustness/onoff.toml).
+
 usage: plc_onoff_test.py SERVOPNEU_BINARY SOURCE_DIR
 """
 import os
@@ -22,13 +31,14 @@ BINARY = sys.argv[1]
 SOURCE = sys.argv[2]
 SCENARIO = os.path.join(SOURCE, "scenarios", "robustness", "base", "onoff_move.toml")
 SCRIPT = os.path.join(SOURCE, "docs", "examples", "plc_onoff.py")
+PAYLOAD = ["--set", "axis.payload_kg=5"]
 
 
 class OnOffActuator(ServeCase):
     BINARY = BINARY
 
     def setUp(self):
-        self.start_serve([SCENARIO])
+        self.start_serve([SCENARIO] + PAYLOAD)
 
     def move_watching_valves(self, target_nm):
         """The set-point handshake, then polls until target reached: the masks seen."""
