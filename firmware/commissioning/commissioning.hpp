@@ -7,8 +7,8 @@
 //      motion against the command and against the chambers' pressure change tells swapped
 //      tubing, a reversed sensor, swapped pressure sensors, a valve that does not respond,
 //      a missing supply (each its own code, and nothing further runs);
-//   2. static identification at mid-stroke: a slow ramp each way to the command where the
-//      piston breaks away, and the pressure force there (pressure sensors);
+//   2. static identification at mid-stroke: a slow ramp each way until the piston slides
+//      (beyond the seals' presliding), and the ramp's peak pressure force (pressure sensors);
 //   3. dynamic identification: runs at three speeds each way over the middle of the range
 //      (velocity against command: gain and overlap per direction; with pressures, the force
 //      over each run's speeding up and timed stretch: Coulomb and viscous friction), a full-command
@@ -88,9 +88,24 @@ struct CommissioningConfig {
   // (0: none), so that the net air sent comes back towards zero.
   Real test_return_ratio = Real(1.0);
   Real pressure_change_pa = Real(0.15e5);  // a chamber "responds" beyond this
-  // Static ramp at mid-stroke.
+  // Static ramp at mid-stroke. The seal breaks away once the piston has slid
+  // static_detect_m: beyond the seals' presliding travel (their bristles take up to about
+  // 2 F_s / sigma_0 before they slide, 0.1 mm on the twin's 1e6 N/m at 50 N), which a
+  // detection at a few counts measured instead of the breakaway: the force the ramp had
+  // built there was the rest state's, 70-80 % below the static friction on the
+  // high-friction axes (docs/commissioning.md, 2026-12-24 "static identification").
   Real static_ramp_per_s = Real(0.01);
-  Real static_detect_m = Real(0.05e-3);
+  Real static_detect_m = Real(0.2e-3);
+  // Without pressure sensors the ramp stops at the first counts, as it did before: its
+  // force figure comes from the commands and is rough either way, and the longer slide
+  // changed the rest states the later tests start from (two seed 1 twins' natural
+  // frequencies moved from 9 to 11 %).
+  Real static_detect_without_pressures_m = Real(0.05e-3);
+  // The speed guesses before the velocity line (positioning, the runs' commands) start
+  // from the command where the ramp first moved the reading this far: the runs' commands,
+  // and with them the line's overlap and gain, as they were before the detection moved
+  // beyond the presliding travel.
+  Real static_first_counts_m = Real(0.05e-3);
   // Speeds of the three velocity levels (the commands come from the model's K_v).
   Real velocity_levels_m_s[3] = {Real(0.06), Real(0.12), Real(0.2)};
   Real brake_command = Real(0.6);
@@ -140,6 +155,10 @@ struct CommissioningConfig {
   // (30-40 % low). false: the earlier figures (for comparison).
   bool steady_flow_conductance = true;
   bool rest_air_spring_mass = true;
+  // Without pressure sensors the static ramps' force from the force rate of the steady
+  // motion's conductance (false: the steady speed per command times the mid-pressure
+  // stiffness, about 37 % low).
+  bool breakaway_force_rate_from_conductance = true;
   // Each response's start is approached from this far short of it (its own direction).
   Real response_approach_m = Real(0.005);
   Real spool_close_s = Real(0.006);
@@ -158,6 +177,8 @@ constexpr bool valid(const CommissioningConfig<Real>& c) {
          c.test_brake_stop_m_s >= Real(0) && c.test_brake_max_s >= Real(0) &&
          c.test_brake_impulse_ratio >= Real(0) && c.test_return_ratio >= Real(0) &&
          c.test_return_ratio <= Real(2) && c.static_ramp_per_s > Real(0) &&
+         c.static_first_counts_m > Real(0) && c.static_detect_m >= c.static_first_counts_m &&
+         c.static_detect_without_pressures_m >= c.static_first_counts_m &&
          c.velocity_levels_m_s[0] > Real(0) &&
          c.velocity_levels_m_s[1] > c.velocity_levels_m_s[0] &&
          c.velocity_levels_m_s[2] > c.velocity_levels_m_s[1] && c.brake_command > Real(0) &&
@@ -322,8 +343,8 @@ class Commissioning {
     const Real ov = cfg_.nominal.valve_overlap;
     const Real kv =
         control::operating_point(cfg_.nominal, at_fraction(Real(0.5))).velocity_gain_m_s;
-    const Real base =
-        dir > 0 ? (break_pos_ > 0 ? break_pos_ : ov) : (break_neg_ > 0 ? break_neg_ : ov);
+    const Real base = dir > 0 ? (first_move_pos_ > 0 ? first_move_pos_ : ov)
+                              : (first_move_neg_ > 0 ? first_move_neg_ : ov);
     return clamp1(dir * (base + speed / kv * (1 - ov)));
   }
 
@@ -449,7 +470,7 @@ class Commissioning {
       // What the pulses did to the chambers up to the first counts (the few counts of
       // travel change them by far less): A up and B down is a positive command feeding A.
       fed_a_pa_ = (pa_ - pa_start_) - (pb_ - pb_start_);
-      break_pos_ = u_ramp_;  // a first breakaway figure, for positioning only
+      first_move_pos_ = u_ramp_;  // a first figure, for positioning only
       // The pulse that moved it: its part so far, or all of it when it slid in the pause.
       pulse_impulse_ = u_ramp_ * (sub_ == 0 ? sub_time_s_ + dt_ : cfg_.test_pulse_s);
       brake_impulse_ = 0;
@@ -555,21 +576,33 @@ class Commissioning {
     if (sub_ == 0) {  // to mid-stroke and rest
       if (!position_to(at_fraction(Real(0.5)), u)) return u;
       x_ramp_start_ = x_;
+      ramp_peak_force_ = force_;
+      ramp_moved_ = false;
       u_ramp_ = 0;
       sub_ = 1;
       return 0;
     }
     if (sub_ == 1) {  // ramp until the piston breaks away
-      if (std::fabs(x_ - x_ramp_start_) >= cfg_.static_detect_m) {
+      // The pressure force peaks as the seal lets go: the lurch that follows relaxes the
+      // chambers before the piston has slid the detection's travel.
+      ramp_peak_force_ =
+          ramp_dir_ > 0 ? std::fmax(ramp_peak_force_, force_) : std::fmin(ramp_peak_force_, force_);
+      const Real travel_m = std::fabs(x_ - x_ramp_start_);
+      if (travel_m >= cfg_.static_first_counts_m) {
+        Real& first = ramp_dir_ > 0 ? first_move_pos_ : first_move_neg_;
+        if (!ramp_moved_) first = u_ramp_;
+        ramp_moved_ = true;
+      }
+      if (travel_m >= (has_p_ ? cfg_.static_detect_m : cfg_.static_detect_without_pressures_m)) {
         Figures& f = result_.figures;
         if (ramp_dir_ > 0) {
           f.breakaway_command_positive = u_ramp_;
           break_pos_ = u_ramp_;
-          force_break_pos_ = force_;
+          force_break_pos_ = ramp_peak_force_;
         } else {
           f.breakaway_command_negative = -u_ramp_;
           break_neg_ = u_ramp_;
-          force_break_neg_ = force_;
+          force_break_neg_ = ramp_peak_force_;
         }
         sub_ = 2;
         sub_time_s_ = 0;
@@ -1066,6 +1099,18 @@ class Commissioning {
     return median_of_positive(masses, mass) ? mass : Real(0);
   }
 
+  // Without pressure sensors: the force the static ramps built beyond the overlap at the
+  // force rate kq_n_s (per unit command beyond it), K_q (u_b - u_0)^2 / (2 r) each way (a
+  // linear ramp from zero at rate r), the mean of the two. It counts from the force the
+  // piston rested with, which stiction leaves anywhere in +-F_static: a rough figure.
+  Real ramp_force_n(Real kq_n_s) const {
+    const Real ov = result_.figures.overlap;
+    const Real r = cfg_.static_ramp_per_s / (1 - ov);
+    const Real up = std::fmax((break_pos_ - zero_pos_) / (1 - ov), Real(0));
+    const Real un = std::fmax((break_neg_ + zero_neg_) / (1 - ov), Real(0));
+    return kq_n_s * (up * up + un * un) / (2 * r) / 2;
+  }
+
   void finish() {
     Figures& f = result_.figures;
     const auto& nominal = cfg_.nominal;
@@ -1079,13 +1124,9 @@ class Commissioning {
       // F_break = F_load +- F_static: the load cancels in the difference.
       f.breakaway_friction_n = (force_break_pos_ - force_break_neg_) / 2;
     } else {
-      const Real ov = f.overlap;
-      const Real kq =
-          (f.velocity_gain_positive_m_s + f.velocity_gain_negative_m_s) / 2 * mid.stiffness_n_per_m;
-      const Real r = cfg_.static_ramp_per_s / (1 - ov);
-      const Real up = std::fmax((break_pos_ - zero_pos_) / (1 - ov), Real(0));
-      const Real un = std::fmax((break_neg_ + zero_neg_) / (1 - ov), Real(0));
-      f.breakaway_friction_n = kq * (up * up + un * un) / (2 * r) / 2;
+      f.breakaway_friction_n =
+          ramp_force_n((f.velocity_gain_positive_m_s + f.velocity_gain_negative_m_s) / 2 *
+                       mid.stiffness_n_per_m);
     }
     // The valve's conductance from the steady motion of both directions: their pressure
     // forces differ by twice the sliding friction (with pressures Coulomb and viscous at the
@@ -1098,6 +1139,23 @@ class Commissioning {
             : f.breakaway_friction_n;
     conductance_ = conductance_from_steady_motion(nominal, f.velocity_gain_positive_m_s,
                                                   f.velocity_gain_negative_m_s, sliding_n);
+    // Without pressure sensors the ramp's force is the model's force rate times the time
+    // integral of the opening beyond the overlap: the steady speed per command times the
+    // mid-pressure stiffness (the figure above) is about 37 % below the force rate of the
+    // valve's own conductance, which the steady motion just gave. The two depend on each
+    // other only weakly (the force difference is steep in the conductance): twice round.
+    for (int i = 0;
+         i < 2 && !has_p_ && cfg_.breakaway_force_rate_from_conductance && conductance_ > 0; ++i) {
+      control::PneumaticAxisModel<Real> m = nominal;
+      m.valve_conductance_m3_per_s_pa = conductance_;
+      f.breakaway_friction_n =
+          ramp_force_n(control::operating_point(m, x_ramp_start_).force_rate_n_per_s);
+      const Real c =
+          conductance_from_steady_motion(nominal, f.velocity_gain_positive_m_s,
+                                         f.velocity_gain_negative_m_s, f.breakaway_friction_n);
+      if (!(c > 0)) break;
+      conductance_ = c;
+    }
     // With pressures: the mass of the driven fits, w_n from the measured stiffness.
     // Without: the mass that makes the rest air spring ring at the measured frequency (the
     // data sheet's mid-pressure one where the conductance has no solution).
@@ -1181,6 +1239,11 @@ class Commissioning {
   Real x_ramp_start_ = 0;
   Real break_pos_ = 0, break_neg_ = 0;  // magnitudes
   Real force_break_pos_ = 0, force_break_neg_ = 0;
+  Real ramp_peak_force_ = 0;  // the ramp's largest pressure force in its direction
+  // The commands where the reading first moved (the movement test's, then the ramps'), the
+  // base of the speed guesses before the velocity line exists.
+  Real first_move_pos_ = 0, first_move_neg_ = 0;
+  bool ramp_moved_ = false;
   // Velocity runs.
   int level_ = 0, run_dir_ = 1;
   Real run_command_ = 0, x_run_start_ = 0;

@@ -411,3 +411,28 @@ TEST(CommissioningCampaign, AHeavyVerticalLoadIsNotDroppedAfterTheMovementTestsB
 
 }  // namespace
 }  // namespace servopneu::sim
+
+namespace servopneu::sim {
+namespace {
+
+// 2026-12-24: with pressure sensors the breakaway friction is the static ramp's peak
+// pressure force once the piston has slid 0.2 mm, beyond the seals' presliding travel. At
+// the first counts (0.05 mm) the ramp stopped inside it, and the force there was mostly
+// the rest state's: seed 1 twins 10, 16, 28, 35 (dsnu25 and dgpl25, 41-71 N static, M5 to
+// 1/4 valves) read -32, -76, -69, -81 %. Each within 20 % now.
+TEST(CommissioningCampaign, BreakawayFrictionWithPressureSensorsBeyondThePresliding) {
+  const std::string scenario =
+      std::string(SERVOPNEU_SOURCE_DIR) + "/scenarios/commissioning/campaign_twin.toml";
+  for (const std::size_t index : {10u, 16u, 28u, 35u}) {
+    const TwinDraw draw = draw_twin(1, index);
+    ASSERT_TRUE(draw.pressure_sensors) << "twin " << index;
+    Trace trace(identify_columns());
+    const IdentifyOutcome out = run_identify(load_scenario(scenario, draw.overrides()), trace);
+    ASSERT_EQ(out.result.status, fw::commissioning::CommissioningStatus::done) << "twin " << index;
+    const nlohmann::json& f = out.identified["figures"]["breakaway_friction_n"];
+    EXPECT_LT(std::fabs(f["relative_error"].get<double>()), 0.2) << "twin " << index << ": " << f;
+  }
+}
+
+}  // namespace
+}  // namespace servopneu::sim
