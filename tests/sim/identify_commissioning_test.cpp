@@ -102,7 +102,9 @@ struct Tolerances {
   double mass = 0.1;
   double coulomb = 0.1;
   double viscous = 0.1;
-  double breakaway = 0.2;
+  // The static ramp's peak pressure force once the piston has slid beyond the presliding:
+  // -1.6 % on dsnu25, -0.2 % on dnc32 (-14.2 and -8.6 % when the ramp stopped at 0.05 mm).
+  double breakaway = 0.1;
 };
 
 void expect_identified(const std::string& name, const Tolerances& tol) {
