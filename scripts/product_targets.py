@@ -27,10 +27,13 @@ where the target says so. The targets:
   perturbed twins        the sweep's pass criterion, goal >= 95 %
 
 usage: product_targets.py SERVOPNEU OUT_DIR [--jobs N] [--quick] [--pressure-sensors]
+                          [--grid-line LINE ...]
   --quick             product_quick.toml instead of product.toml and product_long.toml (a
                       check that the script works, not the figures)
   --pressure-sensors  every axis with the chamber pressure sensors (a product option the
                       law uses: product_smc.flow_gain)
+  --grid-line LINE    a line added to every sweep's [grid] (a variant of the law, e.g.
+                      '"controller.product_smc.endgame.edge_cross" = [1]'); repeatable
 Writes OUT_DIR/<sweep>/ (each sweep's runs.csv and summary.json), OUT_DIR/targets.json
 and OUT_DIR/targets.md (the table, also printed). Exit 0 when every sweep ran, whatever
 the figures; 2 on bad arguments or a failed sweep.
@@ -190,6 +193,10 @@ def main():
     parser.add_argument("--quick", action="store_true")
     parser.add_argument("--pressure-sensors", action="store_true",
                         help="every axis with chamber pressure sensors (a product option)")
+    parser.add_argument("--grid-line", action="append", default=[], metavar="LINE",
+                        help="a line added to every sweep's [grid], e.g. "
+                             "'\"controller.product_smc.endgame.edge_cross\" = [1]' (a variant "
+                             "measured without a rebuild); repeatable")
     args = parser.parse_args()
     if not os.access(args.servopneu, os.X_OK):
         fail(f"{args.servopneu}: not an executable")
@@ -198,6 +205,10 @@ def main():
     os.makedirs(args.out_dir, exist_ok=True)
     grids = ["product_quick.toml"] if args.quick else ["product.toml", "product_long.toml"]
     pressures = ['"sensor.pressure_sensors" = [true]'] if args.pressure_sensors else []
+    for line in args.grid_line:
+        if "=" not in line or not line.split("=", 1)[1].strip().startswith("["):
+            fail(f"--grid-line {line!r}: must be a [grid] line, KEY = [VALUE]")
+    pressures += args.grid_line
     rows_by_sensor = {}
     for sensor in SENSORS:
         rows = []

@@ -257,6 +257,15 @@ inline constexpr dictionary::Row<ProductSmcParams<Real>> kProductSmcRows[] = {
     SERVOPNEU_ROW(ProductSmcParams<Real>, 294, "product_smc.ring_guard.growth", "-", f32, 0, 10,
                   ring_guard.growth,
                   "a swing of the command counts when at least this many times the last one"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 340, "product_smc.endgame.edge_cross", "0/1", i32, 0, 1,
+                  endgame.edge_cross,
+                  "after leaving the hold across the band's edge, hold again only clear of it"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 342, "product_smc.endgame.edge_cross_time", "s, 0 = none",
+                  f32, 0, 100, endgame.edge_cross_time_s,
+                  "how long the band's edge keeps the hold off its neighbour reading"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 344, "product_smc.endgame.edge_cross_unbraked", "0/1",
+                  i32, 0, 1, endgame.edge_cross_unbraked,
+                  "no breakaway brake while crossing from the band edge's neighbour reading"),
 };
 
 }  // namespace servopneu::fw::control

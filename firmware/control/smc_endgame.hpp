@@ -39,6 +39,28 @@ struct EndgameParams {
   // within a fraction of a count. The side an approach comes from is that of the last
   // error outside hold_enter (at the end-game's start, its error). 0: hold on either.
   bool hold_on_crossing = false;
+  // After the hold was left by one count's step of the reading across an edge that lies on
+  // the settling band's boundary (an incremental encoder's hold readings are the target's
+  // and the one below it, with the piston anywhere in the two counts: the edges one count
+  // either side are exactly one count off), the hold is entered again only on a reading whose
+  // count does not touch that edge: for the incremental encoder the one across the target.
+  // Why (docs/control.md, "The count's edge"): a piston parked on such an edge flickers
+  // between the two readings (a micrometre of drift in the hold, or none: a start on a whole
+  // count), the hold leaves on the outer one and is entered again on the inner one a tick
+  // later, and the move ends exactly one count off, outside the band, for the rest of the
+  // run. Cleared once the hold is entered. On by default since 2026-12-24 (full grids pass
+  // 89.1 -> 90.1 % without pressure sensors, 89.8 -> 90.3 % with them; it costs the hold's
+  // peak-to-peak on the moves it brings across the target, docs/control.md). 0: the hold
+  // readings as before.
+  bool edge_cross = true;
+  // How long the edge keeps the hold off its neighbour reading, s (0: until the hold is
+  // entered clear of it): a piston stuck with its seal loaded towards the target needs a
+  // breakaway to cross, and after this the hold takes the inner reading as before.
+  Real edge_cross_time_s = Real(0);
+  // While it crosses from the edge's neighbour reading, no breakaway brake: the count's step
+  // in the speed estimate as the reading leaves the edge (5 mm/s with the 0.01 mm encoder)
+  // made the brake push the piston back onto it, a relay across the edge to the run's end.
+  bool edge_cross_unbraked = true;
   Real accept_counts = Real(1);       // within this and at rest for accept_time: hold too
   Real accept_time_s = Real(50);      // off: one count off never counts as settled
   Real rest_speed_m_s = Real(0.002);  // |v| below: at rest
@@ -66,7 +88,32 @@ constexpr bool valid(const EndgameParams<Real>& p) {
          p.creep_rate_per_s >= Real(0) && p.creep_rate_per_s < Real(1e3) &&
          p.creep_max >= Real(0) && p.creep_max <= Real(1) && p.stop_lead_s >= Real(0) &&
          p.stop_lead_s < Real(1) && p.breakaway_brake_gain >= Real(0) &&
-         p.breakaway_brake_gain < Real(1e3);
+         p.breakaway_brake_gain < Real(1e3) && p.edge_cross_time_s >= Real(0) &&
+         p.edge_cross_time_s < Real(100);
+}
+
+// Whether a step of the reading from e_before_m (a hold reading: within hold_enter_counts)
+// to e_after_m (errors from the reading's middle) crosses a count edge on the settling band's
+// boundary: one count's step, the edge between the two readings at least kEdgeCounts from the
+// target. The edge's error is returned in counts through edge_counts (0 when it is not such a
+// step). With the absolute transducer (rounding, offset 0) the hold reading is the target's
+// own and its edges lie half a count off: never such a step.
+template <typename Real>
+constexpr bool band_edge_step(Real e_before_m, Real e_after_m, Real count_m, Real hold_enter_counts,
+                              Real& edge_counts) {
+  constexpr Real kEdgeCounts = Real(0.75);  // an edge this far off lies on the band's boundary
+  constexpr Real kRounding = Real(0.01);    // counts: float rounding of the reading's middle
+  edge_counts = Real(0);
+  if (!(count_m > Real(0))) return false;
+  const Real before = e_before_m / count_m;
+  const Real after = e_after_m / count_m;
+  const Real step = after > before ? after - before : before - after;
+  const Real edge = (before + after) / Real(2);
+  if ((before < Real(0) ? -before : before) > hold_enter_counts + kRounding || step < Real(0.5) ||
+      step > Real(1.5) || (edge < Real(0) ? -edge : edge) < kEdgeCounts)
+    return false;
+  edge_counts = edge;
+  return true;
 }
 
 template <typename Real = float>
@@ -79,6 +126,9 @@ class Endgame {
     braking_ = false;
     side_ = 0;
     started_ = false;
+    edge_counts_ = 0;
+    edge_s_ = 0;
+    last_e_m_ = 0;
   }
 
   // demand_at_rest: the profile has ended. e_m from the reading, v_m_s the speed estimate.
@@ -96,7 +146,15 @@ class Endgame {
     if (!started_ || abs_e_counts > p.hold_enter_counts) side_ = sign(e_m);
     started_ = true;
     if (holding_) {
-      if (abs_e_counts > p.hold_exit_counts) holding_ = false;
+      if (abs_e_counts > p.hold_exit_counts) {
+        holding_ = false;
+        // Left across an edge on the band's boundary: the piston sits on it (edge_cross).
+        Real edge = 0;
+        if (p.edge_cross && band_edge_step(last_e_m_, e_m, p.count_m, p.hold_enter_counts, edge)) {
+          edge_counts_ = edge;
+          edge_s_ = 0;
+        }
+      }
     } else {
       // A piston still running towards the target is caught where it will stop.
       const Real lead_e = e_m - v_m_s * p.stop_lead_s;
@@ -108,16 +166,31 @@ class Endgame {
       const bool will_stop_on_count =
           lead_crossed && (std::fabs(lead_e) / p.count_m <= p.hold_enter_counts ||
                            (lead_e * e_m < Real(0) && abs_e_counts <= p.accept_counts));
-      if ((crossed && abs_e_counts <= p.hold_enter_counts) || will_stop_on_count ||
-          rest_s_ >= p.accept_time_s)
+      // After leaving across the band's edge, not on a reading whose count touches it (for
+      // edge_cross_time at most).
+      edge_s_ += dt_s;
+      if (p.edge_cross_time_s > Real(0) && edge_s_ > p.edge_cross_time_s) edge_counts_ = 0;
+      const Real from_edge_counts = e_m / p.count_m - edge_counts_;
+      const bool clear_of_edge =
+          edge_counts_ == Real(0) ||
+          (from_edge_counts < Real(0) ? -from_edge_counts : from_edge_counts) > Real(0.51);
+      if (clear_of_edge && ((crossed && abs_e_counts <= p.hold_enter_counts) ||
+                            will_stop_on_count || rest_s_ >= p.accept_time_s)) {
         holding_ = true;
+        edge_counts_ = 0;
+      }
     }
+    last_e_m_ = e_m;
     braking_ = false;
     if (holding_ || std::fabs(e_m) > p.near_band_m) {
       creep_ = 0;
       return;
     }
-    braking_ = p.breakaway_brake_gain > Real(0) && std::fabs(v_m_s) > p.rest_speed_m_s;
+    // Crossing from the edge's neighbour reading (edge_cross_unbraked).
+    const bool crossing_edge = p.edge_cross_unbraked && edge_counts_ != Real(0) &&
+                               abs_e_counts <= p.hold_enter_counts + Real(0.01);
+    braking_ =
+        p.breakaway_brake_gain > Real(0) && std::fabs(v_m_s) > p.rest_speed_m_s && !crossing_edge;
     const Real direction = sign(e_m);
     if (creep_ * direction < Real(0)) creep_ = 0;  // the error changed sign
     if (creep_frozen) return;
@@ -140,6 +213,9 @@ class Endgame {
   bool braking_ = false;
   Real side_ = 0;  // sign of the error the piston comes from (hold_on_crossing)
   bool started_ = false;
+  Real edge_counts_ = 0;  // the band edge the hold was left across, counts (0: none)
+  Real edge_s_ = 0;       // time since the hold was left across it
+  Real last_e_m_ = 0;     // the error the last tick (the step across an edge)
 };
 
 }  // namespace servopneu::fw::control
