@@ -80,6 +80,27 @@ class ProductTargets(unittest.TestCase):
         jobs = targets(BINARY, self.out, "--quick", "--jobs", "0")
         self.assertEqual(jobs.returncode, 2)
         self.assertIn("--jobs 0: must be at least 1", jobs.stderr)
+        line = targets(BINARY, self.out, "--quick", "--grid-line", "endgame.enabled 0")
+        self.assertEqual(line.returncode, 2)
+        self.assertIn("must be a [grid] line, KEY = [VALUE]", line.stderr)
+
+    def test_a_grid_line_is_a_variant_of_every_sweep(self):
+        # The end-game off (a variant measured without a rebuild): the column is in every
+        # sweep, and the moves no longer end on the count.
+        out = os.path.join(self.tmp.name, "variant")
+        key = "controller.product_smc.endgame.enabled"
+        variant = targets(BINARY, out, "--quick", "--jobs", "2", "--grid-line", f'"{key}" = [0]')
+        self.assertEqual(variant.returncode, 0, variant.stderr)
+        for sensor in SENSORS:
+            path = os.path.join(out, f"product_quick_{sensor}", "sweep", "runs.csv")
+            with open(path) as f:
+                rows = list(csv.DictReader(f))
+            self.assertEqual({r[key] for r in rows}, {"0"}, sensor)
+        with open(os.path.join(out, "targets.json")) as f:
+            off = json.load(f)
+        with open(os.path.join(self.out, "targets.json")) as f:
+            on = json.load(f)
+        self.assertLess(off["pass_rate"], on["pass_rate"])
 
 
 if __name__ == "__main__":
