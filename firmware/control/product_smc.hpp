@@ -37,6 +37,7 @@
 #include "firmware/control/smc_crawl.hpp"
 #include "firmware/control/smc_creep_pause.hpp"
 #include "firmware/control/smc_creep_schedule.hpp"
+#include "firmware/control/smc_demand_warp.hpp"
 #include "firmware/control/smc_endgame.hpp"
 #include "firmware/control/smc_fine_pulse.hpp"
 #include "firmware/control/smc_flow_gain.hpp"
@@ -75,6 +76,8 @@ struct ProductSmcParams {
   LoadPressuresParams<Real> load_flow_gain{};
   // The reaching bandwidth lowered while the command rings (smc_ring_guard.hpp).
   RingGuardParams<Real> ring_guard{};
+  // The demand's clock held while the piston sticks behind it (smc_demand_warp.hpp).
+  DemandWarpParams<Real> demand_warp{};
   // Off by default: on the quick grid the velocity and friction feed-forward from the
   // nominal model made the piston overshoot (docs/control.md, ablation).
   bool feedforward = false;
@@ -127,7 +130,7 @@ constexpr bool valid(const ProductSmcParams<Real>& p) {
          p.reaching_bandwidth_rad_s < Real(1e5) && p.reaching_bandwidth_conductance >= Real(0) &&
          p.reaching_bandwidth_conductance < Real(1) && p.overrun_brake_gain >= Real(0) &&
          p.overrun_brake_gain < Real(1e3) && p.hold_brake_gain >= Real(0) &&
-         p.hold_brake_gain < Real(1e3);
+         p.hold_brake_gain < Real(1e3) && valid(p.demand_warp);
 }
 
 template <typename Real = float>
@@ -170,13 +173,15 @@ class ProductSmc {
     breakaway_pulse_.reset();
     creep_pause_.reset();
     ring_guard_.reset();
+    demand_warp_.reset();
     was_holding_ = false;
     sig_ = {};
   }
 
   Real update(const ControlInput<Real>& in) {
     line_command_ = false;
-    const Real u_out = compute(in);
+    // The law works on the demand as replayed by the held clock (the demand itself when off).
+    const Real u_out = compute(demand_warp_.apply(params_.demand_warp, in, learn_v_m_s_));
     ring_guard_.update(params_.ring_guard, u_out, line_command_, in.dt_s);
     // What the valve gave per unit command this tick, for the learned gain (no pressures).
     // On top of the load's prediction it learns what is left: the predicted gain is its nominal.
@@ -408,6 +413,7 @@ class ProductSmc {
   BreakawayPulse<Real> breakaway_pulse_{};
   CreepPause<Real> creep_pause_{};
   RingGuard<Real> ring_guard_{};
+  DemandWarp<Real> demand_warp_{};
   bool line_command_ = false;  // this tick's command is the line's (the ring guard counts it)
   Real learn_v_m_s_ = 0;
   Real learn_a_m_s2_ = 0;

@@ -257,6 +257,16 @@ inline constexpr dictionary::Row<ProductSmcParams<Real>> kProductSmcRows[] = {
     SERVOPNEU_ROW(ProductSmcParams<Real>, 294, "product_smc.ring_guard.growth", "-", f32, 0, 10,
                   ring_guard.growth,
                   "a swing of the command counts when at least this many times the last one"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 300, "product_smc.demand_warp.enabled", "0/1", i32, 0, 1,
+                  demand_warp.enabled, "hold the demand's clock while the piston sticks behind it"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 302, "product_smc.demand_warp.lag_start", "m", f32, 0, 1,
+                  demand_warp.lag_start_m, "the clock slows from this lag of a stuck piston"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 304, "product_smc.demand_warp.lag_stop", "m", f32, 0, 1,
+                  demand_warp.lag_stop_m, "the clock stands still at this lag of a stuck piston"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 306, "product_smc.demand_warp.stuck_speed", "m/s", f32, 0,
+                  10, demand_warp.stuck_speed_m_s, "a piston below this speed is stuck"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 308, "product_smc.demand_warp.max_lag", "s", f32, 0, 10,
+                  demand_warp.max_lag_s, "the most the held clock falls behind the demand"),
 };
 
 }  // namespace servopneu::fw::control
