@@ -42,6 +42,7 @@
 #include "firmware/control/smc_flow_gain.hpp"
 #include "firmware/control/smc_hold_relief.hpp"
 #include "firmware/control/smc_load_pressures.hpp"
+#include "firmware/control/smc_observed_valve.hpp"
 #include "firmware/control/smc_ring_guard.hpp"
 #include "firmware/control/smc_schedule.hpp"
 #include "firmware/control/smc_speed_gain_learner.hpp"
@@ -75,6 +76,8 @@ struct ProductSmcParams {
   LoadPressuresParams<Real> load_flow_gain{};
   // The reaching bandwidth lowered while the command rings (smc_ring_guard.hpp).
   RingGuardParams<Real> ring_guard{};
+  // The gains scheduled from the valve the profile shows (smc_observed_valve.hpp).
+  ObservedValveParams<Real> observed_valve{};
   // Off by default: on the quick grid the velocity and friction feed-forward from the
   // nominal model made the piston overshoot (docs/control.md, ablation).
   bool feedforward = false;
@@ -118,9 +121,10 @@ constexpr bool valid(const ProductSmcParams<Real>& p) {
          valid(p.fine) && valid(p.relief) && valid(p.aim) && valid(p.flow_gain) &&
          valid(p.learned_gain) && valid(p.breakaway_pulse) && valid(p.creep_pause) &&
          valid(p.crawl) && valid(p.creep_schedule) && valid(p.load) && valid(p.load_flow_gain) &&
-         valid(p.ring_guard) && p.reaching_gain >= Real(0) && p.reaching_gain < Real(1e3) &&
-         p.approach_speed_m_s > Real(0) && p.approach_speed_m_s < Real(100) &&
-         p.filter_theta >= Real(0) && p.filter_theta <= Real(0.999) && p.overlap_scale >= Real(0) &&
+         valid(p.ring_guard) && valid(p.observed_valve) && p.reaching_gain >= Real(0) &&
+         p.reaching_gain < Real(1e3) && p.approach_speed_m_s > Real(0) &&
+         p.approach_speed_m_s < Real(100) && p.filter_theta >= Real(0) &&
+         p.filter_theta <= Real(0.999) && p.overlap_scale >= Real(0) &&
          p.overlap_scale <= Real(2) && p.overlap_band >= Real(0) && p.overlap_band < Real(1) &&
          p.u_max > Real(0) && p.u_max <= Real(1) && p.friction_speed_m_s > Real(0) &&
          p.friction_speed_m_s < Real(10) && p.reaching_bandwidth_rad_s >= Real(0) &&
@@ -170,6 +174,7 @@ class ProductSmc {
     breakaway_pulse_.reset();
     creep_pause_.reset();
     ring_guard_.reset();
+    observed_valve_.reset();
     was_holding_ = false;
     sig_ = {};
   }
@@ -185,6 +190,10 @@ class ProductSmc {
                             : learn_kv_m_s_;
     learner_.update(params_.learned_gain, params_.flow_gain.max_ratio, learn_v_m_s_, learn_a_m_s2_,
                     kv_m_s, params_.model.valve_overlap, learn_sliding_, u_out, in.dt_s);
+    // The nominal K_v: the schedule's is the observed valve's, R times it.
+    observed_valve_.update(params_.observed_valve, in.y_d_dot_m_s != Real(0), learn_v_m_s_,
+                           learn_kv_m_s_ / observed_valve_.ratio(params_.observed_valve),
+                           params_.model.valve_overlap, u_out, in.dt_s);
     return u_out;
   }
 
@@ -218,7 +227,9 @@ class ProductSmc {
     const Real j_d = in.dt_s > Real(0) ? (in.y_d_ddot_m_s2 - a_d_prev_) / in.dt_s : Real(0);
     a_d_prev_ = in.y_d_ddot_m_s2;
 
-    const ScheduledGains<Real> g = scheduled_gains(p.schedule, p.model, x.y_m);
+    // The model with the valve the profile shows (smc_observed_valve.hpp; off: as told).
+    const PneumaticAxisModel<Real> model = observed_valve_.model(p.observed_valve, p.model);
+    const ScheduledGains<Real> g = scheduled_gains(p.schedule, model, x.y_m);
     sig_.lambda_per_s = g.lambda_per_s;
     // The line's speed is bounded by the approach speed and by the speed from which the
     // axis can still stop on the target (smc_braking.hpp).
@@ -243,7 +254,7 @@ class ProductSmc {
     const Real bandwidth_rad_s = p.reaching_bandwidth_rad_s * sig_.bandwidth_factor;
     const Real k_s = bounded_reaching_gain(p.reaching_gain, g.natural_frequency_rad_s,
                                            bandwidth_rad_s, p.reaching_bandwidth_conductance,
-                                           p.model.valve_conductance_m3_per_s_pa);
+                                           model.valve_conductance_m3_per_s_pa);
     sig_.u_smc = k_s * sig_.s_m_s * g.u_per_m_s + g.u_per_m_s2 * e_ddot;
     // What the reaching bandwidth leaves of the speed loop's gain (bound of the learned gain).
     const Real loop_rad_s = k_s * g.natural_frequency_rad_s;
@@ -408,6 +419,7 @@ class ProductSmc {
   BreakawayPulse<Real> breakaway_pulse_{};
   CreepPause<Real> creep_pause_{};
   RingGuard<Real> ring_guard_{};
+  ObservedValve<Real> observed_valve_{};
   bool line_command_ = false;  // this tick's command is the line's (the ring guard counts it)
   Real learn_v_m_s_ = 0;
   Real learn_a_m_s2_ = 0;

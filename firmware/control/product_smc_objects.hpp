@@ -257,6 +257,23 @@ inline constexpr dictionary::Row<ProductSmcParams<Real>> kProductSmcRows[] = {
     SERVOPNEU_ROW(ProductSmcParams<Real>, 294, "product_smc.ring_guard.growth", "-", f32, 0, 10,
                   ring_guard.growth,
                   "a swing of the command counts when at least this many times the last one"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 380, "product_smc.observed_valve.enabled", "0/1", i32, 0,
+                  1, observed_valve.enabled,
+                  "schedule the gains from the valve conductance the profile's travel shows"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 382, "product_smc.observed_valve.min_travel", "m", f32,
+                  1e-6, 1, observed_valve.min_travel_m,
+                  "travel in the profile before the observed ratio counts"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 384, "product_smc.observed_valve.min_ratio", "-", f32, 1,
+                  10, observed_valve.min_ratio,
+                  "travel over predicted travel below this: the valve as told"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 386, "product_smc.observed_valve.max_ratio", "-", f32, 1,
+                  10, observed_valve.max_ratio, "bound of the observed conductance ratio"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 388, "product_smc.observed_valve.min_command", "-", f32,
+                  0, 1, observed_valve.min_command,
+                  "command beyond the overlap a tick needs to count"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 390, "product_smc.observed_valve.after_profile", "0/1",
+                  i32, 0, 1, observed_valve.after_profile,
+                  "the observed valve only once the profile has ended"),
 };
 
 }  // namespace servopneu::fw::control
