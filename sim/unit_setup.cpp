@@ -1,6 +1,7 @@
 #include "sim/unit_setup.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -49,6 +50,33 @@ std::uint16_t to_ms(double s) {
   return static_cast<std::uint16_t>(std::llround(s * 1e3));
 }
 
+// The keys of a rule that spans several parameters: each row the scenario moved from its
+// default whose default alone makes the law's rules hold again (e.g. lag_start >= lag_stop
+// names both). Empty when no single row does.
+std::string rule_culprits(const UnitParameters& params, fw::control::LawKind kind) {
+  static const UnitParameters defaults{};
+  // The parameters are floats: six significant digits read as the user wrote them.
+  const auto text = [](double x) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", x);
+    return std::string(buf);
+  };
+  std::string keys;
+  for (const auto& row : fw::unit::kParameterTable<float>) {
+    const double value = row.get(params);
+    const double default_value = row.get(defaults);
+    if (value == default_value) continue;
+    UnitParameters trial = params;
+    row.set(trial, default_value);
+    if (!fw::control::valid(trial.law, kind)) continue;
+    keys += std::string(keys.empty() ? "; they hold again with any one of these at its default: "
+                                     : ", ") +
+            "controller." + row.name + " = " + text(value) + " (default " + text(default_value) +
+            ")";
+  }
+  return keys;
+}
+
 // The unit as the scenario configures it: its parameters through the unit's own range
 // checks (a rejected set is a scenario error, not a silent default).
 // Why the unit refused a parameter set: the first row out of its range, else the law's
@@ -67,7 +95,8 @@ std::string refusal(const std::string& source, const UnitParameters& params) {
     const char* name = fw::control::choice_name({kind, params.law.smc_configuration});
     if (!fw::control::valid(params.law, kind))
       return source + ": the unit refused the parameters of law " + name +
-             ": they break the law's own rules (docs/control.md, e.g. s_k1 < s_k2, u0 < u_max)";
+             ": they break the law's own rules (docs/control.md, e.g. s_k1 < s_k2, u0 < u_max)" +
+             rule_culprits(params, kind);
   }
   return source + ": the unit refused the [controller] parameters (limits or SSI range)";
 }

@@ -181,7 +181,15 @@ class RunCommand(unittest.TestCase):
         scenario = os.path.join(SOURCE, "scenarios", "thesis", "fig13.toml")
         self.assert_refused(run("run", scenario, "--out", self.out,
                                 "--set", "controller.smc.reaching.s_k1=0.5"),
-                            "refused the parameters of law smc_fig13")
+                            "refused the parameters of law smc_fig13",
+                            "controller.smc.reaching.s_k1 = 0.5 (default 0.02)")
+        # A rule across two keys (lag_start < lag_stop) names the key that breaks it.
+        move = os.path.join(SOURCE, "scenarios", "robustness", "base", "product_move.toml")
+        refused = run("run", move, "--out", self.out, "--set", "controller.law=product_smc",
+                      "--set", "controller.product_smc.demand_warp.lag_start=0.001")
+        self.assert_refused(refused, "refused the parameters of law product_smc",
+                            "controller.product_smc.demand_warp.lag_start = 0.001")
+        self.assertNotIn("demand_warp.lag_stop", refused.stderr)
 
     def test_a_deeply_nested_file_is_refused_not_a_crash(self):
         # 60 KB of dotted key, 30,000 levels: toml++ overflowed its stack (SIGSEGV).
