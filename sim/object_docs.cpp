@@ -15,17 +15,6 @@ namespace {
 
 namespace dict = fw::dictionary;
 
-// Integers exactly, floats with the 7 digits a float32 holds.
-std::string number(double value, dict::ObjectType type) {
-  char text[32];
-  if (type == dict::ObjectType::f32) {
-    std::snprintf(text, sizeof text, "%.7g", value);
-  } else {
-    std::snprintf(text, sizeof text, "%.0f", value);
-  }
-  return text;
-}
-
 // A Markdown table cell: a '|' in a unit ("|u|") would end the cell.
 std::string cell(const char* text) {
   std::string out;
@@ -61,6 +50,16 @@ void write_parameters(std::ostream& out, bool markdown) {
 
 }  // namespace
 
+std::string object_value_text(double value, fw::dictionary::ObjectType type) {
+  char text[32];
+  if (type == fw::dictionary::ObjectType::f32) {
+    std::snprintf(text, sizeof text, "%.7g", value);
+  } else {
+    std::snprintf(text, sizeof text, "%.0f", value);
+  }
+  return text;
+}
+
 void write_object_table(std::ostream& out, const std::vector<dict::ObjectInfo>& objects,
                         bool markdown) {
   const dict::AddressBlock* current = nullptr;
@@ -78,8 +77,9 @@ void write_object_table(std::ostream& out, const std::vector<dict::ObjectInfo>& 
       current = block;
       first = false;
     }
-    const std::string range = number(o.min, o.type) + " .. " + number(o.max, o.type);
-    const std::string default_text = number(o.default_value, o.type);
+    const std::string range =
+        object_value_text(o.min, o.type) + " .. " + object_value_text(o.max, o.type);
+    const std::string default_text = object_value_text(o.default_value, o.type);
     if (markdown) {
       out << "| " << address_text(o) << " | `" << o.name << "` | " << dict::type_name(o.type)
           << " | " << cell(o.unit) << " | " << dict::access_name(o.access) << " | " << range

@@ -21,6 +21,10 @@ struct ObjectSection {
 // Every section, in the order `servopneu objects` prints them.
 const std::vector<ObjectSection>& object_sections();
 
+// A value as the dictionary writes it (the tables, errors that name an object): integers
+// exactly, floats with the 7 digits a float32 holds.
+std::string object_value_text(double value, fw::dictionary::ObjectType type);
+
 // Lists `objects` grouped by their address block (firmware/dictionary/address_blocks.hpp):
 // address, name, type, unit, access, range, default and doc. Shared by the sections.
 void write_object_table(std::ostream& out, const std::vector<fw::dictionary::ObjectInfo>& objects,

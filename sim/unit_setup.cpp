@@ -1,11 +1,12 @@
 #include "sim/unit_setup.hpp"
 
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
 #include <string>
 
+#include "firmware/unit/parameters/parameter_objects.hpp"
 #include "plant/axis_params.hpp"
+#include "sim/object_docs.hpp"
 #include "sim/scenario_error.hpp"
 #include "sim/sensor_readout.hpp"
 
@@ -51,28 +52,22 @@ std::uint16_t to_ms(double s) {
 }
 
 // The keys of a rule that spans several parameters: each row the scenario moved from its
-// default whose default alone makes the law's rules hold again (e.g. lag_start >= lag_stop
-// names both). Empty when no single row does.
+// default whose default alone makes the law's rules hold again (e.g. lag_start set above
+// lag_stop's default names lag_start). Empty when no single row does.
 std::string rule_culprits(const UnitParameters& params, fw::control::LawKind kind) {
-  static const UnitParameters defaults{};
-  // The parameters are floats: six significant digits read as the user wrote them.
-  const auto text = [](double x) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%g", x);
-    return std::string(buf);
-  };
   std::string keys;
-  for (const auto& row : fw::unit::kParameterTable<float>) {
+  for (std::size_t k = 0; k < fw::unit::kParameterTable<float>.size(); ++k) {
+    const auto& row = fw::unit::kParameterTable<float>[k];
+    const fw::dictionary::ObjectInfo object = fw::unit::parameter_object<float>(k);
     const double value = row.get(params);
-    const double default_value = row.get(defaults);
-    if (value == default_value) continue;
+    if (value == object.default_value) continue;
     UnitParameters trial = params;
-    row.set(trial, default_value);
+    row.set(trial, object.default_value);
     if (!fw::control::valid(trial.law, kind)) continue;
     keys += std::string(keys.empty() ? "; they hold again with any one of these at its default: "
                                      : ", ") +
-            "controller." + row.name + " = " + text(value) + " (default " + text(default_value) +
-            ")";
+            "controller." + row.name + " = " + object_value_text(value, object.type) +
+            " (default " + object_value_text(object.default_value, object.type) + ")";
   }
   return keys;
 }

@@ -13,6 +13,12 @@ constexpr Real sign(Real x) {
   return x > Real(0) ? Real(1) : (x < Real(0) ? Real(-1) : Real(0));
 }
 
+// |x| in a constexpr function (std::fabs is not constexpr in C++20).
+template <typename Real>
+constexpr Real magnitude(Real x) {
+  return x < Real(0) ? -x : x;
+}
+
 template <typename Real>
 constexpr Real clamp(Real x, Real lo, Real hi) {
   return x < lo ? lo : (x > hi ? hi : x);

@@ -84,8 +84,8 @@ constexpr bool breakaway_pulse_active(const BreakawayPulseParams<Real>& p, bool 
                                       bool endgame_enabled, Real demand_speed_m_s, Real e_m,
                                       Real near_band_m) {
   if (near_target_at_rest) return true;
-  const Real speed = demand_speed_m_s < Real(0) ? -demand_speed_m_s : demand_speed_m_s;
-  const Real error = e_m < Real(0) ? -e_m : e_m;
+  const Real speed = magnitude(demand_speed_m_s);
+  const Real error = magnitude(e_m);
   return endgame_enabled && p.profile_speed_m_s > Real(0) && speed <= p.profile_speed_m_s &&
          error <= near_band_m;
 }

@@ -107,10 +107,10 @@ constexpr bool band_edge_step(Real e_before_m, Real e_after_m, Real count_m, Rea
   if (!(count_m > Real(0))) return false;
   const Real before = e_before_m / count_m;
   const Real after = e_after_m / count_m;
-  const Real step = after > before ? after - before : before - after;
+  const Real step = magnitude(after - before);
   const Real edge = (before + after) / Real(2);
-  if ((before < Real(0) ? -before : before) > hold_enter_counts + kRounding || step < Real(0.5) ||
-      step > Real(1.5) || (edge < Real(0) ? -edge : edge) < kEdgeCounts)
+  if (magnitude(before) > hold_enter_counts + kRounding || step < Real(0.5) || step > Real(1.5) ||
+      magnitude(edge) < kEdgeCounts)
     return false;
   edge_counts = edge;
   return true;
@@ -172,8 +172,7 @@ class Endgame {
       if (p.edge_cross_time_s > Real(0) && edge_s_ > p.edge_cross_time_s) edge_counts_ = 0;
       const Real from_edge_counts = e_m / p.count_m - edge_counts_;
       const bool clear_of_edge =
-          edge_counts_ == Real(0) ||
-          (from_edge_counts < Real(0) ? -from_edge_counts : from_edge_counts) > Real(0.51);
+          edge_counts_ == Real(0) || magnitude(from_edge_counts) > Real(0.51);
       if (clear_of_edge && ((crossed && abs_e_counts <= p.hold_enter_counts) ||
                             will_stop_on_count || rest_s_ >= p.accept_time_s)) {
         holding_ = true;
