@@ -33,7 +33,7 @@ case "$target" in
     # build is the slow part).
     objdir="$out/scenario-objects"
     # Every key table (sim/*_keys.cpp), so that a new section's file is fuzzed as it lands.
-    sources=("$root"/sim/*_keys.cpp "$root"/sim/{scenario,toml_file,unit_setup,prefault}.cpp
+    sources=("$root"/sim/*_keys.cpp "$root"/sim/{scenario,toml_file,unit_setup,prefault,object_docs,plc_object_docs}.cpp
              "$root"/plant/*.cpp "$here/scenario_fuzz.cpp")
     stamp="$(cat "$0" "${sources[@]}" $(find "$root"/sim "$root"/plant "$root"/firmware -name '*.hpp' | sort) | sha1sum)"
     if [[ "$(cat "$objdir/stamp" 2>/dev/null)" != "$stamp" ]]; then

@@ -29,12 +29,17 @@ TEST(ObjectDocs, EverySectionIsInDocsPlcMdAsGenerated) {
     ASSERT_NE(from, std::string::npos) << "docs/plc.md lacks the marker " << begin;
     const auto to = docs.find(end, from);
     ASSERT_NE(to, std::string::npos) << "docs/plc.md lacks the marker " << end;
+    // A merge can leave a marker twice; the page would then show a stale copy.
+    EXPECT_EQ(docs.find(begin, from + 1), std::string::npos)
+        << "docs/plc.md holds the marker " << begin << " more than once";
+    EXPECT_EQ(docs.find(end, to + 1), std::string::npos)
+        << "docs/plc.md holds the marker " << end << " more than once";
     const std::string in_docs = docs.substr(from, to + end.size() + 1 - from);
     EXPECT_EQ(in_docs, servopneu::sim::marked_markdown(section))
         << "docs/plc.md's section '" << section.id
         << "' differs from the dictionary: replace it (markers included) by the output of "
            "`servopneu objects "
-        << section.id << " --markdown`";
+        << section.id << " --markdown` (scripts/update_plc_docs.py does every section)";
   }
 }
 
