@@ -77,12 +77,14 @@ std::string rule_culprits(const UnitParameters& params, fw::control::LawKind kin
 // Why the unit refused a parameter set: the first row out of its range, else the law's
 // own rules that span several parameters.
 std::string refusal(const std::string& source, const UnitParameters& params) {
-  for (const auto& row : fw::unit::kParameterTable<float>) {
+  for (std::size_t k = 0; k < fw::unit::kParameterTable<float>.size(); ++k) {
+    const auto& row = fw::unit::kParameterTable<float>[k];
+    const auto type = fw::unit::parameter_object<float>(k).type;
     const double value = row.get(params);
     if (!fw::unit::value_in_range(row, value))
-      return source + ": the unit refused [controller] " + row.name + " = " +
-             std::to_string(value) + " (allowed " + std::to_string(row.min) + " to " +
-             std::to_string(row.max) + " " + row.unit + ")";
+      return source + ": the unit refused controller." + row.name + " = " +
+             object_value_text(value, type) + " (allowed " + object_value_text(row.min, type) +
+             " to " + object_value_text(row.max, type) + " " + row.unit + ")";
   }
   for (std::size_t i = 0; i < fw::control::kLawKindCount; ++i) {
     const auto kind = static_cast<fw::control::LawKind>(i);
