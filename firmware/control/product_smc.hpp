@@ -2,7 +2,8 @@
 // The unit's own positioning law (law_name "product_smc"): a sliding mode controller on
 // the Profile Position demand, its gains scheduled from the nominal axis model, with
 // feed-forward, valve-overlap compensation and an end-game that reaches and holds the
-// last count. Every part can be switched off on its own (the ablation in docs/control.md):
+// last count. Every part can be switched off on its own (docs/control.md, "Its parts and their
+// switches"):
 //
 //   y, v, a  = alpha-beta-gamma filter of the position reading (own filter: the law must
 //              not depend on which estimator the unit runs for the other laws)
@@ -82,7 +83,7 @@ struct ProductSmcParams {
   // The gains scheduled from the valve the profile shows (smc_observed_valve.hpp).
   ObservedValveParams<Real> observed_valve{};
   // Off by default: on the quick grid the velocity and friction feed-forward from the
-  // nominal model made the piston overshoot (docs/control.md, ablation).
+  // nominal model made the piston overshoot (docs/product-law-log.md, the ablation).
   bool feedforward = false;
   Real friction_speed_m_s = Real(0.01);  // friction feed-forward builds up over this speed
   Real reaching_gain = Real(8);          // k_s: speed error to speed command, -
@@ -109,7 +110,7 @@ struct ProductSmcParams {
   // the end-game's breakaway brake does not already act (during the profile, beyond
   // near_band). Why: a stick-slip lurch in the primary move carries the piston past the
   // profile with the force stored above Coulomb friction, and the line's own gain, bounded
-  // by reaching_bandwidth, vents it too slowly (docs/control.md). Scaled down with the
+  // by reaching_bandwidth, vents it too slowly (docs/product-law-log.md). Scaled down with the
   // line's gain where reaching_bandwidth bounds it. 0: off.
   Real overrun_brake_gain = Real(0);
   // Hold brake: in the hold (valve at its closed centre) a piston that moves faster than

@@ -7,7 +7,7 @@
 // region and the seal sticks short of the target with its friction at Coulomb level in the
 // direction of the move. Going on from there needs a breakaway: the force rises to static
 // friction and the excess over Coulomb friction throws the piston a lurch past the target
-// (tens of counts, docs/control.md). Stuck on or just past the target instead, the last
+// (tens of counts, docs/product-law-log.md). Stuck on or just past the target instead, the last
 // counts are taken back against the friction: the seal's force then has the whole range
 // from +F_c to -F_s to give in pre-sliding before it breaks away the other way.
 #include <cmath>

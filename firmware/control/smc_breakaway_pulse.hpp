@@ -3,7 +3,7 @@
 // near the target breaks away, one reverse valve pulse takes back the force stored above
 // Coulomb friction before it carries the piston past.
 //
-// Why (docs/control.md, "Breakaway pulse"): near the target the creep builds the force in
+// Why (docs/product-law-log.md, "Breakaway pulse"): near the target the creep builds the force in
 // pre-sliding until the seal lets go at static friction; the excess over Coulomb friction,
 // stored in the air springs, then lurches the light axes 0.4-0.5 mm in about 10 ms (dsnu25,
 // 0 kg, 7 bar: 109.937 -> 110.43 mm on a 10 mm move to 110 mm). The breakaway brake
@@ -24,7 +24,7 @@ namespace servopneu::fw::control {
 template <typename Real = float>
 struct BreakawayPulseParams {
   // On by default: with and without pressure sensors it passed 24 more of the 6,432 runs of
-  // the four product grids (docs/control.md, "Breakaway pulse").
+  // the four product grids (docs/product-law-log.md, "Breakaway pulse").
   bool enabled = true;
   // The speed estimate above which a piston that rested has broken away; above the
   // pre-sliding creep and a count's step in the speed estimate (5 mm/s), below the
@@ -35,7 +35,7 @@ struct BreakawayPulseParams {
   // estimate trail a lurch's start, and the 10 ms lurch of a light axis was seen a tick
   // late. 1.4 (since 2026-12-24): 8 mm/s with the 0.01 mm encoder (full grids 86.1 ->
   // 86.4 % pass, serve's hundred moves offline 1404 -> 1459 of 1600), 14.3 mm/s with the
-  // 1 um transducer, where 8 mm/s ended more moves in a limit cycle (docs/control.md,
+  // 1 um transducer, where 8 mm/s ended more moves in a limit cycle (docs/product-law-log.md,
   // "The PLC's hundred moves"). 0: trigger_speed for every sensor.
   Real trigger_count_allowance = Real(1.4);
   // Only within this error: farther off, a lurch towards the target is progress, and
@@ -46,7 +46,7 @@ struct BreakawayPulseParams {
   Real max_s = Real(0.01);          // bound of the pulse's length, s
   // Also during a profile slower than this (a move of a few counts to a few tenths of a
   // millimetre, from rest), within near_band: such a move's lurch starts while its short
-  // profile still runs (docs/control.md, "The PLC's hundred moves"). 0: only after
+  // profile still runs (docs/product-law-log.md, "The PLC's hundred moves"). 0: only after
   // the profile.
   Real profile_speed_m_s = Real(0);
   // The breakaway is judged by the side the error had while the piston rested, not by the
@@ -54,7 +54,7 @@ struct BreakawayPulseParams {
   // short has crossed the target by then (the estimate needs a tick or two), and a pulse
   // asked "towards the target" only never came for the small moves' lurches (0.02 mm move
   // on serve's axis: rested at +18 um, crossed at 0.042 s, the estimate at 30 mm/s at 0.044 s
-  // with the error 65 um the other way; docs/control.md, "The PLC's hundred moves").
+  // with the error 65 um the other way; docs/product-law-log.md, "The PLC's hundred moves").
   bool side_from_rest = false;
 };
 

@@ -3,9 +3,9 @@
 // sliding line asks for at least a small constant speed towards the target, so that the
 // piston reaches it still sliding instead of sticking short and breaking away again.
 //
-// Why (docs/control.md, "Crawl approach"): the line's speed lambda*e falls to zero with the
-// error, so the piston slows into the seal's Stribeck region (below about 20 mm/s the
-// steady friction rises as the speed falls, to the static force at rest) and sticks a few
+// Why (docs/product-law-log.md, "Creep pause and crawl approach"): the line's speed lambda*e falls
+// to zero with the error, so the piston slows into the seal's Stribeck region (below about 20 mm/s
+// the steady friction rises as the speed falls, to the static force at rest) and sticks a few
 // tenths of a millimetre short. From there every way on is a breakaway at static friction,
 // and the force stored above Coulomb friction lurches the light axes 0.3-0.5 mm past
 // (dsnu25, 0 kg, 7 bar, 100 -> 99 mm: stuck at 99.24 mm, then lurches of 0.3 mm either

@@ -3,7 +3,7 @@
 // towards the target near it, the valve goes to its closed centre, so that the force that
 // moves it stops growing before it reaches the seal's breakaway force.
 //
-// Why (docs/control.md, "Creep pause"): after the profile the piston stops a few tenths of
+// Why (docs/product-law-log.md, "Creep pause"): after the profile the piston stops a few tenths of
 // a millimetre short; the end-game's creep and the line then build the chamber force while
 // the piston creeps towards the target at 1-3 mm/s with the friction rising towards its
 // static value (dsnu25, 0 kg, 7 bar, 100 -> 99 mm: 99.24 -> 99.05 mm in 0.2 s, the

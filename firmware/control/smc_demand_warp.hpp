@@ -9,7 +9,7 @@
 // faster than the demand, so what the piston lost stays a delay of the whole profile (at
 // most the record's length), not an error the line has to make up.
 //
-// Why (docs/control.md, "The demand's clock", 2026-12-24): a piston that starts from rest
+// Why (docs/product-law-log.md, "The demand's clock", 2026-12-24): a piston that starts from rest
 // sticks 20-25 ms while the valve builds the force that frees the seal, and the profile
 // runs on meanwhile (0.2 mm ahead on a 1 mm move at 29 mm/s). To make up that error the
 // line asks for more than the profile's speed, and on the heavy axes the air spring's
@@ -35,7 +35,7 @@ template <typename Real = float>
 struct DemandWarpParams {
   // On by default since 2026-12-24: on product.toml + product_long.toml (incremental) the
   // moves with overshoot above 0.5 mm 89 -> 57, pass 89.1 -> 91.0 %, perturbed twins 80.1 ->
-  // 85.9 % (docs/control.md, "The demand's clock", with every setting tried).
+  // 85.9 % (docs/product-law-log.md, "The demand's clock", with every setting tried).
   bool enabled = true;
   Real lag_start_m = Real(0.00005);  // the clock slows from this lag on
   Real lag_stop_m = Real(0.0002);    // and stands still at this lag

@@ -44,14 +44,14 @@ struct EndgameParams {
   // and the one below it, with the piston anywhere in the two counts: the edges one count
   // either side are exactly one count off), the hold is entered again only on a reading whose
   // count does not touch that edge: for the incremental encoder the one across the target.
-  // Why (docs/control.md, "The count's edge"): a piston parked on such an edge flickers
+  // Why (docs/product-law-log.md, "The count's edge"): a piston parked on such an edge flickers
   // between the two readings (a micrometre of drift in the hold, or none: a start on a whole
   // count), the hold leaves on the outer one and is entered again on the inner one a tick
   // later, and the move ends exactly one count off, outside the band, for the rest of the
   // run. Cleared once the hold is entered. On by default since 2026-12-24 (full grids pass
   // 89.1 -> 90.1 % without pressure sensors, 89.8 -> 90.3 % with them; it costs the hold's
-  // peak-to-peak on the moves it brings across the target, docs/control.md). 0: the hold
-  // readings as before.
+  // peak-to-peak on the moves it brings across the target, docs/product-law-log.md, "The count's
+  // edge"). 0: the hold readings as before.
   bool edge_cross = true;
   // How long the edge keeps the hold off its neighbour reading, s (0: until the hold is
   // entered clear of it): a piston stuck with its seal loaded towards the target needs a

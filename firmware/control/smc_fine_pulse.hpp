@@ -26,7 +26,7 @@ namespace servopneu::fw::control {
 template <typename Real = float>
 struct FinePulseParams {
   // Off by default: on the product grids the pulses passed fewer moves than the end-game's
-  // creep with the breakaway brake (docs/control.md, "Pulse fine positioning").
+  // creep with the breakaway brake (docs/product-law-log.md, "Pulse fine positioning").
   bool enabled = false;
   // The pulses act within this many counts of the target (and within the end-game's
   // near_band); beyond, the end-game's creep brings the piston in.

@@ -7,7 +7,7 @@
 // Why: the schedule (smc_schedule.hpp) linearizes at the mean pressure in both chambers,
 // which is where a closed-centre valve holds a light load. Under a spring load (2 kN/m,
 // 140 N at 30 mm from the spring's rest) the chambers sit at strongly different pressures:
-// at 30 mm on the dsnu25 at 4 bar, A at 1.3 bar and B at 4.7 bar absolute (docs/control.md,
+// at 30 mm on the dsnu25 at 4 bar, A at 1.3 bar and B at 4.7 bar absolute (docs/product-law-log.md,
 // "Spring loads"). A command towards +x then fills A from near atmosphere (choked) and
 // exhausts B from near supply (choked): several times the nominal force rate, so the
 // assisted move lurches and overshoots. A command towards -x fills B, already within
@@ -39,7 +39,7 @@ struct FlowGainParams {
   // and a scale that follows them feeds them back. With pressure sensors, 0 / 0.05 / 0.2 /
   // 1 s passed 89.2 / 89.6 / 89.2 / 89.8 % on product.toml, 74.5 / 77.8 / 78.9 / 78.9 % on
   // the perturbed twins, 95.8 / 97.9 / 97.9 / 89.6 % on the quick grid and 85.1 / 84.0 /
-  // 85.9 / 83.2 % on the long moves (docs/control.md, "Spring loads").
+  // 85.9 / 83.2 % on the long moves (docs/product-law-log.md, "Spring loads").
   Real filter_s = Real(0.2);
 };
 

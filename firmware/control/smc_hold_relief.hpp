@@ -9,7 +9,7 @@
 // value. Closing the valve there keeps that force in the chambers (and the spool, which
 // lags the command, lets a little more in): the seal breaks away a few milliseconds later
 // and the piston lurches tens of counts past the target, out of the hold, and the cycle
-// repeats from the other side (the end-game's limit cycle, docs/control.md).
+// repeats from the other side (the end-game's limit cycle, docs/product-law-log.md).
 //
 // How much to take back, without pressure sensors: while the piston is at rest the valve's
 // flow goes into force, not motion (dF/dt = K_q u_eff, pneumatic_axis_model.hpp), so the
@@ -27,7 +27,7 @@ namespace servopneu::fw::control {
 template <typename Real = float>
 struct HoldReliefParams {
   // Off by default: on product.toml it passed fewer moves at every setting tried (83.2 %
-  // off; fraction 0.1-1 at amplitude 0.01-0.05: 74.4-82.8 %, docs/control.md, "Hold
+  // off; fraction 0.1-1 at amplitude 0.01-0.05: 74.4-82.8 %, docs/product-law-log.md, "Hold
   // relief"): the piston springs back out of the count as the seal's pre-sliding unloads.
   bool enabled = false;
   Real fraction = Real(0.5);    // of the command-time built up at rest, taken back

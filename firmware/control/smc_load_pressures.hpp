@@ -8,7 +8,7 @@
 // Why: under a spring load the chambers sit far from the mean pressure the schedule
 // linearizes at (2 kN/m at 30 mm on the dsnu25, 4 bar: A at 1.29 bar, B at 4.74 bar
 // absolute), and the valve gives about twice the nominal speed per command where the load
-// assists and half where it opposes (docs/control.md, "Spring loads"): the assisted moves
+// assists and half where it opposes (docs/product-law-log.md, "Spring loads"): the assisted moves
 // lurch past the target, the opposed ones creep and end short. With pressure sensors the
 // flow gain takes the scale from the measured pressures; without them the encoder shows
 // nothing of the load at rest, but the load is part of the axis the unit is set up for.
@@ -40,7 +40,7 @@ template <typename Real = float>
 struct LoadPressuresParams {
   // On by default: it acts only without pressure readings and with a load declared; on
   // product.toml it passed 85.3 -> 88.5 %, on the long moves 89.2 -> 89.9 %, the perturbed
-  // twins 77.3 -> 78.9 % (docs/control.md, "Load-predicted flow gain").
+  // twins 77.3 -> 78.9 % (docs/product-law-log.md, "Load-predicted flow gain").
   bool enabled = true;
   // The declared spring rate added to the air spring's stiffness in the speed per command.
   // Off: on product.toml it passes 19 moves more (89.4 %) but 11 fewer on the long moves

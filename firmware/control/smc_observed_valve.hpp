@@ -9,7 +9,7 @@
 //
 // Why: with half the seal friction and that valve the speed loop's real gain is twice what
 // the schedule assumes; after the profile a stick-slip lurch starts a 75 Hz ring that
-// doubles each half period and runs the piston into an end (docs/control.md, "The perturbed
+// doubles each half period and runs the piston into an end (docs/product-law-log.md, "The perturbed
 // twins' runaways"). The learned speed gain (smc_speed_gain_learner.hpp) needs quasi-steady
 // sliding samples and gets none in a short move; the ring guard (smc_ring_guard.hpp) needs
 // swings and is too late. Travel against predicted travel needs neither: it integrates
@@ -20,7 +20,7 @@
 // the piston integrates it, dF/dt = K_q u - K v), travelled += v dt. A sum of |u_eff| or
 // of v sign(u_eff) tells nothing here: in a stick-slip move the law brakes each lurch, and
 // the commands that cancel are what the larger valve needs less of (on the 1 mm move of
-// docs/control.md the net command is 1/11 of the nominal valve's for more travel). R =
+// docs/product-law-log.md the net command is 1/11 of the nominal valve's for more travel). R =
 // travelled / predicted once the piston travelled min_travel (10 where the net command
 // predicts less than a tenth of it, or none); a ratio below min_ratio is 1 (the valve as
 // told: a stick-slip lurch on the nominal twin alone shows more travel than predicted, and a
@@ -38,7 +38,7 @@ struct ObservedValveParams {
   // Off by default: on the perturbed grid 346 -> 352 moves pass (17 -> 8 end more than 1 mm
   // off), product.toml 1916 -> 1920, product_long.toml 522 -> 523, but product_quick.toml
   // loses one (47 -> 46: a 1 mm move of the 10 kg dnc32 overshoots 0.503 mm instead of 0.482;
-  // docs/control.md, "The observed valve").
+  // docs/product-law-log.md, "The observed valve").
   bool enabled = false;
   Real min_travel_m = Real(0.0005);  // travel in the profile before R counts, m
   Real min_ratio = Real(8);          // ratio below this: the valve the unit was told of

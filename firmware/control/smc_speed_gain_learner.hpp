@@ -5,7 +5,7 @@
 //
 // Why: under a spring load the valve gives a different speed per unit command in each
 // direction (2.1x the nominal K_v where the spring assists, 0.48x where it opposes, on the
-// product grid's 2 kN/m spring; docs/control.md, "Spring loads"), so the assisted move
+// product grid's 2 kN/m spring; docs/product-law-log.md, "Spring loads"), so the assisted move
 // overshoots and the opposed one ends short; without pressure sensors the flow gain does
 // nothing. While the piston slides quasi-steadily (small |a|: the speed lags the command
 // at the air-spring frequency while it accelerates) with the command beyond the overlap,
@@ -24,7 +24,7 @@ template <typename Real = float>
 struct SpeedGainLearnerParams {
   // On by default: it acts only without pressure readings; passed more moves on
   // product.toml (83.2 -> 84.8 %) and product_long.toml (80.2 -> 88.0 %), the same on the
-  // quick grid, 75.9 -> 75.5 % on the perturbed twins (docs/control.md, "Spring loads").
+  // quick grid, 75.9 -> 75.5 % on the perturbed twins (docs/product-law-log.md, "Spring loads").
   bool enabled = true;
   Real learn_time_s = Real(0.05);   // forgetting time constant over sliding samples, s
   Real max_accel_m_s2 = Real(0.5);  // quasi-steady sample: |a| below this, m/s^2

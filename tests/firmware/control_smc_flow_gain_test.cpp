@@ -14,7 +14,7 @@ namespace c = servopneu::fw::control;
 using servopneu::fw::ControlInput;
 
 // The dsnu25 at 4 bar gauge held at 30 mm against a 2 kN/m spring relaxed at 100 mm (140 N
-// towards +x): the chamber pressures the twin settles at (docs/control.md, "Spring loads").
+// towards +x): the chamber pressures the twin settles at (docs/product-law-log.md, "Spring loads").
 c::PneumaticAxisModel<float> four_bar() {
   return servopneu::test::dsnu25_at_four_bar();
 }

@@ -56,7 +56,7 @@ TEST(ProductSmcLoadPressures, TheDeclaredLoadsForceIsTheSpringAndGravityOnTheMod
 }
 
 // At 30 mm the twin, reset at rest with the mean at mid-pressure, holds the spring with A at
-// 1.289 bar and B at 4.737 bar absolute (docs/control.md, "Spring loads").
+// 1.289 bar and B at 4.737 bar absolute (docs/product-law-log.md, "Spring loads").
 TEST(ProductSmcLoadPressures, RestPressuresCarryTheLoadAtTheMeanPressure) {
   const auto m = four_bar();
   const float load_n = c::load_force_n(m, grid_spring(), 0.03f);
