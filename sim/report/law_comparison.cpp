@@ -49,6 +49,17 @@ const std::vector<AblationPart>& product_ablation_parts() {
       {"product_smc.schedule.enabled", "gain schedule"},
       {"product_smc.feedforward", "feed-forward"},
       {"product_smc.endgame.enabled", "end-game"},
+      // The parts added since, in the order of docs/control.md's parts table.
+      {"product_smc.braking.enabled", "braking from the stopping distance"},
+      {"product_smc.flow_gain.enabled", "flow gain per direction"},
+      {"product_smc.learned_gain.enabled", "learned speed gain"},
+      {"product_smc.breakaway_pulse.enabled", "breakaway pulse"},
+      {"product_smc.creep_schedule.enabled", "creep schedule"},
+      {"product_smc.load_flow_gain.enabled", "load-predicted flow gain"},
+      {"product_smc.ring_guard.enabled", "ring guard"},
+      {"product_smc.demand_warp.enabled", "held demand clock"},
+      {"product_smc.endgame.edge_cross", "count edge crossing"},
+      {"product_smc.observed_valve.enabled", "observed valve"},
   };
   return parts;
 }
