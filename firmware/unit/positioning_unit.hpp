@@ -355,7 +355,9 @@ class PositioningUnit {
                              (std::fabs(target_m) + std::fabs(s_.y_est_m));
     const bool in_window = std::fabs(target_m - s_.y_est_m) * Real(1e9) <=
                            static_cast<Real>(plc_.position_window_nm) + rounding_nm;
-    const bool reached = window_timer_.update(t.move_done && in_window, t.elapsed_us,
+    // The law's hold is needed for the rise only: once up, bit 10 stays while in the window.
+    const bool settled = target_reached_ || law_holds_target();
+    const bool reached = window_timer_.update(t.move_done && in_window && settled, t.elapsed_us,
                                               ms_to_us(plc_.position_window_time_ms));
     target_reached_ =
         state == DriveState::operation_enabled && (t.halted ? demand_.stopped() : reached);
@@ -385,6 +387,21 @@ class PositioningUnit {
     if (state == DriveState::operation_enabled && force_.approaching() && target_reached_ &&
         !t.halted)
       force_.begin_press(s_.y_est_m, s_.force_n);
+  }
+
+  // Whether the position law holds the target (UnitConfig::target_reached_on_hold): the
+  // product law's end-game in its hold, as of the last tick's control; any other law, or
+  // the option off: true (the window alone).
+  bool law_holds_target() const {
+    if constexpr (requires(const Law& law) {
+                    law.selected();
+                    law.product_smc().signals().holding;
+                  }) {
+      if (params_.unit.target_reached_on_hold && law_.selected() == control::LawKind::product_smc &&
+          params_.law.product_smc.endgame.enabled)
+        return law_.product_smc().signals().holding;
+    }
+    return true;
   }
 
   // 5 control: the law, guarded against NaN and limited to the valve range.

@@ -44,6 +44,12 @@ struct UnitConfig {
   // Timing: nominal control period and the lateness that counts as a missed deadline.
   std::uint32_t cycle_us = 2000;
   std::uint32_t deadline_tolerance_us = 500;
+  // Target reached (statusword bit 10) also needs the position law's hold on the target, for
+  // a law that has one (product_smc's end-game): the window alone rose on a reading one
+  // count off that the law was still working on (within the one-count window, but the
+  // piston one to two counts off), and fell with the lurch that followed (docs/plc.md,
+  // "What a PLC can expect"). Laws without a hold: the window alone. 0: the window alone.
+  bool target_reached_on_hold = true;
 };
 
 }  // namespace servopneu::fw::unit

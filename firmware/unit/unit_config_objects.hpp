@@ -56,6 +56,9 @@ inline constexpr dictionary::Row<UnitConfig<Real>> kUnitConfigRows[] = {
     SERVOPNEU_ROW(UnitConfig<Real>, 34, "deadline_tolerance", "us", i32, 0, 100000,
                   deadline_tolerance_us,
                   "lateness of a tick tolerated before it counts as a missed deadline"),
+    SERVOPNEU_ROW(UnitConfig<Real>, 36, "target_reached_on_hold", "0/1", i32, 0, 1,
+                  target_reached_on_hold,
+                  "target reached also needs the position law's hold on the target"),
 };
 
 }  // namespace servopneu::fw::unit
