@@ -390,19 +390,27 @@ class PositioningUnit {
   }
 
   // Whether the position law holds the target (UnitConfig::target_reached_on_hold): the
-  // product law's end-game in its hold, as of the last tick's control; any other law, or
-  // the option off: true (the window alone).
+  // product law's end-game in its hold, as of the last tick's control, where the window is
+  // at most kHoldGateCounts of the law's counts (there its outer readings are ones the law
+  // still works on); with a finer sensor the window spans many counts and the law's hold on
+  // one of them is far stricter than the PLC's window (the fine encoder: bit 10 never rose).
+  // Any other law, a wider window, or the option off: true (the window alone).
   bool law_holds_target() const {
     if constexpr (requires(const Law& law) {
                     law.selected();
                     law.product_smc().signals().holding;
                   }) {
-      if (params_.unit.target_reached_on_hold && law_.selected() == control::LawKind::product_smc &&
-          params_.law.product_smc.endgame.enabled)
+      const auto& endgame = params_.law.product_smc.endgame;
+      const bool coarse_window = static_cast<Real>(plc_.position_window_nm) <=
+                                 kHoldGateCounts * endgame.count_m * Real(1e9);
+      if (params_.unit.target_reached_on_hold && coarse_window &&
+          law_.selected() == control::LawKind::product_smc && endgame.enabled)
         return law_.product_smc().signals().holding;
     }
     return true;
   }
+  // The widest window, in the law's counts, for which bit 10 waits for the law's hold.
+  static constexpr Real kHoldGateCounts = Real(2.01);
 
   // 5 control: the law, guarded against NaN and limited to the valve range.
   void control(TickContext& t) {

@@ -48,7 +48,8 @@ struct UnitConfig {
   // a law that has one (product_smc's end-game): the window alone rose on a reading one
   // count off that the law was still working on (within the one-count window, but the
   // piston one to two counts off), and fell with the lurch that followed (docs/plc.md,
-  // "What a PLC can expect"). Laws without a hold: the window alone. 0: the window alone.
+  // "What a PLC can expect"). Laws without a hold, and windows wider than two of the law's
+  // counts (a finer sensor): the window alone. 0: the window alone.
   bool target_reached_on_hold = true;
 };
 

@@ -45,9 +45,10 @@ struct Bench : UnitBench<HoldReportingLaw> {
   void holding(bool h) { unit.law().product.sig.holding = h; }
   // The piston blocked half a count above the target (the reading one count above it,
   // inside the one-count window), the move there done.
-  bool start(bool on_hold) {
+  bool start(bool on_hold, float law_count_m = 10e-6f) {
     auto p = unit.parameters();
     p.unit.target_reached_on_hold = on_hold;
+    p.law.product_smc.endgame.count_m = law_count_m;
     if (!unit.set_parameters(p)) return false;
     axis.x_m = (kTargetNm + 3 * kCountNm / 2) * 1e-9;
     axis.stuck = true;
@@ -87,6 +88,15 @@ TEST(TargetReachedOnHold, OnceUpItStaysWhileInTheWindowWhenTheLawLeavesTheHold) 
 TEST(TargetReachedOnHold, OffTheWindowAloneAsBefore) {
   Bench b;
   ASSERT_TRUE(b.start(false));
+  b.run_ms(100);
+  EXPECT_TRUE(b.status(sw::target_reached));
+}
+
+TEST(TargetReachedOnHold, AWindowOfManyOfTheLawsCountsHasTheWindowAlone) {
+  // A 1 um sensor under the one-count (10 um) window of the 0.01 mm encoder: the law's hold
+  // on one of the ten counts would be far stricter than the window.
+  Bench b;
+  ASSERT_TRUE(b.start(true, 1e-6f));
   b.run_ms(100);
   EXPECT_TRUE(b.status(sw::target_reached));
 }
