@@ -355,7 +355,9 @@ class PositioningUnit {
                              (std::fabs(target_m) + std::fabs(s_.y_est_m));
     const bool in_window = std::fabs(target_m - s_.y_est_m) * Real(1e9) <=
                            static_cast<Real>(plc_.position_window_nm) + rounding_nm;
-    const bool reached = window_timer_.update(t.move_done && in_window, t.elapsed_us,
+    // The law's hold is needed for the rise only: once up, bit 10 stays while in the window.
+    const bool settled = target_reached_ || law_holds_target();
+    const bool reached = window_timer_.update(t.move_done && in_window && settled, t.elapsed_us,
                                               ms_to_us(plc_.position_window_time_ms));
     target_reached_ =
         state == DriveState::operation_enabled && (t.halted ? demand_.stopped() : reached);
@@ -386,6 +388,29 @@ class PositioningUnit {
         !t.halted)
       force_.begin_press(s_.y_est_m, s_.force_n);
   }
+
+  // Whether the position law holds the target (UnitConfig::target_reached_on_hold): the
+  // product law's end-game in its hold, as of the last tick's control, where the window is
+  // at most kHoldGateCounts of the law's counts (there its outer readings are ones the law
+  // still works on); with a finer sensor the window spans many counts and the law's hold on
+  // one of them is far stricter than the PLC's window (the fine encoder: bit 10 never rose).
+  // Any other law, a wider window, or the option off: true (the window alone).
+  bool law_holds_target() const {
+    if constexpr (requires(const Law& law) {
+                    law.selected();
+                    law.product_smc().signals().holding;
+                  }) {
+      const auto& endgame = params_.law.product_smc.endgame;
+      const bool coarse_window = static_cast<Real>(plc_.position_window_nm) <=
+                                 kHoldGateCounts * endgame.count_m * Real(1e9);
+      if (params_.unit.target_reached_on_hold && coarse_window &&
+          law_.selected() == control::LawKind::product_smc && endgame.enabled)
+        return law_.product_smc().signals().holding;
+    }
+    return true;
+  }
+  // The widest window, in the law's counts, for which bit 10 waits for the law's hold.
+  static constexpr Real kHoldGateCounts = Real(2.01);
 
   // 5 control: the law, guarded against NaN and limited to the valve range.
   void control(TickContext& t) {
