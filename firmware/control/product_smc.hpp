@@ -43,6 +43,7 @@
 #include "firmware/control/smc_flow_gain.hpp"
 #include "firmware/control/smc_hold_relief.hpp"
 #include "firmware/control/smc_load_pressures.hpp"
+#include "firmware/control/smc_lurch.hpp"
 #include "firmware/control/smc_observed_valve.hpp"
 #include "firmware/control/smc_ring_guard.hpp"
 #include "firmware/control/smc_schedule.hpp"
@@ -81,6 +82,10 @@ struct ProductSmcParams {
   DemandWarpParams<Real> demand_warp{};
   // The gains scheduled from the valve the profile shows (smc_observed_valve.hpp).
   ObservedValveParams<Real> observed_valve{};
+  // The end-game's lurches (smc_lurch.hpp): the breakaway pulse from the reading's first
+  // counts, the creep scaled down with the error in counts.
+  LurchFirstCountsParams<Real> lurch_first_counts{};
+  CountCreepParams<Real> count_creep{};
   // Off by default: on the quick grid the velocity and friction feed-forward from the
   // nominal model made the piston overshoot (docs/control.md, ablation).
   bool feedforward = false;
@@ -134,7 +139,8 @@ constexpr bool valid(const ProductSmcParams<Real>& p) {
          p.reaching_bandwidth_rad_s < Real(1e5) && p.reaching_bandwidth_conductance >= Real(0) &&
          p.reaching_bandwidth_conductance < Real(1) && p.overrun_brake_gain >= Real(0) &&
          p.overrun_brake_gain < Real(1e3) && p.hold_brake_gain >= Real(0) &&
-         p.hold_brake_gain < Real(1e3) && valid(p.demand_warp);
+         p.hold_brake_gain < Real(1e3) && valid(p.demand_warp) && valid(p.lurch_first_counts) &&
+         valid(p.count_creep);
 }
 
 template <typename Real = float>
@@ -180,6 +186,7 @@ class ProductSmc {
     demand_warp_.reset();
     observed_valve_.reset();
     was_holding_ = false;
+    since_profile_s_ = 0;
     sig_ = {};
   }
 
@@ -213,13 +220,21 @@ class ProductSmc {
       filter_.reset(y_m);
       a_d_prev_ = in.y_d_ddot_m_s2;
       primed_ = true;
+      last_reading_m_ = in.y_m;
+      last_e_reading_m_ = e_reading_m;
     }
+    // The reading's step this tick and the error before it (smc_lurch.hpp).
+    const Real reading_step_m = in.y_m - last_reading_m_;
+    const Real e_before_m = last_e_reading_m_;
+    last_reading_m_ = in.y_m;
+    last_e_reading_m_ = e_reading_m;
     estimation::AlphaBetaGammaConfig<Real> fc;
     fc.theta = p.filter_theta;
     filter_.configure(fc);
     const auto x = filter_.update(y_m, in.dt_s);
     pressures_.update(p.flow_gain, in.has_pressures, in.pa_pa, in.pb_pa, in.dt_s);
     const bool demand_at_rest = in.y_d_dot_m_s == Real(0) && in.y_d_ddot_m_s2 == Real(0);
+    since_profile_s_ = demand_at_rest ? since_profile_s_ + in.dt_s : Real(0);
     // After the profile, near enough the target for the end-game's parts to act.
     const bool near_target_at_rest =
         p.endgame.enabled && demand_at_rest && std::fabs(e_reading_m) <= p.endgame.near_band_m;
@@ -277,7 +292,9 @@ class ProductSmc {
     endgame_.update(endgame, demand_at_rest, e_reading_m, x.v_m_s, in.dt_s, creep_pause_.pausing());
     // The creep scaled to the model valve's force rate (smc_creep_schedule.hpp); the
     // breakaway brake acts on the speed above the crawl's.
-    const Real creep = endgame_.creep() * creep_gain(p.creep_schedule, g.u_per_n_s);
+    const Real creep =
+        endgame_.creep() * creep_gain(p.creep_schedule, g.u_per_n_s) *
+        count_creep_factor(p.count_creep, e_reading_m, p.endgame.count_m, since_profile_s_);
     sig_.creep = creep - (endgame_.braking()
                               ? p.endgame.breakaway_brake_gain * (x.v_m_s - crawl_m_s) * g.u_per_m_s
                               : Real(0));
@@ -303,8 +320,11 @@ class ProductSmc {
         pulse,
         breakaway_pulse_active(p.breakaway_pulse, near_target_at_rest, p.endgame.enabled,
                                in.y_d_dot_m_s, e_reading_m, p.endgame.near_band_m),
-        e_reading_m, x.v_m_s, p.endgame.rest_speed_m_s,
-        g.u_per_n_s > Real(0) ? Real(1) / g.u_per_n_s : Real(0), p.model.friction_n, in.dt_s);
+        e_reading_m,
+        first_counts_speed(p.lurch_first_counts, x.v_m_s, reading_step_m, e_before_m,
+                           p.endgame.count_m, in.dt_s),
+        p.endgame.rest_speed_m_s, g.u_per_n_s > Real(0) ? Real(1) / g.u_per_n_s : Real(0),
+        p.model.friction_n, in.dt_s);
     sig_.breakaway_pulse = breakaway_pulse_.pulsing();
     const Real overlap = p.overlap_scale * p.model.valve_overlap;
     if (sig_.breakaway_pulse) {
@@ -436,6 +456,9 @@ class ProductSmc {
   bool was_holding_ = false;
   ProductSmcSignals<Real> sig_{};
   Real a_d_prev_ = 0;
+  Real last_reading_m_ = 0;    // the reading the last tick (smc_lurch.hpp)
+  Real last_e_reading_m_ = 0;  // the error from it
+  Real since_profile_s_ = 0;   // time since the profile ended (smc_lurch.hpp's count creep)
   bool primed_ = false;
 };
 

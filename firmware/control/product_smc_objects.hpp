@@ -293,6 +293,21 @@ inline constexpr dictionary::Row<ProductSmcParams<Real>> kProductSmcRows[] = {
     SERVOPNEU_ROW(ProductSmcParams<Real>, 390, "product_smc.observed_valve.after_profile", "0/1",
                   i32, 0, 1, observed_valve.after_profile,
                   "the observed valve only once the profile has ended"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 400, "product_smc.lurch.first_counts", "0/1", i32, 0, 1,
+                  lurch_first_counts.enabled,
+                  "fire the breakaway pulse from the reading's step towards the target"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 402, "product_smc.lurch.first_step", "counts", f32, 1.5,
+                  1e4, lurch_first_counts.step_counts,
+                  "a step of the reading in one tick of at least this is a lurch's start"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 404, "product_smc.lurch.count_creep", "0/1", i32, 0, 1,
+                  count_creep.enabled, "scale the end-game's creep down with the error in counts"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 406, "product_smc.lurch.creep_full", "counts", f32, 0.001,
+                  1e4, count_creep.full_counts, "error from which the creep is at full strength"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 408, "product_smc.lurch.creep_min", "-", f32, 0.001, 1,
+                  count_creep.min_factor, "least factor on the creep, at the target"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 410, "product_smc.lurch.creep_slow_time", "s, 0 = always",
+                  f32, 0, 100, count_creep.slow_time_s,
+                  "the creep is scaled down only this long after the profile's end"),
 };
 
 }  // namespace servopneu::fw::control
