@@ -21,6 +21,9 @@ namespace servopneu::fw::control {
 
 template <typename Real = float>
 struct LurchFirstCountsParams {
+  // Off: on the full grids it passed more moves (91.1 -> 91.6 % without pressure sensors,
+  // 90.5 -> 90.9 % with them; moves above 0.5 mm 57 -> 51, 51 -> 49) but lost one of the
+  // quick grid's 48 (docs/control.md, "The end-game's lurches").
   bool enabled = false;
   // A step of the reading of at least this many counts in one tick, towards the target, fires
   // the breakaway pulse (at least 1.5: a single count's step is the creep's own).
@@ -34,6 +37,9 @@ constexpr bool valid(const LurchFirstCountsParams<Real>& p) {
 
 template <typename Real = float>
 struct CountCreepParams {
+  // Off: it cuts the overshoots (moves above 0.5 mm 57 -> 44 without pressure sensors) but
+  // leaves more pistons stuck a few counts off (pass 91.1 -> 84.9 %; docs/control.md, "The
+  // end-game's lurches").
   bool enabled = false;
   // The creep is at full strength from this error on, counts.
   Real full_counts = Real(10);
