@@ -13,6 +13,7 @@ nlohmann::json axis_model_json(const fw::control::PneumaticAxisModel<Real>& m) {
   return {{"moving_mass_kg", m.moving_mass_kg},
           {"valve_overlap", m.valve_overlap},
           {"friction_n", m.friction_n},
+          {"static_friction_n", m.static_friction_n},
           {"valve_conductance_m3_per_s_pa", m.valve_conductance_m3_per_s_pa},
           {"bore_m", m.bore_m},
           {"rod_m", m.rod_m},

@@ -144,7 +144,10 @@ CommissioningResult oracle_result(const CommissioningResult& identified,
   auto& m = r.model;
   if (fields & oracle_mass) m.moving_mass_kg = twin.axis.moving_mass_total_kg();
   if (fields & oracle_overlap) m.valve_overlap = twin.axis.valve.proportional.overlap;
-  if (fields & oracle_friction) m.friction_n = twin.axis.friction.coulomb_n;
+  if (fields & oracle_friction) {
+    m.friction_n = twin.axis.friction.coulomb_n;
+    m.static_friction_n = twin.axis.friction.static_n;
+  }
   if (fields & oracle_conductance) {
     m.valve_conductance_m3_per_s_pa =
         twin.axis.valve.proportional.sonic_conductance_max_m3_per_s_pa;
@@ -210,6 +213,7 @@ void apply_identified_model(const CommissioningResult& result, UnitParameters& p
   to.moving_mass_kg = static_cast<float>(m.moving_mass_kg);
   to.valve_overlap = static_cast<float>(m.valve_overlap);
   to.friction_n = static_cast<float>(m.friction_n);
+  to.static_friction_n = static_cast<float>(m.static_friction_n);
   to.valve_conductance_m3_per_s_pa = static_cast<float>(m.valve_conductance_m3_per_s_pa);
   to.valve_critical_ratio = static_cast<float>(m.valve_critical_ratio);
   to.polytropic_index = static_cast<float>(m.polytropic_index);

@@ -53,6 +53,7 @@ Model true_model(const Scenario& scenario) {
   m.moving_mass_kg = a.moving_mass_total_kg();
   m.valve_overlap = a.valve.proportional.overlap;
   m.friction_n = a.friction.coulomb_n;
+  m.static_friction_n = a.friction.static_n;
   m.polytropic_index = a.gas.model == plant::ThermoModel::isothermal ? 1.0 : a.gas.alpha;
   return m;
 }

@@ -155,6 +155,7 @@ void fill_nominal_model(const Scenario& scenario, UnitParameters& params) {
        onoff ? nominal.valve.onoff.critical_ratio : nominal.valve.proportional.critical_ratio);
   fill(m.valve_overlap, d.valve_overlap, nominal.valve.proportional.overlap);
   fill(m.friction_n, d.friction_n, nominal.friction.coulomb_n);
+  fill(m.static_friction_n, d.static_friction_n, nominal.friction.static_n);
 }
 
 // The unit drives the actuator its parameters name (controller.actuator_kind): the DAC of

@@ -320,11 +320,7 @@ class Commissioning {
   }
 
   Real pressure_force_n(Real pa, Real pb) const {
-    const auto& m = cfg_.nominal;
-    const auto areas = control::piston_areas(m);
-    const Real area_a = areas.a_m2;
-    const Real area_b = areas.b_m2;
-    return pa * area_a - pb * area_b - m.atmospheric_pa * (area_a - area_b);
+    return control::pressure_force_n(cfg_.nominal, pa, pb);
   }
 
   Real range_m() const { return cfg_.soft_max_m - cfg_.soft_min_m; }
@@ -1193,6 +1189,9 @@ class Commissioning {
     if (f.moving_mass_kg > 0) m.moving_mass_kg = f.moving_mass_kg;
     m.valve_overlap = f.overlap;
     m.friction_n = f.coulomb_friction_n > 0 ? f.coulomb_friction_n : f.breakaway_friction_n;
+    // The breakaway figure is the model's static friction (0, unknown, when the ramps gave
+    // none): within 20 % with pressure sensors, rough without (docs/commissioning.md).
+    m.static_friction_n = f.breakaway_friction_n > 0 ? f.breakaway_friction_n : Real(0);
     // The valve conductance of the steady motion; without a solution the one that gives
     // the model's mid-pressure linearization the measured velocity gain (about a third low).
     const Real kv = (f.velocity_gain_positive_m_s + f.velocity_gain_negative_m_s) / 2;

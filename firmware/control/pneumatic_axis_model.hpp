@@ -37,6 +37,10 @@ struct PneumaticAxisModel {
   Real friction_n = Real(18);                          // seal (Coulomb) friction, nominal
   Real polytropic_index = Real(1.2);
   Real temperature_k = Real(293.15);
+  // Seal breakaway (static) friction, nominal: the force a piston at rest needs before it
+  // slides (friction_n is what holds it back once it slides). The end-game builds the force
+  // fast up to a margin below it while the piston is stuck (smc_stuck_build.hpp); 0: unknown.
+  Real static_friction_n = Real(25);
 };
 
 template <typename Real>
@@ -52,7 +56,8 @@ constexpr bool valid(const PneumaticAxisModel<Real>& m) {
          m.valve_critical_ratio < Real(1) && m.valve_overlap >= Real(0) &&
          m.valve_overlap < Real(0.5) && m.polytropic_index >= Real(1) &&
          m.polytropic_index <= Real(1.4) && m.temperature_k > Real(200) &&
-         m.temperature_k < Real(400);
+         m.temperature_k < Real(400) && m.static_friction_n >= Real(0) &&
+         m.static_friction_n < Real(1e5);
 }
 
 template <typename Real = float>
@@ -90,6 +95,14 @@ PistonAreas<Real> piston_areas(const PneumaticAxisModel<Real>& m) {
   areas.a_m2 = kPi * m.bore_m * m.bore_m / Real(4);
   areas.b_m2 = m.rod_m > Real(0) ? areas.a_m2 - kPi * m.rod_m * m.rod_m / Real(4) : areas.a_m2;
   return areas;
+}
+
+// The pressure force on the piston along +x from the chamber pressures (the rod's
+// cross-section sees the atmosphere).
+template <typename Real>
+Real pressure_force_n(const PneumaticAxisModel<Real>& m, Real pa_pa, Real pb_pa) {
+  const PistonAreas<Real> areas = piston_areas(m);
+  return pa_pa * areas.a_m2 - pb_pa * areas.b_m2 - m.atmospheric_pa * (areas.a_m2 - areas.b_m2);
 }
 
 // The linearized axis at piston position y_m (clamped into the stroke).

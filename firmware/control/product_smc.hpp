@@ -47,6 +47,7 @@
 #include "firmware/control/smc_ring_guard.hpp"
 #include "firmware/control/smc_schedule.hpp"
 #include "firmware/control/smc_speed_gain_learner.hpp"
+#include "firmware/control/smc_stuck_build.hpp"
 #include "firmware/estimation/alpha_beta_gamma.hpp"
 
 namespace servopneu::fw::control {
@@ -81,6 +82,8 @@ struct ProductSmcParams {
   DemandWarpParams<Real> demand_warp{};
   // The gains scheduled from the valve the profile shows (smc_observed_valve.hpp).
   ObservedValveParams<Real> observed_valve{};
+  // The force built fast towards the model's static friction while stuck (smc_stuck_build.hpp).
+  StuckBuildParams<Real> stuck_build{};
   // Off by default: on the quick grid the velocity and friction feed-forward from the
   // nominal model made the piston overshoot (docs/control.md, ablation).
   bool feedforward = false;
@@ -134,7 +137,7 @@ constexpr bool valid(const ProductSmcParams<Real>& p) {
          p.reaching_bandwidth_rad_s < Real(1e5) && p.reaching_bandwidth_conductance >= Real(0) &&
          p.reaching_bandwidth_conductance < Real(1) && p.overrun_brake_gain >= Real(0) &&
          p.overrun_brake_gain < Real(1e3) && p.hold_brake_gain >= Real(0) &&
-         p.hold_brake_gain < Real(1e3) && valid(p.demand_warp);
+         p.hold_brake_gain < Real(1e3) && valid(p.demand_warp) && valid(p.stuck_build);
 }
 
 template <typename Real = float>
@@ -179,6 +182,7 @@ class ProductSmc {
     ring_guard_.reset();
     demand_warp_.reset();
     observed_valve_.reset();
+    stuck_build_.reset();
     was_holding_ = false;
     sig_ = {};
   }
@@ -282,6 +286,11 @@ class ProductSmc {
                               ? p.endgame.breakaway_brake_gain * (x.v_m_s - crawl_m_s) * g.u_per_m_s
                               : Real(0));
     sig_.holding = endgame_.holding();
+    stuck_build_.update(p.stuck_build, near_target_at_rest && !sig_.holding, p.model, e_reading_m,
+                        x.v_m_s, p.endgame.rest_speed_m_s, p.endgame.count_m,
+                        g.u_per_n_s > Real(0) ? Real(1) / g.u_per_n_s : Real(0), in.has_pressures,
+                        in.pa_pa, in.pb_pa, load_force_n(p.model, p.load, x.y_m), in.dt_s);
+    sig_.creep += stuck_build_.command();
     learn_v_m_s_ = x.v_m_s;
     learn_y_m_ = x.y_m;
     learn_a_m_s2_ = x.a_m_s2;
@@ -426,6 +435,7 @@ class ProductSmc {
   RingGuard<Real> ring_guard_{};
   DemandWarp<Real> demand_warp_{};
   ObservedValve<Real> observed_valve_{};
+  StuckBuild<Real> stuck_build_{};
   bool line_command_ = false;  // this tick's command is the line's (the ring guard counts it)
   Real learn_v_m_s_ = 0;
   Real learn_a_m_s2_ = 0;

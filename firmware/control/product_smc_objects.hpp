@@ -293,6 +293,29 @@ inline constexpr dictionary::Row<ProductSmcParams<Real>> kProductSmcRows[] = {
     SERVOPNEU_ROW(ProductSmcParams<Real>, 390, "product_smc.observed_valve.after_profile", "0/1",
                   i32, 0, 1, observed_valve.after_profile,
                   "the observed valve only once the profile has ended"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 420, "product_smc.stuck_build.enabled", "0/1", i32, 0, 1,
+                  stuck_build.enabled,
+                  "while stuck short of the target, build the force fast up to a margin below "
+                  "the model's static friction"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 422, "product_smc.stuck_build.margin", "-", f32, 0, 1,
+                  stuck_build.margin, "fast build up to this fraction of the static friction"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 424, "product_smc.stuck_build.rate", "1/s", f32, 0, 1e3,
+                  stuck_build.rate_per_s,
+                  "fast build's force rate, in static frictions per second"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 426, "product_smc.stuck_build.max_command", "-", f32, 0,
+                  1, stuck_build.max_command,
+                  "bound of the fast build's command beyond the valve overlap"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 428, "product_smc.stuck_build.rest_time", "s", f32, 0, 10,
+                  stuck_build.rest_time_s, "at rest this long before the fast build starts"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 430, "product_smc.stuck_build.rest_force_fraction", "-",
+                  f32, -1, 1, stuck_build.rest_force_fraction,
+                  "without pressure sensors: the force a stopped piston rests with, as a fraction "
+                  "of the Coulomb friction in the direction it last moved"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 432, "product_smc.stuck_build.filter", "s", f32, 0, 10,
+                  stuck_build.filter_s, "low-pass of the pressure force the build is taken from"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 434, "product_smc.stuck_build.breakaway_counts", "counts",
+                  f32, 0, 1e4, stuck_build.breakaway_counts,
+                  "the piston broke away once it slid this far from where it rested"),
 };
 
 }  // namespace servopneu::fw::control

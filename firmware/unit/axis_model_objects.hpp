@@ -3,8 +3,8 @@
 // its cylinder, valve and air, one parameter set like every other (readable, writable
 // outside Operation enabled, saved and restored with holding 100). The data sheet fills it
 // (or the host's setup), the commissioning routine replaces what it measures (moving mass,
-// valve overlap, friction, valve conductance) and sets `identified`; the unit copies it
-// into the product law's model whenever its parameters change (docs/commissioning.md).
+// valve overlap, friction, breakaway friction, valve conductance) and sets `identified`; the unit
+// copies it into the product law's model whenever its parameters change (docs/commissioning.md).
 // Each row's offset is permanent: append new rows at the end, never renumber. These rows
 // were once the product law's model rows (holding 2500-2524 and 2570, which stay unused).
 #include <cstdint>
@@ -65,6 +65,10 @@ inline constexpr dictionary::Row<AxisModelParams<Real>> kAxisModelRows[] = {
                   model.friction_n, "axis model: Coulomb friction (identified by commissioning)"),
     SERVOPNEU_ROW(AxisModelParams<Real>, 28, "axis_model.identified", "0/1", i32, 0, 1, identified,
                   "1: the model came from a successful commissioning run"),
+    SERVOPNEU_ROW(AxisModelParams<Real>, 30, "axis_model.static_friction", "N, 0 = unknown", f32, 0,
+                  1e5, model.static_friction_n,
+                  "axis model: breakaway (static) friction of the seals (identified by "
+                  "commissioning)"),
 };
 
 }  // namespace servopneu::fw::unit
