@@ -316,6 +316,9 @@ inline constexpr dictionary::Row<ProductSmcParams<Real>> kProductSmcRows[] = {
     SERVOPNEU_ROW(ProductSmcParams<Real>, 434, "product_smc.stuck_build.breakaway_counts", "counts",
                   f32, 0, 1e4, stuck_build.breakaway_counts,
                   "the piston broke away once it slid this far from where it rested"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 436, "product_smc.stuck_build.progress", "m, 0 = none",
+                  f32, 0, 1, stuck_build.progress_m,
+                  "stuck: no progress of this much towards the target for rest_time"),
 };
 
 }  // namespace servopneu::fw::control

@@ -43,6 +43,11 @@ struct StuckBuildParams {
   // rested at by more than this, counts. Below it a count's drift in the presliding (the
   // speed estimate's step at the count) pauses the build but keeps what it built.
   Real breakaway_counts = Real(2);
+  // Stuck: besides resting below the rest speed, no progress of this much towards the target
+  // for rest_time. A piston that slides slowly on (below the rest speed, the friction near its
+  // Coulomb level) is not stuck: a fast build there lurched it past the target, and back, to
+  // the run's end (dsnu25 30 -> 20 mm with the absolute encoder). 0: by the speed alone.
+  Real progress_m = Real(10e-6);
 };
 
 template <typename Real>
@@ -52,7 +57,7 @@ constexpr bool valid(const StuckBuildParams<Real>& p) {
          p.rest_time_s >= Real(0) && p.rest_time_s < Real(10) &&
          p.rest_force_fraction >= Real(-1) && p.rest_force_fraction <= Real(1) &&
          p.filter_s >= Real(0) && p.filter_s < Real(10) && p.breakaway_counts >= Real(0) &&
-         p.breakaway_counts < Real(1e4);
+         p.breakaway_counts < Real(1e4) && p.progress_m >= Real(0) && p.progress_m < Real(1);
 }
 
 template <typename Real = float>
@@ -63,6 +68,7 @@ class StuckBuild {
     last_motion_ = 0;
     rest_s_ = 0;
     rest_e_m_ = 0;
+    progress_e_m_ = 0;
     built_n_ = 0;
     done_ = false;
     primed_ = false;
@@ -102,6 +108,7 @@ class StuckBuild {
       // A new approach (or the piston crossed the target): a new rest state.
       direction_ = direction;
       rest_e_m_ = e_m;
+      progress_e_m_ = std::fabs(e_m);
       rest_s_ = 0;
       built_n_ = 0;
       done_ = false;
@@ -114,6 +121,11 @@ class StuckBuild {
         built_n_ = 0;
         done_ = false;
       }
+      return;
+    }
+    if (p.progress_m > Real(0) && std::fabs(e_m) <= progress_e_m_ - p.progress_m) {
+      progress_e_m_ = std::fabs(e_m);  // it still creeps towards the target: not stuck
+      rest_s_ = 0;
       return;
     }
     rest_s_ += dt_s;
@@ -135,14 +147,15 @@ class StuckBuild {
   bool building() const { return command_ != Real(0); }
 
  private:
-  Real direction_ = 0;    // sign of the error of this approach
-  Real last_motion_ = 0;  // sign of the last speed above the rest speed
-  Real rest_s_ = 0;       // at rest for this long in this approach
-  Real rest_e_m_ = 0;     // the error where the piston rests (or last slid to)
-  Real built_n_ = 0;      // force this build has added (without pressures)
-  Real drive_n_ = 0;      // low-passed pressure force plus load
-  bool done_ = false;     // the margin was reached in this approach
-  bool primed_ = false;   // drive_n_ holds a reading
+  Real direction_ = 0;     // sign of the error of this approach
+  Real last_motion_ = 0;   // sign of the last speed above the rest speed
+  Real rest_s_ = 0;        // at rest for this long in this approach
+  Real rest_e_m_ = 0;      // the error where the piston rests (or last slid to)
+  Real progress_e_m_ = 0;  // |error| at the last progress towards the target
+  Real built_n_ = 0;       // force this build has added (without pressures)
+  Real drive_n_ = 0;       // low-passed pressure force plus load
+  bool done_ = false;      // the margin was reached in this approach
+  bool primed_ = false;    // drive_n_ holds a reading
   Real command_ = 0;
 };
 

@@ -109,7 +109,8 @@ TEST(ProductSmcStuckBuild, WithoutPressuresBuildsTheMissingForceAtTheModelsRate)
 // Cut at the breakaway; a count's drift in the presliding pauses it and keeps what it built.
 TEST(ProductSmcStuckBuild, CutAtTheBreakawayPausedByACountsDrift) {
   const auto m = high_friction_model();
-  const auto p = on();
+  auto p = on();
+  p.progress_m = 0;  // by the speed alone (the progress would pause it too)
   const float nan = std::numeric_limits<float>::quiet_NaN();
   c::StuckBuild<float> b;
   float e_m = 0.5e-3f;
@@ -130,6 +131,28 @@ TEST(ProductSmcStuckBuild, CutAtTheBreakawayPausedByACountsDrift) {
     e_m -= 2 * kCount;
     EXPECT_EQ(tick(10e-3f), 0.0f) << i;
   }
+}
+
+// A piston that slides on slowly towards the target (below the rest speed) is not stuck: no
+// build while it advances progress_m within rest_time; once it stops advancing, the build.
+TEST(ProductSmcStuckBuild, NoBuildWhileItStillCreepsTowardsTheTarget) {
+  const auto m = high_friction_model();
+  const auto p = on();
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  c::StuckBuild<float> b;
+  float e_m = 0.5e-3f;
+  float most = 0;
+  // 1 mm/s (half the rest speed): one count every 5 ticks, for 0.4 s.
+  for (int i = 0; i < 200; ++i) {
+    if (i % 5 == 4) e_m -= kCount;
+    b.update(p, true, m, e_m, 1e-3f, kRest, kCount, kRate, false, nan, nan, 0.0f, kDt);
+    most = std::fmax(most, std::fabs(b.command()));
+  }
+  EXPECT_EQ(most, 0.0f);
+  // It stops: after rest_time the build starts.
+  for (int i = 0; i < 20; ++i)
+    b.update(p, true, m, e_m, 0.0f, kRest, kCount, kRate, false, nan, nan, 0.0f, kDt);
+  EXPECT_GT(b.command(), 0.0f);
 }
 
 TEST(ProductSmcStuckBuild, OffInactiveOrWithoutStaticFrictionNothing) {
