@@ -319,6 +319,8 @@ inline constexpr dictionary::Row<ProductSmcParams<Real>> kProductSmcRows[] = {
     SERVOPNEU_ROW(ProductSmcParams<Real>, 436, "product_smc.stuck_build.progress", "m, 0 = none",
                   f32, 0, 1, stuck_build.progress_m,
                   "stuck: no progress of this much towards the target for rest_time"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 438, "product_smc.stuck_build.min_error", "m", f32, 0, 1,
+                  stuck_build.min_error_m, "no fast build within this error of the target"),
 };
 
 }  // namespace servopneu::fw::control

@@ -28,6 +28,10 @@ namespace servopneu::fw::control {
 
 template <typename Real = float>
 struct StuckBuildParams {
+  // Off by default: measured on 2026-12-24 (docs/control.md) it passes more of the
+  // commissioning campaign's moves (seed 1 84.8 -> 85.8 %, seed 2 88.8 -> 89.8 %) and of the
+  // product grids with pressure sensors (90.5 -> 90.9 %), but not more without them (91.1 %
+  // either way), and the perturbed twins with pressure sensors lose 3 of 432.
   bool enabled = false;
   Real margin = Real(0.7);       // build fast up to this fraction of the static friction, -
   Real rate_per_s = Real(5);     // fast build's force rate, static friction per second
@@ -37,7 +41,7 @@ struct StuckBuildParams {
   Real rest_time_s = Real(0.03);
   // Without pressure sensors: the force the piston rests with, as a fraction of the Coulomb
   // friction in the direction it last moved.
-  Real rest_force_fraction = Real(0.5);
+  Real rest_force_fraction = Real(1);
   Real filter_s = Real(0.01);  // low-pass of the pressure force, s
   // Breakaway: the piston slides faster than the rest speed and has left the point it
   // rested at by more than this, counts. Below it a count's drift in the presliding (the
@@ -48,6 +52,10 @@ struct StuckBuildParams {
   // Coulomb level) is not stuck: a fast build there lurched it past the target, and back, to
   // the run's end (dsnu25 30 -> 20 mm with the absolute encoder). 0: by the speed alone.
   Real progress_m = Real(10e-6);
+  // No fast build within this error of the target: the last counts of a fine sensor (1 um
+  // absolute transducer, fine encoder) are the creep's, which frees the piston with the least
+  // excess force; a build to the margin lurched it by more than they allow.
+  Real min_error_m = Real(20e-6);
 };
 
 template <typename Real>
@@ -57,7 +65,8 @@ constexpr bool valid(const StuckBuildParams<Real>& p) {
          p.rest_time_s >= Real(0) && p.rest_time_s < Real(10) &&
          p.rest_force_fraction >= Real(-1) && p.rest_force_fraction <= Real(1) &&
          p.filter_s >= Real(0) && p.filter_s < Real(10) && p.breakaway_counts >= Real(0) &&
-         p.breakaway_counts < Real(1e4) && p.progress_m >= Real(0) && p.progress_m < Real(1);
+         p.breakaway_counts < Real(1e4) && p.progress_m >= Real(0) && p.progress_m < Real(1) &&
+         p.min_error_m >= Real(0) && p.min_error_m < Real(1);
 }
 
 template <typename Real = float>
@@ -129,7 +138,7 @@ class StuckBuild {
       return;
     }
     rest_s_ += dt_s;
-    if (done_ || rest_s_ < p.rest_time_s) return;
+    if (done_ || rest_s_ < p.rest_time_s || std::fabs(e_m) < p.min_error_m) return;
     const Real rest_n = last_motion_ * direction * p.rest_force_fraction * m.friction_n;
     const Real towards_n = measured ? direction * drive_n_ : rest_n + built_n_;
     if (towards_n >= p.margin * m.static_friction_n) {

@@ -30,6 +30,9 @@ c::PneumaticAxisModel<float> high_friction_model() {
 c::StuckBuildParams<float> on() {
   c::StuckBuildParams<float> p;
   p.enabled = true;
+  // Half the Coulomb friction at rest: something to build after a slide towards the target
+  // too (the default, 1, leaves none on this axis: 44 N above 0.7 * 61 N).
+  p.rest_force_fraction = 0.5f;
   return p;
 }
 
@@ -170,10 +173,14 @@ TEST(ProductSmcStuckBuild, OffInactiveOrWithoutStaticFrictionNothing) {
     return most;
   };
   EXPECT_GT(run(on(), true, m, 0.5e-3f, kRate), 0.0f);
-  EXPECT_EQ(run(c::StuckBuildParams<float>{}, true, m, 0.5e-3f, kRate), 0.0f);  // default off
+  auto off = on();
+  off.enabled = false;
+  EXPECT_EQ(run(off, true, m, 0.5e-3f, kRate), 0.0f);
   EXPECT_EQ(run(on(), false, m, 0.5e-3f, kRate), 0.0f);
   EXPECT_EQ(run(on(), true, m, nan, kRate), 0.0f);
   EXPECT_EQ(run(on(), true, m, 0.5e-3f, nan), 0.0f);
+  EXPECT_EQ(run(on(), true, m, 15e-6f, kRate), 0.0f);  // within min_error: the creep's
+  EXPECT_GT(run(on(), true, m, -25e-6f, kRate), 0.0f);
   m.static_friction_n = 0;  // unknown
   EXPECT_EQ(run(on(), true, m, 0.5e-3f, kRate), 0.0f);
   // The command is bounded by max_command.
