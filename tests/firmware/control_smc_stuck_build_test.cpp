@@ -9,6 +9,7 @@
 #include "firmware/control/pneumatic_axis_model.hpp"
 #include "firmware/control/product_smc.hpp"
 #include "firmware/control/smc_stuck_build.hpp"
+#include "firmware/unit/parameters/parameter_blob.hpp"
 
 namespace {
 
@@ -41,6 +42,23 @@ void pressures_for(const c::PneumaticAxisModel<float>& m, float f_n, float& pa, 
   const c::PistonAreas<float> a = c::piston_areas(m);
   pb = 3e5f;
   pa = (f_n + pb * a.b_m2 + m.atmospheric_pa * (a.a_m2 - a.b_m2)) / a.a_m2;
+}
+
+// The axis model's static friction is a parameter row saved and restored with the set.
+TEST(ProductSmcStuckBuild, TheStaticFrictionIsSavedWithTheParameterSet) {
+  namespace unit = servopneu::fw::unit;
+  unit::UnitParameters<float> p{};
+  EXPECT_EQ(p.axis_model.model.static_friction_n, 25.0f);  // the dsnu25's nominal
+  p.axis_model.model.static_friction_n = 57.0f;
+  std::uint8_t blob[unit::kParameterBlobSize<float>];
+  const std::size_t size = unit::serialize_parameters(p, blob, sizeof blob);
+  ASSERT_GT(size, 0u);
+  unit::UnitParameters<float> loaded{};
+  ASSERT_EQ(unit::deserialize_parameters(blob, size, loaded), unit::BlobStatus::ok);
+  EXPECT_EQ(loaded.axis_model.model.static_friction_n, 57.0f);
+  c::PneumaticAxisModel<float> m;
+  m.static_friction_n = -1;
+  EXPECT_FALSE(c::valid(m));
 }
 
 TEST(ProductSmcStuckBuild, PressureForceIsTheModelsPistonForce) {
