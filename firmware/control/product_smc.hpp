@@ -49,6 +49,7 @@
 #include "firmware/control/smc_ring_guard.hpp"
 #include "firmware/control/smc_schedule.hpp"
 #include "firmware/control/smc_speed_gain_learner.hpp"
+#include "firmware/control/smc_stuck_build.hpp"
 #include "firmware/estimation/alpha_beta_gamma.hpp"
 
 namespace servopneu::fw::control {
@@ -87,6 +88,8 @@ struct ProductSmcParams {
   // counts, the creep scaled down with the error in counts.
   LurchFirstCountsParams<Real> lurch_first_counts{};
   CountCreepParams<Real> count_creep{};
+  // The force built fast towards the model's static friction while stuck (smc_stuck_build.hpp).
+  StuckBuildParams<Real> stuck_build{};
   // Off by default: on the quick grid the velocity and friction feed-forward from the
   // nominal model made the piston overshoot (docs/product-law-log.md, the ablation).
   bool feedforward = false;
@@ -141,7 +144,7 @@ constexpr bool valid(const ProductSmcParams<Real>& p) {
          p.reaching_bandwidth_conductance < Real(1) && p.overrun_brake_gain >= Real(0) &&
          p.overrun_brake_gain < Real(1e3) && p.hold_brake_gain >= Real(0) &&
          p.hold_brake_gain < Real(1e3) && valid(p.demand_warp) && valid(p.lurch_first_counts) &&
-         valid(p.count_creep);
+         valid(p.count_creep) && valid(p.stuck_build);
 }
 
 template <typename Real = float>
@@ -186,6 +189,7 @@ class ProductSmc {
     ring_guard_.reset();
     demand_warp_.reset();
     observed_valve_.reset();
+    stuck_build_.reset();
     was_holding_ = false;
     since_profile_s_ = 0;
     sig_ = {};
@@ -300,6 +304,11 @@ class ProductSmc {
                               ? p.endgame.breakaway_brake_gain * (x.v_m_s - crawl_m_s) * g.u_per_m_s
                               : Real(0));
     sig_.holding = endgame_.holding();
+    stuck_build_.update(p.stuck_build, near_target_at_rest && !sig_.holding, p.model, e_reading_m,
+                        x.v_m_s, p.endgame.rest_speed_m_s, p.endgame.count_m,
+                        g.u_per_n_s > Real(0) ? Real(1) / g.u_per_n_s : Real(0), in.has_pressures,
+                        in.pa_pa, in.pb_pa, load_force_n(p.model, p.load, x.y_m), in.dt_s);
+    sig_.creep += stuck_build_.command();
     learn_v_m_s_ = x.v_m_s;
     learn_y_m_ = x.y_m;
     learn_a_m_s2_ = x.a_m_s2;
@@ -447,6 +456,7 @@ class ProductSmc {
   RingGuard<Real> ring_guard_{};
   DemandWarp<Real> demand_warp_{};
   ObservedValve<Real> observed_valve_{};
+  StuckBuild<Real> stuck_build_{};
   bool line_command_ = false;  // this tick's command is the line's (the ring guard counts it)
   Real learn_v_m_s_ = 0;
   Real learn_a_m_s2_ = 0;
