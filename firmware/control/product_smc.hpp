@@ -256,7 +256,8 @@ class ProductSmc {
                                     friction_rate_n_s * g.u_per_n_s
                               : Real(0);
     sig_.bandwidth_factor = ring_guard_.factor();
-    const Real bandwidth_rad_s = p.reaching_bandwidth_rad_s * sig_.bandwidth_factor;
+    const Real bandwidth_rad_s = p.reaching_bandwidth_rad_s * sig_.bandwidth_factor *
+                                 observed_valve_.bandwidth_factor(p.observed_valve);
     const Real k_s = bounded_reaching_gain(p.reaching_gain, g.natural_frequency_rad_s,
                                            bandwidth_rad_s, p.reaching_bandwidth_conductance,
                                            model.valve_conductance_m3_per_s_pa);

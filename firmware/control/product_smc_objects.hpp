@@ -293,6 +293,17 @@ inline constexpr dictionary::Row<ProductSmcParams<Real>> kProductSmcRows[] = {
     SERVOPNEU_ROW(ProductSmcParams<Real>, 390, "product_smc.observed_valve.after_profile", "0/1",
                   i32, 0, 1, observed_valve.after_profile,
                   "the observed valve only once the profile has ended"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 392, "product_smc.observed_valve.slow_ratio",
+                  "-, 0 = off", f32, 0, 1, observed_valve.slow_ratio,
+                  "travel over predicted travel below this: a slower valve than told"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 394, "product_smc.observed_valve.slow_bound", "-", f32,
+                  0.01, 1, observed_valve.slow_bound, "lower bound of the slower valve's ratio"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 396, "product_smc.observed_valve.slow_min_travel", "m",
+                  f32, 1e-6, 1, observed_valve.slow_min_travel_m,
+                  "travel in the profile before a slower valve counts"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 398, "product_smc.observed_valve.slow_bounded", "0/1",
+                  i32, 0, 1, observed_valve.slow_bounded,
+                  "a slower valve lowers the reaching bandwidth's bound by its ratio too"),
 };
 
 }  // namespace servopneu::fw::control

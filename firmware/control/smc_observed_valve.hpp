@@ -26,6 +26,9 @@
 // told: a stick-slip lurch on the nominal twin alone shows more travel than predicted, and a
 // slower axis is the learned gain's and the end-game's), above it R is bounded to max_ratio. Each
 // new profile sums anew; until it has travelled the last profile's R holds. reset(): R = 1.
+// The slower side (slow_ratio, off by default): a ratio below slow_ratio, once the profile
+// has travelled slow_min_travel, scales the valve down as well (bounded by slow_bound), and
+// slow_bounded lowers the reaching bandwidth's bound with it.
 #include <cmath>
 
 #include "firmware/control/control_math.hpp"
@@ -48,13 +51,34 @@ struct ObservedValveParams {
   // also in the profile, as soon as the piston travelled min_travel (better: the perturbed
   // grid's runaways 8 of 17 left against 14 with it on).
   bool after_profile = false;
+  // The slower valve (0: off, the default): a ratio below slow_ratio is taken too, bounded
+  // below by slow_bound, so that the command per m/s (and the creep's force rate) follow a
+  // valve that gives less flow than told (the MPYE-5-1/8-LF on a 1/8-HF unit; a payload the
+  // unit was not told of lags the profile and reads the same). Off: with 0.7 (10 mm) the
+  // perturbed grid passes 368 -> 385, but product.toml 1963 -> 1954 and product_long.toml
+  // 530 -> 515 (the told valve reads slower on the light axes' fast moves and the loop, 1/R
+  // stiffer, rings; docs/control.md, "The observed valve, the slower side").
+  Real slow_ratio = Real(0);
+  Real slow_bound = Real(0.5);
+  // Travel in the profile before a slower valve counts, m: the net command also builds the
+  // force that accelerates the mass and turns the seal friction, which reads as a slower
+  // valve over a short travel (predicted = travelled + dF/K). 5 / 10 / 20 mm: 378 / 385 /
+  // 375 perturbed moves pass.
+  Real slow_min_travel_m = Real(0.01);
+  // Where the valve reads slower, the reaching bandwidth's bound (k_s w_n, smc_schedule.hpp)
+  // is lowered by the ratio too, so that the speed loop's real bandwidth stays within the
+  // bound should the valve be the told one after all (a light axis reads slower on a fast
+  // move, and its loop, stiffened by 1/R, rings and runs into an end).
+  bool slow_bounded = false;
 };
 
 template <typename Real>
 constexpr bool valid(const ObservedValveParams<Real>& p) {
   return p.min_travel_m > Real(0) && p.min_travel_m < Real(1) && p.min_ratio >= Real(1) &&
          p.min_ratio <= Real(10) && p.max_ratio >= Real(1) && p.max_ratio <= Real(10) &&
-         p.min_command >= Real(0) && p.min_command < Real(1);
+         p.min_command >= Real(0) && p.min_command < Real(1) && p.slow_ratio >= Real(0) &&
+         p.slow_ratio <= Real(1) && p.slow_bound > Real(0) && p.slow_bound <= Real(1) &&
+         p.slow_min_travel_m > Real(0) && p.slow_min_travel_m < Real(1);
 }
 
 template <typename Real = float, int LagTicks = 2>
@@ -95,13 +119,24 @@ class ObservedValve {
       // In the direction travelled; a net command the other way or none predicts nothing.
       const Real toward = travelled_m_ > Real(0) ? predicted_m_ : -predicted_m_;
       const Real r = toward * kMaxRaw > travel ? travel / toward : kMaxRaw;
-      ratio_ = r >= p.min_ratio ? (r < p.max_ratio ? r : p.max_ratio) : Real(1);
+      if (r >= p.min_ratio)
+        ratio_ = r < p.max_ratio ? r : p.max_ratio;
+      else if (r < p.slow_ratio && travel >= p.slow_min_travel_m)
+        ratio_ = r > p.slow_bound ? r : p.slow_bound;
+      else
+        ratio_ = Real(1);
     }
   }
 
   // The factor on the model's valve conductance (1: the model as told).
   Real ratio(const ObservedValveParams<Real>& p) const {
     return p.enabled && !(p.after_profile && in_profile_) ? ratio_ : Real(1);
+  }
+
+  // The factor on the reaching bandwidth's bound: the ratio where slow_bounded and below 1.
+  Real bandwidth_factor(const ObservedValveParams<Real>& p) const {
+    const Real r = ratio(p);
+    return p.slow_bounded && r < Real(1) ? r : Real(1);
   }
 
   // The model the gains are scheduled from: the told one with the observed valve.

@@ -85,4 +85,58 @@ TEST(ProductSmcObservedValve, OnlyAfterTheProfileAndOffByDefault) {
   EXPECT_FALSE(c::valid(bad));
 }
 
+TEST(ProductSmcObservedValve, ASlowerValveCountsOnlyBelowSlowRatioAndAfterSlowMinTravel) {
+  auto p = on(8.0f);
+  p.slow_ratio = 0.7f;
+  p.slow_min_travel_m = 0.005f;
+  c::ObservedValve<float> o;
+  o.reset();
+  // Half the valve: 0.5 * 0.1 m/s/unit * 0.1 = 5 mm/s; 0.2 s = 1 mm, short of 5 mm.
+  profile(o, p, 0.115f, 0.5f, 100);
+  EXPECT_FLOAT_EQ(o.ratio(p), 1.0f);
+  // 1.2 s = 6 mm: the slower valve counts, R = 0.5 (above the bound 0.5: kept).
+  p.slow_bound = 0.4f;
+  profile(o, p, 0.115f, 0.5f, 600);
+  EXPECT_NEAR(o.ratio(p), 0.5f, 0.02f);
+  const c::PneumaticAxisModel<float> told{};
+  EXPECT_NEAR(o.model(p, told).valve_conductance_m3_per_s_pa,
+              0.5f * told.valve_conductance_m3_per_s_pa,
+              0.02f * told.valve_conductance_m3_per_s_pa);
+  // Bounded below by slow_bound.
+  p.slow_bound = 0.6f;
+  profile(o, p, 0.115f, 0.5f, 600);
+  EXPECT_FLOAT_EQ(o.ratio(p), 0.6f);
+  // A ratio between slow_ratio and min_ratio is the valve as told.
+  profile(o, p, 0.115f, 0.8f, 600);
+  EXPECT_FLOAT_EQ(o.ratio(p), 1.0f);
+  // Off (slow_ratio 0, the default): the slower valve is the told one.
+  p.slow_ratio = 0.0f;
+  profile(o, p, 0.115f, 0.5f, 600);
+  EXPECT_FLOAT_EQ(o.ratio(p), 1.0f);
+  EXPECT_FLOAT_EQ(c::ObservedValveParams<float>{}.slow_ratio, 0.0f);
+}
+
+TEST(ProductSmcObservedValve, SlowBoundedLowersTheBandwidthByTheSlowRatioOnly) {
+  auto p = on(1.5f);
+  p.slow_ratio = 0.7f;
+  p.slow_min_travel_m = 0.001f;
+  c::ObservedValve<float> o;
+  o.reset();
+  profile(o, p, 0.115f, 0.5f, 600);
+  EXPECT_FLOAT_EQ(o.bandwidth_factor(p), 1.0f);  // slow_bounded off
+  p.slow_bounded = true;
+  EXPECT_NEAR(o.bandwidth_factor(p), 0.5f, 0.02f);
+  // A larger valve keeps the bound (bounded_reaching_gain() lowers it by the conductance).
+  profile(o, p, 0.115f, 2.0f, 600);
+  EXPECT_NEAR(o.ratio(p), 2.0f, 0.05f);
+  EXPECT_FLOAT_EQ(o.bandwidth_factor(p), 1.0f);
+  EXPECT_FALSE(c::ObservedValveParams<float>{}.slow_bounded);
+  c::ObservedValveParams<float> bad;
+  bad.slow_ratio = 1.5f;
+  EXPECT_FALSE(c::valid(bad));
+  bad = {};
+  bad.slow_bound = 0.0f;
+  EXPECT_FALSE(c::valid(bad));
+}
+
 }  // namespace
