@@ -60,6 +60,9 @@ const std::vector<AblationPart>& product_ablation_parts() {
       {"product_smc.demand_warp.enabled", "held demand clock"},
       {"product_smc.endgame.edge_cross", "count edge crossing"},
       {"product_smc.observed_valve.enabled", "observed valve"},
+      {"product_smc.lurch.first_counts", "first counts"},
+      {"product_smc.lurch.count_creep", "count-sized creep"},
+      {"product_smc.stuck_build.enabled", "stuck build"},
   };
   return parts;
 }
