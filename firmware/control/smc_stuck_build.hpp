@@ -6,7 +6,8 @@
 // whole band below the breakaway. On a high-friction axis with a small valve that took
 // 0.6 s (100 N/s from 25 N to the 61 N static friction of a dgpl25 on an M5 valve), and back
 // from a lurch past, the force swung through the whole static band, 0.9 s: the move ended
-// stuck (docs/commissioning.md, "Why the right friction gains little").
+// stuck (docs/commissioning.md, "2026-12-24: static identification beyond the presliding; what the
+// law does with the friction").
 //
 // The axis model's static friction (breakaway, axis_model.static_friction) tells how far
 // the force can be raised without freeing the piston. While the piston rests short of the
