@@ -16,19 +16,13 @@
 #include "firmware/control/smc_fine_pulse.hpp"
 #include "firmware/control/smc_hold_relief.hpp"
 #include "firmware/control/smc_schedule.hpp"
+#include "tests/firmware/control_test_plant.hpp"
 
 namespace {
 
 namespace c = servopneu::fw::control;
 using servopneu::fw::ControlInput;
-
-ControlInput<float> at_rest(float y_m, float y_d_m) {
-  ControlInput<float> in;
-  in.y_m = y_m;
-  in.y_d_m = y_d_m;
-  in.e_m = y_d_m - y_m;
-  return in;
-}
+using servopneu::test::reading;
 
 TEST(ProductSmcModel, Dsnu25MidStrokeMatchesTheTwinFigures) {
   // docs/control.md: about 55 rad/s with 1.2 kg at mid-stroke, about 6 m/s per unit command.
@@ -119,11 +113,11 @@ TEST(ProductSmc, HoldGivesTheClosedCentre) {
   // 0.4 counts short: on the count. The surface and the overlap compensation would still
   // ask for a (small) command; the hold gives exactly the closed centre.
   c::ProductSmc<float> law;
-  EXPECT_EQ(law.update(at_rest(0.1f, 0.100004f)), 0.0f);
+  EXPECT_EQ(law.update(reading(0.1f, 0.100004f)), 0.0f);
   EXPECT_TRUE(law.signals().holding);
   c::ProductSmc<float> no_endgame;
   no_endgame.params().endgame.enabled = false;
-  EXPECT_NE(no_endgame.update(at_rest(0.1f, 0.100004f)), 0.0f);
+  EXPECT_NE(no_endgame.update(reading(0.1f, 0.100004f)), 0.0f);
 }
 
 TEST(ProductSmc, HoldsOnlyOnTheCountsThatLeaveThePistonWithinOneCount) {
@@ -134,13 +128,13 @@ TEST(ProductSmc, HoldsOnlyOnTheCountsThatLeaveThePistonWithinOneCount) {
   const float count = 10e-6f;
   const float target = 0.1f;
   c::ProductSmc<float> below;
-  below.update(at_rest(target - count, target));
+  below.update(reading(target - count, target));
   EXPECT_TRUE(below.signals().holding);
   c::ProductSmc<float> law;
   law.params().fine.enabled = false;  // the continuous correction (the pulses: below)
-  law.update(at_rest(target, target));
+  law.update(reading(target, target));
   EXPECT_TRUE(law.signals().holding);
-  const float u = law.update(at_rest(target + count, target));
+  const float u = law.update(reading(target + count, target));
   EXPECT_FALSE(law.signals().holding);
   EXPECT_LT(u, 0.0f);
 }
@@ -151,15 +145,15 @@ TEST(ProductSmc, OverlapIsCompensatedForASmallError) {
   law.params().fine.enabled = false;
   // 0.8 mm short, at rest: beyond the overlap, towards the target (the surface alone asks
   // for a command inside it).
-  const float u = law.update(at_rest(0.1f, 0.1008f));
+  const float u = law.update(reading(0.1f, 0.1008f));
   EXPECT_GT(u, law.params().model.valve_overlap * 0.99f);
   c::ProductSmc<float> back;
   back.params().fine.enabled = false;
-  EXPECT_LT(back.update(at_rest(0.1f, 0.0992f)), -back.params().model.valve_overlap * 0.99f);
+  EXPECT_LT(back.update(reading(0.1f, 0.0992f)), -back.params().model.valve_overlap * 0.99f);
   c::ProductSmc<float> none;
   none.params().overlap_scale = 0.0f;
   none.params().endgame.enabled = false;
-  EXPECT_LT(std::fabs(none.update(at_rest(0.1f, 0.1008f))),
+  EXPECT_LT(std::fabs(none.update(reading(0.1f, 0.1008f))),
             none.params().model.valve_overlap);  // inside the overlap: no air flows
 }
 
@@ -168,7 +162,7 @@ TEST(ProductSmc, FeedForwardGivesTheDemandSpeedThroughTheValveGain) {
     c::ProductSmc<float> law;
     law.params().feedforward = ff;
     law.params().overlap_scale = 0.0f;
-    ControlInput<float> in = at_rest(0.1f, 0.1f);
+    ControlInput<float> in = reading(0.1f, 0.1f);
     in.y_d_dot_m_s = 0.1f;
     return law.update(in);
   };
@@ -185,7 +179,7 @@ TEST(ProductSmc, ReachingGainIsBoundedByTheAirSpringFrequency) {
     c::ProductSmc<float> law;
     law.params().model.moving_mass_kg = mass_kg;
     law.params().reaching_bandwidth_rad_s = bandwidth_rad_s;
-    ControlInput<float> in = at_rest(0.1f, 0.1f);
+    ControlInput<float> in = reading(0.1f, 0.1f);
     in.y_d_dot_m_s = 0.1f;
     law.update(in);
     return law.signals().u_smc;
@@ -214,7 +208,7 @@ TEST(ProductSmc, LawBankRunsItAndRefusesBadParameters) {
   ASSERT_TRUE(c::law_from_name("product_smc", k));
   EXPECT_EQ(k.kind, c::LawKind::product_smc);
   EXPECT_STREQ(c::law_name(c::LawKind::product_smc), "product_smc");
-  ControlInput<float> in = at_rest(0.1f, 0.105f);
+  ControlInput<float> in = reading(0.1f, 0.105f);
   c::ProductSmc<float> alone;
   EXPECT_EQ(bank.update(in), alone.update(in));
   bank.params().product_smc.model.moving_mass_kg = -1.0f;
@@ -367,7 +361,7 @@ TEST(ProductSmc, FinePulsesTakeTheLastCountsAtRestAfterTheProfile) {
   const float amplitude = law.params().fine.amplitude_start;
   std::vector<float> u;
   for (int i = 0; i < 20; ++i) {
-    u.push_back(law.update(at_rest(0.1f, 0.10005f)));
+    u.push_back(law.update(reading(0.1f, 0.10005f)));
     EXPECT_TRUE(law.signals().fine);
   }
   EXPECT_EQ(u[0], 0.0f);
@@ -377,15 +371,15 @@ TEST(ProductSmc, FinePulsesTakeTheLastCountsAtRestAfterTheProfile) {
   // On the count the hold wins; beyond near_band, or while the profile runs, the line acts.
   c::ProductSmc<float> held;
   held.params().fine = pair_params();
-  held.update(at_rest(0.1f, 0.1f));
+  held.update(reading(0.1f, 0.1f));
   EXPECT_FALSE(held.signals().fine);
   c::ProductSmc<float> far;
   far.params().fine = pair_params();
-  far.update(at_rest(0.1f, 0.105f));
+  far.update(reading(0.1f, 0.105f));
   EXPECT_FALSE(far.signals().fine);
   c::ProductSmc<float> running;
   running.params().fine = pair_params();
-  ControlInput<float> in = at_rest(0.1f, 0.10005f);
+  ControlInput<float> in = reading(0.1f, 0.10005f);
   in.y_d_dot_m_s = 0.01f;
   running.update(in);
   EXPECT_FALSE(running.signals().fine);
@@ -393,7 +387,7 @@ TEST(ProductSmc, FinePulsesTakeTheLastCountsAtRestAfterTheProfile) {
   c::ProductSmc<float> off;
   off.params().fine = pair_params();
   off.params().fine.enabled = false;
-  EXPECT_GT(off.update(at_rest(0.1f, 0.10005f)), 0.0f);
+  EXPECT_GT(off.update(reading(0.1f, 0.10005f)), 0.0f);
   EXPECT_FALSE(off.signals().fine);
 }
 
@@ -404,10 +398,10 @@ TEST(ProductSmc, FinePulsesActOnlyWithinTheirBand) {
   EXPECT_FALSE(p.fine.enabled);
   p.fine.enabled = true;
   c::ProductSmc<float> near(p);
-  near.update(at_rest(0.100005f, 0.1f));  // one count off, within the band
+  near.update(reading(0.100005f, 0.1f));  // one count off, within the band
   EXPECT_TRUE(near.signals().fine);
   c::ProductSmc<float> beyond(p);
-  beyond.update(at_rest(0.10003f, 0.1f));
+  beyond.update(reading(0.10003f, 0.1f));
   EXPECT_FALSE(beyond.signals().fine);
 }
 
@@ -461,8 +455,8 @@ TEST(ProductSmc, HoldReliefReversesTheCreepWhenTheHoldBegins) {
   for (const bool enabled : {true, false}) {
     c::ProductSmc<float> law;
     law.params().relief.enabled = enabled;
-    for (int i = 0; i < 100; ++i) EXPECT_GT(law.update(at_rest(0.1f, 0.10005f)), 0.0f);
-    const float first = law.update(at_rest(0.10005f, 0.10005f));
+    for (int i = 0; i < 100; ++i) EXPECT_GT(law.update(reading(0.1f, 0.10005f)), 0.0f);
+    const float first = law.update(reading(0.10005f, 0.10005f));
     EXPECT_TRUE(law.signals().holding);
     if (enabled) {
       EXPECT_LT(first, -law.params().model.valve_overlap);
@@ -471,7 +465,7 @@ TEST(ProductSmc, HoldReliefReversesTheCreepWhenTheHoldBegins) {
       EXPECT_EQ(first, 0.0f);
     }
     float last = first;
-    for (int i = 0; i < 500; ++i) last = law.update(at_rest(0.10005f, 0.10005f));
+    for (int i = 0; i < 500; ++i) last = law.update(reading(0.10005f, 0.10005f));
     EXPECT_EQ(last, 0.0f);
     EXPECT_FALSE(law.signals().relieving);
   }
@@ -484,7 +478,7 @@ float run_readings(c::ProductSmc<float>& law, float y0_m, float v_m_s, float y_d
                    float y_d_dot_m_s = 0.0f) {
   float u = 0.0f;
   for (int k = 0; k < ticks; ++k) {
-    ControlInput<float> in = at_rest(y0_m + v_m_s * 0.002f * static_cast<float>(k),
+    ControlInput<float> in = reading(y0_m + v_m_s * 0.002f * static_cast<float>(k),
                                      y_d_m + y_d_dot_m_s * 0.002f * static_cast<float>(k));
     in.y_d_dot_m_s = y_d_dot_m_s;
     u = law.update(in);
@@ -500,7 +494,7 @@ TEST(ProductSmc, HoldBrakeOpposesAPistonThatMovesInTheHold) {
     law.params().hold_brake_gain = gain;
     run_readings(law, 0.1f, 0.0f, 0.100004f, 20);
     ASSERT_TRUE(law.signals().holding);
-    const float u = law.update(at_rest(0.09999f, 0.100004f));
+    const float u = law.update(reading(0.09999f, 0.100004f));
     EXPECT_TRUE(law.signals().holding);
     if (gain == 0.0f)
       EXPECT_EQ(u, 0.0f);

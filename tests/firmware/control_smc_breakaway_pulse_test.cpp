@@ -6,11 +6,13 @@
 #include "firmware/control/smc_breakaway_pulse.hpp"
 #include "firmware/control/smc_endgame.hpp"
 #include "firmware/control/smc_speed_gain_learner.hpp"
+#include "tests/firmware/control_test_plant.hpp"
 
 namespace {
 
 namespace c = servopneu::fw::control;
 using servopneu::fw::ControlInput;
+using servopneu::test::reading;
 
 constexpr float kDt = 0.002f;
 constexpr float kRest = 0.002f;       // rest speed, m/s
@@ -116,14 +118,6 @@ TEST(ProductSmcBreakawayPulse, ProfileSpeedWatchesSlowProfilesNearTheTargetOnly)
   EXPECT_FALSE(c::breakaway_pulse_active(p, false, true, 0.01f, 2e-3f, near_band));   // far
   EXPECT_FALSE(
       c::breakaway_pulse_active(p, false, false, 0.01f, kError, near_band));  // no end-game
-}
-
-ControlInput<float> reading(float y_m, float y_d_m) {
-  ControlInput<float> in;
-  in.y_m = y_m;
-  in.y_d_m = y_d_m;
-  in.e_m = y_d_m - y_m;
-  return in;
 }
 
 TEST(ProductSmc, BreakawayPulseOwnsTheValveThroughTheHold) {

@@ -7,11 +7,13 @@
 #include "firmware/control/product_smc.hpp"
 #include "firmware/control/smc_crawl.hpp"
 #include "firmware/control/smc_creep_pause.hpp"
+#include "tests/firmware/control_test_plant.hpp"
 
 namespace {
 
 namespace c = servopneu::fw::control;
 using servopneu::fw::ControlInput;
+using servopneu::test::reading;
 
 constexpr float kDt = 0.002f;
 constexpr float kCount = 10e-6f;
@@ -59,15 +61,6 @@ TEST(ProductSmcCreepPause, NotWhenFastInactiveAcrossTheTargetOrOff) {
   pause.update(p, true, 20 * kCount, 0.0f, kCount, kDt);
   pause.update(p, true, 19 * kCount, 0.0f, kCount, kDt);
   EXPECT_FALSE(pause.pausing());
-}
-
-ControlInput<float> reading(float y_m, float y_d_m) {
-  ControlInput<float> in;
-  in.y_m = y_m;
-  in.y_d_m = y_d_m;
-  in.e_m = y_d_m - y_m;
-  in.dt_s = kDt;
-  return in;
 }
 
 TEST(ProductSmc, CreepPauseClosesTheValveAndFreezesTheCreep) {

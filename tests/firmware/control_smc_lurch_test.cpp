@@ -6,23 +6,16 @@
 
 #include "firmware/control/product_smc.hpp"
 #include "firmware/control/smc_lurch.hpp"
+#include "tests/firmware/control_test_plant.hpp"
 
 namespace {
 
 namespace c = servopneu::fw::control;
 using servopneu::fw::ControlInput;
+using servopneu::test::reading;
 
 constexpr float kDt = 0.002f;
 constexpr float kCount = 10e-6f;  // the 0.01 mm encoder
-
-ControlInput<float> reading(float y_m, float y_d_m) {
-  ControlInput<float> in;
-  in.y_m = y_m;
-  in.y_d_m = y_d_m;
-  in.e_m = y_d_m - y_m;
-  in.dt_s = kDt;
-  return in;
-}
 
 TEST(ProductSmcLurch, FirstCountsSpeedIsTheReadingsStepTowardsTheTargetOnly) {
   c::LurchFirstCountsParams<float> p;

@@ -142,4 +142,14 @@ bool all_finite(const std::array<Real, N>& a) {
   return true;
 }
 
+// A law's input for a position reading against the demand, the error as the unit forms
+// it (e = y_d - y) at the unit's 2 ms period; speed and acceleration of the demand at rest.
+inline fw::ControlInput<float> reading(float y_m, float y_d_m) {
+  fw::ControlInput<float> in;
+  in.y_m = y_m;
+  in.y_d_m = y_d_m;
+  in.e_m = y_d_m - y_m;
+  return in;
+}
+
 }  // namespace servopneu::test
