@@ -21,10 +21,12 @@ namespace servopneu::fw::control {
 
 template <typename Real = float>
 struct LurchFirstCountsParams {
-  // Off: on the full grids it passed more moves (91.1 -> 91.6 % without pressure sensors,
-  // 90.5 -> 90.9 % with them; moves above 0.5 mm 57 -> 51, 51 -> 49) but lost one of the
-  // quick grid's 48 (docs/product-law-log.md, "The end-game's lurches").
-  bool enabled = false;
+  // On since 2026-12-24 (docs/product-law-log.md, "The first counts on by default"): the
+  // full grids pass more moves (91.1 -> 91.6 % without pressure sensors, 90.5 -> 90.9 % with
+  // them; moves above 0.5 mm 57 -> 51, 51 -> 49), and so does a PLC's day offline (1473 ->
+  // 1492 of 1600). It loses one of the quick grid's 48, a limit cycle of 0.2-0.5 mm lurches
+  // across the target either way, which the law without it leaves only by chance.
+  bool enabled = true;
   // A step of the reading of at least this many counts in one tick, towards the target, fires
   // the breakaway pulse (at least 1.5: a single count's step is the creep's own).
   Real step_counts = Real(2);

@@ -116,10 +116,10 @@ TEST(ProductSmc, CountCreepAtFullStrengthAfterItsSlowTime) {
   EXPECT_NEAR(step[1] / step[0], 1.0f, 0.01f);
 }
 
-TEST(ProductSmcLurch, DefaultsValidAndOff) {
+TEST(ProductSmcLurch, DefaultsValidFirstCountsOnCountCreepOff) {
   const c::ProductSmcParams<float> p;
   EXPECT_TRUE(c::valid(p));
-  EXPECT_FALSE(p.lurch_first_counts.enabled);
+  EXPECT_TRUE(p.lurch_first_counts.enabled);
   EXPECT_FALSE(p.count_creep.enabled);
   c::ProductSmcParams<float> bad = p;
   bad.lurch_first_counts.step_counts = 1.0f;  // a single count is the creep's own step
