@@ -93,8 +93,7 @@ SteadyPressures<Real> steady_pressures(const control::PneumaticAxisModel<Real>& 
 
 template <typename Real>
 Real steady_force_n(const control::PneumaticAxisModel<Real>& m, const SteadyPressures<Real>& p) {
-  const auto areas = control::piston_areas(m);
-  return p.pa_pa * areas.a_m2 - p.pb_pa * areas.b_m2 - m.atmospheric_pa * (areas.a_m2 - areas.b_m2);
+  return control::pressure_force_n(m, p.pa_pa, p.pb_pa);
 }
 
 // The conductance at which the steady pressure forces of the two directions (speeds per

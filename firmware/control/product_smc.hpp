@@ -305,10 +305,13 @@ class ProductSmc {
                               ? p.endgame.breakaway_brake_gain * (x.v_m_s - crawl_m_s) * g.u_per_m_s
                               : Real(0));
     sig_.holding = endgame_.holding();
+    // The model's force rate per unit command, N/s (0 without a model), for the stuck build
+    // and the breakaway pulse.
+    const Real force_rate_n_s = g.u_per_n_s > Real(0) ? Real(1) / g.u_per_n_s : Real(0);
     stuck_build_.update(p.stuck_build, near_target_at_rest && !sig_.holding, p.model, e_reading_m,
-                        x.v_m_s, p.endgame.rest_speed_m_s, p.endgame.count_m,
-                        g.u_per_n_s > Real(0) ? Real(1) / g.u_per_n_s : Real(0), in.has_pressures,
-                        in.pa_pa, in.pb_pa, load_force_n(p.model, p.load, x.y_m), in.dt_s);
+                        x.v_m_s, p.endgame.rest_speed_m_s, p.endgame.count_m, force_rate_n_s,
+                        in.has_pressures, in.pa_pa, in.pb_pa, load_force_n(p.model, p.load, x.y_m),
+                        in.dt_s);
     sig_.creep += stuck_build_.command();
     learn_v_m_s_ = x.v_m_s;
     learn_y_m_ = x.y_m;
@@ -334,8 +337,7 @@ class ProductSmc {
         e_reading_m,
         first_counts_speed(p.lurch_first_counts, x.v_m_s, reading_step_m, e_before_m,
                            p.endgame.count_m, in.dt_s),
-        p.endgame.rest_speed_m_s, g.u_per_n_s > Real(0) ? Real(1) / g.u_per_n_s : Real(0),
-        p.model.friction_n, in.dt_s);
+        p.endgame.rest_speed_m_s, force_rate_n_s, p.model.friction_n, in.dt_s);
     sig_.breakaway_pulse = breakaway_pulse_.pulsing();
     const Real overlap = p.overlap_scale * p.model.valve_overlap;
     if (sig_.breakaway_pulse) {

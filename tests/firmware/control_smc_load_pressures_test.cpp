@@ -28,8 +28,7 @@ c::AxisLoad<float> grid_spring() {
 }
 
 float pressure_force_n(const c::PneumaticAxisModel<float>& m, c::ChamberPressures<float> p) {
-  const auto areas = c::piston_areas(m);
-  return p.a_pa * areas.a_m2 - p.b_pa * areas.b_m2 - m.atmospheric_pa * (areas.a_m2 - areas.b_m2);
+  return c::pressure_force_n(m, p.a_pa, p.b_pa);
 }
 
 TEST(ProductSmcLoadPressures, TheDeclaredLoadsForceIsTheSpringAndGravityOnTheModelMass) {
