@@ -356,15 +356,16 @@ class ProductSmc {
     if (sig_.holding) {
       const bool moving = std::fabs(x.v_m_s) > p.endgame.rest_speed_m_s;
       if (p.hold_brake_gain > Real(0) && moving) {
-        const Real u =
-            with_flow_gain(-p.hold_brake_gain * x.v_m_s * g.u_per_m_s, x.y_m, loop_headroom);
+        const Real u = with_flow_gain(-p.hold_brake_gain * x.v_m_s * g.u_per_m_s, x.y_m, x.v_m_s,
+                                      loop_headroom);
         return valve_command(dead_zone_compensate(u, overlap, p.overlap_band), p.u_max);
       }
       return hold_command(in.dt_s);
     }
 
     if (sig_.creep_pause) return track(Real(0), x.v_m_s, in.dt_s);
-    const Real u = with_flow_gain(sig_.u_ff + sig_.u_smc + sig_.creep, x.y_m, loop_headroom);
+    const Real u =
+        with_flow_gain(sig_.u_ff + sig_.u_smc + sig_.creep, x.y_m, x.v_m_s, loop_headroom);
     // The end-game's hunt near the target (creep, lurch, brake) is no ring of the loop: on
     // the high-friction axes it swings the command as widely, and their stiffness is what
     // frees them (smc_ring_guard.hpp).
@@ -392,7 +393,7 @@ class ProductSmc {
 
   // The command for the nominal axis, rescaled to the speed the valve gives in its
   // direction at the measured chamber pressures (smc_flow_gain.hpp; 1 without them).
-  Real with_flow_gain(Real u, Real y_m, Real loop_headroom) {
+  Real with_flow_gain(Real u, Real y_m, Real v_m_s, Real loop_headroom) {
     const bool measured = params_.flow_gain.enabled && pressures_.valid();
     if (measured) {
       sig_.flow_scale = flow_gain_scale(params_.flow_gain, params_.model, y_m, true,
@@ -405,7 +406,7 @@ class ProductSmc {
     const bool predicted = lp.enabled && load_declared(params_.load);
     const Real learned = predicted && !lp.learned_on_top
                              ? Real(1)
-                             : learner_.scale(params_.learned_gain, u, loop_headroom);
+                             : learner_.scale(params_.learned_gain, u, loop_headroom, v_m_s);
     const Real bound = params_.flow_gain.max_ratio;
     sig_.flow_scale = clamp(load_scale(y_m, u, loop_headroom) * learned, Real(1) / bound, bound);
     return u * sig_.flow_scale;

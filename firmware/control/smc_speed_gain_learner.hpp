@@ -35,13 +35,22 @@ struct SpeedGainLearnerParams {
   // bounded by the air-spring frequency (the light axes near their ends) a raised command
   // is loop gain that rings at w_n. 0: no bound (max_ratio only).
   Real upscale_bandwidth_factor = Real(0);
+  // A second gain, learned only from samples at least this fast, m/s, scales the command
+  // while the piston slides at least this fast; 0: one gain for every speed. Why: a piston
+  // that sticks and slips in a slow approach shows a fraction of the model's speed per
+  // command, and the gain learned from it scales the command up to its bound; that upscale
+  // builds the force that frees a stuck seal, but on a slipping piston it is loop gain, and
+  // near the cap end at 7 bar the speed loop rang with it at 40-90 Hz into the end (20 mm
+  // past on product.toml; docs/product-law-log.md, "The rings near the cap end").
+  Real free_speed_m_s = Real(0);
 };
 
 template <typename Real>
 constexpr bool valid(const SpeedGainLearnerParams<Real>& p) {
   return p.learn_time_s >= Real(0) && p.learn_time_s <= Real(10) && p.max_accel_m_s2 >= Real(0) &&
          p.max_accel_m_s2 <= Real(1e3) && p.min_command >= Real(0) && p.min_command <= Real(1) &&
-         p.upscale_bandwidth_factor >= Real(0) && p.upscale_bandwidth_factor <= Real(100);
+         p.upscale_bandwidth_factor >= Real(0) && p.upscale_bandwidth_factor <= Real(100) &&
+         p.free_speed_m_s >= Real(0) && p.free_speed_m_s <= Real(10);
 }
 
 template <typename Real = float, int LagTicks = 2>
@@ -52,6 +61,8 @@ class SpeedGainLearner {
   void reset() {
     rho_plus_ = Real(1);
     rho_minus_ = Real(1);
+    free_plus_ = Real(1);
+    free_minus_ = Real(1);
     for (Real& u : sent_) u = Real(0);
     head_ = 0;
   }
@@ -71,15 +82,25 @@ class SpeedGainLearner {
     if (!(std::fabs(a_m_s2) <= p.max_accel_m_s2) || !(v_m_s * u_eff > Real(0))) return;
     const Real sample = v_m_s / (kv_nominal_m_s * u_eff);
     if (!std::isfinite(sample)) return;
+    const Real bounded = clamp(sample, Real(1) / max_ratio, max_ratio);
     Real& rho = u_eff > Real(0) ? rho_plus_ : rho_minus_;
-    rho = lowpass_step(rho, clamp(sample, Real(1) / max_ratio, max_ratio), dt_s, p.learn_time_s);
+    rho = lowpass_step(rho, bounded, dt_s, p.learn_time_s);
+    if (std::fabs(v_m_s) >= p.free_speed_m_s) {
+      Real& free = u_eff > Real(0) ? free_plus_ : free_minus_;
+      free = lowpass_step(free, bounded, dt_s, p.learn_time_s);
+    }
   }
 
-  // The factor on a command u of the law (sign: its direction): 1/rho of that direction.
+  // The factor on a command u of the law (sign: its direction): 1/rho of that direction,
+  // the free-sliding gain's for a piston at v_m_s at least free_speed fast.
   // loop_headroom: reaching_bandwidth / (k_s w_n) this tick (upscale_bandwidth_factor).
-  Real scale(const SpeedGainLearnerParams<Real>& p, Real u, Real loop_headroom = Real(1e6)) const {
+  Real scale(const SpeedGainLearnerParams<Real>& p, Real u, Real loop_headroom = Real(1e6),
+             Real v_m_s = Real(0)) const {
     if (!p.enabled || u == Real(0)) return Real(1);
-    const Real r = Real(1) / (u > Real(0) ? rho_plus_ : rho_minus_);
+    const bool free = p.free_speed_m_s > Real(0) && std::fabs(v_m_s) >= p.free_speed_m_s;
+    const Real rho =
+        free ? (u > Real(0) ? free_plus_ : free_minus_) : (u > Real(0) ? rho_plus_ : rho_minus_);
+    const Real r = Real(1) / rho;
     if (p.upscale_bandwidth_factor > Real(0) && r > Real(1)) {
       const Real bound = p.upscale_bandwidth_factor * loop_headroom;
       if (r > bound) return bound > Real(1) ? bound : Real(1);
@@ -93,6 +114,8 @@ class SpeedGainLearner {
  private:
   Real rho_plus_ = 1;
   Real rho_minus_ = 1;
+  Real free_plus_ = 1;  // from the samples at least free_speed fast
+  Real free_minus_ = 1;
   Real sent_[LagTicks] = {};
   int head_ = 0;
 };

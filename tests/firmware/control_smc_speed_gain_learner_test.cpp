@@ -132,3 +132,64 @@ TEST(ProductSmcLearnedGain, TheLawScalesItsCommandByTheLearnedGainWithoutPressur
 }
 
 }  // namespace
+
+namespace {
+
+// A piston that sticks and slips shows a fraction of the model's speed per command: the gain
+// learned from it scales a stuck piston's command up, and with free_speed a piston sliding
+// that fast gets the gain of the fast samples alone (here none yet: nominal).
+TEST(ProductSmcLearnedGain, AFreeSlidingPistonGetsTheGainOfTheFastSamples) {
+  c::SpeedGainLearnerParams<float> p;
+  p.free_speed_m_s = 0.02f;
+  c::SpeedGainLearner<float> l;
+  l.reset();
+  // Creeping at 5 mm/s for a command that gives 0.17 m/s nominal: a tenth of the model's gain.
+  slide(l, p, 0.1f, 0.03f, 0.0f, 200);
+  EXPECT_NEAR(l.rho_plus(), 1.0f / kMaxRatio, 0.01f);           // bounded by max_ratio
+  EXPECT_NEAR(l.scale(p, 0.2f, 1e6f, 0.0f), kMaxRatio, 0.05f);  // at rest: upscaled
+  EXPECT_FLOAT_EQ(l.scale(p, 0.2f, 1e6f, 0.3f), 1.0f);          // sliding free: nominal
+  EXPECT_FLOAT_EQ(l.scale(p, -0.2f, 1e6f, -0.3f), 1.0f);
+  // Fast samples teach the free gain, at the speed it is used for.
+  slide(l, p, 0.1f, 0.5f, 0.0f, 200);
+  EXPECT_NEAR(l.scale(p, 0.2f, 1e6f, 0.3f), 2.0f, 0.05f);
+  // Off (0): one gain at every speed, the slow samples' included.
+  c::SpeedGainLearnerParams<float> off = p;
+  off.free_speed_m_s = 0.0f;
+  c::SpeedGainLearner<float> one;
+  one.reset();
+  slide(one, off, 0.1f, 0.03f, 0.0f, 200);
+  EXPECT_NEAR(one.scale(off, 0.2f, 1e6f, 0.3f), kMaxRatio, 0.05f);
+  EXPECT_TRUE(c::valid(p));
+  p.free_speed_m_s = -0.01f;
+  EXPECT_FALSE(c::valid(p));
+}
+
+// The law's scale on its command after a piston crept at 4 mm/s towards a target 50 mm away
+// for 0.4 s and then slid free at 0.1 m/s for 20 ms.
+float scale_after_creep_then_slide(float free_speed_m_s) {
+  c::ProductSmcParams<float> p;
+  p.learned_gain.free_speed_m_s = free_speed_m_s;
+  c::ProductSmc<float> law(p);
+  law.reset();
+  const float target = 0.1f;
+  float y = 0.05f;
+  for (int i = 0; i < 210; ++i) {
+    ControlInput<float> in;
+    in.dt_s = kDt;
+    in.y_d_m = target;
+    in.y_m = y;
+    in.e_m = target - y;
+    law.update(in);
+    y += kDt * (i < 200 ? 0.004f : 0.1f);
+  }
+  return law.signals().flow_scale;
+}
+
+TEST(ProductSmcLearnedGain, TheLawGivesAFreeSlidingPistonTheFastSamplesGain) {
+  const float one_gain = scale_after_creep_then_slide(0.0f);
+  const float free_gain = scale_after_creep_then_slide(0.02f);
+  EXPECT_GT(one_gain, 3.0f);  // the creep taught the upscale
+  EXPECT_LT(free_gain, 0.6f * one_gain);
+}
+
+}  // namespace
