@@ -356,7 +356,7 @@ class ProductSmc {
     if (sig_.holding) {
       const bool moving = std::fabs(x.v_m_s) > p.endgame.rest_speed_m_s;
       if (p.hold_brake_gain > Real(0) && moving) {
-        const Real u = with_flow_gain(-p.hold_brake_gain * x.v_m_s * g.u_per_m_s, x.y_m, x.v_m_s,
+        const Real u = with_flow_gain(-p.hold_brake_gain * x.v_m_s * g.u_per_m_s, x.y_m, Real(0),
                                       loop_headroom);
         return valve_command(dead_zone_compensate(u, overlap, p.overlap_band), p.u_max);
       }
@@ -364,8 +364,10 @@ class ProductSmc {
     }
 
     if (sig_.creep_pause) return track(Real(0), x.v_m_s, in.dt_s);
-    const Real u =
-        with_flow_gain(sig_.u_ff + sig_.u_smc + sig_.creep, x.y_m, x.v_m_s, loop_headroom);
+    // The end-game's creep and brakes keep the learned gain of every sample (a speed of 0):
+    // the free-sliding gain is the line's (learned_gain.free_speed).
+    const Real u = with_flow_gain(sig_.u_ff + sig_.u_smc + sig_.creep, x.y_m,
+                                  near_target_at_rest ? Real(0) : x.v_m_s, loop_headroom);
     // The end-game's hunt near the target (creep, lurch, brake) is no ring of the loop: on
     // the high-friction axes it swings the command as widely, and their stiffness is what
     // frees them (smc_ring_guard.hpp).

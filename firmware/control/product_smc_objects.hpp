@@ -349,8 +349,8 @@ inline constexpr dictionary::Row<ProductSmcParams<Real>> kProductSmcRows[] = {
                   stuck_build.min_error_m, "no fast build within this error of the target"),
     SERVOPNEU_ROW(ProductSmcParams<Real>, 440, "product_smc.learned_gain.free_speed",
                   "m/s, 0 = off", f32, 0, 10, learned_gain.free_speed_m_s,
-                  "a piston sliding this fast gets the speed gain learned at this speed or "
-                  "faster"),
+                  "outside the end-game, a piston sliding this fast gets the speed gain "
+                  "learned at this speed or faster"),
 };
 
 }  // namespace servopneu::fw::control

@@ -35,8 +35,9 @@ struct SpeedGainLearnerParams {
   // bounded by the air-spring frequency (the light axes near their ends) a raised command
   // is loop gain that rings at w_n. 0: no bound (max_ratio only).
   Real upscale_bandwidth_factor = Real(0);
-  // A second gain, learned only from samples at least this fast, m/s, scales the command
-  // while the piston slides at least this fast; 0: one gain for every speed. Why: a piston
+  // A second gain, learned only from samples at least this fast, m/s, scales the line's
+  // command while the piston slides at least this fast outside the end-game (product_smc.hpp);
+  // 0: one gain for every speed. Why: a piston
   // that sticks and slips in a slow approach shows a fraction of the model's speed per
   // command, and the gain learned from it scales the command up to its bound; that upscale
   // builds the force that frees a stuck seal, but on a slipping piston it is loop gain, and
