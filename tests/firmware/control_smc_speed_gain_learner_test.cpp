@@ -99,17 +99,16 @@ TEST(ProductSmcLearnedGain, IsBoundedByMaxRatioAndOffGivesOne) {
   EXPECT_FLOAT_EQ(l.scale(p, 0.3f), 1.0f);
 }
 
-// The law following a piston that slides at a constant 0.1 m/s towards a target 50 mm away
-// (a speed the nominal model does not predict from the law's command): without pressures
-// the scale on the command is the learned one, with pressures the pressures' one.
-float scale_while_sliding(bool enabled, bool has_pressures) {
-  c::ProductSmcParams<float> p;
-  p.learned_gain.enabled = enabled;
+// The law's scale on its command after a piston crept at 4 mm/s for creep_ticks and then
+// slid at 0.1 m/s for slide_ticks towards a target 50 mm away (speeds the nominal model does
+// not predict from the law's command).
+float law_flow_scale(const c::ProductSmcParams<float>& p, bool has_pressures, int creep_ticks,
+                     int slide_ticks) {
   c::ProductSmc<float> law(p);
   law.reset();
   const float target = 0.1f;
   float y = 0.05f;
-  for (int i = 0; i < 100; ++i) {
+  for (int i = 0; i < creep_ticks + slide_ticks; ++i) {
     ControlInput<float> in;
     in.dt_s = kDt;
     in.y_d_m = target;
@@ -119,9 +118,17 @@ float scale_while_sliding(bool enabled, bool has_pressures) {
     in.pa_pa = 3.0e5f;
     in.pb_pa = 3.0e5f;
     law.update(in);
-    y += kDt * 0.1f;
+    y += kDt * (i < creep_ticks ? 0.004f : 0.1f);
   }
   return law.signals().flow_scale;
+}
+
+// Sliding at 0.1 m/s: without pressures the scale on the command is the learned one, with
+// pressures the pressures' one.
+float scale_while_sliding(bool enabled, bool has_pressures) {
+  c::ProductSmcParams<float> p;
+  p.learned_gain.enabled = enabled;
+  return law_flow_scale(p, has_pressures, 0, 100);
 }
 
 TEST(ProductSmcLearnedGain, TheLawScalesItsCommandByTheLearnedGainWithoutPressures) {
@@ -164,25 +171,11 @@ TEST(ProductSmcLearnedGain, AFreeSlidingPistonGetsTheGainOfTheFastSamples) {
   EXPECT_FALSE(c::valid(p));
 }
 
-// The law's scale on its command after a piston crept at 4 mm/s towards a target 50 mm away
-// for 0.4 s and then slid free at 0.1 m/s for 20 ms.
+// Crept for 0.4 s, then slid free for 20 ms.
 float scale_after_creep_then_slide(float free_speed_m_s) {
   c::ProductSmcParams<float> p;
   p.learned_gain.free_speed_m_s = free_speed_m_s;
-  c::ProductSmc<float> law(p);
-  law.reset();
-  const float target = 0.1f;
-  float y = 0.05f;
-  for (int i = 0; i < 210; ++i) {
-    ControlInput<float> in;
-    in.dt_s = kDt;
-    in.y_d_m = target;
-    in.y_m = y;
-    in.e_m = target - y;
-    law.update(in);
-    y += kDt * (i < 200 ? 0.004f : 0.1f);
-  }
-  return law.signals().flow_scale;
+  return law_flow_scale(p, false, 200, 10);
 }
 
 TEST(ProductSmcLearnedGain, TheLawGivesAFreeSlidingPistonTheFastSamplesGain) {
