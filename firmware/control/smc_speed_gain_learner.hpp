@@ -36,13 +36,13 @@ struct SpeedGainLearnerParams {
   // is loop gain that rings at w_n. 0: no bound (max_ratio only).
   Real upscale_bandwidth_factor = Real(0);
   // A second gain, learned only from samples at least this fast, m/s, scales the line's
-  // command while the piston slides at least this fast outside the end-game (product_smc.hpp);
-  // 0: one gain for every speed. Why: a piston
-  // that sticks and slips in a slow approach shows a fraction of the model's speed per
-  // command, and the gain learned from it scales the command up to its bound; that upscale
-  // builds the force that frees a stuck seal, but on a slipping piston it is loop gain, and
-  // near the cap end at 7 bar the speed loop rang with it at 40-90 Hz into the end (20 mm
-  // past on product.toml; docs/product-law-log.md, "The rings near the cap end").
+  // command while the piston slides at least this fast outside the end-game
+  // (product_smc.hpp); 0: one gain for every speed. Why: a piston that sticks and slips in a
+  // slow approach shows a fraction of the model's speed per command, and the gain learned
+  // from it scales the command up to its bound; that upscale builds the force that frees a
+  // stuck seal, but on a slipping piston it is loop gain, and near the cap end at 7 bar the
+  // speed loop rang with it at 40-90 Hz into the end (20 mm past on product.toml;
+  // docs/product-law-log.md, "The rings near the cap end").
   Real free_speed_m_s = Real(0);
 };
 
@@ -86,7 +86,8 @@ class SpeedGainLearner {
     const Real bounded = clamp(sample, Real(1) / max_ratio, max_ratio);
     Real& rho = u_eff > Real(0) ? rho_plus_ : rho_minus_;
     rho = lowpass_step(rho, bounded, dt_s, p.learn_time_s);
-    if (std::fabs(v_m_s) >= p.free_speed_m_s) {
+    // Off (0), the free gain is never read: no second filter step on the 2 ms path.
+    if (p.free_speed_m_s > Real(0) && std::fabs(v_m_s) >= p.free_speed_m_s) {
       Real& free = u_eff > Real(0) ? free_plus_ : free_minus_;
       free = lowpass_step(free, bounded, dt_s, p.learn_time_s);
     }

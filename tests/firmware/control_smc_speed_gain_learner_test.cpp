@@ -138,10 +138,6 @@ TEST(ProductSmcLearnedGain, TheLawScalesItsCommandByTheLearnedGainWithoutPressur
   EXPECT_FLOAT_EQ(scale_while_sliding(true, true), scale_while_sliding(false, true));
 }
 
-}  // namespace
-
-namespace {
-
 // A piston that sticks and slips shows a fraction of the model's speed per command: the gain
 // learned from it scales a stuck piston's command up, and with free_speed a piston sliding
 // that fast gets the gain of the fast samples alone (here none yet: nominal).
