@@ -142,15 +142,15 @@ CommissioningResult oracle_result(const CommissioningResult& identified,
   CommissioningResult r = identified;
   if (r.status != fw::commissioning::CommissioningStatus::done) return r;
   auto& m = r.model;
-  if (fields & oracle_mass) m.moving_mass_kg = twin.axis.moving_mass_total_kg();
-  if (fields & oracle_overlap) m.valve_overlap = twin.axis.valve.proportional.overlap;
+  const auto twin_model = true_axis_model(twin);
+  if (fields & oracle_mass) m.moving_mass_kg = twin_model.moving_mass_kg;
+  if (fields & oracle_overlap) m.valve_overlap = twin_model.valve_overlap;
   if (fields & oracle_friction) {
-    m.friction_n = twin.axis.friction.coulomb_n;
-    m.static_friction_n = twin.axis.friction.static_n;
+    m.friction_n = twin_model.friction_n;
+    m.static_friction_n = twin_model.static_friction_n;
   }
   if (fields & oracle_conductance) {
-    m.valve_conductance_m3_per_s_pa =
-        twin.axis.valve.proportional.sonic_conductance_max_m3_per_s_pa;
+    m.valve_conductance_m3_per_s_pa = twin_model.valve_conductance_m3_per_s_pa;
   } else if (fields & oracle_velocity_gain) {
     // K_v is linear in the conductance (operating_point()): scale it to the twin's steady gain.
     const nlohmann::json& kv = identified_json["figures"]["velocity_gain_m_s"];

@@ -46,18 +46,6 @@ Model geometry_model(const plant::AxisParams& axis) {
   return m;
 }
 
-// The twin's true model: its own parameters where the data sheet has only nominal ones.
-Model true_model(const Scenario& scenario) {
-  const plant::AxisParams& a = scenario.axis;
-  Model m = geometry_model(a);
-  m.moving_mass_kg = a.moving_mass_total_kg();
-  m.valve_overlap = a.valve.proportional.overlap;
-  m.friction_n = a.friction.coulomb_n;
-  m.static_friction_n = a.friction.static_n;
-  m.polytropic_index = a.gas.model == plant::ThermoModel::isothermal ? 1.0 : a.gas.alpha;
-  return m;
-}
-
 // The twin with the unit's own sensor and valve drivers (the same calibration as the
 // closed loop), stepped period by period: what the routine meets, and what the host-side
 // truth measurements below drive with perfect knowledge of the state.
@@ -323,6 +311,17 @@ nlohmann::json figures_json(const Scenario& scenario, const CommissioningResult&
 
 }  // namespace
 
+Model true_axis_model(const Scenario& scenario) {
+  const plant::AxisParams& a = scenario.axis;
+  Model m = geometry_model(a);
+  m.moving_mass_kg = a.moving_mass_total_kg();
+  m.valve_overlap = a.valve.proportional.overlap;
+  m.friction_n = a.friction.coulomb_n;
+  m.static_friction_n = a.friction.static_n;
+  m.polytropic_index = a.gas.model == plant::ThermoModel::isothermal ? 1.0 : a.gas.alpha;
+  return m;
+}
+
 fw::commissioning::CommissioningConfig<IdentifyReal> commissioning_config(
     const Scenario& scenario) {
   fw::commissioning::CommissioningConfig<IdentifyReal> cfg;
@@ -350,7 +349,7 @@ const std::vector<std::string>& identify_columns() {
 
 nlohmann::json true_axis_values(const Scenario& scenario,
                                 const std::vector<double>& frequency_positions_m) {
-  const Model m = true_model(scenario);
+  const Model m = true_axis_model(scenario);
   const auto& friction = scenario.axis.friction;
   nlohmann::json j{{"moving_mass_kg", m.moving_mass_kg},
                    {"valve_overlap", m.valve_overlap},

@@ -45,6 +45,11 @@ struct IdentifyRepeat {
 IdentifyOutcome run_identify(const Scenario& scenario, TraceSink& trace,
                              const IdentifyRepeat& repeat = {});
 
+// The twin's true axis model: its own geometry, gas, valve, mass, overlap and friction
+// where the data sheet has only nominal ones (host side only: a judge's or a diagnostic's
+// figure, never what the unit is given).
+fw::control::PneumaticAxisModel<IdentifyReal> true_axis_model(const Scenario& scenario);
+
 // The twin's true values of what the routine identifies (host side only).
 nlohmann::json true_axis_values(const Scenario& scenario,
                                 const std::vector<double>& frequency_positions_m);

@@ -30,13 +30,6 @@ Real reachable_force_n(const PneumaticAxisModel<Real>& m, bool pushing) {
   return (m.supply_pa - m.atmospheric_pa) * (pushing ? areas.a_m2 : areas.b_m2);
 }
 
-// The force the pressures put on the rod, N (+ towards larger positions).
-template <typename Real>
-Real piston_force_n(const PneumaticAxisModel<Real>& m, Real pa_pa, Real pb_pa) {
-  const PistonAreas<Real> areas = piston_areas(m);
-  return (pa_pa - m.atmospheric_pa) * areas.a_m2 - (pb_pa - m.atmospheric_pa) * areas.b_m2;
-}
-
 template <typename Real = float>
 struct ForceLoopGains {
   Real bandwidth_rad_s = Real(40);

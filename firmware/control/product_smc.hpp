@@ -308,10 +308,14 @@ class ProductSmc {
     // The model's force rate per unit command, N/s (0 without a model), for the stuck build
     // and the breakaway pulse.
     const Real force_rate_n_s = g.u_per_n_s > Real(0) ? Real(1) / g.u_per_n_s : Real(0);
-    stuck_build_.update(p.stuck_build, near_target_at_rest && !sig_.holding, p.model, e_reading_m,
-                        x.v_m_s, p.endgame.rest_speed_m_s, p.endgame.count_m, force_rate_n_s,
-                        in.has_pressures, in.pa_pa, in.pb_pa, load_force_n(p.model, p.load, x.y_m),
-                        in.dt_s);
+    // The declared load only where the build reads it (a sine on the 2 ms path otherwise).
+    const bool build_active = near_target_at_rest && !sig_.holding;
+    const Real build_load_n = p.stuck_build.enabled && build_active && in.has_pressures
+                                  ? load_force_n(p.model, p.load, x.y_m)
+                                  : Real(0);
+    stuck_build_.update(p.stuck_build, build_active, p.model, e_reading_m, x.v_m_s,
+                        p.endgame.rest_speed_m_s, p.endgame.count_m, force_rate_n_s,
+                        in.has_pressures, in.pa_pa, in.pb_pa, build_load_n, in.dt_s);
     sig_.creep += stuck_build_.command();
     learn_v_m_s_ = x.v_m_s;
     learn_y_m_ = x.y_m;

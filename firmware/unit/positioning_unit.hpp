@@ -211,9 +211,10 @@ class PositioningUnit {
     s_.has_pressures = t.reading.has_pressures;
     s_.pa_meas_pa = t.reading.pa_pa;
     s_.pb_meas_pa = t.reading.pb_pa;
-    s_.force_n = t.reading.has_pressures ? control::piston_force_n(params_.axis_model.model,
-                                                                   t.reading.pa_pa, t.reading.pb_pa)
-                                         : Real(0);
+    s_.force_n =
+        t.reading.has_pressures
+            ? control::pressure_force_n(params_.axis_model.model, t.reading.pa_pa, t.reading.pb_pa)
+            : Real(0);
     // Homing moved the frame by home_shift_nm_ (the sensor's own reading is unchanged).
     if (t.reading.position_valid)
       s_.x_meas_m = t.reading.position_m + static_cast<Real>(home_shift_nm_) * Real(1e-9);
