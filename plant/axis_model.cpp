@@ -114,13 +114,13 @@ void AxisModel::reset_at_rest(double x_m) {
   const double supply = params_.gas.supply_pressure_pa;
   const double mean = params_.gas.rest_mean_pressure_pa > 0.0 ? params_.gas.rest_mean_pressure_pa
                                                               : 0.5 * (supply + atm);
-  // The chambers carry the load at rest with friction unloaded (z = 0):
+  // The chambers carry the load at rest with friction unloaded (z = 0) wherever they can:
   // p_a*A_a - p_b*A_b - p_atm*(A_a - A_b) = -(gravity + spring + F_ext), (p_a + p_b)/2 = mean.
   const double needed_n = -dynamics_.load().total_n(state_.time_s, x, 0.0);
   double pb = (2.0 * mean * aa - needed_n - atm * (aa - ab)) / (aa + ab);
   double pa = 2.0 * mean - pb;
   // A load the mean level cannot hold: keep the weaker chamber at its limit and move the other
-  // (a load beyond the supply is not balanced; the piston then settles on a stop).
+  // (a load beyond the supply's force is not balanced by the chambers: see the seal below).
   if (pb < atm) {
     pb = atm;
     pa = (needed_n + pb * ab + atm * (aa - ab)) / aa;
@@ -128,6 +128,7 @@ void AxisModel::reset_at_rest(double x_m) {
     pa = atm;
     pb = (pa * aa - atm * (aa - ab) - needed_n) / ab;
   }
+  const bool balanced = pa >= atm && pa <= supply && pb >= atm && pb <= supply;
   pa = std::clamp(pa, atm, supply);
   pb = std::clamp(pb, atm, supply);
 
@@ -136,6 +137,17 @@ void AxisModel::reset_at_rest(double x_m) {
   rest.x_m = x;
   rest.pa_pa = pa;
   rest.pb_pa = pb;
+  // A load the clamped chambers leave unbalanced, within the static friction, rests on the
+  // seal: the LuGre bristles deflected so that sigma_0 z carries it (dz/dt = 0 at v = 0), as
+  // they are on a piston that came to rest there. With z = 0 the remainder would hit the
+  // unloaded bristles as a step at t = 0 and throw the piston off a rest it could keep.
+  // (Only there: a balanced rest keeps z = 0 exactly.)
+  const FrictionParams& f = params_.friction;
+  const double unbalanced_n =
+      dynamics_.pneumatic_force_n(pa, pb) + dynamics_.load().total_n(state_.time_s, x, 0.0);
+  if (!balanced && f.model == FrictionModel::lugre && f.bristle_stiffness_n_per_m > 0.0 &&
+      x > 0.0 && x < stroke && std::fabs(unbalanced_n) <= f.static_n)
+    rest.bristle_z_m = unbalanced_n / f.bristle_stiffness_n_per_m;
   set_state(rest);
   command_ = ActuatorCommand{};
 }

@@ -50,7 +50,10 @@ class AxisModel {
   explicit AxisModel(const AxisParams& params);
 
   // Piston at rest at x_m, valve centred, chamber pressures in static balance with the
-  // load (gravity, spring) at that position.
+  // load (gravity, spring) at that position. A load beyond the supply's force leaves the
+  // chambers at their limits and the remainder on the seal (LuGre: the bristles deflected
+  // to carry it) if the static friction holds it; beyond that there is no rest and the
+  // piston moves.
   void reset_at_rest(double x_m);
   // Set an arbitrary state (tests); masses are derived from pressures and volumes.
   void set_state(const AxisState& state);

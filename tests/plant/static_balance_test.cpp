@@ -51,6 +51,35 @@ TEST(StaticBalance, ResetAtRestHoldsAHeavyVerticalLoad) {
   EXPECT_LT(std::abs(model.state().v_m_s), 1e-6);
 }
 
+// A load a little beyond what the supply gives: the chambers at their limits, the seal
+// carries the remainder below its static friction, as it does on a piston that came to
+// rest there; beyond the static friction there is no rest and the piston sinks.
+double payload_beyond_supply_kg(double beyond_n) {
+  AxisParams p = vertical(0.0);
+  const AxisModel bare(p);
+  const double up_n = (p.gas.supply_pressure_pa - p.gas.atmospheric_pressure_pa) * bare.area_a_m2();
+  return (up_n + beyond_n) / kGravityMPerS2 - p.moving_mass_total_kg();
+}
+
+TEST(StaticBalance, ResetAtRestLetsTheSealCarryWhatTheSupplyCannot) {
+  const AxisParams bare = vertical(0.0);
+  AxisModel model(vertical(payload_beyond_supply_kg(0.9 * bare.friction.static_n)));
+  model.reset_at_rest(0.12);
+  EXPECT_DOUBLE_EQ(model.state().pa_pa, model.params().gas.supply_pressure_pa);
+  EXPECT_DOUBLE_EQ(model.state().pb_pa, model.params().gas.atmospheric_pressure_pa);
+  test::run_open_loop(model, 1.0, [](double) { return 5.0; });
+  EXPECT_NEAR(model.state().x_m, 0.12, 1e-6);
+  EXPECT_LT(std::abs(model.state().v_m_s), 1e-5);
+}
+
+TEST(StaticBalance, ResetAtRestCannotHoldALoadBeyondSupplyAndStaticFriction) {
+  const AxisParams bare = vertical(0.0);
+  AxisModel model(vertical(payload_beyond_supply_kg(1.5 * bare.friction.static_n)));
+  model.reset_at_rest(0.12);
+  test::run_open_loop(model, 0.5, [](double) { return 5.0; });
+  EXPECT_LT(model.state().x_m, 0.12 - 1e-3);  // it sank
+}
+
 TEST(StaticBalance, ResetAtRestBalancesSpringAndPreload) {
   AxisParams p = test::preset("dsnu25");
   p.load.spring_n_per_m = 1000.0;
