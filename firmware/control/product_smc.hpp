@@ -43,6 +43,7 @@
 #include "firmware/control/smc_fine_pulse.hpp"
 #include "firmware/control/smc_flow_gain.hpp"
 #include "firmware/control/smc_hold_relief.hpp"
+#include "firmware/control/smc_hold_trim.hpp"
 #include "firmware/control/smc_load_pressures.hpp"
 #include "firmware/control/smc_lurch.hpp"
 #include "firmware/control/smc_observed_valve.hpp"
@@ -62,6 +63,8 @@ struct ProductSmcParams {
   BrakingParams<Real> braking{};
   FinePulseParams<Real> fine{};
   HoldReliefParams<Real> relief{};
+  // In the hold, a small force rate back onto the target's count (smc_hold_trim.hpp).
+  HoldTrimParams<Real> hold_trim{};
   AimParams<Real> aim{};
   FlowGainParams<Real> flow_gain{};
   // Without pressure sensors: the same per-direction scale learned from v/u while sliding.
@@ -144,7 +147,7 @@ constexpr bool valid(const ProductSmcParams<Real>& p) {
          p.reaching_bandwidth_conductance < Real(1) && p.overrun_brake_gain >= Real(0) &&
          p.overrun_brake_gain < Real(1e3) && p.hold_brake_gain >= Real(0) &&
          p.hold_brake_gain < Real(1e3) && valid(p.demand_warp) && valid(p.lurch_first_counts) &&
-         valid(p.count_creep) && valid(p.stuck_build);
+         valid(p.count_creep) && valid(p.stuck_build) && valid(p.hold_trim);
 }
 
 template <typename Real = float>
@@ -181,6 +184,7 @@ class ProductSmc {
     fine_.reset();
     fine_engaged_ = false;
     relief_.reset();
+    hold_trim_.reset();
     aim_.reset();
     pressures_.reset();
     learner_.reset();
@@ -364,7 +368,7 @@ class ProductSmc {
                                       loop_headroom);
         return valve_command(dead_zone_compensate(u, overlap, p.overlap_band), p.u_max);
       }
-      return hold_command(in.dt_s);
+      return hold_command(in.dt_s, e_reading_m / p.endgame.count_m, !moving, g.u_per_n_s);
     }
 
     if (sig_.creep_pause) return track(Real(0), x.v_m_s, in.dt_s);
@@ -381,14 +385,24 @@ class ProductSmc {
   }
 
   // The hold: the valve at its closed centre, after the relief has taken back the force
-  // built up at rest (smc_hold_relief.hpp).
-  Real hold_command(Real dt_s) {
-    if (!was_holding_) relief_.start(params_.relief);
+  // built up at rest (smc_hold_relief.hpp), but for the trim's force rate while the reading
+  // is off the target's count (smc_hold_trim.hpp). e_counts: the reading's error in counts;
+  // at_rest from the speed estimate; u_per_n_s: the command per force rate at the piston
+  // (1/K_q).
+  Real hold_command(Real dt_s, Real e_counts, bool at_rest, Real u_per_n_s) {
+    if (!was_holding_) {
+      relief_.start(params_.relief);
+      hold_trim_.reset();
+    }
     was_holding_ = true;
     const Real r = relief_.command(params_.relief, dt_s);
     sig_.relieving = r != Real(0);
-    if (!sig_.relieving) return Real(0);
-    return beyond_overlap(r, params_.model.valve_overlap);
+    if (sig_.relieving) return beyond_overlap(r, params_.model.valve_overlap);
+    const Real trim_n_s =
+        hold_trim_.rate_n_s(params_.hold_trim, e_counts, params_.endgame.hold_enter_counts,
+                            params_.endgame.hold_exit_counts, at_rest, dt_s);
+    if (trim_n_s == Real(0)) return Real(0);
+    return beyond_overlap(trim_n_s * u_per_n_s, params_.model.valve_overlap);
   }
 
   // A command beyond the spool's overlap (a pulse, the relief) with the overlap added in its
@@ -458,6 +472,7 @@ class ProductSmc {
   Endgame<Real> endgame_{};
   FinePulse<Real> fine_{};
   HoldRelief<Real> relief_{};
+  HoldTrim<Real> hold_trim_{};
   AimPast<Real> aim_{};
   FlowGainPressures<Real> pressures_{};
   SpeedGainLearner<Real> learner_{};

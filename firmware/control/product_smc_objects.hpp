@@ -351,6 +351,14 @@ inline constexpr dictionary::Row<ProductSmcParams<Real>> kProductSmcRows[] = {
                   "m/s, 0 = off", f32, 0, 10, learned_gain.free_speed_m_s,
                   "outside the end-game, a piston sliding this fast gets the speed gain "
                   "learned at this speed or faster"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 442, "product_smc.hold_trim.enabled", "0/1", i32, 0, 1,
+                  hold_trim.enabled,
+                  "in the hold, a force rate back onto the target's count while the reading is "
+                  "off it"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 444, "product_smc.hold_trim.force_rate", "N/s", f32, 0,
+                  1e3, hold_trim.force_rate_n_s, "the hold trim's force rate towards the target"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 446, "product_smc.hold_trim.max_force", "N", f32, 0, 1e3,
+                  hold_trim.max_force_n, "force the hold trim builds at most per excursion"),
 };
 
 }  // namespace servopneu::fw::control
