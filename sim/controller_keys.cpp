@@ -117,11 +117,11 @@ void add_controller_keys(std::vector<KeySpec>& keys) {
   keys.push_back(scaled_key(
       "controller.following_error_timeout_ms", "ms", "following error timeout (0x6066)", 0, 65535,
       1e-3, [](Scenario& s) -> double& { return s.controller.following_error_timeout_s; }));
-  keys.push_back(bool_key(
-      "controller.commission",
-      "the virtual PLC first runs the unit's commissioning (mode -1), then the set-points "
-      "(their times counted from its end) with the identified axis model",
-      [](Scenario& s) -> bool& { return s.controller.commission; }));
+  keys.push_back(
+      bool_key("controller.commission",
+               "the virtual PLC first runs the unit's commissioning (mode -1), then the set-points "
+               "(their times counted from its end) with the identified axis model",
+               [](Scenario& s) -> bool& { return s.controller.commission; }));
   for (const auto& row : fw::unit::kParameterTable<float>)
     if (!spelled_elsewhere(row.name)) keys.push_back(parameter_key(row));
 

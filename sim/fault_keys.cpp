@@ -48,9 +48,10 @@ void add_fault_keys(std::vector<KeySpec>& keys) {
   keys.push_back(bool_key("faults.tubing_swapped",
                           "the tubes on valve ports 2 and 4 are swapped (chambers A and B)",
                           [](Scenario& s) -> bool& { return s.axis.wiring.tubing_swapped; }));
-  keys.push_back(bool_key("faults.valve_disconnected",
-                          "the valve's cable is off: no command reaches it, its spool stays centred",
-                          [](Scenario& s) -> bool& { return s.axis.wiring.valve_disconnected; }));
+  keys.push_back(
+      bool_key("faults.valve_disconnected",
+               "the valve's cable is off: no command reaches it, its spool stays centred",
+               [](Scenario& s) -> bool& { return s.axis.wiring.valve_disconnected; }));
   keys.push_back(bool_key("faults.sensor_reversed",
                           "the position sensor counts the wrong way (A/B lines swapped)",
                           [](Scenario& s) -> bool& { return s.axis.wiring.sensor_reversed; }));

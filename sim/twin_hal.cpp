@@ -64,7 +64,8 @@ void TwinHal::observe(const plant::AxisModel& axis) {
   if (sensor_reversed_) {
     // Counting the wrong way (A/B swapped, transducer mounted reversed): the reading moves
     // opposite to the piston from where the sensor was powered up.
-    if (samples.data() != noisy_samples_.data()) noisy_samples_.assign(samples.begin(), samples.end());
+    if (samples.data() != noisy_samples_.data())
+      noisy_samples_.assign(samples.begin(), samples.end());
     for (auto& sample : noisy_samples_) sample.x_m = 2 * power_up_x_m_ - sample.x_m;
     samples = noisy_samples_;
   }

@@ -1,8 +1,8 @@
 #pragma once
 // What every control law sees each 2 ms tick, and the common shape of a law.
 // Sign convention (thesis eq. 3.15, docs/control.md): e = y_d - y; positive u fills
-// chamber A (cap side) and pushes the piston towards +x. u is the normalized valve command in [-1, 1]
-// (0 = closed centre, +-1 = spool fully open, i.e. 10 V / 0 V at the valve).
+// chamber A (cap side) and pushes the piston towards +x. u is the normalized valve command in [-1,
+// 1] (0 = closed centre, +-1 = spool fully open, i.e. 10 V / 0 V at the valve).
 #include <concepts>
 #include <cstdint>
 

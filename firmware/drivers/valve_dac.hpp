@@ -2,8 +2,8 @@
 // Normalized valve command u in [-1, 1] <-> 16-bit DAC code of the proportional valve
 // (AD420 class, 0-10 V): volts = code / 65535 * 10, closed centre at 5 V
 // (docs/twin.md, proportional valve: u_n = (u_V - 5) / 5). Calibration per valve: the
-// voltage at which the spool actually closes (null offset) and a gain on the span; the command is clamped
-// to [-1, 1] first and the code to the DAC range after the offset.
+// voltage at which the spool actually closes (null offset) and a gain on the span; the command is
+// clamped to [-1, 1] first and the code to the DAC range after the offset.
 #include <cmath>
 #include <cstdint>
 

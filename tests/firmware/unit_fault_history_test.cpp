@@ -37,7 +37,8 @@ std::uint32_t u32(const std::uint16_t* r) {
 // Reads the whole block as a PLC would, in one request.
 template <typename Bench>
 History read_history(Bench& b) {
-  constexpr std::uint16_t kCount = kFaultEntriesOffset + FaultHistory::kCapacity * kFaultEntryRegisters;
+  constexpr std::uint16_t kCount =
+      kFaultEntriesOffset + FaultHistory::kCapacity * kFaultEntryRegisters;
   std::uint16_t r[kCount] = {};
   EXPECT_EQ(servopneu::fw::unit::read_input(b.unit, kBase, kCount, r), ModbusException::none);
   History h;

@@ -18,8 +18,8 @@ namespace {
 
 namespace dict = servopneu::fw::dictionary;
 namespace unit = servopneu::fw::unit;
-using unit::ModbusException;
 using servopneu::test::UnitBench;
+using unit::ModbusException;
 
 std::vector<dict::ObjectInfo> input_objects() {
   std::vector<dict::ObjectInfo> out;
@@ -74,7 +74,8 @@ TEST(UnitObjects, TheInterfaceAddressesKeepTheirObjects) {
   // Holding 0-16 and input 0-13 / 100-117 are the PLC interface's and never move.
   const auto plc = plc_objects();
   ASSERT_EQ(plc.front().address, 0);
-  EXPECT_EQ(plc.back().address + dict::register_count(plc.back().type), unit::regs::kHoldingPlcCount);
+  EXPECT_EQ(plc.back().address + dict::register_count(plc.back().type),
+            unit::regs::kHoldingPlcCount);
   EXPECT_EQ(unit::detail::used_end<float>(dict::input::kPlcStatus), 14u);
   EXPECT_EQ(unit::detail::used_end<float>(dict::input::kHealth), 118u);
 }
@@ -125,7 +126,8 @@ TEST(UnitObjects, ReadsBeyondABlocksObjectsAreRefused) {
   for (const dict::AddressBlock* block : unit::detail::kServedInputBlocks) {
     const auto end = static_cast<std::uint16_t>(unit::detail::used_end<float>(*block));
     const auto size = static_cast<std::uint16_t>(end - block->first);
-    EXPECT_EQ(unit::read_input(b.unit, block->first, size, r), ModbusException::none) << block->name;
+    EXPECT_EQ(unit::read_input(b.unit, block->first, size, r), ModbusException::none)
+        << block->name;
     EXPECT_EQ(unit::read_input(b.unit, block->first, static_cast<std::uint16_t>(size + 1), r),
               ModbusException::illegal_data_address)
         << block->name;
@@ -144,9 +146,9 @@ TEST(UnitObjects, PlcObjectsDefaultAndRangeAsDescribed) {
     ASSERT_EQ(unit::read_holding(b.unit, o.address, n, r), ModbusException::none) << o.name;
     EXPECT_EQ(unit::detail::get_object(o.type, r), o.default_value) << o.name;
     // One beyond the range, where the type can carry it, is refused and changes nothing.
-    const double type_max = n == 1 ? (o.type == dict::ObjectType::i16 ? 32767.0 : 65535.0)
-                                   : (o.type == dict::ObjectType::i32 ? 2147483647.0
-                                                                      : 4294967295.0);
+    const double type_max = n == 1
+                                ? (o.type == dict::ObjectType::i16 ? 32767.0 : 65535.0)
+                                : (o.type == dict::ObjectType::i32 ? 2147483647.0 : 4294967295.0);
     if (o.max < type_max) {
       unit::detail::put_object(o.type, o.max + 1, r);
       EXPECT_EQ(unit::write_holding(b.unit, o.address, n, r), ModbusException::illegal_data_value)
@@ -175,7 +177,8 @@ bool owned(const std::string& line) {
   std::string space;
   unsigned address = 0;
   in >> space >> address;
-  return space == "input" || (space == "holding" && dict::contains(dict::holding::kPlcObjects, address));
+  return space == "input" ||
+         (space == "holding" && dict::contains(dict::holding::kPlcObjects, address));
 }
 
 TEST(UnitObjects, AddressesMatchTheGoldenList) {

@@ -1,10 +1,10 @@
 #pragma once
 // The PLC's side of CiA 402 (IEC 61800-7-201): what a master writes to drive the unit.
-// "Enable", "move to X", "halt", "quick stop", "fault reset" and "start a routine" (commissioning, homing, records) become the
-// controlword sequence and the set-point handshake (controlword bit 4 up, statusword bit 12
-// answers, bit 4 down), stepped once per tick on the statusword the unit reported. Used by the
-// scenarios' virtual PLC (sim/virtual_plc.cpp) and the operating window's unit link
-// (io/web/unit_link.cpp); docs/plc.md describes the same sequences for a PLC program.
+// "Enable", "move to X", "halt", "quick stop", "fault reset" and "start a routine" (commissioning,
+// homing, records) become the controlword sequence and the set-point handshake (controlword bit 4
+// up, statusword bit 12 answers, bit 4 down), stepped once per tick on the statusword the unit
+// reported. Used by the scenarios' virtual PLC (sim/virtual_plc.cpp) and the operating window's
+// unit link (io/web/unit_link.cpp); docs/plc.md describes the same sequences for a PLC program.
 // Dependency-free, no heap: a PLC-side helper that any host can carry.
 #include <cstdint>
 
