@@ -45,11 +45,21 @@ class ProductTargets(unittest.TestCase):
         for sensor in SENSORS:
             rows = self.rows(sensor)
             self.assertEqual(len(rows), 48)
-            # The sensor really is the one asked for: the absolute transducer's and the
-            # fine encoder's final errors are not multiples of the 0.01 mm count.
-            if sensor != "incremental":
+            # The sensor really is the one asked for. The fine encoder: errors below the
+            # 0.01 mm count that read as counts. The absolute transducer (its moves may all
+            # end within a count of 1 um): every count is within a count of the error, and
+            # some moves end a count or more off.
+            if sensor == "fine_incremental":
                 self.assertTrue(any(abs(float(r["final_error_counts"])) > 1.5 for r in rows
                                     if abs(float(r["final_error_mm"])) < 0.01), sensor)
+            if sensor == "absolute_ssi":
+                count_mm = 0.001
+                for r in rows:
+                    error_mm = float(r["final_error_mm"])
+                    counts = float(r["final_error_counts"])
+                    self.assertLessEqual(abs(error_mm - counts * count_mm), count_mm * (1 + 1e-6),
+                                         r)
+                self.assertTrue(any(abs(float(r["final_error_counts"])) >= 1 for r in rows))
         self.assertIn("| end within one count (0.01 mm encoder) | >= 99 % |", self.result.stdout)
         with open(os.path.join(self.out, "targets.md")) as f:
             self.assertEqual(f.read(), self.result.stdout)
