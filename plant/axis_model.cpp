@@ -143,8 +143,7 @@ void AxisModel::reset_at_rest(double x_m) {
   // unloaded bristles as a step at t = 0 and throw the piston off a rest it could keep.
   // (Only there: a balanced rest keeps z = 0 exactly.)
   const FrictionParams& f = params_.friction;
-  const double unbalanced_n =
-      dynamics_.pneumatic_force_n(pa, pb) + dynamics_.load().total_n(state_.time_s, x, 0.0);
+  const double unbalanced_n = dynamics_.pneumatic_force_n(pa, pb) - needed_n;
   if (!balanced && f.model == FrictionModel::lugre && f.bristle_stiffness_n_per_m > 0.0 &&
       x > 0.0 && x < stroke && std::fabs(unbalanced_n) <= f.static_n)
     rest.bristle_z_m = unbalanced_n / f.bristle_stiffness_n_per_m;

@@ -18,15 +18,23 @@ import pathlib
 import subprocess
 import sys
 import tempfile
+import tomllib
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
-BASE = ROOT / "scenarios/robustness/base/product_move.toml"
-GRIDS = ("product_incremental", "product_long_incremental")
+GRID_DIR = ROOT / "scenarios/robustness"
+# Each sweep's output directory and the grid file it swept (scripts/product_targets.py).
+GRIDS = {"product_incremental": "product.toml", "product_long_incremental": "product_long.toml"}
 SPENT_PA = 0.2e5
 QUOTED = ("axis.preset", "sensor.kind")
 
 
-def point_keys(row, columns):
+def grid_base(grid_file):
+    # The base scenario the grid file names, relative to the grid file.
+    with open(GRID_DIR / grid_file, "rb") as f:
+        return GRID_DIR / tomllib.load(f)["sweep"]["base"]
+
+
+def point_keys(columns):
     # The grid's keys are the columns before the metrics; step_mm is folded into demand.to_mm.
     keys = columns[1:columns.index("final_error_mm")]
     return [k for k in keys if k != "step_mm"]
@@ -42,8 +50,8 @@ def last_row(trace_path):
     return dict(zip(header, last))
 
 
-def rerun(servopneu, row, keys, out_dir):
-    args = [servopneu, "run", str(BASE), "--out", str(out_dir), "--set", "controller.law=product_smc"]
+def rerun(servopneu, base, row, keys, out_dir):
+    args = [servopneu, "run", str(base), "--out", str(out_dir), "--set", "controller.law=product_smc"]
     for k in keys:
         value = f'"{row[k]}"' if k in QUOTED else row[k]
         args += ["--set", f"{k}={value}"]
@@ -63,7 +71,8 @@ def main():
     misses = spent = 0
     with tempfile.TemporaryDirectory() as tmp:
         out_dir = pathlib.Path(tmp) / "run"
-        for grid in GRIDS:
+        for grid, grid_file in GRIDS.items():
+            base = grid_base(grid_file)
             runs = a.targets_dir / grid / "sweep" / "runs.csv"
             if not runs.exists():
                 sys.exit(f"force_spent_misses.py: {runs} not found (run scripts/product_targets.py first)")
@@ -71,13 +80,13 @@ def main():
                 reader = csv.DictReader(f)
                 rows = list(reader)
                 columns = reader.fieldnames
-            keys = point_keys(rows[0], columns)
+            keys = point_keys(columns)
             for row in rows:
                 if row["pass"] == "true" or row["feasible"] != "true":
                     continue
                 if abs(float(row["final_error_counts"])) <= a.counts or float(row["overshoot_mm"]) > 0.5:
                     continue
-                end, atmosphere_pa = rerun(a.servopneu, row, keys, out_dir)
+                end, atmosphere_pa = rerun(a.servopneu, base, row, keys, out_dir)
                 supply_pa = float(row["supply.pressure_bar_gauge"]) * 1e5 + atmosphere_pa
                 towards_plus = float(row["demand.to_mm"]) * 1e-3 > float(end["x_m"])
                 pa, pb = float(end["pa_pa"]), float(end["pb_pa"])
