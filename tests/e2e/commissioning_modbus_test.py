@@ -49,9 +49,12 @@ class CommissioningOverModbus(ServeCase):
             progress = []
             end = time.monotonic() + 120
             while time.monotonic() < end:
+                # The statusword first: the two reads are separate requests, and the
+                # routine may end between them. Both come from the same tick's snapshot,
+                # so a state still running after the statusword vouches for its bits.
+                sw = u.statusword()
                 state, phase, percent, error = u.input(state_address, 4)
                 progress.append(percent)
-                sw = u.statusword()
                 if sw & FAULT_BIT:
                     self.fail(f"fault 0x{u.input(ERROR_CODE)[0]:04x} in phase {phase}")
                 if state != 1:
