@@ -127,7 +127,11 @@ struct ProductSmcParams {
   // Hold brake: in the hold (valve at its closed centre) a piston that moves faster than
   // the rest speed has broken away; this many times -v/K_v (through the overlap
   // compensation) brakes it before it leaves the hold band. 0: off (the closed centre).
-  Real hold_brake_gain = Real(0);
+  // 4 by default since 2026-12-25: on the full product grids the moves above 0.5 mm past
+  // 49 -> 39 (47 -> 27 with pressure sensors), overshoot <= 0.1 mm 82.7 -> 85.2 % (84.5 ->
+  // 86.8 %), the commissioning campaign 84.5 -> 86.8 % (seed 1) and 90.0 -> 91.5 % (seed 2)
+  // (docs/product-law-log.md, "The hold brake on by default").
+  Real hold_brake_gain = Real(4);
 };
 
 template <typename Real>

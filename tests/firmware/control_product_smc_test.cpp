@@ -455,6 +455,9 @@ TEST(ProductSmc, HoldReliefReversesTheCreepWhenTheHoldBegins) {
   for (const bool enabled : {true, false}) {
     c::ProductSmc<float> law;
     law.params().relief.enabled = enabled;
+    // The reading's 5-count step onto the target reads as motion: the hold brake (on by
+    // default) would answer it first; this test is about the relief.
+    law.params().hold_brake_gain = 0.0f;
     for (int i = 0; i < 100; ++i) EXPECT_GT(law.update(reading(0.1f, 0.10005f)), 0.0f);
     const float first = law.update(reading(0.10005f, 0.10005f));
     EXPECT_TRUE(law.signals().holding);

@@ -91,6 +91,9 @@ TEST(ProductSmc, HoldTrimNeverActsOnTheIncrementalEncodersHoldReadings) {
   const float count = 10e-6f;
   const float target = 0.1f;
   c::ProductSmc<float> law = held_law(true, count, 0.5f);
+  // A reading that toggles every tick reads as 5 mm/s, which the hold brake (on by default)
+  // answers; this test is about the trim.
+  law.params().hold_brake_gain = 0.0f;
   for (int i = 0; i < 200; ++i) law.update(reading(target, target));
   ASSERT_TRUE(law.signals().holding);
   // The target's own count and the one below it: both hold readings, no trim.
