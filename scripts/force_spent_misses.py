@@ -20,18 +20,20 @@ import sys
 import tempfile
 import tomllib
 
-ROOT = pathlib.Path(__file__).resolve().parent.parent
-GRID_DIR = ROOT / "scenarios/robustness"
-# Each sweep's output directory and the grid file it swept (scripts/product_targets.py).
-GRIDS = {"product_incremental": "product.toml", "product_long_incremental": "product_long.toml"}
+GRIDS = ("product_incremental", "product_long_incremental")
 SPENT_PA = 0.2e5
 QUOTED = ("axis.preset", "sensor.kind")
 
 
-def grid_base(grid_file):
-    # The base scenario the grid file names, relative to the grid file.
-    with open(GRID_DIR / grid_file, "rb") as f:
-        return GRID_DIR / tomllib.load(f)["sweep"]["base"]
+def swept_base(folder):
+    # The base scenario of the grid copy that product_targets.py swept in this folder (it
+    # made the base absolute there).
+    copies = list(folder.glob("*.toml"))
+    if len(copies) != 1:
+        sys.exit(f"force_spent_misses.py: {folder}: expected the one grid copy of "
+                 f"product_targets.py, found {len(copies)}")
+    with open(copies[0], "rb") as f:
+        return pathlib.Path(tomllib.load(f)["sweep"]["base"])
 
 
 def point_keys(columns):
@@ -71,11 +73,11 @@ def main():
     misses = spent = 0
     with tempfile.TemporaryDirectory() as tmp:
         out_dir = pathlib.Path(tmp) / "run"
-        for grid, grid_file in GRIDS.items():
-            base = grid_base(grid_file)
+        for grid in GRIDS:
             runs = a.targets_dir / grid / "sweep" / "runs.csv"
             if not runs.exists():
                 sys.exit(f"force_spent_misses.py: {runs} not found (run scripts/product_targets.py first)")
+            base = swept_base(a.targets_dir / grid)
             with open(runs, newline="") as f:
                 reader = csv.DictReader(f)
                 rows = list(reader)
