@@ -63,7 +63,7 @@ const std::vector<AblationPart>& product_ablation_parts() {
       {"product_smc.lurch.first_counts", "first counts"},
       {"product_smc.lurch.count_creep", "count-sized creep"},
       {"product_smc.stuck_build.enabled", "stuck build"},
-      // A gain, not a switch: its row sets it to 0 (off) from the default 4.
+      // A gain, not a switch: its row sets it to 0 (off) from the default gain.
       {"product_smc.hold_brake", "hold brake"},
   };
   return parts;

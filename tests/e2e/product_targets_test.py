@@ -19,6 +19,19 @@ SCRIPT = os.path.join(SOURCE, "scripts", "product_targets.py")
 SENSORS = ("incremental", "absolute_ssi", "fine_incremental")
 
 
+def absolute_count_mm(sweep_summary_path):
+    """The absolute transducer's count in the sweep's base scenario (one run's summary.json
+    lists every parameter), so that the test follows the scenario instead of a copy."""
+    with open(sweep_summary_path) as f:
+        base = json.load(f)["base"]
+    with tempfile.TemporaryDirectory() as tmp:
+        subprocess.run([BINARY, "run", base, "--out", tmp], check=True, capture_output=True,
+                       timeout=120)
+        with open(os.path.join(tmp, "summary.json")) as f:
+            parameters = json.load(f)["parameters"]
+    return parameters["sensor"]["absolute_resolution_m"] * 1e3
+
+
 def targets(*args):
     return subprocess.run(["/usr/bin/python3", SCRIPT, *args], capture_output=True, text=True,
                           timeout=600)
@@ -53,7 +66,8 @@ class ProductTargets(unittest.TestCase):
                 self.assertTrue(any(abs(float(r["final_error_counts"])) > 1.5 for r in rows
                                     if abs(float(r["final_error_mm"])) < 0.01), sensor)
             if sensor == "absolute_ssi":
-                count_mm = 0.001
+                count_mm = absolute_count_mm(
+                    os.path.join(self.out, f"product_quick_{sensor}", "sweep", "summary.json"))
                 for r in rows:
                     error_mm = float(r["final_error_mm"])
                     counts = float(r["final_error_counts"])
