@@ -8,6 +8,9 @@
 //   y, v, a  = alpha-beta-gamma filter of the position reading (own filter: the law must
 //              not depend on which estimator the unit runs for the other laws)
 //   g        = scheduled_gains(model, y)                        smc_schedule.hpp
+//   r_w      = rolloff_factor(w_n): k_s, the damping and the     smc_schedule.hpp
+//              breakaway brake times r_w at a stiff air spring,
+//              lambda divided by it
 //   s        = e' + clamp(lambda*e, +-v_approach)               sliding line, m/s
 //   u_ff     = (y_d' + jerk_gain*y_d''') / K_v                  feed-forward of the profile
 //   u_smc    = (k_s*s)/K_v + damping_gain*e''                   reaching (linear layer) and
@@ -263,12 +266,25 @@ class ProductSmc {
     // The model with the valve the profile shows (smc_observed_valve.hpp; off: as told).
     const PneumaticAxisModel<Real> model = observed_valve_.model(p.observed_valve, p.model);
     const ScheduledGains<Real> g = scheduled_gains(p.schedule, model, x.y_m);
-    sig_.lambda_per_s = g.lambda_per_s;
     // The line's speed is bounded by the approach speed and by the speed from which the
     // axis can still stop on the target (smc_braking.hpp).
     const Real v_stop = stopping_speed_m_s(p.braking, p.model, e, g.natural_frequency_rad_s);
     const Real v_bound = v_stop < p.approach_speed_m_s ? v_stop : p.approach_speed_m_s;
-    Real approach = clamp(g.lambda_per_s * e, -v_bound, v_bound);
+    sig_.bandwidth_factor = ring_guard_.factor();
+    const Real bandwidth_rad_s = p.reaching_bandwidth_rad_s * sig_.bandwidth_factor *
+                                 observed_valve_.bandwidth_factor(p.observed_valve);
+    // The speed loop's gain, and the same rolled off at a stiff air spring (smc_schedule.hpp):
+    // the line's slope rises as k_s falls, so that the position gain k_s lambda stays.
+    const Real rolloff = rolloff_factor(p.schedule, g.natural_frequency_rad_s);
+    const Real k_s_full = bounded_reaching_gain(p.reaching_gain, g.natural_frequency_rad_s,
+                                                bandwidth_rad_s, p.reaching_bandwidth_conductance,
+                                                model.valve_conductance_m3_per_s_pa);
+    const Real k_s = bounded_reaching_gain(
+        p.reaching_gain, g.natural_frequency_rad_s, bandwidth_rad_s * rolloff,
+        p.reaching_bandwidth_conductance, model.valve_conductance_m3_per_s_pa);
+    const Real lambda_per_s = k_s > Real(0) ? g.lambda_per_s * k_s_full / k_s : g.lambda_per_s;
+    sig_.lambda_per_s = lambda_per_s;
+    Real approach = clamp(lambda_per_s * e, -v_bound, v_bound);
     // After the profile, at least the crawl speed towards the target (smc_crawl.hpp).
     const Real crawl_m_s = demand_at_rest
                                ? sign(e) * crawl_speed_m_s(p.crawl, p.model, e, p.endgame.count_m)
@@ -283,13 +299,7 @@ class ProductSmc {
     sig_.u_ff = p.feedforward ? in.y_d_dot_m_s * g.u_per_m_s + j_d * g.u_per_m_s3 +
                                     friction_rate_n_s * g.u_per_n_s
                               : Real(0);
-    sig_.bandwidth_factor = ring_guard_.factor();
-    const Real bandwidth_rad_s = p.reaching_bandwidth_rad_s * sig_.bandwidth_factor *
-                                 observed_valve_.bandwidth_factor(p.observed_valve);
-    const Real k_s = bounded_reaching_gain(p.reaching_gain, g.natural_frequency_rad_s,
-                                           bandwidth_rad_s, p.reaching_bandwidth_conductance,
-                                           model.valve_conductance_m3_per_s_pa);
-    sig_.u_smc = k_s * sig_.s_m_s * g.u_per_m_s + g.u_per_m_s2 * e_ddot;
+    sig_.u_smc = k_s * sig_.s_m_s * g.u_per_m_s + rolloff * g.u_per_m_s2 * e_ddot;
     // What the reaching bandwidth leaves of the speed loop's gain (bound of the learned gain).
     const Real loop_rad_s = k_s * g.natural_frequency_rad_s;
     const Real loop_headroom = bandwidth_rad_s > Real(0) && loop_rad_s > Real(0)
@@ -309,9 +319,9 @@ class ProductSmc {
     const Real creep =
         endgame_.creep() * creep_gain(p.creep_schedule, g.u_per_n_s) *
         count_creep_factor(p.count_creep, e_reading_m, p.endgame.count_m, since_profile_s_);
-    sig_.creep = creep - (endgame_.braking()
-                              ? p.endgame.breakaway_brake_gain * (x.v_m_s - crawl_m_s) * g.u_per_m_s
-                              : Real(0));
+    sig_.creep = creep - (endgame_.braking() ? rolloff * p.endgame.breakaway_brake_gain *
+                                                   (x.v_m_s - crawl_m_s) * g.u_per_m_s
+                                             : Real(0));
     sig_.holding = endgame_.holding();
     // The model's force rate per unit command, N/s (0 without a model), for the stuck build
     // and the breakaway pulse.

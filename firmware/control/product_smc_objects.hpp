@@ -359,6 +359,10 @@ inline constexpr dictionary::Row<ProductSmcParams<Real>> kProductSmcRows[] = {
                   1e3, hold_trim.force_rate_n_s, "the hold trim's force rate towards the target"),
     SERVOPNEU_ROW(ProductSmcParams<Real>, 446, "product_smc.hold_trim.max_force", "N", f32, 0, 1e3,
                   hold_trim.max_force_n, "force the hold trim builds at most per excursion"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 448, "product_smc.schedule.rolloff", "rad/s, 0 = off",
+                  f32, 0, 1e4, schedule.rolloff_rad_s,
+                  "air-spring frequency above which the speed loop's gains fall as "
+                  "(rolloff / w_n)^2, the position gain kept"),
 };
 
 }  // namespace servopneu::fw::control

@@ -15,13 +15,35 @@ struct ScheduleParams {
   Real lambda_min_per_s = Real(5);
   Real lambda_max_per_s = Real(60);
   Real damping_ratio = Real(0.7);  // of the air spring, set by the acceleration feedback
+  // Air-spring frequency above which the speed loop's gains fall (rolloff_factor; 0: off).
+  Real rolloff_rad_s = Real(150);
 };
 
 template <typename Real>
 constexpr bool valid(const ScheduleParams<Real>& p) {
   return p.bandwidth_ratio > Real(0) && p.bandwidth_ratio < Real(10) &&
          p.lambda_min_per_s > Real(0) && p.lambda_min_per_s <= p.lambda_max_per_s &&
-         p.lambda_max_per_s < Real(1e4) && p.damping_ratio >= Real(0) && p.damping_ratio < Real(10);
+         p.lambda_max_per_s < Real(1e4) && p.damping_ratio >= Real(0) &&
+         p.damping_ratio < Real(10) && p.rolloff_rad_s >= Real(0) && p.rolloff_rad_s < Real(1e4);
+}
+
+// The factor on the speed loop's gains (the line's k_s, the air-spring damping, the
+// end-game's breakaway brake) at the air-spring frequency w_n: (rolloff / w_n)^2 above
+// rolloff, 1 below it and when rolloff is 0. Why: the unit's speed feedback acts through the
+// 2 ms tick, the state filter and the valve's spool (about 100 Hz on an MPYE), which together
+// lag the closed speed loop, whose poles sit near w_n sqrt(1 + k_s), by about 90 degrees at
+// 40-60 Hz. There the acceleration feedback no longer damps the air spring but drives it.
+// An unloaded dnc32 or dsnu25 near its cap end at 7 bar (w_n 250-280 rad/s) rang at 45 Hz
+// with the full gains, up to 13 mm peak to peak, until the sensor's plausibility tripped
+// the safe state (docs/product-law-log.md, "The speed loop's roll-off"). A square law: at
+// w_n = 250 it leaves 0.36 of the gains, the stable region measured on the twin there. The
+// position gain k_s lambda is kept (lambda raised as k_s falls), so the piston still reaches
+// its target against friction.
+template <typename Real>
+Real rolloff_factor(const ScheduleParams<Real>& p, Real natural_frequency_rad_s) {
+  if (!(p.rolloff_rad_s > Real(0)) || !(natural_frequency_rad_s > p.rolloff_rad_s)) return Real(1);
+  const Real r = p.rolloff_rad_s / natural_frequency_rad_s;
+  return r * r;
 }
 
 template <typename Real = float>

@@ -65,6 +65,8 @@ const std::vector<AblationPart>& product_ablation_parts() {
       {"product_smc.stuck_build.enabled", "stuck build"},
       // A gain, not a switch: its row sets it to 0 (off) from the default gain.
       {"product_smc.hold_brake", "hold brake"},
+      // A frequency, not a switch: its row sets it to 0 (off).
+      {"product_smc.schedule.rolloff", "speed loop roll-off"},
   };
   return parts;
 }

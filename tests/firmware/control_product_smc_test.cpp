@@ -200,6 +200,44 @@ TEST(ProductSmc, ReachingGainIsBoundedByTheAirSpringFrequency) {
   EXPECT_NEAR(reaching(10.0f, 300.0f), full_heavy, 1e-3f * full_heavy);
 }
 
+TEST(ProductSmcSchedule, RolloffFactorFallsAsTheSquareAboveItsFrequency) {
+  c::ScheduleParams<float> p;
+  p.rolloff_rad_s = 150.0f;
+  EXPECT_EQ(c::rolloff_factor(p, 100.0f), 1.0f);
+  EXPECT_EQ(c::rolloff_factor(p, 150.0f), 1.0f);
+  EXPECT_NEAR(c::rolloff_factor(p, 300.0f), 0.25f, 1e-6f);
+  p.rolloff_rad_s = 0.0f;
+  EXPECT_EQ(c::rolloff_factor(p, 300.0f), 1.0f);
+  EXPECT_TRUE(c::valid(p));
+  p.rolloff_rad_s = -1.0f;
+  EXPECT_FALSE(c::valid(p));
+}
+
+TEST(ProductSmc, RolloffLowersTheSpeedGainAtAStiffAirSpringAndKeepsThePositionGain) {
+  // A light axis near its cap end (w_n above the roll-off): a speed error gets the rolled-off
+  // k_s, a position error the same command as without the roll-off (lambda raised).
+  auto u_smc = [](float rolloff_rad_s, float y_d_m, float y_d_dot_m_s) {
+    c::ProductSmc<float> law;
+    law.params().model.moving_mass_kg = 0.2f;
+    law.params().schedule.rolloff_rad_s = rolloff_rad_s;
+    ControlInput<float> in = reading(0.01f, y_d_m);
+    in.y_d_dot_m_s = y_d_dot_m_s;
+    law.update(in);
+    return law.signals().u_smc;
+  };
+  c::ProductSmcParams<float> p;
+  p.model.moving_mass_kg = 0.2f;
+  const float wn = c::operating_point(p.model, 0.01f).natural_frequency_rad_s;
+  ASSERT_GT(wn, 200.0f);
+  const float factor = (150.0f / wn) * (150.0f / wn);
+  const float speed_full = u_smc(0.0f, 0.01f, 0.1f);
+  ASSERT_GT(speed_full, 0.0f);
+  EXPECT_NEAR(u_smc(150.0f, 0.01f, 0.1f), factor * speed_full, 1e-3f * speed_full);
+  const float position_full = u_smc(0.0f, 0.01f + 2e-5f, 0.0f);
+  ASSERT_GT(position_full, 0.0f);
+  EXPECT_NEAR(u_smc(150.0f, 0.01f + 2e-5f, 0.0f), position_full, 1e-3f * position_full);
+}
+
 TEST(ProductSmc, LawBankRunsItAndRefusesBadParameters) {
   c::LawBank<float> bank;
   bank.select(c::LawKind::product_smc);
