@@ -273,16 +273,14 @@ class ProductSmc {
     sig_.bandwidth_factor = ring_guard_.factor();
     const Real bandwidth_rad_s = p.reaching_bandwidth_rad_s * sig_.bandwidth_factor *
                                  observed_valve_.bandwidth_factor(p.observed_valve);
-    // The speed loop's gain, and the same rolled off at a stiff air spring (smc_schedule.hpp):
-    // the line's slope rises as k_s falls, so that the position gain k_s lambda stays.
+    // The speed loop's gain rolled off at a stiff air spring (smc_schedule.hpp); the line's
+    // slope rises by the same factor, so that the position gain k_s lambda stays.
     const Real rolloff = rolloff_factor(p.schedule, g.natural_frequency_rad_s);
-    const Real k_s_full = bounded_reaching_gain(p.reaching_gain, g.natural_frequency_rad_s,
-                                                bandwidth_rad_s, p.reaching_bandwidth_conductance,
-                                                model.valve_conductance_m3_per_s_pa);
-    const Real k_s = bounded_reaching_gain(
-        p.reaching_gain, g.natural_frequency_rad_s, bandwidth_rad_s * rolloff,
-        p.reaching_bandwidth_conductance, model.valve_conductance_m3_per_s_pa);
-    const Real lambda_per_s = k_s > Real(0) ? g.lambda_per_s * k_s_full / k_s : g.lambda_per_s;
+    const Real k_s =
+        rolloff * bounded_reaching_gain(p.reaching_gain, g.natural_frequency_rad_s, bandwidth_rad_s,
+                                        p.reaching_bandwidth_conductance,
+                                        model.valve_conductance_m3_per_s_pa);
+    const Real lambda_per_s = g.lambda_per_s / rolloff;
     sig_.lambda_per_s = lambda_per_s;
     Real approach = clamp(lambda_per_s * e, -v_bound, v_bound);
     // After the profile, at least the crawl speed towards the target (smc_crawl.hpp).
