@@ -6,7 +6,9 @@
 // switches"):
 //
 //   y, v, a  = alpha-beta-gamma filter of the position reading (own filter: the law must
-//              not depend on which estimator the unit runs for the other laws)
+//              not depend on which estimator the unit runs for the other laws); with
+//              speed_window on, every part but the sliding line reads v from the
+//              adaptive window instead (estimation/adaptive_window_speed.hpp)
 //   g        = scheduled_gains(model, y)                        smc_schedule.hpp
 //   r_w      = rolloff_factor(w_n): k_s, the damping and the     smc_schedule.hpp
 //              breakaway brake times r_w at a stiff air spring,
@@ -54,6 +56,7 @@
 #include "firmware/control/smc_schedule.hpp"
 #include "firmware/control/smc_speed_gain_learner.hpp"
 #include "firmware/control/smc_stuck_build.hpp"
+#include "firmware/estimation/adaptive_window_speed.hpp"
 #include "firmware/estimation/alpha_beta_gamma.hpp"
 
 namespace servopneu::fw::control {
@@ -103,8 +106,16 @@ struct ProductSmcParams {
   Real reaching_gain = Real(8);          // k_s: speed error to speed command, -
   Real approach_speed_m_s = Real(0.3);   // bound of lambda*e
   Real filter_theta = Real(0.4);         // alpha-beta-gamma memory (estimation/)
-  Real overlap_scale = Real(2);          // compensation = overlap_scale * model.valve_overlap
-  Real overlap_band = Real(0.002);       // |u| over which the compensation blends in
+  // The speed every part of the law but the sliding line reads (the end-game's "at rest" and
+  // "moving", the brakes, the pulses): from the adaptive window over the raw reading instead
+  // of the filter (estimation/adaptive_window_speed.hpp; max_ticks 0: the filter's). Why: the
+  // filter reads each count's step of a creeping piston as a burst of speed (3.8 mm/s with
+  // the 0.01 mm encoder), which flips those parts between at rest and moving on every count.
+  // Off by default: it trades overshoot and the perturbed twins for accuracy
+  // (docs/product-law-log.md, "The speed window").
+  estimation::AdaptiveWindowSpeedParams<Real> speed_window{};
+  Real overlap_scale = Real(2);     // compensation = overlap_scale * model.valve_overlap
+  Real overlap_band = Real(0.002);  // |u| over which the compensation blends in
   Real u_max = Real(1);
   // Bound of the speed loop's gain by the air-spring frequency: k_s*w_n <= this (0: no
   // bound). A light payload raises w_n to where the valve's spool and the 2 ms tick add
@@ -154,7 +165,8 @@ constexpr bool valid(const ProductSmcParams<Real>& p) {
          p.reaching_bandwidth_conductance < Real(1) && p.overrun_brake_gain >= Real(0) &&
          p.overrun_brake_gain < Real(1e3) && p.hold_brake_gain >= Real(0) &&
          p.hold_brake_gain < Real(1e3) && valid(p.demand_warp) && valid(p.lurch_first_counts) &&
-         valid(p.count_creep) && valid(p.stuck_build) && valid(p.hold_trim);
+         valid(p.count_creep) && valid(p.stuck_build) && valid(p.hold_trim) &&
+         estimation::AdaptiveWindowSpeed<Real>::valid(p.speed_window);
 }
 
 template <typename Real = float>
@@ -234,6 +246,7 @@ class ProductSmc {
     const Real e_reading_m = in.e_m - reading_offset_m;
     if (!primed_) {
       filter_.reset(y_m);
+      speed_window_.reset();
       a_d_prev_ = in.y_d_ddot_m_s2;
       primed_ = true;
       last_reading_m_ = in.y_m;
@@ -247,7 +260,12 @@ class ProductSmc {
     estimation::AlphaBetaGammaConfig<Real> fc;
     fc.theta = p.filter_theta;
     filter_.configure(fc);
-    const auto x = filter_.update(y_m, in.dt_s);
+    auto x = filter_.update(y_m, in.dt_s);
+    speed_window_.update(p.speed_window, in.y_m, p.endgame.count_m, in.dt_s);
+    // The sliding line keeps the filter's speed: with the window's on the line too, the
+    // moves overshot more (docs/product-law-log.md, "The speed window").
+    const Real v_line_m_s = x.v_m_s;
+    x.v_m_s = speed_window_.or_else(p.speed_window, x.v_m_s);
     pressures_.update(p.flow_gain, in.has_pressures, in.pa_pa, in.pb_pa, in.dt_s);
     const bool demand_at_rest = in.y_d_dot_m_s == Real(0) && in.y_d_ddot_m_s2 == Real(0);
     since_profile_s_ = demand_at_rest ? since_profile_s_ + in.dt_s : Real(0);
@@ -258,7 +276,7 @@ class ProductSmc {
     aim_.update(p.aim, in.y_d_dot_m_s, demand_at_rest, e_reading_m, x.v_m_s,
                 p.endgame.rest_speed_m_s, in.dt_s);
     const Real e = in.y_d_m - x.y_m + aim_.offset_m(p.aim, p.endgame.count_m);
-    const Real e_dot = in.y_d_dot_m_s - x.v_m_s;
+    const Real e_dot = in.y_d_dot_m_s - v_line_m_s;
     const Real e_ddot = in.y_d_ddot_m_s2 - x.a_m_s2;
     const Real j_d = in.dt_s > Real(0) ? (in.y_d_ddot_m_s2 - a_d_prev_) / in.dt_s : Real(0);
     a_d_prev_ = in.y_d_ddot_m_s2;
@@ -481,6 +499,7 @@ class ProductSmc {
 
   Params params_{};
   estimation::AlphaBetaGamma<Real> filter_{};
+  estimation::AdaptiveWindowSpeed<Real> speed_window_{};
   Endgame<Real> endgame_{};
   FinePulse<Real> fine_{};
   HoldRelief<Real> relief_{};

@@ -363,6 +363,13 @@ inline constexpr dictionary::Row<ProductSmcParams<Real>> kProductSmcRows[] = {
                   f32, 0, 1e4, schedule.rolloff_rad_s,
                   "air-spring frequency above which the speed loop's gains fall as "
                   "(rolloff / w_n)^2, the position gain kept"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 450, "product_smc.speed_window.max_ticks",
+                  "ticks, 0 = off", i32, 0, 63, speed_window.max_ticks,
+                  "longest window of the adaptive-window speed the end-game and brakes read (0: "
+                  "the filter's)"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 452, "product_smc.speed_window.band", "counts", f32, 0,
+                  1e3, speed_window.band_counts,
+                  "how far a reading may lie off the adaptive window's line"),
 };
 
 }  // namespace servopneu::fw::control

@@ -1,0 +1,74 @@
+// Parts of the product law closed-loop on the twin, each on the move that shows why it is
+// there, and each run the other way too, so that the test keeps meaning something.
+//
+// The speed loop's roll-off (smc_schedule.hpp, rolloff_factor): an unloaded dnc32 at 7 bar
+// moved 30 -> 20 mm, towards its cap end, where the air spring's w_n rises to about
+// 210 rad/s. Without the roll-off the speed loop rings there at 40-45 Hz; with it the move
+// ends on its count and holds still.
+//
+// The speed window (estimation/adaptive_window_speed.hpp, product_smc.speed_window): an
+// unloaded dsnu25 at 4 bar moved 30 -> 31 mm. With the filter's speed the end-game reads
+// every count's step of the creeping piston as a burst of 3.8 mm/s, brakes and reverses the
+// valve on each (about 80 reversals a second), and the move ends 15 counts short; with the
+// window's speed it creeps onto its count within 0.35 s of the profile's end and holds it
+// (43 reversals a second over the run, most in the first lurch).
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "sim/closed_loop.hpp"
+#include "sim/scenario.hpp"
+
+namespace servopneu::sim {
+namespace {
+
+// The product grids' base move with the product law and these overrides.
+RunResult product_move(std::vector<std::string> overrides) {
+  overrides.insert(overrides.begin(), "controller.law=\"product_smc\"");
+  return run_closed_loop(load_scenario(
+      SERVOPNEU_SOURCE_DIR "/scenarios/robustness/base/product_move.toml", overrides));
+}
+
+void expect_on_its_count_and_held(const RunResult& run) {
+  const auto& m = run.summary["metrics"];
+  EXPECT_EQ(run.summary["unit"]["error_code"].get<int>(), 0);
+  EXPECT_LE(std::abs(m["final_error_counts"].get<double>()), 1.0);
+  EXPECT_LE(m["hold_peak_to_peak_mm"].get<double>(), 0.01 + 1e-9);
+  EXPECT_TRUE(m["settled"].get<bool>());
+}
+
+RunResult near_cap_move(const std::string& rolloff) {
+  return product_move({"axis.preset=\"dnc32\"", "supply.pressure_bar_gauge=7", "demand.from_mm=30",
+                       "demand.to_mm=20", "controller.product_smc.schedule.rolloff=" + rolloff});
+}
+
+RunResult creeping_move(const std::string& max_ticks) {
+  return product_move({"axis.preset=\"dsnu25\"", "supply.pressure_bar_gauge=4", "demand.from_mm=30",
+                       "demand.to_mm=31",
+                       "controller.product_smc.speed_window.max_ticks=" + max_ticks});
+}
+
+TEST(ProductSmcRolloff, AnUnloadedAxisMovedTowardsItsCapEndEndsOnItsCountAndHoldsStill) {
+  expect_on_its_count_and_held(near_cap_move("150"));
+}
+
+TEST(ProductSmcRolloff, WithoutItTheSameMoveRings) {
+  // The full gains on this axis ring by millimetres.
+  const RunResult run = near_cap_move("0");
+  EXPECT_GT(run.summary["metrics"]["hold_peak_to_peak_mm"].get<double>(), 1.0);
+}
+
+TEST(ProductSmcSpeedWindow, ACreepingPistonEndsOnItsCountAndHoldsIt) {
+  expect_on_its_count_and_held(creeping_move("8"));
+}
+
+TEST(ProductSmcSpeedWindow, WithTheFiltersSpeedTheSameMoveHuntsShort) {
+  const RunResult run = creeping_move("0");
+  const auto& m = run.summary["metrics"];
+  EXPECT_GT(std::abs(m["final_error_counts"].get<double>()), 1.0);
+  EXPECT_GT(m["valve_reversals_per_s"].get<double>(), 60.0);
+}
+
+}  // namespace
+}  // namespace servopneu::sim
