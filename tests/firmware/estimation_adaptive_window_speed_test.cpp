@@ -51,7 +51,7 @@ TEST(AdaptiveWindowSpeed, ACreepAtOneMillimetrePerSecondReadsWithoutBursts) {
 TEST(AdaptiveWindowSpeed, AConstantSpeedIsReadToTheCountOverTheWindow) {
   est::AdaptiveWindowSpeed<float> s;
   const auto p = window(25);
-  const double v_true = 0.1;  // 10 counts a tick
+  const double v_true = 0.1;  // 20 counts a tick
   float v = 0;
   for (int k = 0; k < 100; ++k)
     v = s.update(p, reading(0.03 + v_true * k * kDt), float(kCount), float(kDt));
@@ -63,8 +63,8 @@ TEST(AdaptiveWindowSpeed, ALurchShortensTheWindowAtOnce) {
   est::AdaptiveWindowSpeed<float> s;
   const auto p = window(25);
   for (int k = 0; k < 30; ++k) s.update(p, reading(0.03), float(kCount), float(kDt));
-  // At rest, then 50 mm/s (25 counts a tick): the third tick of the lurch reads it within a
-  // tick's worth of counts, and the window is no longer than the lurch.
+  // At rest, then 50 mm/s (10 counts a tick): the third tick of the lurch reads it within
+  // 2 counts a tick (10 mm/s), and the window is no longer than the lurch.
   float v = 0;
   for (int k = 1; k <= 3; ++k)
     v = s.update(p, reading(0.03 + 0.05 * k * kDt), float(kCount), float(kDt));
