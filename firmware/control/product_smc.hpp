@@ -139,7 +139,7 @@ struct ProductSmcParams {
   // line's gain where reaching_bandwidth bounds it. 0: off.
   Real overrun_brake_gain = Real(0);
   // Hold brake: in the hold (valve at its closed centre) a piston that moves faster than
-  // the rest speed has broken away; this many times -v/K_v (through the overlap
+  // the end-game's brake speed has broken away; this many times -v/K_v (through the overlap
   // compensation) brakes it before it leaves the hold band. 0: off (the closed centre).
   // 4 by default since 2026-12-25: on the full product grids the moves above 0.5 mm past
   // 49 -> 39 (47 -> 27 with pressure sensors), overshoot <= 0.1 mm 82.7 -> 85.2 % (84.5 ->
@@ -392,7 +392,7 @@ class ProductSmc {
       }
     }
     if (sig_.holding) {
-      const bool moving = std::fabs(x.v_m_s) > p.endgame.rest_speed_m_s;
+      const bool moving = std::fabs(x.v_m_s) > p.endgame.brake_speed_m_s;
       if (p.hold_brake_gain > Real(0) && moving) {
         const Real u = with_flow_gain(-p.hold_brake_gain * x.v_m_s * g.u_per_m_s, x.y_m, Real(0),
                                       loop_headroom);

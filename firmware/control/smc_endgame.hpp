@@ -70,11 +70,19 @@ struct EndgameParams {
   Real stop_lead_s =
       Real(0.02);  // hold when the reading, run on at this speed for this long, is on the count
   // Breakaway brake: within near_band after the profile, a piston moving faster than
-  // rest_speed has broken away (stick-slip): the force stored to free it (static above
+  // brake_speed has broken away (stick-slip): the force stored to free it (static above
   // Coulomb friction) still acts and would carry it past the target. The law then adds
   // this many times its speed feedback (-v/K_v) on top of the sliding line's own, so the
   // stored air is let out while the lurch is still short. 0: off.
   Real breakaway_brake_gain = Real(6);
+  // Above this speed the end-game's brakes act: the breakaway brake outside the hold and the
+  // hold brake in it (product_smc.hpp; below it the piston rests in the hold and its trim may
+  // act). Lower than rest_speed: a brake that lets go at 2 mm/s leaves the tail of a lurch,
+  // and of each count's step in the filter's speed, unbraked, and the piston runs on past the
+  // target. 1.5 mm/s against 2 on the full grids: overshoot <= 0.1 mm 85.3 -> 92.0 %, moves
+  // above 0.5 mm 32 -> 23, pass 92.0 -> 93.2 % (docs/product-law-log.md, "The brakes' own
+  // speed"); lower still, the brake fights the creep the 1 um transducer resolves.
+  Real brake_speed_m_s = Real(0.0015);
 };
 
 template <typename Real>
@@ -88,7 +96,8 @@ constexpr bool valid(const EndgameParams<Real>& p) {
          p.creep_rate_per_s >= Real(0) && p.creep_rate_per_s < Real(1e3) &&
          p.creep_max >= Real(0) && p.creep_max <= Real(1) && p.stop_lead_s >= Real(0) &&
          p.stop_lead_s < Real(1) && p.breakaway_brake_gain >= Real(0) &&
-         p.breakaway_brake_gain < Real(1e3) && p.edge_cross_time_s >= Real(0) &&
+         p.breakaway_brake_gain < Real(1e3) && p.brake_speed_m_s >= Real(0) &&
+         p.brake_speed_m_s < Real(10) && p.edge_cross_time_s >= Real(0) &&
          p.edge_cross_time_s < Real(100);
 }
 
@@ -189,7 +198,7 @@ class Endgame {
     const bool crossing_edge = p.edge_cross_unbraked && edge_counts_ != Real(0) &&
                                abs_e_counts <= p.hold_enter_counts + Real(0.01);
     braking_ =
-        p.breakaway_brake_gain > Real(0) && std::fabs(v_m_s) > p.rest_speed_m_s && !crossing_edge;
+        p.breakaway_brake_gain > Real(0) && std::fabs(v_m_s) > p.brake_speed_m_s && !crossing_edge;
     const Real direction = sign(e_m);
     if (creep_ * direction < Real(0)) creep_ = 0;  // the error changed sign
     if (creep_frozen) return;

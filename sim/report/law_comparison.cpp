@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "firmware/control/law_bank.hpp"
 #include "firmware/unit/parameters/unit_parameters.hpp"
@@ -67,8 +68,15 @@ const std::vector<AblationPart>& product_ablation_parts() {
       {"product_smc.hold_brake", "hold brake"},
       // A frequency, not a switch: its row sets it to 0 (off).
       {"product_smc.schedule.rolloff", "speed loop roll-off"},
+      // A speed, not a switch: off, the brakes let go at the end-game's rest speed (2 mm/s),
+      // as they did before they had their own.
+      {"product_smc.endgame.brake_speed", "own brake speed", "0.002", "0.0015"},
   };
   return parts;
+}
+
+bool ablation_part_off(const AblationPart& part, double value) {
+  return static_cast<float>(value) == std::stof(part.off_value);
 }
 
 std::vector<LawVariant> law_comparison_variants(const Grid& grid) {
@@ -81,10 +89,11 @@ std::vector<LawVariant> law_comparison_variants(const Grid& grid) {
   const std::string product = fw::control::law_name(fw::control::LawKind::product_smc);
   const Scenario base = load_scenario(grid.base_path, {"controller.law=\"" + product + "\""});
   for (const auto& part : product_ablation_parts()) {
-    const bool on = parameter_value(base, part.object) != 0.0;
-    out.push_back({product + ", " + part.what + (on ? " off" : " on"),
-                   product,
-                   {std::string("controller.") + part.object + "=" + (on ? "0" : "1")}});
+    const bool on = !ablation_part_off(part, parameter_value(base, part.object));
+    out.push_back(
+        {product + ", " + part.what + (on ? " off" : " on"),
+         product,
+         {std::string("controller.") + part.object + "=" + (on ? part.off_value : part.on_value)}});
   }
   return out;
 }

@@ -21,11 +21,16 @@ struct LawVariant {
   std::vector<std::string> overrides;  // "controller.product_smc.endgame.enabled=0"
 };
 
-// The product law's switchable parts the ablation rows flip, by parameter object name.
+// The product law's switchable parts the ablation rows flip, by parameter object name: to
+// off_value where the base runs with another value, else to on_value.
 struct AblationPart {
-  const char* object;  // "product_smc.endgame.enabled"
-  const char* what;    // "end-game"
+  const char* object;           // "product_smc.endgame.enabled"
+  const char* what;             // "end-game"
+  const char* off_value = "0";  // a threshold's "off" is the value it replaced
+  const char* on_value = "1";   // what "on" sets where the base runs it off
 };
+// Whether the base's value of the part's object is its off value (as the f32 object holds it).
+bool ablation_part_off(const AblationPart& part, double value);
 const std::vector<AblationPart>& product_ablation_parts();
 
 // Every law choice, then one product_smc row per ablation part, flipped from its value on

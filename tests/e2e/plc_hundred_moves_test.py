@@ -33,10 +33,10 @@ REACHED_AFTER_END_S = 1.0
 HOLD_CHECK_S = 0.3
 LONG_MOVE_NM, LONG_HOLD_CHECK_S = 100_000_000, 1.0   # the long moves: a longer look at the hold
 # The goal is all of them. What the product law achieves on this sequence is in docs/plc.md
-# "What a PLC can expect" (85-91 of 100 in December 2026; the PLC's timing varies the
-# starts, so the count varies by a few). The test fails below 50 of 100 and prints the
-# shortfall against the goal in every run.
-REQUIRED_PASSES = MOVES // 2
+# "What a PLC can expect" (85-97 of 100 in December 2026 until the brakes had their own speed,
+# 100 of 100 in two runs since; the PLC's timing varies the starts, so the count varies by a
+# few). The test fails below 95 of 100 and prints the shortfall against the goal in every run.
+REQUIRED_PASSES = MOVES * 95 // 100
 TICK_S = 0.002             # the built-in scenario's run.period_s
 COUNT_NM = 10_000          # the built-in axis's incremental encoder, 0.01 mm
 STROKE_USED_NM = (10_000_000, 190_000_000)   # targets stay 10 mm inside the 0-200 mm stroke

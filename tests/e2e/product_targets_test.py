@@ -60,15 +60,18 @@ class ProductTargets(unittest.TestCase):
             self.assertEqual(len(rows), 48)
             # The sensor really is the one asked for. The fine encoder: errors below the
             # 0.01 mm count that read as counts. The absolute transducer (its moves may all
-            # end within a count of 1 um): every count is within a count of the error, and
-            # some moves end a count or more off.
+            # end within a count of 1 um): on every move that settled, the count is within a
+            # count of the error (the reading of a piston still hunting at the run's end lags
+            # its position by up to a tick's travel), and some moves end a count or more off.
             if sensor == "fine_incremental":
                 self.assertTrue(any(abs(float(r["final_error_counts"])) > 1.5 for r in rows
                                     if abs(float(r["final_error_mm"])) < 0.01), sensor)
             if sensor == "absolute_ssi":
                 count_mm = absolute_count_mm(
                     os.path.join(self.out, f"product_quick_{sensor}", "sweep", "summary.json"))
-                for r in rows:
+                settled = [r for r in rows if r["settled"] == "true"]
+                self.assertGreater(len(settled), 40)
+                for r in settled:
                     error_mm = float(r["final_error_mm"])
                     counts = float(r["final_error_counts"])
                     self.assertLessEqual(abs(error_mm - counts * count_mm), count_mm * (1 + 1e-6),

@@ -307,6 +307,22 @@ TEST(ProductSmcEndgame, BreakawayBrakeActsOnlyWhileMovingNearTheTargetAfterThePr
   EXPECT_FALSE(g.braking());
 }
 
+TEST(ProductSmcEndgame, BreakawayBrakeActsAboveItsOwnSpeedBelowTheRestSpeed) {
+  // 0.5 mm short after the profile, moving at 1.8 mm/s: between the brake's speed (1.5 mm/s)
+  // and the rest speed (2 mm/s). The brake acts; at 1.2 mm/s it does not; with its speed set
+  // to the rest speed it does not at 1.8 mm/s either.
+  c::EndgameParams<float> p;
+  ASSERT_LT(p.brake_speed_m_s, p.rest_speed_m_s);
+  c::Endgame<float> g;
+  g.update(p, true, 0.0005f, 0.0018f, 0.002f);
+  EXPECT_TRUE(g.braking());
+  g.update(p, true, 0.0005f, 0.0012f, 0.002f);
+  EXPECT_FALSE(g.braking());
+  p.brake_speed_m_s = p.rest_speed_m_s;
+  g.update(p, true, 0.0005f, 0.0018f, 0.002f);
+  EXPECT_FALSE(g.braking());
+}
+
 // The pulse part as these tests run it: a pulse pair (push and as long back), 30 ms settle,
 // growing also when it moved less than half the error; the defaults differ (docs/control.md).
 c::FinePulseParams<float> pair_params() {
@@ -542,6 +558,28 @@ TEST(ProductSmc, HoldBrakeOpposesAPistonThatMovesInTheHold) {
     else
       EXPECT_GT(u, 0.0f);
   }
+}
+
+TEST(ProductSmc, HoldBrakeLetsGoAtTheBrakeSpeed) {
+  // Held on the target count, the reading drops one count and stays there: the filter reads
+  // the step as a burst of speed that decays, and the brake pushes back while the estimate
+  // is above the end-game's brake speed. At 1.5 mm/s it acts on more ticks than at the rest
+  // speed's 2 mm/s (the trim, which also pushes back at rest, off).
+  auto braked_ticks = [](float brake_speed_m_s) {
+    c::ProductSmc<float> law;
+    law.params().hold_trim.enabled = false;
+    law.params().endgame.brake_speed_m_s = brake_speed_m_s;
+    run_readings(law, 0.1f, 0.0f, 0.100004f, 20);
+    int ticks = 0;
+    for (int k = 0; k < 50; ++k) {
+      if (law.update(reading(0.09999f, 0.100004f)) > 0.0f) ++ticks;
+      EXPECT_TRUE(law.signals().holding);
+    }
+    return ticks;
+  };
+  const int at_rest_speed = braked_ticks(0.002f);
+  EXPECT_GT(at_rest_speed, 0);
+  EXPECT_GT(braked_ticks(0.0015f), at_rest_speed);
 }
 
 TEST(ProductSmc, OverrunBrakeActsOnAPistonThatRunsAheadOfTheProfile) {

@@ -722,10 +722,12 @@ TEST_F(LawComparisonTest, HasARowForEveryLawAndEachAblation) {
   for (std::size_t k = 0; k < product_ablation_parts().size(); ++k) {
     const auto& part = product_ablation_parts()[k];
     const auto& row = variants[fw::control::kLawChoiceCount + k];
-    const bool on = fw::unit::parameter_named<float>(part.object)->get(base.controller.unit) != 0;
+    const bool on = !ablation_part_off(
+        part, fw::unit::parameter_named<float>(part.object)->get(base.controller.unit));
     EXPECT_EQ(row.law, "product_smc");
     ASSERT_EQ(row.overrides.size(), 1u);
-    EXPECT_EQ(row.overrides[0], std::string("controller.") + part.object + (on ? "=0" : "=1"));
+    EXPECT_EQ(row.overrides[0], std::string("controller.") + part.object + "=" +
+                                    (on ? part.off_value : part.on_value));
     EXPECT_NE(row.label.find(on ? " off" : " on"), std::string::npos) << row.label;
   }
 }
