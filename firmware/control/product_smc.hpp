@@ -392,7 +392,7 @@ class ProductSmc {
       }
     }
     if (sig_.holding) {
-      const bool moving = std::fabs(x.v_m_s) > p.endgame.brake_speed_m_s;
+      const bool moving = std::fabs(x.v_m_s) > brake_speed_m_s(p.endgame, in.dt_s);
       if (p.hold_brake_gain > Real(0) && moving) {
         const Real u = with_flow_gain(-p.hold_brake_gain * x.v_m_s * g.u_per_m_s, x.y_m, Real(0),
                                       loop_headroom);

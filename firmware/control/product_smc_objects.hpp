@@ -370,9 +370,11 @@ inline constexpr dictionary::Row<ProductSmcParams<Real>> kProductSmcRows[] = {
     SERVOPNEU_ROW(ProductSmcParams<Real>, 452, "product_smc.speed_window.band", "counts", f32, 0,
                   1e3, speed_window.band_counts,
                   "how far a reading may lie off the adaptive window's line"),
-    SERVOPNEU_ROW(ProductSmcParams<Real>, 454, "product_smc.endgame.brake_speed", "m/s", f32, 0, 10,
-                  endgame.brake_speed_m_s,
-                  "speed above which the breakaway brake and the hold brake act"),
+    SERVOPNEU_ROW(
+        ProductSmcParams<Real>, 454, "product_smc.endgame.brake_speed", "m/s", f32, 0, 10,
+        endgame.brake_speed_m_s,
+        "speed above which the breakaway brake and the hold brake act, with a sensor whose "
+        "count in a tick is faster than the rest speed (else the rest speed)"),
 };
 
 }  // namespace servopneu::fw::control

@@ -77,11 +77,12 @@ struct EndgameParams {
   Real breakaway_brake_gain = Real(6);
   // Above this speed the end-game's brakes act: the breakaway brake outside the hold and the
   // hold brake in it (product_smc.hpp; below it the piston rests in the hold and its trim may
-  // act). Lower than rest_speed: a brake that lets go at 2 mm/s leaves the tail of a lurch,
-  // and of each count's step in the filter's speed, unbraked, and the piston runs on past the
-  // target. 1.5 mm/s against 2 on the full grids: overshoot <= 0.1 mm 85.3 -> 92.0 %, moves
-  // above 0.5 mm 32 -> 23, pass 92.0 -> 93.2 % (docs/product-law-log.md, "The brakes' own
-  // speed"); lower still, the brake fights the creep the 1 um transducer resolves.
+  // act), with a sensor whose count in a tick is faster than rest_speed (brake_speed_m_s()
+  // below; with a finer one they act above rest_speed). Lower than rest_speed: a brake that lets go
+  // at 2 mm/s leaves the tail of a lurch, and of each count's step in the filter's speed, unbraked,
+  // and the piston runs on past the target. 1.5 mm/s against 2 on the full grids: overshoot <= 0.1
+  // mm 85.3 -> 92.0 %, moves above 0.5 mm 32 -> 23, pass 92.0 -> 93.2 % (docs/product-law-log.md,
+  // "The brakes' own speed"); lower still, the brake fights the creep the 1 um transducer resolves.
   Real brake_speed_m_s = Real(0.0015);
 };
 
@@ -99,6 +100,18 @@ constexpr bool valid(const EndgameParams<Real>& p) {
          p.breakaway_brake_gain < Real(1e3) && p.brake_speed_m_s >= Real(0) &&
          p.brake_speed_m_s < Real(10) && p.edge_cross_time_s >= Real(0) &&
          p.edge_cross_time_s < Real(100);
+}
+
+// The speed the brakes act above this tick (dt_s): brake_speed where one count in a tick is
+// faster than the rest speed (the 0.01 mm encoder: 5 mm/s), whose count steps the state
+// filter reads as bursts the brakes must catch the tails of; the rest speed with a finer
+// sensor (1 um: 0.5 mm/s), whose filtered speed shows the pre-sliding creep itself, which a
+// lower speed would only brake. On each sensor's own grids the lower speed gained only with
+// the 0.01 mm encoder (docs/product-law-log.md, "The brakes' own speed").
+template <typename Real>
+constexpr Real brake_speed_m_s(const EndgameParams<Real>& p, Real dt_s) {
+  return dt_s > Real(0) && p.count_m / dt_s > p.rest_speed_m_s ? p.brake_speed_m_s
+                                                               : p.rest_speed_m_s;
 }
 
 // Whether a step of the reading from e_before_m (a hold reading: within hold_enter_counts)
@@ -197,8 +210,8 @@ class Endgame {
     // Crossing from the edge's neighbour reading (edge_cross_unbraked).
     const bool crossing_edge = p.edge_cross_unbraked && edge_counts_ != Real(0) &&
                                abs_e_counts <= p.hold_enter_counts + Real(0.01);
-    braking_ =
-        p.breakaway_brake_gain > Real(0) && std::fabs(v_m_s) > p.brake_speed_m_s && !crossing_edge;
+    braking_ = p.breakaway_brake_gain > Real(0) && std::fabs(v_m_s) > brake_speed_m_s(p, dt_s) &&
+               !crossing_edge;
     const Real direction = sign(e_m);
     if (creep_ * direction < Real(0)) creep_ = 0;  // the error changed sign
     if (creep_frozen) return;

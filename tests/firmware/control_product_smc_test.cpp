@@ -323,6 +323,23 @@ TEST(ProductSmcEndgame, BreakawayBrakeActsAboveItsOwnSpeedBelowTheRestSpeed) {
   EXPECT_FALSE(g.braking());
 }
 
+TEST(ProductSmcEndgame, TheBrakesOwnSpeedIsForASensorWhoseCountInATickOutrunsTheRestSpeed) {
+  // 0.01 mm in 2 ms is 5 mm/s, above the rest speed's 2: the brake speed. 1 um in 2 ms is
+  // 0.5 mm/s: the rest speed, and the breakaway brake leaves a piston at 1.8 mm/s alone.
+  c::EndgameParams<float> p;
+  EXPECT_EQ(c::brake_speed_m_s(p, 0.002f), p.brake_speed_m_s);
+  p.count_m = 1e-6f;
+  EXPECT_EQ(c::brake_speed_m_s(p, 0.002f), p.rest_speed_m_s);
+  c::Endgame<float> g;
+  g.update(p, true, 0.0005f, 0.0018f, 0.002f);
+  EXPECT_FALSE(g.braking());
+  g.update(p, true, 0.0005f, 0.0025f, 0.002f);
+  EXPECT_TRUE(g.braking());
+  // No tick: the rest speed.
+  p.count_m = 10e-6f;
+  EXPECT_EQ(c::brake_speed_m_s(p, 0.0f), p.rest_speed_m_s);
+}
+
 // The pulse part as these tests run it: a pulse pair (push and as long back), 30 ms settle,
 // growing also when it moved less than half the error; the defaults differ (docs/control.md).
 c::FinePulseParams<float> pair_params() {
