@@ -1,5 +1,6 @@
 #include "sim/report/law_comparison.hpp"
 
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -36,11 +37,27 @@ nlohmann::json p95(const std::vector<double>& samples) {
   return p ? nlohmann::json(*p) : nlohmann::json();
 }
 
-// The effective value of a parameter object on a scenario (its unit's parameters).
-double parameter_value(const Scenario& scenario, const char* object) {
+const auto& parameter_object(const char* object) {
   const auto* d = fw::unit::parameter_named<float>(object);
   if (!d) throw ScenarioError(std::string("law comparison: no parameter object '") + object + "'");
-  return d->get(scenario.controller.unit);
+  return *d;
+}
+
+// The effective value of a parameter object on a scenario (its unit's parameters).
+double parameter_value(const Scenario& scenario, const char* object) {
+  return parameter_object(object).get(scenario.controller.unit);
+}
+
+// The unit's default of a parameter object (a threshold's off value is another's default).
+float default_value(const char* object) {
+  return static_cast<float>(parameter_object(object).get(fw::unit::UnitParameters<float>{}));
+}
+
+// The shortest text that reads back as the same f32 ("0.002", not "0.00200000009").
+std::string number_text(float x) {
+  char buffer[32];
+  const auto end = std::to_chars(buffer, buffer + sizeof buffer, x).ptr;
+  return std::string(buffer, end);
 }
 
 }  // namespace
@@ -68,15 +85,24 @@ const std::vector<AblationPart>& product_ablation_parts() {
       {"product_smc.hold_brake", "hold brake"},
       // A frequency, not a switch: its row sets it to 0 (off).
       {"product_smc.schedule.rolloff", "speed loop roll-off"},
-      // A speed, not a switch: off, the brakes let go at the end-game's rest speed (2 mm/s),
-      // as they did before they had their own.
-      {"product_smc.endgame.brake_speed", "own brake speed", "0.002", "0.0015"},
+      // A speed, not a switch: off, the brakes let go at the end-game's rest speed, as they
+      // did before they had their own.
+      {"product_smc.endgame.brake_speed", "own brake speed", "product_smc.endgame.rest_speed"},
   };
   return parts;
 }
 
+std::string ablation_off_value(const AblationPart& part) {
+  return part.off_at_default_of ? number_text(default_value(part.off_at_default_of)) : "0";
+}
+
+std::string ablation_on_value(const AblationPart& part) {
+  return part.off_at_default_of ? number_text(default_value(part.object)) : "1";
+}
+
 bool ablation_part_off(const AblationPart& part, double value) {
-  return static_cast<float>(value) == std::stof(part.off_value);
+  const float off = part.off_at_default_of ? default_value(part.off_at_default_of) : 0.0f;
+  return static_cast<float>(value) == off;
 }
 
 std::vector<LawVariant> law_comparison_variants(const Grid& grid) {
@@ -90,10 +116,10 @@ std::vector<LawVariant> law_comparison_variants(const Grid& grid) {
   const Scenario base = load_scenario(grid.base_path, {"controller.law=\"" + product + "\""});
   for (const auto& part : product_ablation_parts()) {
     const bool on = !ablation_part_off(part, parameter_value(base, part.object));
-    out.push_back(
-        {product + ", " + part.what + (on ? " off" : " on"),
-         product,
-         {std::string("controller.") + part.object + "=" + (on ? part.off_value : part.on_value)}});
+    out.push_back({product + ", " + part.what + (on ? " off" : " on"),
+                   product,
+                   {std::string("controller.") + part.object + "=" +
+                    (on ? ablation_off_value(part) : ablation_on_value(part))}});
   }
   return out;
 }

@@ -22,13 +22,17 @@ struct LawVariant {
 };
 
 // The product law's switchable parts the ablation rows flip, by parameter object name: to
-// off_value where the base runs with another value, else to on_value.
+// their off value where the base runs with another value, else to their on value.
 struct AblationPart {
-  const char* object;           // "product_smc.endgame.enabled"
-  const char* what;             // "end-game"
-  const char* off_value = "0";  // a threshold's "off" is the value it replaced
-  const char* on_value = "1";   // what "on" sets where the base runs it off
+  const char* object;  // "product_smc.endgame.enabled"
+  const char* what;    // "end-game"
+  // A switch or a gain is off at 0 and on at 1. A threshold has no "0 = off": it is off at the
+  // default of the object it replaced, and on at its own default.
+  const char* off_at_default_of = nullptr;  // "product_smc.endgame.rest_speed"
 };
+// The values a row sets, as scenario override text ("0", "1", "0.002").
+std::string ablation_off_value(const AblationPart& part);
+std::string ablation_on_value(const AblationPart& part);
 // Whether the base's value of the part's object is its off value (as the f32 object holds it).
 bool ablation_part_off(const AblationPart& part, double value);
 const std::vector<AblationPart>& product_ablation_parts();

@@ -10,6 +10,7 @@
 #include <optional>
 #include <regex>
 
+#include "firmware/control/smc_endgame.hpp"
 #include "firmware/control/smc_presets.hpp"
 #include "firmware/unit/parameters/unit_parameters.hpp"
 #include "sim/report/claims.hpp"
@@ -727,9 +728,29 @@ TEST_F(LawComparisonTest, HasARowForEveryLawAndEachAblation) {
     EXPECT_EQ(row.law, "product_smc");
     ASSERT_EQ(row.overrides.size(), 1u);
     EXPECT_EQ(row.overrides[0], std::string("controller.") + part.object + "=" +
-                                    (on ? part.off_value : part.on_value));
+                                    (on ? ablation_off_value(part) : ablation_on_value(part)));
     EXPECT_NE(row.label.find(on ? " off" : " on"), std::string::npos) << row.label;
   }
+}
+
+// A threshold's row is off at the default of the value it replaced and on at its own default,
+// both read from the firmware's parameters (a changed default changes the row).
+TEST(LawComparisonParts, TheOwnBrakeSpeedRowIsOffAtTheRestSpeedAndOnAtItsOwnDefault) {
+  const auto& parts = product_ablation_parts();
+  const auto brake = std::find_if(parts.begin(), parts.end(), [](const AblationPart& part) {
+    return std::string(part.object) == "product_smc.endgame.brake_speed";
+  });
+  ASSERT_NE(brake, parts.end());
+  const fw::control::EndgameParams<float> endgame{};
+  EXPECT_EQ(std::stof(ablation_off_value(*brake)), endgame.rest_speed_m_s);
+  EXPECT_EQ(std::stof(ablation_on_value(*brake)), endgame.brake_speed_m_s);
+  EXPECT_EQ(ablation_off_value(*brake), "0.002");  // the shortest text of the f32
+  EXPECT_TRUE(ablation_part_off(*brake, endgame.rest_speed_m_s));
+  EXPECT_FALSE(ablation_part_off(*brake, endgame.brake_speed_m_s));
+  // A switch's row: off at 0, on at 1.
+  EXPECT_EQ(ablation_off_value(parts.front()), "0");
+  EXPECT_EQ(ablation_on_value(parts.front()), "1");
+  EXPECT_TRUE(ablation_part_off(parts.front(), 0.0));
 }
 
 // The figures are the runs' own: recomputed here from each row's runs, and the page's and
