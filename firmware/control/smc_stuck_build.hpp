@@ -29,11 +29,11 @@ namespace servopneu::fw::control {
 
 template <typename Real = float>
 struct StuckBuildParams {
-  // Off by default: measured on 2026-12-24 (docs/control.md) it passes more of the
-  // commissioning campaign's moves (seed 1 84.8 -> 85.8 %, seed 2 88.8 -> 89.8 %) and of the
-  // product grids with pressure sensors (90.5 -> 90.9 %), but not more without them (91.1 %
-  // either way), and the perturbed twins with pressure sensors lose 3 of 432.
-  bool enabled = false;
+  // On by default since 2026-12-25 (docs/product-law-log.md, "The stuck build on, by valve
+  // size"): with the brakes' own speed it passes more moves on every valve size the unit is
+  // commissioned for (the product grid on an M5 valve 77.1 -> 82.1 %, on the 1/8-HF 93.5 ->
+  // 93.7 %) and more of the perturbed twins (86.1 -> 86.6 %).
+  bool enabled = true;
   Real margin = Real(0.7);       // build fast up to this fraction of the static friction, -
   Real rate_per_s = Real(5);     // fast build's force rate, static friction per second
   Real max_command = Real(0.3);  // bound of the build's command beyond the overlap, -

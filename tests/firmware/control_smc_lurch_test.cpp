@@ -87,6 +87,8 @@ TEST(ProductSmc, CountCreepBuildsTheCreepSlowerNearTheTarget) {
   for (const bool on : {false, true}) {
     c::ProductSmc<float> law;
     law.params().count_creep.enabled = on;
+    // The stuck build adds to the creep's signal; off, the signal is the creep alone.
+    law.params().stuck_build.enabled = false;
     const float target = 0.1f;
     for (int i = 0; i < 50; ++i) law.update(reading(target - 5.0f * kCount, target));
     ASSERT_FALSE(law.signals().holding);
@@ -104,6 +106,7 @@ TEST(ProductSmc, CountCreepAtFullStrengthAfterItsSlowTime) {
     c::ProductSmc<float> law;
     law.params().count_creep.enabled = on;
     law.params().count_creep.slow_time_s = 0.1f;
+    law.params().stuck_build.enabled = false;  // the creep's signal alone, as above
     const float target = 0.1f;
     float before = 0.0f;
     for (int i = 0; i < 100; ++i) {

@@ -49,15 +49,20 @@ RunResult near_cap_move(const std::string& rolloff) {
                        "demand.to_mm=20", "controller.product_smc.schedule.rolloff=" + rolloff});
 }
 
-// brake_speed: empty for the default.
-RunResult creeping_move(const std::string& max_ticks, const std::string& brake_speed) {
-  std::vector<std::string> overrides = {
-      "axis.preset=\"dsnu25\"", "supply.pressure_bar_gauge=4", "demand.from_mm=30",
-      "demand.to_mm=31", "controller.product_smc.speed_window.max_ticks=" + max_ticks};
-  if (!brake_speed.empty())
-    overrides.push_back("controller.product_smc.endgame.brake_speed=" + brake_speed);
-  return product_move(overrides);
+// extra: overrides beyond the speed window's (none: the defaults).
+RunResult creeping_move(const std::string& max_ticks, std::vector<std::string> extra = {}) {
+  extra.insert(extra.begin(),
+               {"axis.preset=\"dsnu25\"", "supply.pressure_bar_gauge=4", "demand.from_mm=30",
+                "demand.to_mm=31", "controller.product_smc.speed_window.max_ticks=" + max_ticks});
+  return product_move(extra);
 }
+
+// The speed window's pair as it was measured: the brakes letting go at the rest speed, and
+// no stuck build (on by default since; with it the filter's speed ends this move within a
+// count too).
+const std::vector<std::string> kAsTheSpeedWindowWasMeasured = {
+    "controller.product_smc.endgame.brake_speed=0.002",
+    "controller.product_smc.stuck_build.enabled=0"};
 
 TEST(ProductSmcRolloff, AnUnloadedAxisMovedTowardsItsCapEndEndsOnItsCountAndHoldsStill) {
   // Two counts: it lands 5.6 um above the target and drifts up at about 8 um/s as the seal
@@ -74,18 +79,18 @@ TEST(ProductSmcRolloff, WithoutItTheSameMoveRings) {
 }
 
 TEST(ProductSmcSpeedWindow, ACreepingPistonEndsOnItsCountAndHoldsIt) {
-  expect_on_its_count_and_held(creeping_move("8", "0.002"));
+  expect_on_its_count_and_held(creeping_move("8", kAsTheSpeedWindowWasMeasured));
 }
 
 TEST(ProductSmcSpeedWindow, WithTheFiltersSpeedTheSameMoveHuntsShort) {
-  const RunResult run = creeping_move("0", "0.002");
+  const RunResult run = creeping_move("0", kAsTheSpeedWindowWasMeasured);
   const auto& m = run.summary["metrics"];
   EXPECT_GT(std::abs(m["final_error_counts"].get<double>()), 1.0);
   EXPECT_GT(m["valve_reversals_per_s"].get<double>(), 60.0);
 }
 
 TEST(ProductSmcBrakeSpeed, AtItsDefaultTheFiltersSpeedLandsTheCreepingPiston) {
-  expect_on_its_count_and_held(creeping_move("0", ""));
+  expect_on_its_count_and_held(creeping_move("0"));
 }
 
 }  // namespace
