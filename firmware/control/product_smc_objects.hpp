@@ -375,6 +375,10 @@ inline constexpr dictionary::Row<ProductSmcParams<Real>> kProductSmcRows[] = {
         endgame.brake_speed_m_s,
         "speed above which the breakaway brake and the hold brake act, with a sensor whose "
         "count in a tick is faster than the rest speed (else the rest speed)"),
+    SERVOPNEU_ROW(ProductSmcParams<Real>, 456, "product_smc.endgame.toggle_time", "s, 0 = off", f32,
+                  0, 10, endgame.toggle_time_s,
+                  "a reading back on the count it left within this time is no move towards "
+                  "the target: the creep keeps its force"),
 };
 
 }  // namespace servopneu::fw::control

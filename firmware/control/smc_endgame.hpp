@@ -84,6 +84,16 @@ struct EndgameParams {
   // mm 85.3 -> 92.0 %, moves above 0.5 mm 32 -> 23, pass 92.0 -> 93.2 % (docs/product-law-log.md,
   // "The brakes' own speed"); lower still, the brake fights the creep the 1 um transducer resolves.
   Real brake_speed_m_s = Real(0.0015);
+  // A reading that steps back to the count it left less than this long ago is the piston
+  // dithering on a count's edge, not moving: the creep keeps the force it has built instead
+  // of being taken back as for a breakaway towards the target. Without it a piston parked on
+  // an edge a few counts off had its creep reset at every step of the reading towards the
+  // target and never built the force to leave (an M5 valve: 2-5 counts off, the command
+  // reversing 100 times a second). With a sensor whose count in a tick outruns the rest speed
+  // only (reading_toggles() below). 0.05 s against 0 on the full grids: pass 93.5 -> 94.3 %,
+  // hold <= 1 count 97.8 -> 98.7 %, the M5 valve's grid 82.1 -> 86.3 %, but the perturbed
+  // twins 86.6 -> 85.0 % (docs/product-law-log.md, "The count's toggle"). 0: off.
+  Real toggle_time_s = Real(0.05);
 };
 
 template <typename Real>
@@ -99,7 +109,15 @@ constexpr bool valid(const EndgameParams<Real>& p) {
          p.stop_lead_s < Real(1) && p.breakaway_brake_gain >= Real(0) &&
          p.breakaway_brake_gain < Real(1e3) && p.brake_speed_m_s >= Real(0) &&
          p.brake_speed_m_s < Real(10) && p.edge_cross_time_s >= Real(0) &&
-         p.edge_cross_time_s < Real(100);
+         p.edge_cross_time_s < Real(100) && p.toggle_time_s >= Real(0) &&
+         p.toggle_time_s < Real(10);
+}
+
+// Whether one count of the sensor in a tick (dt_s) is faster than the rest speed: the
+// 0.01 mm encoder (5 mm/s), not a 1 um transducer (0.5 mm/s) or a finer one.
+template <typename Real>
+constexpr bool count_outruns_rest_speed(const EndgameParams<Real>& p, Real dt_s) {
+  return dt_s > Real(0) && p.count_m / dt_s > p.rest_speed_m_s;
 }
 
 // The speed the brakes act above this tick (dt_s): brake_speed where one count in a tick is
@@ -110,8 +128,7 @@ constexpr bool valid(const EndgameParams<Real>& p) {
 // the 0.01 mm encoder (docs/product-law-log.md, "The brakes' own speed").
 template <typename Real>
 constexpr Real brake_speed_m_s(const EndgameParams<Real>& p, Real dt_s) {
-  return dt_s > Real(0) && p.count_m / dt_s > p.rest_speed_m_s ? p.brake_speed_m_s
-                                                               : p.rest_speed_m_s;
+  return count_outruns_rest_speed(p, dt_s) ? p.brake_speed_m_s : p.rest_speed_m_s;
 }
 
 // Whether a step of the reading from e_before_m (a hold reading: within hold_enter_counts)
@@ -151,6 +168,8 @@ class Endgame {
     edge_counts_ = 0;
     edge_s_ = 0;
     last_e_m_ = 0;
+    before_step_e_m_ = 0;
+    since_step_s_ = Real(1e9);
   }
 
   // demand_at_rest: the profile has ended. e_m from the reading, v_m_s the speed estimate.
@@ -201,6 +220,7 @@ class Endgame {
         edge_counts_ = 0;
       }
     }
+    const bool toggle = reading_toggles(p, e_m, dt_s);
     last_e_m_ = e_m;
     braking_ = false;
     if (holding_ || std::fabs(e_m) > p.near_band_m) {
@@ -217,7 +237,7 @@ class Endgame {
     if (creep_frozen) return;
     // Once the piston breaks away, the force that freed it is taken back at once: what
     // is left of it would carry the piston on past the target (the stick-slip lurch).
-    const bool moving_towards = v_m_s * direction > p.rest_speed_m_s;
+    const bool moving_towards = v_m_s * direction > p.rest_speed_m_s && !toggle;
     creep_ = moving_towards ? Real(0) : creep_ + direction * p.creep_rate_per_s * dt_s;
     creep_ = clamp(creep_, -p.creep_max, p.creep_max);
   }
@@ -228,15 +248,34 @@ class Endgame {
   bool braking() const { return braking_; }
 
  private:
+  // Whether the reading (e_m) steps this tick back to the count it left within toggle_time,
+  // with a sensor whose count in a tick outruns the rest speed (the 0.01 mm encoder, whose
+  // edge dithering reads as 5 mm/s bursts; a 1 um transducer's dithering is the creep itself,
+  // and its grids lost with the toggle: within 2 um 92.9 -> 92.7 %).
+  bool reading_toggles(const EndgameParams<Real>& p, Real e_m, Real dt_s) {
+    if (e_m == last_e_m_) {
+      since_step_s_ += dt_s;
+      return false;
+    }
+    const bool back = p.toggle_time_s > Real(0) && count_outruns_rest_speed(p, dt_s) &&
+                      since_step_s_ < p.toggle_time_s &&
+                      std::fabs(e_m - before_step_e_m_) < Real(0.5) * p.count_m;
+    before_step_e_m_ = last_e_m_;
+    since_step_s_ = 0;
+    return back;
+  }
+
   bool holding_ = false;
   Real creep_ = 0;
   Real rest_s_ = 0;
   bool braking_ = false;
   Real side_ = 0;  // sign of the error the piston comes from (hold_on_crossing)
   bool started_ = false;
-  Real edge_counts_ = 0;  // the band edge the hold was left across, counts (0: none)
-  Real edge_s_ = 0;       // time since the hold was left across it
-  Real last_e_m_ = 0;     // the error the last tick (the step across an edge)
+  Real edge_counts_ = 0;           // the band edge the hold was left across, counts (0: none)
+  Real edge_s_ = 0;                // time since the hold was left across it
+  Real last_e_m_ = 0;              // the error the last tick (the step across an edge)
+  Real before_step_e_m_ = 0;       // the error before the reading's last step
+  Real since_step_s_ = Real(1e9);  // time since the reading's last step
 };
 
 }  // namespace servopneu::fw::control

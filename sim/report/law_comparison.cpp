@@ -88,6 +88,8 @@ const std::vector<AblationPart>& product_ablation_parts() {
       // A speed, not a switch: off, the brakes let go at the end-game's rest speed, as they
       // did before they had their own.
       {"product_smc.endgame.brake_speed", "own brake speed", "product_smc.endgame.rest_speed"},
+      // A time, not a switch: its row sets it to 0 (off).
+      {"product_smc.endgame.toggle_time", "count toggle"},
   };
   return parts;
 }
@@ -97,7 +99,9 @@ std::string ablation_off_value(const AblationPart& part) {
 }
 
 std::string ablation_on_value(const AblationPart& part) {
-  return part.off_at_default_of ? number_text(default_value(part.object)) : "1";
+  // A part on by default is on at its default (a gain, a time); one off by default at 1.
+  const float own = default_value(part.object);
+  return ablation_part_off(part, own) ? std::string("1") : number_text(own);
 }
 
 bool ablation_part_off(const AblationPart& part, double value) {

@@ -26,8 +26,9 @@ struct LawVariant {
 struct AblationPart {
   const char* object;  // "product_smc.endgame.enabled"
   const char* what;    // "end-game"
-  // A switch or a gain is off at 0 and on at 1. A threshold has no "0 = off": it is off at the
-  // default of the object it replaced, and on at its own default.
+  // A switch, a gain or a time is off at 0; on at its default, or at 1 if that is 0. A
+  // threshold has no "0 = off": it is off at the default of the object it replaced, and on at
+  // its own default.
   const char* off_at_default_of = nullptr;  // "product_smc.endgame.rest_speed"
 };
 // The values a row sets, as scenario override text ("0", "1", "0.002").

@@ -76,6 +76,62 @@ TEST(ProductSmcCountEdge, TheAbsoluteTransducersHoldReadingHasNoSuchEdge) {
   EXPECT_NEAR(edge, 1.0f, 1e-3f);
 }
 
+// A piston parked on an edge three counts short: the reading dithers between two counts, and
+// each step towards the target reads as a burst of speed towards it. Within toggle_time of
+// the step away, that is no breakaway: the creep keeps the force it has built.
+TEST(ProductSmcCountEdge, AReadingBackOnTheCountItLeftKeepsTheCreep) {
+  const float burst_m_s = 0.01e-3f / kDt;  // one count in a tick
+  float creep_after[2] = {0.0f, 0.0f};
+  for (const float toggle_time_s : {0.0f, 0.05f}) {
+    c::EndgameParams<float> p;
+    p.toggle_time_s = toggle_time_s;
+    c::Endgame<float> g;
+    for (int i = 0; i < 10; ++i) g.update(p, true, counts(p, 3.5f), 0.0f, kDt);
+    g.update(p, true, counts(p, 2.5f), burst_m_s, kDt);  // the first step: a move towards
+    EXPECT_EQ(g.creep(), 0.0f);
+    for (int i = 0; i < 10; ++i) g.update(p, true, counts(p, 2.5f), 0.0f, kDt);
+    g.update(p, true, counts(p, 3.5f), -burst_m_s, kDt);  // back over the edge
+    for (int i = 0; i < 5; ++i) g.update(p, true, counts(p, 3.5f), 0.0f, kDt);
+    const float built = g.creep();
+    ASSERT_GT(built, 0.0f);
+    g.update(p, true, counts(p, 2.5f), burst_m_s, kDt);  // and towards again, 12 ms later
+    creep_after[toggle_time_s > 0.0f ? 1 : 0] = g.creep();
+    EXPECT_FALSE(g.holding());
+  }
+  EXPECT_EQ(creep_after[0], 0.0f);  // off: taken back as for a breakaway
+  EXPECT_GT(creep_after[1], 0.0f);  // kept (and grown by a tick)
+}
+
+// With a 1 um transducer (a count in a tick slower than the rest speed) the reading's dither
+// is the creep itself: every step towards the target is a move, as without the part.
+TEST(ProductSmcCountEdge, WithA1umCountEveryStepTowardsTheTargetIsAMove) {
+  c::EndgameParams<float> p;
+  p.count_m = 1e-6f;
+  const float burst_m_s = 2.0f * p.rest_speed_m_s;  // as the filter reads a creep's steps
+  c::Endgame<float> g;
+  for (int i = 0; i < 10; ++i) g.update(p, true, counts(p, 2.5f), 0.0f, kDt);
+  g.update(p, true, counts(p, 3.5f), -burst_m_s, kDt);
+  for (int i = 0; i < 5; ++i) g.update(p, true, counts(p, 3.5f), 0.0f, kDt);
+  ASSERT_GT(g.creep(), 0.0f);
+  g.update(p, true, counts(p, 2.5f), burst_m_s, kDt);
+  EXPECT_EQ(g.creep(), 0.0f);
+}
+
+// The same step towards the target long after the step away is a move: the creep is taken
+// back.
+TEST(ProductSmcCountEdge, AStepBackAfterTheToggleTimeIsAMove) {
+  const float burst_m_s = 0.01e-3f / kDt;
+  c::EndgameParams<float> p;
+  c::Endgame<float> g;
+  for (int i = 0; i < 10; ++i) g.update(p, true, counts(p, 2.5f), 0.0f, kDt);
+  g.update(p, true, counts(p, 3.5f), -burst_m_s, kDt);
+  const int ticks = static_cast<int>(p.toggle_time_s / kDt) + 5;
+  for (int i = 0; i < ticks; ++i) g.update(p, true, counts(p, 3.5f), 0.0f, kDt);
+  ASSERT_GT(g.creep(), 0.0f);
+  g.update(p, true, counts(p, 2.5f), burst_m_s, kDt);
+  EXPECT_EQ(g.creep(), 0.0f);
+}
+
 TEST(ProductSmcCountEdge, NoBreakawayBrakeWhileCrossingFromTheEdge) {
   c::EndgameParams<float> p;
   p.edge_cross = true;

@@ -57,12 +57,12 @@ RunResult creeping_move(const std::string& max_ticks, std::vector<std::string> e
   return product_move(extra);
 }
 
-// The speed window's pair as it was measured: the brakes letting go at the rest speed, and
-// no stuck build (on by default since; with it the filter's speed ends this move within a
-// count too).
+// The speed window's pair as it was measured: the brakes letting go at the rest speed, no
+// stuck build and no count toggle (both on by default since; with them the filter's speed
+// ends this move within a count too).
 const std::vector<std::string> kAsTheSpeedWindowWasMeasured = {
     "controller.product_smc.endgame.brake_speed=0.002",
-    "controller.product_smc.stuck_build.enabled=0"};
+    "controller.product_smc.stuck_build.enabled=0", "controller.product_smc.endgame.toggle_time=0"};
 
 TEST(ProductSmcRolloff, AnUnloadedAxisMovedTowardsItsCapEndEndsOnItsCountAndHoldsStill) {
   // Two counts: it lands 5.6 um above the target and drifts up at about 8 um/s as the seal
